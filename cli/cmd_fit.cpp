@@ -44,6 +44,7 @@ struct FitArgs {
   std::string method = "ceres";
   std::string terms = "auto";
   double confidence = 0.95;
+  double selection_z = 1.0;
   std::string tau_correlation = "modelled";
   bool cross_check = false;
   std::optional<double> duration_s;
@@ -191,6 +192,7 @@ analysis::FitOptions fit_options(const FitArgs& a) {
   o.method = analysis::parse_fit_method(a.method);
   o.terms = parse_terms(a.terms);
   o.confidence = a.confidence;
+  o.selection_z = a.selection_z;
   o.tau_correlation = a.tau_correlation == "ignored" ? analysis::TauCorrelation::ignored
                                                       : analysis::TauCorrelation::modelled;
   o.cross_check = a.cross_check;
@@ -290,9 +292,15 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
       ->capture_default_str();
   sub.add_option("--terms", a.terms,
                  "terms to fit: auto (a term is kept only if its squared coefficient is at least "
-                 "2 standard errors above zero) or a list such as N,B,K of Q (quantization), N "
+                 "--selection-z standard errors above zero) or a list such as N,B,K of Q (quantization), N "
                  "(angle random walk), B (bias instability), K (rate random walk), R (rate ramp)")
       ->check(parsed_by([](const std::string& t) { parse_terms(t); }, "auto|LIST"))
+      ->capture_default_str();
+  sub.add_option("--selection-z", a.selection_z,
+                 "automatic terms (ceres, nlopt): the z = a / se(a) of its squared coefficient a "
+                 "that a term needs to be kept; 1 keeps a term whose coefficient the curve fixes "
+                 "to +-50 %")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub.add_option("--confidence", a.confidence,
                  "two-sided probability of each coefficient's interval [ci_low, ci_high] (and of "

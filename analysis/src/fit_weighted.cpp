@@ -30,8 +30,12 @@
 //
 // Term selection ("auto"): stepwise forward (select_terms below). A term is kept only
 // if its squared coefficient is significant, z_i = a_i / se(a_i) >= selection_z
-// (default 2: a one-sided Wald test of a_i = 0 at about 2.3 %, se from the interval
-// covariance, so including the taus' correlation). Start from the best single term;
+// (se from the interval covariance, so including the taus' correlation). The default
+// 1 keeps a term whose coefficient c the curve fixes to +-50 % (se(c) / c = 1 / (2 z)),
+// a one-sided Wald test of a_i = 0 at about 16 %: a missing term biases its
+// neighbours and breaks their intervals' coverage, a spurious one only widens them
+// (docs/validation.md: with z = 2 the paper's 2 h gyro lost K in 61 % of the trials
+// and B's coverage fell to 66 %). Start from the best single term;
 // add, of the terms that would be significant, the one that lowers chi2 most; drop any
 // term that loses its significance; stop when none qualifies. (Backward elimination
 // from all five fails on collinear sets: over a short range B + R mimics K, and the
@@ -284,12 +288,26 @@ std::pair<std::vector<NoiseTerm>, Eigen::VectorXd> extended(const Curve& curve, 
   return {terms, start};
 }
 
-/// chi2 of `current` plus `added` after one solve at the current weights.
-double screen(const Curve& curve, const Candidate& current, NoiseTerm added, const FitOptions& options) {
-  const auto [terms, start] = extended(curve, current, added);
-  const LogProblem p = make_problem(curve, terms, current.fit.stats);
-  std::vector<std::string> ignored;
-  return 2.0 * solve(p, start, term_scales(curve, terms), options.method, ignored).cost;
+/// chi2 of `current` plus `added`, predicted to first order at the current fit and
+/// weights (a score test, no solve): with r the whitened residuals, g the whitened
+/// derivative of the model's ln AVAR in the new term's a at a = 0 and g_perp its part
+/// orthogonal to the current terms' columns G, one Gauss-Newton step lowers chi2 by
+/// (g_perp . r)^2 / |g_perp|^2, and not at all when that step would make a negative.
+/// Only ranks the candidates; each is then fitted in full in that order.
+double screen(const Curve& curve, const Candidate& current, NoiseTerm added) {
+  const TermFit& f = current.fit;
+  const Eigen::MatrixXd G = whitened_jacobian(f);
+  const Eigen::VectorXd r = whitened_residuals(f);
+  const Eigen::VectorXd model = f.problem.basis * f.solution.a;
+  Eigen::VectorXd g(r.size());
+  for (Eigen::Index j = 0; j < g.size(); ++j)
+    g[j] = f.problem.sqrt_w[j] * model::basis(added, curve.tau[static_cast<std::size_t>(j)]) / model[j];
+  const Eigen::VectorXd g_perp = g - G * G.colPivHouseholderQr().solve(g);
+  const double along = g_perp.dot(r);
+  const double norm2 = g_perp.squaredNorm();
+  const double chi2 = r.squaredNorm();
+  if (!(along > 0.0) || !(norm2 > 1e-300)) return chi2;
+  return chi2 - along * along / norm2;
 }
 
 Candidate with_term(const Curve& curve, const Candidate& current, NoiseTerm added, const FitOptions& options) {
@@ -360,7 +378,7 @@ Candidate select_terms(const Curve& curve, const FitOptions& options, std::vecto
       const auto& in = current.fit.terms;
       if (std::find(in.begin(), in.end(), t) != in.end()) continue;
       if (std::find(excluded.begin(), excluded.end(), t) != excluded.end()) continue;
-      ranked.emplace_back(screen(curve, current, t, options), t);
+      ranked.emplace_back(screen(curve, current, t), t);
     }
     std::stable_sort(ranked.begin(), ranked.end());
     std::optional<Candidate> accepted;

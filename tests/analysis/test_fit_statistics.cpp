@@ -227,30 +227,39 @@ TEST(FitStatistics, RecordCoverageNeedsTheTauCorrelation) {
 }
 
 TEST(FitStatistics, AutomaticSelectionRates) {
-  // Pure ARW curves: an absent term enters only when its z exceeds 2, a one-sided test
-  // at about 2.3 %, so over four candidates at most ~9 % of the curves may show any
-  // spurious term; with 300 curves the bound with 3 binomial sigma is
-  // 0.09 + 3 sqrt(0.09 * 0.91 / 300) = 0.14. ARW + RRW curves with the crossover at
-  // 8.7 s (a decade of K-dominated taus, K far above z = 2): K may be missed only when
-  // the noise makes R, collinear with K over that decade, fit better; at most 5 % of
-  // the curves (a design bound: 1.3 % are seen).
-  boost::random::mt19937_64 rng(31);
-  constexpr long kTrials = 300;
-  NoiseCoefficients arw;
-  arw.N = 1e-4;
-  NoiseCoefficients arw_rrw = arw;
-  arw_rrw.K = 2e-5;
-  FitOptions automatic;
-  automatic.tau_correlation = TauCorrelation::ignored;
-  long spurious = 0, found_k = 0;
-  for (long t = 0; t < kTrials; ++t) {
-    const FitResult r = fit(independent_curve(arw, 60001, rng), automatic);
-    EXPECT_TRUE(r[NoiseTerm::N].fitted);
-    bool any = false;
-    for (auto term : {NoiseTerm::Q, NoiseTerm::B, NoiseTerm::K, NoiseTerm::R}) any |= r[term].fitted;
-    spurious += any ? 1 : 0;
-    found_k += fit(independent_curve(arw_rrw, 60001, rng), automatic)[NoiseTerm::K].fitted ? 1 : 0;
+  // Pure ARW curves: an absent term enters only when its z exceeds selection_z, a
+  // one-sided test at P(z >= 2) = 2.3 % or P(z >= 1) = 15.9 % (the default). Over four
+  // candidates at most 1 - (1 - p)^4 of the curves may show any spurious term: 9 % at
+  // z = 2, 50 % at z = 1; with 300 curves the bounds with 3 binomial sigma are
+  // 0.09 + 3 sqrt(0.09 * 0.91 / 300) = 0.14 and 0.50 + 3 sqrt(0.25 / 300) = 0.59.
+  // ARW + RRW curves with the crossover at 8.7 s (a decade of K-dominated taus, K far
+  // above either threshold): K may be missed only when the noise makes R, collinear
+  // with K over that decade, fit better; at most 5 % of the curves (a design bound:
+  // 1.3 % are seen at z = 2).
+  struct Case {
+    double selection_z;
+    double spurious_bound;
+  };
+  for (const Case& c : {Case{2.0, 0.14}, Case{1.0, 0.59}}) {
+    boost::random::mt19937_64 rng(31);
+    constexpr long kTrials = 300;
+    NoiseCoefficients arw;
+    arw.N = 1e-4;
+    NoiseCoefficients arw_rrw = arw;
+    arw_rrw.K = 2e-5;
+    FitOptions automatic;
+    automatic.tau_correlation = TauCorrelation::ignored;
+    automatic.selection_z = c.selection_z;
+    long spurious = 0, found_k = 0;
+    for (long t = 0; t < kTrials; ++t) {
+      const FitResult r = fit(independent_curve(arw, 60001, rng), automatic);
+      EXPECT_TRUE(r[NoiseTerm::N].fitted);
+      bool any = false;
+      for (auto term : {NoiseTerm::Q, NoiseTerm::B, NoiseTerm::K, NoiseTerm::R}) any |= r[term].fitted;
+      spurious += any ? 1 : 0;
+      found_k += fit(independent_curve(arw_rrw, 60001, rng), automatic)[NoiseTerm::K].fitted ? 1 : 0;
+    }
+    EXPECT_LE(static_cast<double>(spurious) / kTrials, c.spurious_bound) << "selection_z " << c.selection_z;
+    EXPECT_GE(static_cast<double>(found_k) / kTrials, 0.95) << "selection_z " << c.selection_z;
   }
-  EXPECT_LE(static_cast<double>(spurious) / kTrials, 0.14);
-  EXPECT_GE(static_cast<double>(found_k) / kTrials, 0.95);
 }

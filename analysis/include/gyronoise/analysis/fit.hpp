@@ -65,10 +65,16 @@ struct FitOptions {
   /// Automatic selection (ceres, nlopt), stepwise forward: from the best single term,
   /// add the term that lowers chi2 most among those whose z = a / se(a) (a its squared
   /// coefficient, se from the interval covariance) would reach this; drop a term whose
-  /// z falls below it. 2.0 is a one-sided test of a = 0 at about 2.3 %. Must be > 0.
+  /// z falls below it. Must be > 0. The default 1.0 keeps a term when the curve
+  /// determines its coefficient c = sqrt(a) to within +-50 % (one standard error,
+  /// se(c) / c = 1 / (2 z)), the threshold at which validation calls a coefficient
+  /// resolved (RMSE <= 50 %). Leaving out a term the noise has biases its neighbours
+  /// and their intervals stop covering; keeping a spurious one only widens them, so
+  /// the default leans to keeping (an absent term enters at about 16 %, a one-sided
+  /// test of a = 0 at z = 1; 2.0 would be 2.3 %: docs/validation.md compares both).
   /// (slopes, paper, unweighted: a term is dropped when it has no slope region or
   /// comes out negative / at zero.)
-  double selection_z = 2.0;
+  double selection_z = 1.0;
   TauCorrelation tau_correlation = TauCorrelation::modelled;
   /// Weighted methods: when the chi-square of the fit is improbable under the model
   /// (p-value below this, with the taus' correlation taken into account), intervals
