@@ -34,6 +34,7 @@ struct ValidateArgs {
   double confidence = 0.95;
   int reweight = 5;
   double selection_z = 1.0;
+  std::string tau_correlation = "modelled";
   bool no_trials = false;
   bool no_progress = false;
 };
@@ -89,6 +90,8 @@ validation::ValidationOptions make_options(const ValidateArgs& a, const simulato
   o.fit.confidence = a.confidence;
   o.fit.max_reweight_iterations = a.reweight;
   o.fit.selection_z = a.selection_z;
+  o.fit.tau_correlation = a.tau_correlation == "ignored" ? analysis::TauCorrelation::ignored
+                                                         : analysis::TauCorrelation::modelled;
   o.terms = validation::ModelTerms::parse(a.terms);
   o.axis = a.axis;
   o.duration_s = a.duration_s;  // also applied to the scenario file (its events are checked against it)
@@ -108,6 +111,7 @@ std::string command_line(const ValidateArgs& a, const validation::ValidationOpti
   if (a.confidence != 0.95) cmd << " --confidence " << a.confidence;
   if (a.reweight != 5) cmd << " --reweight " << a.reweight;
   if (a.selection_z != 1.0) cmd << " --selection-z " << a.selection_z;
+  if (a.tau_correlation != "modelled") cmd << " --tau-correlation " << a.tau_correlation;
   if (!a.out_dir.empty()) cmd << " --out " << a.out_dir;
   return cmd.str();
 }
@@ -161,6 +165,9 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--axis", args->axis, "Axis to validate (default: the first)");
       sub.add_option("--confidence", args->confidence, "Level of the coefficient intervals (default 0.95)");
       sub.add_option("--reweight", args->reweight, "EDF re-weighting passes of ceres and nlopt (default 5)");
+      sub.add_option("--tau-correlation", args->tau_correlation,
+                     "ceres, nlopt intervals: modelled (default) or ignored (points taken as independent)")
+          ->check(CLI::IsMember({"modelled", "ignored"}));
       sub.add_option("--selection-z", args->selection_z,
                      "Automatic terms (ceres, nlopt): the z = a / se(a) a term needs to be kept (default 1)");
       sub.add_flag("--no-trials", args->no_trials, "Leave the per-trial estimates out of results.json");

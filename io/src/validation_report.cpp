@@ -53,6 +53,8 @@ ordered_json options_json(const validation::ValidationOptions& o) {
           {"confidence", o.fit.confidence},
           {"terms", o.terms.to_string()},
           {"max_reweight_iterations", o.fit.max_reweight_iterations},
+          {"selection_z", o.fit.selection_z},
+          {"tau_correlation", o.fit.tau_correlation == analysis::TauCorrelation::modelled ? "modelled" : "ignored"},
           {"duration_override_s", o.duration_s ? ordered_json(*o.duration_s) : ordered_json(nullptr)},
           {"resolvability",
            {{"max_relative_rmse", o.resolvability.max_relative_rmse},
@@ -311,7 +313,8 @@ std::string study_description(const ValidationResult& r, const ValidationProvena
          " s to " + (r.taus_s.empty() ? "-" : number(r.taus_s.back())) + " s)\n";
   out += "- Fit: methods " + methods + "; model terms " + o.terms.to_string() + "; intervals at " +
          confidence_label(r) + "; up to " + std::to_string(o.fit.max_reweight_iterations) +
-         " EDF re-weighting passes\n";
+         " EDF re-weighting passes; automatic terms kept at z >= " + number(o.fit.selection_z) +
+         "; taus' correlation " + (o.fit.tau_correlation == analysis::TauCorrelation::modelled ? "modelled" : "ignored") + "\n";
   if (!p.command.empty()) out += "- Command: `" + p.command + "`\n";
   for (const auto& note : r.notes) out += "- Note: " + note + "\n";
   return out + "\n";
@@ -516,6 +519,9 @@ RecordedValidation read_validation_results(const std::filesystem::path& path) {
   rv.tau_grid = required_as<std::string>(options, "tau_grid", path);
   rv.confidence = required_as<double>(options, "confidence", path);
   rv.max_reweight_iterations = required_as<int>(options, "max_reweight_iterations", path);
+  // Baselines written before these options existed ran with z >= 2 and the correlation modelled.
+  rv.selection_z = optional_as(options, "selection_z", path).value_or(2.0);
+  rv.tau_correlation_modelled = options.value("tau_correlation", std::string("modelled")) == "modelled";
   rv.methods = required_as<std::vector<std::string>>(options, "methods", path);
   for (const ordered_json& m : required(doc, "methods", path)) {
     const std::string method = required_as<std::string>(m, "method", path);

@@ -191,6 +191,9 @@ class Regression : public ::testing::TestWithParam<Case> {
     o.allan.taus = analysis::TauGrid::parse(b.tau_grid);
     o.fit.confidence = b.confidence;
     o.fit.max_reweight_iterations = b.max_reweight_iterations;
+    o.fit.selection_z = b.selection_z;
+    o.fit.tau_correlation = b.tau_correlation_modelled ? analysis::TauCorrelation::modelled
+                                                       : analysis::TauCorrelation::ignored;
     return o;
   }
   void expect_tripped(const io::RecordedValidation& b, const ValidationResult& r, analysis::FitMethod method) {
@@ -226,14 +229,18 @@ TEST_P(Regression, AWorsePointEstimatorTripsTheGuard) {
   expect_tripped(b, run_validation(scenario(), o), analysis::FitMethod::unweighted);
 }
 
-// (2) ceres with over-confident intervals (the taus' correlation ignored and no misfit
-// inflation) against the ceres baseline must trip it: lost coverage.
+// (2) ceres with over-confident intervals against the ceres baseline must trip it:
+// lost coverage. Over-confident: the taus' correlation ignored, no misfit inflation,
+// and the former selection at z >= 2, which drops unresolved neighbours whose power
+// then narrows N's interval (tactical_grade at 600 s: N coverage 54 % against the
+// baseline's 75 %; the first two alone give 69 %, within the 100-trial error there).
 TEST_P(Regression, OverConfidentIntervalsTripTheGuard) {
   const io::RecordedValidation b = baseline();
   ValidationOptions o = options(b);
   o.methods = {analysis::FitMethod::ceres};
   o.fit.tau_correlation = analysis::TauCorrelation::ignored;
   o.fit.misfit_p_value = 0.0;
+  o.fit.selection_z = 2.0;
   expect_tripped(b, run_validation(scenario(), o), analysis::FitMethod::ceres);
 }
 

@@ -85,6 +85,8 @@ struct RecordedValidation {
   std::string terms;
   double confidence = 0.0;
   int max_reweight_iterations = 0;
+  double selection_z = 2.0;              ///< automatic terms' threshold (absent in early files: 2)
+  bool tau_correlation_modelled = true;  ///< the fit's TauCorrelation
   std::vector<std::string> methods;
   std::vector<RecordedCoefficient> coefficients;
   std::vector<RecordedTrial> trial_records;  ///< in trial order; empty when written with keep_trials = false
