@@ -34,6 +34,7 @@ struct ValidateArgs {
   double confidence = 0.95;
   int reweight = 5;
   double selection_z = 1.0;
+  double misfit_p = 0.01;
   std::string tau_correlation = "modelled";
   bool no_trials = false;
   bool no_progress = false;
@@ -90,6 +91,7 @@ validation::ValidationOptions make_options(const ValidateArgs& a, const simulato
   o.fit.confidence = a.confidence;
   o.fit.max_reweight_iterations = a.reweight;
   o.fit.selection_z = a.selection_z;
+  o.fit.misfit_p_value = a.misfit_p;
   o.fit.tau_correlation = a.tau_correlation == "ignored" ? analysis::TauCorrelation::ignored
                                                          : analysis::TauCorrelation::modelled;
   o.terms = validation::ModelTerms::parse(a.terms);
@@ -111,6 +113,7 @@ std::string command_line(const ValidateArgs& a, const validation::ValidationOpti
   if (a.confidence != 0.95) cmd << " --confidence " << a.confidence;
   if (a.reweight != 5) cmd << " --reweight " << a.reweight;
   if (a.selection_z != 1.0) cmd << " --selection-z " << a.selection_z;
+  if (a.misfit_p != 0.01) cmd << " --misfit-p " << a.misfit_p;
   if (a.tau_correlation != "modelled") cmd << " --tau-correlation " << a.tau_correlation;
   if (!a.out_dir.empty()) cmd << " --out " << a.out_dir;
   return cmd.str();
@@ -168,6 +171,9 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--tau-correlation", args->tau_correlation,
                      "ceres, nlopt intervals: modelled (default) or ignored (points taken as independent)")
           ->check(CLI::IsMember({"modelled", "ignored"}));
+      sub.add_option("--misfit-p", args->misfit_p,
+                     "ceres, nlopt: widen the intervals by sqrt(chi2 / E chi2) when the fit's p-value is "
+                     "below this (default 0.01; 0 = never)");
       sub.add_option("--selection-z", args->selection_z,
                      "Automatic terms (ceres, nlopt): the z = a / se(a) a term needs to be kept (default 1)");
       sub.add_flag("--no-trials", args->no_trials, "Leave the per-trial estimates out of results.json");

@@ -175,7 +175,7 @@ PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoeffici
   }
   if (std::all_of(a.begin(), a.end(), [](double v) { return v == 0.0; }))
     throw InputError("at least one coefficient must be > 0", {.key = "coefficients", .value = "0"});
-  const auto weights = fit_detail::kernel_weights(a, curve.tau0, curve.tau.back());
+  const auto weights = fit_detail::scatter_weights(a, curve.tau0, curve.tau.back());
   PointScatterModel out;
   out.correlation.resize(curve.size() * curve.size());
   table->correlation(weights, out.correlation);

@@ -156,8 +156,10 @@ class PairSummer {
   PairSummer(const PairGeometry& geometry, const PairCount& count)
       : geometry_(geometry), count_(count) {}
 
+  /// Fills the quadratic sums (returned) and the linear ones (linear()).
   std::array<double, kKernelPairs> run() {
     sums_.fill(0.0);
+    linear_.fill(0.0);
     const long g = count_.step();
     const long lo = std::max(count_.lowest_lag(), geometry_.support_low() - kTailSpans * geometry_.span());
     const long hi = std::min(count_.highest_lag(), geometry_.support_high() + kTailSpans * geometry_.span());
@@ -176,6 +178,8 @@ class PairSummer {
     add_white_pm(lo, hi);
     return sums_;
   }
+  /// sum_L count(L) C_t(L) per kernel t, after run().
+  const std::array<double, kKernels>& linear() const { return linear_; }
 
  private:
   /// Geometric cut points into the flicker tails, so that each tail piece is smooth
@@ -196,6 +200,7 @@ class PairSummer {
     const double w = weight * count_(lag);
     if (w == 0.0) return;
     const std::array<double, 3> v{c.white_fm, c.flicker_fm, c.rw_fm};
+    for (int t = 0; t < 3; ++t) linear_[static_cast<std::size_t>(t + 1)] += w * v[static_cast<std::size_t>(t)];
     for (int t = 0; t < 3; ++t)
       for (int u = t; u < 3; ++u)
         sums_[static_cast<std::size_t>(kernel_pair_index(t + 1, u + 1))] +=
@@ -242,6 +247,7 @@ class PairSummer {
       if (cq == 0.0 || w == 0.0) continue;
       const double x = static_cast<double>(lag);
       const ContinuousC c = geometry_.continuous(x, geometry_.inside_polynomial_support(x));
+      linear_[0] += w * cq;
       sums_[static_cast<std::size_t>(kernel_pair_index(0, 0))] += w * cq * cq;
       sums_[static_cast<std::size_t>(kernel_pair_index(0, 1))] += w * cq * c.white_fm;
       sums_[static_cast<std::size_t>(kernel_pair_index(0, 2))] += w * cq * c.flicker_fm;
@@ -252,6 +258,7 @@ class PairSummer {
   const PairGeometry& geometry_;
   const PairCount& count_;
   std::array<double, kKernelPairs> sums_{};
+  std::array<double, kKernels> linear_{};
 };
 
 /// Normalisation of each estimator: s = sum z^2 / (n D m^2 tau0^2), D = 2 or 6.
@@ -285,14 +292,17 @@ CorrelationTable::CorrelationTable(Estimator e, long n_phase_points, std::span<c
   }
   const std::size_t M = m_.size();
   pair_.assign(M * M, {});
+  linear_.assign(M * M, {});
   for (std::size_t j = 0; j < M; ++j) {
     for (std::size_t k = j; k < M; ++k) {
       const PairGeometry geometry(order_, m_[j], m_[k]);
       const PairCount count = overlapping(e)
                                   ? PairCount::overlapping_pairs(n_terms_[j], n_terms_[k])
                                   : PairCount::lattice(n_terms_[j], n_terms_[k], m_[j], m_[k]);
-      pair_[j * M + k] = PairSummer(geometry, count).run();
+      PairSummer summer(geometry, count);
+      pair_[j * M + k] = summer.run();
       pair_[k * M + j] = pair_[j * M + k];
+      linear_[j * M + k] = linear_[k * M + j] = summer.linear();
     }
   }
 }
@@ -335,42 +345,62 @@ double dot(const std::array<double, kKernelPairs>& a, const std::array<double, k
 }
 }  // namespace
 
-void CorrelationTable::correlation(const std::array<double, kKernels>& w, std::span<double> rho) const {
+double CorrelationTable::covariance_sum(std::size_t j, std::size_t k, const ScatterWeights& w,
+                                        const std::array<double, kKernelPairs>& pw) const {
+  const std::size_t M = m_.size();
+  const double quadratic = 2.0 * dot(pair_[j * M + k], pw);
+  if (w.ramp == 0.0 || order_ != 2) return quadratic;  // third differences annihilate the ramp
+  double linear = 0.0;
+  for (std::size_t t = 0; t < kKernels; ++t) linear += linear_[j * M + k][t] * w.kernel[t];
+  if (j == k) linear = std::max(linear, 0.0);  // a variance; rounding may leave it at -0
+  const double d_j = w.ramp * static_cast<double>(m_[j]) * static_cast<double>(m_[j]);
+  const double d_k = w.ramp * static_cast<double>(m_[k]) * static_cast<double>(m_[k]);
+  return quadratic + 4.0 * d_j * d_k * linear;
+}
+
+void CorrelationTable::correlation(const ScatterWeights& w, std::span<double> rho) const {
   const std::size_t M = m_.size();
   GYRONOISE_EXPECTS(rho.size() == M * M);
-  const auto pw = pair_weights(w);
-  // Cov(s_j, s_k) is proportional to Q_jk / (n_j n_k m_j^2 m_k^2); the common factors
-  // cancel in the correlation, and so does the per-point factor 1 / (n_j m_j^2).
+  // Cov(s_j, s_k) is proportional to covariance_sum / (n_j n_k m_j^2 m_k^2); the common
+  // factors cancel in the correlation, and so does the per-point factor 1 / (n_j m_j^2).
+  const auto pw = pair_weights(w.kernel);
   std::vector<double> sd(M);
   for (std::size_t j = 0; j < M; ++j) {
-    const double q = dot(pair_[j * M + j], pw);
+    const double q = covariance_sum(j, j, w, pw);
     GYRONOISE_EXPECTS(q > 0.0);
     sd[j] = std::sqrt(q);
   }
   for (std::size_t j = 0; j < M; ++j) {
     rho[j * M + j] = 1.0;
     for (std::size_t k = j + 1; k < M; ++k) {
-      const double r = dot(pair_[j * M + k], pw) / (sd[j] * sd[k]);
+      const double r = covariance_sum(j, k, w, pw) / (sd[j] * sd[k]);
       rho[j * M + k] = rho[k * M + j] = r;
     }
   }
 }
 
-double CorrelationTable::model_edf(std::size_t j, const std::array<double, kKernels>& w,
-                                   double model_avar, double tau0) const {
+double CorrelationTable::model_edf(std::size_t j, const ScatterWeights& w, double model_avar, double tau0) const {
   const double n = static_cast<double>(n_terms_[j]);
   const double m = static_cast<double>(m_[j]);
   const double norm = difference_norm(order_) * m * m * tau0 * tau0;
-  const double var = 2.0 * dot(pair_[j * m_.size() + j], pair_weights(w)) / (n * n * norm * norm);
+  const double var = covariance_sum(j, j, w, pair_weights(w.kernel)) / (n * n * norm * norm);
   GYRONOISE_EXPECTS(var > 0.0);
   return 2.0 * model_avar * model_avar / var;
 }
 
-std::array<double, kKernels> kernel_weights(const std::array<double, 5>& a, double tau0,
-                                            double tau_max) {
+ScatterWeights scatter_weights(const std::array<double, 5>& a, double tau0, double tau_max) {
   // a = squared coefficients in NoiseTerm order (Q, N, B, K, R); see the header.
-  const double rw_fm = a[3] + 1.5 * a[4] * tau_max;
-  return {a[0], a[1] * tau0, a[2] * tau0 * tau0, rw_fm * tau0 * tau0 * tau0};
+  ScatterWeights w;
+  w.kernel = {a[0], a[1] * tau0, a[2] * tau0 * tau0, a[3] * tau0 * tau0 * tau0};
+  const bool noise = w.kernel[0] > 0.0 || w.kernel[1] > 0.0 || w.kernel[2] > 0.0 || w.kernel[3] > 0.0;
+  if (noise) {
+    w.ramp = std::sqrt(a[4]) * tau0 * tau0;  // phase R t^2 / 2: second difference R (m tau0)^2
+  } else {
+    // A ramp alone scatters nothing; its variance estimates would be exact. Keep a
+    // finite model by the RW FM level with the ramp's Allan variance at tau_max.
+    w.kernel[3] = 1.5 * a[4] * tau_max * tau0 * tau0 * tau0;
+  }
+  return w;
 }
 
 }  // namespace gyronoise::analysis::fit_detail

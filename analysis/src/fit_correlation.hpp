@@ -25,9 +25,17 @@
 //   RW FM (K):      G = K^2 tau0^3 |h|^3 / 12               (x = integrated Brownian rate)
 // Each reproduces its IEEE Std 952 Allan variance exactly (3Q^2/tau^2, N^2/tau,
 // (2 ln2/pi) B^2, K^2 tau/3); the flicker and RW FM kernels are those of C. A. Greenhall
-// and W. J. Riley (PTTI 2003, eq. 7) up to normalisation. Rate ramp is deterministic in
-// the model; it is represented by the RW FM kernel with K_eq^2 = 1.5 R^2 tau_max, the
-// RW FM level that has the same Allan variance at the curve's largest tau (approximation).
+// and W. J. Riley (PTTI 2003, eq. 7) up to normalisation.
+//
+// Rate ramp is deterministic: a rate R t adds R t^2 / 2 to the phase, so every second
+// difference at factor m gets the same constant d_m = R (m tau0)^2 (and third
+// differences nothing). With z = d + e, e Gaussian, Cov(z^2, z'^2) = 2 C^2 + 4 d d' C, so
+//   Cov(s_m, s_k) is proportional to 2 sum_L count(L) C(L)^2 + 4 d_m d_k sum_L count(L) C(L),
+// the second sum linear in the c_t^2 (Var of the sum of the differences, which for the
+// overlapping estimators telescopes to a few end terms but is not negligible at the
+// largest m, where n_m is only about N / 2). A model with the ramp alone (no noise)
+// would scatter nothing; it falls back to the RW FM kernel with K_eq^2 = 1.5 R^2 tau_max
+// (the RW FM level with the ramp's Allan variance at the largest tau).
 //
 // Estimators: exact for oadev and ohdev (overlapping, all index pairs counted);
 // adev and hdev (non-overlapping) use count(L) exact on the diagonal and the uniform
@@ -55,6 +63,13 @@ enum class Kernel { white_pm, white_fm, flicker_fm, rw_fm };
 inline constexpr int kKernels = 4;
 inline constexpr int kKernelPairs = 10;  ///< unordered pairs (t <= u)
 
+/// What the scatter depends on: the kernels' weights c_t^2 tau0^p_t (phase^2 per
+/// kernel unit) and the ramp's second difference per m^2, R tau0^2 (rad).
+struct ScatterWeights {
+  std::array<double, kKernels> kernel{};
+  double ramp = 0.0;
+};
+
 class CorrelationTable {
  public:
   /// Builds the tables for estimator e, n_phase_points N and ascending averaging
@@ -73,12 +88,11 @@ class CorrelationTable {
   /// Correlation matrix (unit diagonal, row-major M x M, written to `rho` of size M^2)
   /// of the variance estimates for kernel weights from kernel_weights(). Requires a
   /// positive variance at every point (some weight > 0).
-  void correlation(const std::array<double, kKernels>& weights, std::span<double> rho) const;
+  void correlation(const ScatterWeights& weights, std::span<double> rho) const;
 
   /// The exact-model EDF 2 E[s]^2 / Var(s) of point j for the given weights, where
   /// E[s] is the model variance (used to cross-check the Greenhall-Riley EDF).
-  double model_edf(std::size_t j, const std::array<double, kKernels>& weights,
-                   double model_avar, double tau0) const;
+  double model_edf(std::size_t j, const ScatterWeights& weights, double model_avar, double tau0) const;
 
 
 
@@ -90,12 +104,17 @@ class CorrelationTable {
   int order_ = 2;  ///< difference order d
   /// pair_[j * M + k][pair index] = sum_L count(L) C_t(L) C_u(L), j <= k.
   std::vector<std::array<double, kKernelPairs>> pair_;
+  /// linear_[j * M + k][t] = sum_L count(L) C_t(L) (the ramp's cross term).
+  std::vector<std::array<double, kKernels>> linear_;
+  /// Unnormalised Cov(s_j, s_k): 2 sum count C^2 + 4 d_j d_k sum count C.
+  double covariance_sum(std::size_t j, std::size_t k, const ScatterWeights& w,
+                        const std::array<double, kKernelPairs>& pair_weights) const;
 };
 
-/// Kernel weights c_t^2 tau0^p_t for coefficients c (SI: Q, N, B, K, R), with rate ramp
-/// folded into RW FM at tau_max (see above).
-std::array<double, kKernels> kernel_weights(const std::array<double, 5>& squared_coefficients,
-                                            double tau0, double tau_max);
+/// Kernel weights c_t^2 tau0^p_t and the ramp's R tau0^2 for coefficients c (SI: Q, N,
+/// B, K, R); a ramp without noise is folded into RW FM at tau_max (see above).
+ScatterWeights scatter_weights(const std::array<double, 5>& squared_coefficients, double tau0,
+                               double tau_max);
 
 /// Index of the unordered kernel pair (t, u) in the tables.
 int kernel_pair_index(int t, int u);

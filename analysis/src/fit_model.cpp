@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <span>
 
 #include <boost/math/special_functions/digamma.hpp>
@@ -67,18 +68,25 @@ PointStatistics input_statistics(const Curve& curve) {
   return s;
 }
 
-std::vector<int> dominant_alphas(const Curve& curve, const SquaredCoefficients& a) {
-  std::vector<int> alphas(curve.size(), 0);
-  for (std::size_t j = 0; j < curve.size(); ++j) {
-    double best = -1.0;
-    for (auto t : kAllTerms) {
-      const double part = a[static_cast<std::size_t>(t)] * model::basis(t, curve.tau[j]);
-      if (part > best) {
-        best = part;
-        alphas[j] = term_alpha(t);
-      }
+namespace {
+/// The term with the largest share of model `a`'s AVAR at point j.
+NoiseTerm dominant_term(const Curve& curve, const SquaredCoefficients& a, std::size_t j) {
+  double best = -1.0;
+  NoiseTerm dominant = NoiseTerm::N;
+  for (auto t : kAllTerms) {
+    const double part = a[static_cast<std::size_t>(t)] * model::basis(t, curve.tau[j]);
+    if (part > best) {
+      best = part;
+      dominant = t;
     }
   }
+  return dominant;
+}
+}  // namespace
+
+std::vector<int> dominant_alphas(const Curve& curve, const SquaredCoefficients& a) {
+  std::vector<int> alphas(curve.size(), 0);
+  for (std::size_t j = 0; j < curve.size(); ++j) alphas[j] = term_alpha(dominant_term(curve, a, j));
   return alphas;
 }
 
@@ -86,8 +94,19 @@ PointStatistics model_statistics(const Curve& curve, const SquaredCoefficients& 
   GYRONOISE_EXPECTS(curve.knows_record());
   PointStatistics s = sized(curve.size());
   s.alpha = dominant_alphas(curve, a);
+  std::shared_ptr<const CorrelationTable> table;
   for (std::size_t j = 0; j < curve.size(); ++j) {
-    s.edf[j] = curve.edf_of(s.alpha[j], j);
+    if (dominant_term(curve, a, j) == NoiseTerm::R) {
+      // A deterministic ramp has no EDF of its own: the point's scatter is that of the
+      // noise around it (fit_correlation.hpp), usually far less than RW FM's.
+      if (!table)
+        table = CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m, terms_averaged(curve));
+      double avar = 0.0;
+      for (auto t : kAllTerms) avar += a[static_cast<std::size_t>(t)] * model::basis(t, curve.tau[j]);
+      s.edf[j] = table->model_edf(j, scatter_weights(a, curve.tau0, curve.tau.back()), avar, curve.tau0);
+    } else {
+      s.edf[j] = curve.edf_of(s.alpha[j], j);
+    }
     set_weight_and_bias(s, j);
   }
   return s;
@@ -148,7 +167,7 @@ Eigen::MatrixXd whitened_covariance(const Curve& curve, const SquaredCoefficient
   if (!modelled) return Eigen::MatrixXd::Identity(M, M);
   const auto table = CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m,
                                               terms_averaged(curve));
-  const auto weights = kernel_weights(a, curve.tau0, curve.tau.back());
+  const auto weights = scatter_weights(a, curve.tau0, curve.tau.back());
   // The row-major correlation goes straight into V (symmetric: the storage order of
   // the Eigen matrix does not matter) and is scaled in place.
   Eigen::MatrixXd v(M, M);

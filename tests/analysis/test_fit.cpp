@@ -49,9 +49,23 @@ FitInput model_curve(const NoiseCoefficients& c, bool log_mean, long n = 60001, 
     p.tau_s = static_cast<double>(m) * tau0;
     p.alpha = dominant_alpha(c, p.tau_s);
     p.edf = edf(Estimator::oadev, p.alpha, m, n);
-    p.deviation = model::adev(c, p.tau_s) * (log_mean ? std::exp(0.5 * log_bias(p.edf)) : 1.0);
+    p.deviation = model::adev(c, p.tau_s);
     in.points.push_back(p);
   }
+  // Where the deterministic ramp dominates, the EDF is the noise's scatter around it
+  // (the scatter model's, as the fit computes it), not a noise type's.
+  if (c.R > 0.0) {
+    const PointScatterModel scatter = point_scatter_model(in, c);
+    for (std::size_t j = 0; j < in.points.size(); ++j) {
+      const double tau = in.points[j].tau_s;
+      bool ramp = true;
+      for (auto t : {NoiseTerm::Q, NoiseTerm::N, NoiseTerm::B, NoiseTerm::K})
+        ramp = ramp && c.R * c.R * model::basis(NoiseTerm::R, tau) > c[t] * c[t] * model::basis(t, tau);
+      if (ramp) in.points[j].edf = scatter.edf[j];
+    }
+  }
+  for (auto& p : in.points)
+    p.deviation = model::adev(c, p.tau_s) * (log_mean ? std::exp(0.5 * log_bias(p.edf)) : 1.0);
   return in;
 }
 FitInput log_mean_curve(const NoiseCoefficients& c, long n = 60001) { return model_curve(c, true, n); }
@@ -150,6 +164,22 @@ TEST(FitCeres, AutomaticSelectionKeepsOnlySupportedTerms) {
   EXPECT_NEAR(both[NoiseTerm::K].value / arw_rrw.K, 1.0, 1e-6);
   EXPECT_FALSE(both[NoiseTerm::B].fitted);
   EXPECT_FALSE(both[NoiseTerm::Q].fitted);
+}
+
+TEST(FitCeres, AutomaticSelectionFindsTheRampWithItsOwnScatter) {
+  // ARW, bias instability and a ramp that takes over at the last octaves of a 2 h record
+  // (the shipped rate_ramp gyro). The points the ramp dominates carry the EDF of the
+  // noise's scatter around the deterministic ramp (fit_correlation.hpp), far above
+  // RW FM's; with RW FM's log bias R would come out 11 % low. R, not K, is selected.
+  NoiseCoefficients c;
+  c.N = from_conventional(NoiseTerm::N, 0.5);
+  c.B = from_conventional(NoiseTerm::B, 10.0);
+  c.R = from_conventional(NoiseTerm::R, 60.0);
+  const FitResult r = fit(log_mean_curve(c, 720001));
+  ASSERT_TRUE(r[NoiseTerm::R].fitted);
+  EXPECT_NEAR(r[NoiseTerm::R].value / c.R, 1.0, 1e-4);
+  EXPECT_FALSE(r[NoiseTerm::K].fitted);
+  for (auto t : {NoiseTerm::N, NoiseTerm::B}) EXPECT_NEAR(r[t].value / c[t], 1.0, 1e-4) << symbol(t);
 }
 
 TEST(FitCeres, CoefficientsStayNonNegative) {

@@ -57,15 +57,20 @@ double brute_covariance(const NoiseCoefficients& c, long n, long m, long k) {
     return v;
   };
   const long n1 = n - 2 * m, n2 = n - 2 * k;
-  double sum = 0.0;
+  double sum = 0.0, linear = 0.0;
   for (long lag = -(n1 - 1); lag <= n2 - 1; ++lag) {
     double cl = 0.0;
     for (int p = 0; p < 3; ++p)
       for (int q = 0; q < 3; ++q) cl += taps[p] * taps[q] * g(lag + q * k - p * m);
     const double count = static_cast<double>(std::min(n1, n2 - lag) - std::max(0L, -lag));
     sum += count * cl * cl;
+    linear += count * cl;
   }
-  return 2.0 * sum / (static_cast<double>(n1) * static_cast<double>(n2) * 4.0 * static_cast<double>(m * m) *
+  // A rate ramp R adds the constant R (m tau0)^2 to every second difference of phase:
+  // Cov(z^2, z'^2) = 2 C^2 + 4 d d' C for z = d + e.
+  const double d_m = c.R * std::pow(static_cast<double>(m) * kTau0, 2);
+  const double d_k = c.R * std::pow(static_cast<double>(k) * kTau0, 2);
+  return (2.0 * sum + 4.0 * d_m * d_k * linear) / (static_cast<double>(n1) * static_cast<double>(n2) * 4.0 * static_cast<double>(m * m) *
                       static_cast<double>(k * k) * std::pow(kTau0, 4));
 }
 
@@ -87,7 +92,9 @@ TEST(FitScatterModel, MatchesTheBruteForceSum) {
   const FitInput in = octave_input(n);
   NoiseCoefficients only_b;
   only_b.B = 1e-4;
-  for (const NoiseCoefficients& c : {mixture(), only_b}) {
+  NoiseCoefficients with_ramp = mixture();
+  with_ramp.R = 1e-5;  // rad/s^2: its Allan variance passes the noise's at the last taus
+  for (const NoiseCoefficients& c : {mixture(), only_b, with_ramp}) {
     const PointScatterModel s = point_scatter_model(in, c);
     const std::size_t M = in.points.size();
     for (std::size_t j = 0; j < M; ++j) {
