@@ -37,12 +37,13 @@ struct SimulateArgs {
   int threads = 1;
 };
 
-/// The --units value as a rate unit; a bad one is a usage error (exit 2).
+/// The --units value as a rate unit; an unknown one is bad input (exit 1, as for
+/// `allan --units`): a value that breaks a rule, not a malformed command line.
 const units::Unit& rate_unit(const std::string& symbol) {
   try {
     return units::find_unit(symbol.empty() ? "rad/s" : symbol, units::Dimension::rate);
   } catch (const InputError& e) {
-    throw UsageError("--units '" + symbol + "': " + e.rule());
+    throw InputError(e.rule(), {.key = "--units", .value = symbol});
   }
 }
 

@@ -190,9 +190,18 @@ TEST_F(SimulateCli, BadUsageExitsTwo) {
   EXPECT_EQ(run("simulate " + s + " --format xml").exit_code, 2);
   EXPECT_EQ(run("simulate " + s + " --duration -5").exit_code, 2);
   EXPECT_EQ(run("simulate " + s + " --seed banana").exit_code, 2);
-  EXPECT_EQ(run("simulate " + s + " --units furlong/s").exit_code, 2);
   EXPECT_EQ(run("simulate " + s + " --units deg/s --format f64").exit_code, 2);
   EXPECT_TRUE(entries(dir_).empty()) << "bad usage writes nothing";
+}
+
+TEST_F(SimulateCli, UnknownUnitIsBadInputLikeAllans) {
+  // A value that breaks a rule exits 1 (as `allan --units parsec`), naming the option
+  // and the value; the output directory stays empty.
+  const auto r = run("simulate " + scenario("pid_davar_paper_static.yaml") + " --units furlong/s");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--units"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("furlong/s"), std::string::npos) << r.err;
+  EXPECT_TRUE(entries(dir_).empty());
 }
 
 TEST_F(SimulateCli, FailedWriteLeavesNoPartialFiles) {
