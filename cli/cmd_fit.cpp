@@ -45,6 +45,7 @@ struct FitArgs {
   std::string terms = "auto";
   double confidence = 0.95;
   double selection_z = 1.0;
+  std::string ramp_model = "rw-fm";
   std::string tau_correlation = "modelled";
   bool cross_check = false;
   std::optional<double> duration_s;
@@ -193,6 +194,7 @@ analysis::FitOptions fit_options(const FitArgs& a) {
   o.terms = parse_terms(a.terms);
   o.confidence = a.confidence;
   o.selection_z = a.selection_z;
+  o.ramp_model = analysis::parse_ramp_model(a.ramp_model);
   o.tau_correlation = a.tau_correlation == "ignored" ? analysis::TauCorrelation::ignored
                                                       : analysis::TauCorrelation::modelled;
   o.cross_check = a.cross_check;
@@ -301,6 +303,12 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
                  "that a term needs to be kept; 1 keeps a term whose coefficient the curve fixes "
                  "to +-50 %")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub.add_option("--ramp-model", a.ramp_model,
+                 "what a rate ramp's points scatter like (weighted methods): rw-fm (as random-walk FM "
+                 "with the ramp's Allan variance at the longest tau; conservative) or deterministic "
+                 "(a trend R t: only the noise around it scatters)")
+      ->check(CLI::IsMember({"rw-fm", "deterministic"}))
       ->capture_default_str();
   sub.add_option("--confidence", a.confidence,
                  "two-sided probability of each coefficient's interval [ci_low, ci_high] (and of "

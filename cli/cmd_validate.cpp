@@ -35,6 +35,7 @@ struct ValidateArgs {
   int reweight = 5;
   double selection_z = 1.0;
   double misfit_p = 0.01;
+  std::string ramp_model = "rw-fm";
   std::string tau_correlation = "modelled";
   bool no_trials = false;
   bool no_progress = false;
@@ -92,6 +93,7 @@ validation::ValidationOptions make_options(const ValidateArgs& a, const simulato
   o.fit.max_reweight_iterations = a.reweight;
   o.fit.selection_z = a.selection_z;
   o.fit.misfit_p_value = a.misfit_p;
+  o.fit.ramp_model = analysis::parse_ramp_model(a.ramp_model);
   o.fit.tau_correlation = a.tau_correlation == "ignored" ? analysis::TauCorrelation::ignored
                                                          : analysis::TauCorrelation::modelled;
   o.terms = validation::ModelTerms::parse(a.terms);
@@ -114,6 +116,7 @@ std::string command_line(const ValidateArgs& a, const validation::ValidationOpti
   if (a.reweight != 5) cmd << " --reweight " << a.reweight;
   if (a.selection_z != 1.0) cmd << " --selection-z " << a.selection_z;
   if (a.misfit_p != 0.01) cmd << " --misfit-p " << a.misfit_p;
+  if (a.ramp_model != "rw-fm") cmd << " --ramp-model " << a.ramp_model;
   if (a.tau_correlation != "modelled") cmd << " --tau-correlation " << a.tau_correlation;
   if (!a.out_dir.empty()) cmd << " --out " << a.out_dir;
   return cmd.str();
@@ -171,6 +174,9 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--tau-correlation", args->tau_correlation,
                      "ceres, nlopt intervals: modelled (default) or ignored (points taken as independent)")
           ->check(CLI::IsMember({"modelled", "ignored"}));
+      sub.add_option("--ramp-model", args->ramp_model,
+                     "ceres, nlopt: a rate ramp's scatter, rw-fm (default, conservative) or deterministic")
+          ->check(CLI::IsMember({"rw-fm", "deterministic"}));
       sub.add_option("--misfit-p", args->misfit_p,
                      "ceres, nlopt: widen the intervals by sqrt(chi2 / E chi2) when the fit's p-value is "
                      "below this (default 0.01; 0 = never)");

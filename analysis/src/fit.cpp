@@ -43,6 +43,14 @@ FitMethod parse_fit_method(std::string_view text) {
                    {.key = "method", .value = std::string(text)});
 }
 
+std::string_view name(RampModel r) { return r == RampModel::deterministic ? "deterministic" : "rw-fm"; }
+
+RampModel parse_ramp_model(std::string_view text) {
+  if (text == "rw-fm") return RampModel::random_walk_equivalent;
+  if (text == "deterministic") return RampModel::deterministic;
+  throw InputError("unknown ramp model; expected rw-fm or deterministic", {.key = "ramp_model", .value = std::string(text)});
+}
+
 void FitOptions::validate() const {
   if (!(confidence > 0.0 && confidence < 1.0))
     throw InputError("must lie strictly between 0 and 1", {.key = "confidence", .value = number(confidence)});
@@ -160,7 +168,7 @@ std::vector<NoiseTerm> requested_terms(const FitOptions& options) {
 
 }  // namespace fit_detail
 
-PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoefficients& c) {
+PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoefficients& c, RampModel ramp) {
   const fit_detail::Curve curve = fit_detail::validated_curve(input);
   if (!curve.knows_record())
     throw InputError("the scatter model needs the record length and sample interval",
@@ -175,7 +183,8 @@ PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoeffici
   }
   if (std::all_of(a.begin(), a.end(), [](double v) { return v == 0.0; }))
     throw InputError("at least one coefficient must be > 0", {.key = "coefficients", .value = "0"});
-  const auto weights = fit_detail::scatter_weights(a, curve.tau0, curve.tau.back());
+  const auto weights =
+      fit_detail::scatter_weights(a, curve.tau0, curve.tau.back(), ramp == RampModel::deterministic);
   PointScatterModel out;
   out.correlation.resize(curve.size() * curve.size());
   table->correlation(weights, out.correlation);
@@ -187,7 +196,8 @@ PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoeffici
 
 FitResult fit(const FitInput& input, const FitOptions& options) {
   options.validate();
-  const fit_detail::Curve curve = fit_detail::validated_curve(input);
+  fit_detail::Curve curve = fit_detail::validated_curve(input);
+  curve.deterministic_ramp = options.ramp_model == RampModel::deterministic;
   FitResult result;
   switch (options.method) {
     case FitMethod::ceres:

@@ -388,17 +388,18 @@ double CorrelationTable::model_edf(std::size_t j, const ScatterWeights& w, doubl
   return 2.0 * model_avar * model_avar / var;
 }
 
-ScatterWeights scatter_weights(const std::array<double, 5>& a, double tau0, double tau_max) {
+ScatterWeights scatter_weights(const std::array<double, 5>& a, double tau0, double tau_max,
+                               bool deterministic_ramp) {
   // a = squared coefficients in NoiseTerm order (Q, N, B, K, R); see the header.
   ScatterWeights w;
   w.kernel = {a[0], a[1] * tau0, a[2] * tau0 * tau0, a[3] * tau0 * tau0 * tau0};
   const bool noise = w.kernel[0] > 0.0 || w.kernel[1] > 0.0 || w.kernel[2] > 0.0 || w.kernel[3] > 0.0;
-  if (noise) {
+  if (deterministic_ramp && noise) {
     w.ramp = std::sqrt(a[4]) * tau0 * tau0;  // phase R t^2 / 2: second difference R (m tau0)^2
   } else {
-    // A ramp alone scatters nothing; its variance estimates would be exact. Keep a
-    // finite model by the RW FM level with the ramp's Allan variance at tau_max.
-    w.kernel[3] = 1.5 * a[4] * tau_max * tau0 * tau0 * tau0;
+    // The RW FM level with the ramp's Allan variance at tau_max (a ramp alone would
+    // scatter nothing: its variance estimates would be exact).
+    w.kernel[3] += 1.5 * a[4] * tau_max * tau0 * tau0 * tau0;
   }
   return w;
 }

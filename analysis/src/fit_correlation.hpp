@@ -27,15 +27,17 @@
 // (2 ln2/pi) B^2, K^2 tau/3); the flicker and RW FM kernels are those of C. A. Greenhall
 // and W. J. Riley (PTTI 2003, eq. 7) up to normalisation.
 //
-// Rate ramp is deterministic: a rate R t adds R t^2 / 2 to the phase, so every second
+// Rate ramp (analysis::RampModel). By default it is represented by the RW FM kernel with
+// K_eq^2 = 1.5 R^2 tau_max, the RW FM level with the ramp's Allan variance at the
+// largest tau (conservative: a random walk is not taken for a precise ramp). As a
+// deterministic trend: a rate R t adds R t^2 / 2 to the phase, so every second
 // difference at factor m gets the same constant d_m = R (m tau0)^2 (and third
 // differences nothing). With z = d + e, e Gaussian, Cov(z^2, z'^2) = 2 C^2 + 4 d d' C, so
 //   Cov(s_m, s_k) is proportional to 2 sum_L count(L) C(L)^2 + 4 d_m d_k sum_L count(L) C(L),
 // the second sum linear in the c_t^2 (Var of the sum of the differences, which for the
 // overlapping estimators telescopes to a few end terms but is not negligible at the
 // largest m, where n_m is only about N / 2). A model with the ramp alone (no noise)
-// would scatter nothing; it falls back to the RW FM kernel with K_eq^2 = 1.5 R^2 tau_max
-// (the RW FM level with the ramp's Allan variance at the largest tau).
+// would scatter nothing; it falls back to the RW FM equivalent.
 //
 // Estimators: exact for oadev and ohdev (overlapping, all index pairs counted);
 // adev and hdev (non-overlapping) use count(L) exact on the diagonal and the uniform
@@ -112,9 +114,10 @@ class CorrelationTable {
 };
 
 /// Kernel weights c_t^2 tau0^p_t and the ramp's R tau0^2 for coefficients c (SI: Q, N,
-/// B, K, R); a ramp without noise is folded into RW FM at tau_max (see above).
+/// B, K, R). The ramp is folded into RW FM at tau_max unless deterministic_ramp (and
+/// some noise is present): see above and analysis::RampModel.
 ScatterWeights scatter_weights(const std::array<double, 5>& squared_coefficients, double tau0,
-                               double tau_max);
+                               double tau_max, bool deterministic_ramp);
 
 /// Index of the unordered kernel pair (t, u) in the tables.
 int kernel_pair_index(int t, int u);

@@ -24,6 +24,7 @@ struct Curve {
   Estimator estimator = Estimator::oadev;
   long n_phase_points = 0;        ///< 0: unknown
   double tau0 = 0.0;              ///< s, 0: unknown
+  bool deterministic_ramp = false;  ///< FitOptions::ramp_model == deterministic
 
   std::size_t size() const { return tau.size(); }
   /// The record facts needed to recompute each point's EDF (N, tau0, every m).

@@ -96,14 +96,14 @@ PointStatistics model_statistics(const Curve& curve, const SquaredCoefficients& 
   s.alpha = dominant_alphas(curve, a);
   std::shared_ptr<const CorrelationTable> table;
   for (std::size_t j = 0; j < curve.size(); ++j) {
-    if (dominant_term(curve, a, j) == NoiseTerm::R) {
+    if (curve.deterministic_ramp && dominant_term(curve, a, j) == NoiseTerm::R) {
       // A deterministic ramp has no EDF of its own: the point's scatter is that of the
       // noise around it (fit_correlation.hpp), usually far less than RW FM's.
       if (!table)
         table = CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m, terms_averaged(curve));
       double avar = 0.0;
       for (auto t : kAllTerms) avar += a[static_cast<std::size_t>(t)] * model::basis(t, curve.tau[j]);
-      s.edf[j] = table->model_edf(j, scatter_weights(a, curve.tau0, curve.tau.back()), avar, curve.tau0);
+      s.edf[j] = table->model_edf(j, scatter_weights(a, curve.tau0, curve.tau.back(), curve.deterministic_ramp), avar, curve.tau0);
     } else {
       s.edf[j] = curve.edf_of(s.alpha[j], j);
     }
@@ -167,7 +167,7 @@ Eigen::MatrixXd whitened_covariance(const Curve& curve, const SquaredCoefficient
   if (!modelled) return Eigen::MatrixXd::Identity(M, M);
   const auto table = CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m,
                                               terms_averaged(curve));
-  const auto weights = scatter_weights(a, curve.tau0, curve.tau.back());
+  const auto weights = scatter_weights(a, curve.tau0, curve.tau.back(), curve.deterministic_ramp);
   // The row-major correlation goes straight into V (symmetric: the storage order of
   // the Eigen matrix does not matter) and is scaled in place.
   Eigen::MatrixXd v(M, M);

@@ -46,7 +46,6 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <tuple>
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
@@ -349,61 +348,6 @@ std::vector<NoiseTerm> prune(const Curve& curve, Candidate& current, NoiseTerm k
   return dropped;
 }
 
-/// True when every term of the candidate is significant (z >= selection_z).
-bool all_significant(const Candidate& c, const FitOptions& options) {
-  if (!c.u.ok) return false;
-  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(c.fit.terms.size()); ++i)
-    if (z_score(c.fit, c.u, i) < options.selection_z) return false;
-  return true;
-}
-
-/// After the forward pass: the path can commit to a term that its neighbour in slope
-/// (Q, N, B, K, R: -1, -1/2, 0, +1/2, +1) explains better over the taus where they
-/// overlap; K, entering first on its smoother rise, then keeps a ramp R out. Try
-/// replacing each term by a neighbour not in the model; take the swap that lowers chi2
-/// most among those that keep every term significant; repeat while one does.
-void swap_neighbours(const Curve& curve, Candidate& current, const FitOptions& options,
-                     std::vector<std::string>& notes) {
-  for (int round = 0; round < 4; ++round) {
-    // Screen: one solve of each swap at the current weights; only those that lower chi2
-    // there are fitted in full (re-weighting, covariance), best first.
-    std::vector<std::tuple<double, NoiseTerm, NoiseTerm>> screened;
-    const std::vector<NoiseTerm> terms = current.fit.terms;
-    for (std::size_t i = 0; i < terms.size(); ++i) {
-      const int k = static_cast<int>(terms[i]);
-      for (int step : {-1, 1}) {
-        if (k + step < 0 || k + step >= static_cast<int>(kAllTerms.size())) continue;
-        const auto t = static_cast<NoiseTerm>(k + step);
-        if (std::find(terms.begin(), terms.end(), t) != terms.end()) continue;
-        std::vector<NoiseTerm> swapped = terms;
-        swapped[i] = t;
-        std::sort(swapped.begin(), swapped.end());
-        const LogProblem p = make_problem(curve, swapped, current.fit.stats);
-        std::vector<std::string> ignored;
-        const double chi2 =
-            2.0 * solve(p, nonnegative_start(curve, p), term_scales(curve, swapped), options.method, ignored).cost;
-        if (chi2 < current.u.chi2) screened.emplace_back(chi2, terms[i], t);
-      }
-    }
-    std::sort(screened.begin(), screened.end());
-    bool swapped_one = false;
-    for (const auto& [chi2, out, in] : screened) {
-      std::vector<NoiseTerm> swapped = terms;
-      *std::find(swapped.begin(), swapped.end(), out) = in;
-      std::sort(swapped.begin(), swapped.end());
-      Candidate c = evaluate(curve, swapped, options, nullptr, &current.fit.stats);
-      if (!(c.u.chi2 < current.u.chi2) || !all_significant(c, options)) continue;
-      notes.push_back("term " + std::string(symbol(out)) + " replaced by its neighbour " + std::string(symbol(in)) +
-                      ": chi2 " + fmt("%.4g", c.u.chi2) + " < " + fmt("%.4g", current.u.chi2) +
-                      " with every term significant");
-      current = std::move(c);
-      swapped_one = true;
-      break;
-    }
-    if (!swapped_one) return;
-  }
-}
-
 /// Automatic term selection, stepwise forward: start from the single term that fits
 /// best (least chi2); then, of the terms not yet in the model, add the one that lowers
 /// chi2 most among those significant once added (z >= selection_z, from the interval
@@ -451,7 +395,6 @@ Candidate select_terms(const Curve& curve, const FitOptions& options, std::vecto
     current = std::move(*accepted);
     for (NoiseTerm d : prune(curve, current, added, options, notes)) excluded.push_back(d);
   }
-  swap_neighbours(curve, current, options, notes);
   std::string kept;
   for (auto t : current.fit.terms) kept += std::string(kept.empty() ? "" : ",") + std::string(symbol(t));
   std::string left;

@@ -54,6 +54,8 @@ ordered_json options_json(const validation::ValidationOptions& o) {
           {"terms", o.terms.to_string()},
           {"max_reweight_iterations", o.fit.max_reweight_iterations},
           {"selection_z", o.fit.selection_z},
+          {"ramp_model", std::string(analysis::name(o.fit.ramp_model))},
+          {"misfit_p_value", o.fit.misfit_p_value},
           {"tau_correlation", o.fit.tau_correlation == analysis::TauCorrelation::modelled ? "modelled" : "ignored"},
           {"duration_override_s", o.duration_s ? ordered_json(*o.duration_s) : ordered_json(nullptr)},
           {"resolvability",
@@ -519,9 +521,10 @@ RecordedValidation read_validation_results(const std::filesystem::path& path) {
   rv.tau_grid = required_as<std::string>(options, "tau_grid", path);
   rv.confidence = required_as<double>(options, "confidence", path);
   rv.max_reweight_iterations = required_as<int>(options, "max_reweight_iterations", path);
-  // Baselines written before these options existed ran with z >= 2 and the correlation modelled.
-  rv.selection_z = optional_as(options, "selection_z", path).value_or(2.0);
-  rv.tau_correlation_modelled = options.value("tau_correlation", std::string("modelled")) == "modelled";
+  rv.selection_z = required_as<double>(options, "selection_z", path);
+  rv.tau_correlation_modelled = required_as<std::string>(options, "tau_correlation", path) == "modelled";
+  rv.ramp_model = required_as<std::string>(options, "ramp_model", path);
+  rv.misfit_p_value = required_as<double>(options, "misfit_p_value", path);
   rv.methods = required_as<std::vector<std::string>>(options, "methods", path);
   for (const ordered_json& m : required(doc, "methods", path)) {
     const std::string method = required_as<std::string>(m, "method", path);

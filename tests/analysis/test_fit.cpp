@@ -10,6 +10,7 @@
 #include <boost/random/chi_squared_distribution.hpp>
 #include <boost/random/mersenne_twister.hpp>
 
+#include "fit_support.hpp"
 #include "gyronoise/analysis/edf.hpp"
 #include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/core/error.hpp"
@@ -20,16 +21,7 @@ using namespace gyronoise::analysis;
 
 namespace {
 
-int dominant_alpha(const NoiseCoefficients& c, double tau) {
-  constexpr int alpha_of[5] = {2, 0, -1, -2, -2};
-  int best = 0;
-  double largest = -1.0;
-  for (auto t : kAllTerms) {
-    const double part = model::avar_term(t, c[t], tau);
-    if (part > largest) largest = part, best = alpha_of[static_cast<int>(t)];
-  }
-  return best;
-}
+using test::dominant_alpha;
 
 /// Mean of ln(s / sigma^2) for a chi-square estimate s with nu EDF (domain-notes s.4).
 double log_bias(double nu) { return boost::math::digamma(nu / 2.0) - std::log(nu / 2.0); }
@@ -39,7 +31,8 @@ double log_bias(double nu) { return boost::math::digamma(nu / 2.0) - std::log(nu
 /// mean of ln of its estimate, sigma^2 exp(bias(nu)): what the bias-corrected weighted
 /// fit models, so that it must return c exactly. Without, the AVAR itself (for the
 /// methods that do not correct the log bias).
-FitInput model_curve(const NoiseCoefficients& c, bool log_mean, long n = 60001, double tau0 = 0.01) {
+FitInput model_curve(const NoiseCoefficients& c, bool log_mean, long n = 60001, double tau0 = 0.01,
+                     RampModel ramp = RampModel::random_walk_equivalent) {
   FitInput in;
   in.n_phase_points = n;
   in.tau0 = tau0;
@@ -52,10 +45,10 @@ FitInput model_curve(const NoiseCoefficients& c, bool log_mean, long n = 60001, 
     p.deviation = model::adev(c, p.tau_s);
     in.points.push_back(p);
   }
-  // Where the deterministic ramp dominates, the EDF is the noise's scatter around it
-  // (the scatter model's, as the fit computes it), not a noise type's.
-  if (c.R > 0.0) {
-    const PointScatterModel scatter = point_scatter_model(in, c);
+  // With a deterministic ramp, where it dominates the EDF is the noise's scatter around
+  // it (the scatter model's, as the fit computes it), not a noise type's.
+  if (c.R > 0.0 && ramp == RampModel::deterministic) {
+    const PointScatterModel scatter = point_scatter_model(in, c, ramp);
     for (std::size_t j = 0; j < in.points.size(); ++j) {
       const double tau = in.points[j].tau_s;
       bool ramp = true;
@@ -166,16 +159,26 @@ TEST(FitCeres, AutomaticSelectionKeepsOnlySupportedTerms) {
   EXPECT_FALSE(both[NoiseTerm::Q].fitted);
 }
 
-TEST(FitCeres, AutomaticSelectionFindsTheRampWithItsOwnScatter) {
+TEST(FitCeres, DeterministicRampHasTheNoisesScatter) {
   // ARW, bias instability and a ramp that takes over at the last octaves of a 2 h record
-  // (the shipped rate_ramp gyro). The points the ramp dominates carry the EDF of the
-  // noise's scatter around the deterministic ramp (fit_correlation.hpp), far above
-  // RW FM's; with RW FM's log bias R would come out 11 % low. R, not K, is selected.
+  // (the shipped rate_ramp gyro), fitted with RampModel::deterministic. The points the
+  // ramp dominates carry the EDF of the noise's scatter around the ramp
+  // (fit_correlation.hpp), far above RW FM's; with RW FM's log bias R would come out
+  // 11 % low. R, not K, is selected; its interval is narrower than with the default.
   NoiseCoefficients c;
   c.N = from_conventional(NoiseTerm::N, 0.5);
   c.B = from_conventional(NoiseTerm::B, 10.0);
   c.R = from_conventional(NoiseTerm::R, 60.0);
-  const FitResult r = fit(log_mean_curve(c, 720001));
+  FitOptions deterministic;
+  deterministic.ramp_model = RampModel::deterministic;
+  const FitInput in = model_curve(c, true, 720001, 0.01, RampModel::deterministic);
+  const FitResult r = fit(in, deterministic);
+  FitOptions conservative;
+  conservative.terms = std::vector{NoiseTerm::N, NoiseTerm::B, NoiseTerm::R};
+  deterministic.terms = conservative.terms;
+  const double width = fit(in, deterministic)[NoiseTerm::R].ci_high - fit(in, deterministic)[NoiseTerm::R].ci_low;
+  const auto wide = fit(log_mean_curve(c, 720001), conservative)[NoiseTerm::R];
+  EXPECT_LT(width, 0.75 * (wide.ci_high - wide.ci_low));
   ASSERT_TRUE(r[NoiseTerm::R].fitted);
   EXPECT_NEAR(r[NoiseTerm::R].value / c.R, 1.0, 1e-4);
   EXPECT_FALSE(r[NoiseTerm::K].fitted);

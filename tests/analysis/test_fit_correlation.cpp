@@ -95,7 +95,7 @@ TEST(FitScatterModel, MatchesTheBruteForceSum) {
   NoiseCoefficients with_ramp = mixture();
   with_ramp.R = 1e-5;  // rad/s^2: its Allan variance passes the noise's at the last taus
   for (const NoiseCoefficients& c : {mixture(), only_b, with_ramp}) {
-    const PointScatterModel s = point_scatter_model(in, c);
+    const PointScatterModel s = point_scatter_model(in, c, RampModel::deterministic);
     const std::size_t M = in.points.size();
     for (std::size_t j = 0; j < M; ++j) {
       const long m = in.points[j].m;

@@ -17,6 +17,7 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 
+#include "fit_support.hpp"
 #include "gyronoise/analysis/edf.hpp"
 #include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/core/noise_model.hpp"
@@ -28,16 +29,7 @@ namespace {
 
 constexpr double kTau0 = 0.01;  // s (100 Hz)
 
-int dominant_alpha(const NoiseCoefficients& c, double tau) {
-  constexpr int alpha_of[5] = {2, 0, -1, -2, -2};
-  int best = 0;
-  double largest = -1.0;
-  for (auto t : kAllTerms) {
-    const double part = model::avar_term(t, c[t], tau);
-    if (part > largest) largest = part, best = alpha_of[static_cast<int>(t)];
-  }
-  return best;
-}
+using test::dominant_alpha;
 
 /// An octave-grid OADEV curve of an n-point record whose points are independent
 /// scaled chi-squares: s_j = sigma_j^2 X_j / nu_j, X_j ~ chi2(nu_j), nu_j the EDF of the

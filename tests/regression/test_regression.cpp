@@ -192,6 +192,8 @@ class Regression : public ::testing::TestWithParam<Case> {
     o.fit.confidence = b.confidence;
     o.fit.max_reweight_iterations = b.max_reweight_iterations;
     o.fit.selection_z = b.selection_z;
+    o.fit.ramp_model = analysis::parse_ramp_model(b.ramp_model);
+    o.fit.misfit_p_value = b.misfit_p_value;
     o.fit.tau_correlation = b.tau_correlation_modelled ? analysis::TauCorrelation::modelled
                                                        : analysis::TauCorrelation::ignored;
     return o;

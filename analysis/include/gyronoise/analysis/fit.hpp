@@ -53,6 +53,20 @@ enum class TauCorrelation {
   ignored,   ///< points treated as independent (only honest for independent curves)
 };
 
+/// What the scatter model (the weights of ramp-dominated points, the intervals) takes
+/// a rate ramp to be. An Allan curve alone cannot tell a deterministic ramp from a
+/// random walk at its last taus, so the default is the conservative one.
+enum class RampModel {
+  /// the ramp's variance estimates scatter like RW FM noise with the ramp's Allan
+  /// variance at the longest tau (K_eq^2 = 1.5 R^2 tau_max): wide R intervals, and a
+  /// random walk is not mistaken for a precise ramp (default)
+  random_walk_equivalent,
+  /// a deterministic R t (a trend in the record): its points scatter only as the noise
+  /// around it does, far less; R is resolved on shorter records, but a random walk at
+  /// the last taus can pass for a ramp (docs/validation.md)
+  deterministic,
+};
+
 struct FitOptions {
   FitMethod method = FitMethod::ceres;
   /// Terms to fit; nullopt = automatic selection (a term the data cannot support is
@@ -82,6 +96,7 @@ struct FitOptions {
   double misfit_p_value = 0.01;
   /// ceres only: also run the NLopt global search and warn when the two disagree.
   bool cross_check = false;
+  RampModel ramp_model = RampModel::random_walk_equivalent;
 
   void validate() const;             ///< throws InputError naming the option
 };
@@ -142,6 +157,9 @@ struct PointScatterModel {
   std::vector<double> correlation;
   std::vector<double> edf;
 };
-PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoefficients& c);
+PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoefficients& c,
+                                      RampModel ramp = RampModel::random_walk_equivalent);
+std::string_view name(RampModel r);
+RampModel parse_ramp_model(std::string_view text);  ///< "rw-fm" or "deterministic"; throws InputError
 
 }  // namespace gyronoise::analysis

@@ -85,8 +85,10 @@ struct RecordedValidation {
   std::string terms;
   double confidence = 0.0;
   int max_reweight_iterations = 0;
-  double selection_z = 2.0;              ///< automatic terms' threshold (absent in early files: 2)
+  double selection_z = 1.0;              ///< automatic terms' threshold
   bool tau_correlation_modelled = true;  ///< the fit's TauCorrelation
+  std::string ramp_model = "rw-fm";      ///< the fit's RampModel (analysis::name)
+  double misfit_p_value = 0.01;          ///< the fit's misfit_p_value
   std::vector<std::string> methods;
   std::vector<RecordedCoefficient> coefficients;
   std::vector<RecordedTrial> trial_records;  ///< in trial order; empty when written with keep_trials = false
