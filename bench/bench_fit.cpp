@@ -86,7 +86,9 @@ void run_warm(benchmark::State& state, long n, int points, FitMethod method, boo
 void run_cold(benchmark::State& state, long n, int points) {
   FitInput in = curve(n, averaging_factors(n, points));
   const FitOptions o = options(FitMethod::ceres, false);
-  long shift = 0;
+  // Counted across runs and repetitions, so that no iteration meets a cached table (the
+  // cache holds 32).
+  static long shift = 0;
   for (auto _ : state) {
     in.n_phase_points = n + (++shift % 1000);  // a new (N, taus): tables rebuilt
     benchmark::DoNotOptimize(fit(in, o));
