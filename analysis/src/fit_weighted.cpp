@@ -252,6 +252,19 @@ void fill_terms(const TermFit& f, const Uncertainty& u, double confidence, FitRe
   }
 }
 
+/// Automatic terms kept between selection_z and 2: the curve supports them, but an
+/// interval resting on the selected model is only as good as that model (in the
+/// validation studies such terms were often absorbing a dropped neighbour's power).
+void weak_term_notes(const FitResult& result, std::vector<std::string>& notes) {
+  for (auto term : kAllTerms) {
+    const TermEstimate& t = result[term];
+    if (!t.fitted || !t.has_interval || t.z_score >= 2.0) continue;
+    notes.push_back("term " + std::string(symbol(term)) + " is weakly supported (z = " + fmt("%.2g", t.z_score) +
+                    " < 2: its coefficient is fixed to no better than +-25 %); a neighbouring term left "
+                    "out may be in it, so read its interval as the selected model's, not the record's");
+  }
+}
+
 /// A term set fitted, with its uncertainty and the notes of that fit alone.
 struct Candidate {
   TermFit fit;
@@ -459,6 +472,7 @@ FitResult fit_weighted(const Curve& curve, const FitOptions& options) {
   if (options.method == FitMethod::nlopt || options.cross_check) cross_check(curve, f, u, options, notes);
 
   fill_terms(f, u, options.confidence, result);
+  if (automatic) weak_term_notes(result, notes);
   const SquaredCoefficients full = expand(f.terms, f.solution.a);
   const Quality q = quality(curve, full, f.stats);
   result.residuals = q.residuals;

@@ -185,6 +185,27 @@ TEST(FitCeres, DeterministicRampHasTheNoisesScatter) {
   for (auto t : {NoiseTerm::N, NoiseTerm::B}) EXPECT_NEAR(r[t].value / c[t], 1.0, 1e-4) << symbol(t);
 }
 
+TEST(FitCeres, WeaklySupportedTermsAreSaidSo) {
+  // The seed paper's gyro on a 600 s record: N is fixed to a fraction of a percent, B and
+  // K are not. Every automatic term kept with z < 2 gets a warning naming it; no other.
+  NoiseCoefficients c;
+  c.N = from_conventional(NoiseTerm::N, 1.72);
+  c.B = from_conventional(NoiseTerm::B, 18.89);
+  c.K = from_conventional(NoiseTerm::K, 102.28);
+  const FitResult r = fit(log_mean_curve(c));
+  bool some_weak = false;
+  for (auto t : kAllTerms) {
+    if (!r[t].fitted) continue;
+    const std::string name = "term " + std::string(symbol(t)) + " is weakly supported";
+    bool warned = false;
+    for (const auto& w : r.warnings) warned |= w.find(name) != std::string::npos;
+    EXPECT_EQ(warned, r[t].z_score < 2.0) << symbol(t) << " z " << r[t].z_score;
+    some_weak |= warned;
+  }
+  EXPECT_GT(r[NoiseTerm::N].z_score, 2.0);
+  EXPECT_TRUE(some_weak) << "B or K should be weak at 600 s";
+}
+
 TEST(FitCeres, CoefficientsStayNonNegative) {
   // Pure ARW asked for N, B, K: B and K must end at (not below) zero, with intervals
   // starting at zero.
