@@ -88,9 +88,13 @@ Solution solve(const LogProblem& problem, const Eigen::VectorXd& start, const Ei
   return polished;
 }
 
+/// The EDFs of a noise type are discrete (equal or not); those of points a deterministic
+/// ramp dominates move continuously with the fit (converging linearly, by about 1e-4 a
+/// pass), and count as settled within 1e-3: a weight that close is as good as exact
+/// beside the EDF's own approximation.
 bool same_edf(const PointStatistics& a, const PointStatistics& b) {
   for (std::size_t j = 0; j < a.edf.size(); ++j)
-    if (std::fabs(a.edf[j] - b.edf[j]) > 1e-12 * a.edf[j]) return false;
+    if (std::fabs(a.edf[j] - b.edf[j]) > 1e-3 * a.edf[j]) return false;
   return true;
 }
 
@@ -366,12 +370,11 @@ std::vector<NoiseTerm> prune(const Curve& curve, Candidate& current, NoiseTerm k
 /// chi2 most among those significant once added (z >= selection_z, from the interval
 /// covariance); after each addition, drop any other term that has become insignificant
 /// (prune). Stop when no term qualifies or M - 1 terms are in. Dropped terms are not
-/// tried again. (chi2 ranks the candidates after one solve at the current weights.)
+/// tried again. (The candidates are ranked by the score test of `screen`.)
 Candidate select_terms(const Curve& curve, const FitOptions& options, std::vector<std::string>& notes) {
   const std::size_t cap = std::min<std::size_t>(kAllTerms.size(), curve.size() - 1);
-  // Candidates are ranked by chi2 after one solve at the current weights (cheap); the
-  // full fit (re-weighting, covariance) is run for them in that order until one is
-  // significant.
+  // Candidates are ranked by their first-order chi2 (screen: no solve); the full fit
+  // (re-weighting, covariance) is run for them in that order until one is significant.
   // A single term has the closed-form fit ln a = sum w (y - b - ln basis) / sum w.
   const PointStatistics input = input_statistics(curve);
   std::vector<std::pair<double, NoiseTerm>> singles;
