@@ -199,6 +199,8 @@ TEST_F(FitCli, UsageErrors) {
   EXPECT_EQ(run(rec + " --method magic").exit_code, 2);
   EXPECT_EQ(run(rec + " --terms N,X").exit_code, 2);
   EXPECT_EQ(run(rec + " --confidence 1.5").exit_code, 2);
+  EXPECT_EQ(run(rec + " --selection-z 0").exit_code, 2);
+  EXPECT_EQ(run(rec + " --ramp-model linear").exit_code, 2);
   EXPECT_EQ(run(rec + " --duration 600").exit_code, 2);
   EXPECT_EQ(run(rec + " --plot fit.jpg").exit_code, 2);
   EXPECT_EQ(run("").exit_code, 2);

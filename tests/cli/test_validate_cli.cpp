@@ -102,6 +102,34 @@ TEST(ValidateCli, BadInputExitsOneWithAClearMessage) {
   r = validate((kScenarios / "pid_davar_paper_vibration.yaml").string() + " --trials 2");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("stationary"), std::string::npos) << r.err;
+  r = validate(kPaper + " --trials 2 --selection-z 0");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("selection_z"), std::string::npos) << r.err;
+  r = validate(kPaper + " --trials 2 --misfit-p 1.5");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("misfit_p_value"), std::string::npos) << r.err;
+}
+
+TEST(ValidateCli, FitOptionsReachTheFitAndTheRecord) {
+  // The fit options of the study are recorded in results.json and in report.md's
+  // command line; a stricter selection gives a different study (fewer terms kept).
+  const auto a = scratch("z1"), b = scratch("z3");
+  const std::string common = kPaper + " --trials 6 --duration 120 --methods ceres --seed 3";
+  ASSERT_EQ(validate(common + " --out " + a.string()).exit_code, 0);
+  ASSERT_EQ(validate(common + " --selection-z 3 --ramp-model deterministic --tau-correlation ignored --misfit-p 0.05 --out " +
+                     b.string()).exit_code, 0);
+  const auto da = nlohmann::json::parse(slurp(a / "results.json"));
+  const auto db = nlohmann::json::parse(slurp(b / "results.json"));
+  EXPECT_EQ(da["options"]["selection_z"], 1.0);
+  EXPECT_EQ(da["options"]["ramp_model"], "rw-fm");
+  EXPECT_EQ(db["options"]["selection_z"], 3.0);
+  EXPECT_EQ(db["options"]["ramp_model"], "deterministic");
+  EXPECT_EQ(db["options"]["tau_correlation"], "ignored");
+  EXPECT_EQ(db["options"]["misfit_p_value"], 0.05);
+  EXPECT_NE(slurp(b / "report.md").find("--selection-z 3"), std::string::npos);
+  EXPECT_NE(da["methods"], db["methods"]);
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
 }
 
 TEST(ValidateCli, BadUsageExitsTwo) {
