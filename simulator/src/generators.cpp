@@ -103,13 +103,36 @@ void RateRandomWalk::add(std::span<double> out, CoefficientBlock c) {
 
 RateRamp::RateRamp(double sample_rate_hz) : tau0_(1.0 / sample_rate_hz) {}
 
+// r[n] = r[o] + (R tau0) (n - o) over each run of samples with the same R starting at o
+// (a new run, and a new origin, wherever R changes), instead of a running sum: no
+// loop-carried dependency (the constant case vectorises), no accumulated rounding, and
+// the same value at every sample however the record is cut into blocks.
+void RateRamp::begin_run_if_changed(double r, std::size_t n) {
+  if (running_ && r == run_slope_) return;
+  origin_rate_ = value_at(n);
+  origin_ = n;
+  run_slope_ = r;
+  running_ = true;
+}
+
+double RateRamp::value_at(std::size_t n) const {
+  if (!running_) return 0.0;
+  return origin_rate_ + run_slope_ * tau0_ * static_cast<double>(n - origin_);
+}
+
 void RateRamp::add(std::span<double> out, CoefficientBlock c) {
-  for_blocks(out, c, 1, [&](std::span<double> part, auto coef) {
-    for (std::size_t i = 0; i < part.size(); ++i) {
-      part[i] += rate_;
-      rate_ += coef(i) * tau0_;
+  if (!c.values) {
+    begin_run_if_changed(c.constant, position_);
+    const double base = origin_rate_, step = run_slope_ * tau0_;
+    const std::size_t offset = position_ - origin_;
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] += base + step * static_cast<double>(offset + i);
+  } else {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      begin_run_if_changed(c.values[i], position_ + i);
+      out[i] += value_at(position_ + i);
     }
-  });
+  }
+  position_ += out.size();
 }
 
 GaussMarkovNoise::GaussMarkovNoise(NormalSource white, double sample_rate_hz, double correlation_time_s)

@@ -2,6 +2,7 @@
 // correlation, aliasing, event envelopes and the truth they write.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstring>
@@ -9,6 +10,7 @@
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/simulator/expected.hpp"
+#include "gyronoise/simulator/generators.hpp"
 #include "gyronoise/simulator/record_stream.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/simulator/version.hpp"
@@ -353,5 +355,41 @@ TEST(Simulate, OptionsOverrideAndAreChecked) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.context().key, "bursts[0].start_s");
+  }
+}
+
+// The rate ramp is a closed form per run of equal R (r[n] = r[o] + R tau0 (n - o)), so
+// its samples do not depend on how the record is cut into blocks, nor on whether a
+// block's R comes as a constant or per sample; where R changes the rate continues
+// (r[n + 1] = r[n] + R[n] tau0), as the running sum it replaces did, to rounding.
+TEST(RateRampGenerator, SameSamplesForAnyBlockingAndContinuousAtSlopeChanges) {
+  const double rate_hz = 100.0, tau0 = 1.0 / rate_hz;
+  const std::size_t n = 3000;
+  std::vector<double> slope(n, 2e-6);
+  for (std::size_t i = 1000; i < 1500; ++i) slope[i] = 2e-6 + 1e-9 * static_cast<double>(i - 1000);  // a smooth change
+  for (std::size_t i = 1500; i < n; ++i) slope[i] = -3e-6;                                          // a step
+  std::vector<double> whole(n, 0.0);
+  RateRamp(rate_hz).add(whole, {slope.data(), 0.0});
+  // Blocks of assorted sizes; inside the constant runs handed over as constants.
+  std::vector<double> cut(n, 0.0);
+  RateRamp ramp(rate_hz);
+  const std::size_t sizes[] = {1, 7, 333, 64, 1000};
+  for (std::size_t at = 0, k = 0; at < n; ++k) {
+    const std::size_t len = std::min(sizes[k % 5], n - at);
+    const std::span<double> part(cut.data() + at, len);
+    const bool constant = std::all_of(slope.begin() + at, slope.begin() + at + len,
+                                      [&](double r) { return r == slope[at]; });
+    if (constant)
+      ramp.add(part, CoefficientBlock::fixed(slope[at]));
+    else
+      ramp.add(part, {slope.data() + at, 0.0});
+    at += len;
+  }
+  EXPECT_EQ(std::memcmp(whole.data(), cut.data(), n * sizeof(double)), 0);
+  // The running sum, to rounding.
+  double r = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(whole[i], r, 1e-12 * (std::fabs(r) + 1e-6)) << i;
+    r += slope[i] * tau0;
   }
 }

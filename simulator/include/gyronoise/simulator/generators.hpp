@@ -83,8 +83,15 @@ class RateRamp {
   void add(std::span<double> out, CoefficientBlock r_rad_per_s2);
 
  private:
+  void begin_run_if_changed(double r, std::size_t n);
+  double value_at(std::size_t n) const;  ///< r[n], rad/s (n inside the current run)
+
   double tau0_;
-  double rate_ = 0.0;  ///< r[n], rad/s
+  std::size_t position_ = 0;   ///< index of the next sample
+  bool running_ = false;
+  double run_slope_ = 0.0;     ///< R of the current run, rad/s^2
+  std::size_t origin_ = 0;     ///< first sample of the run
+  double origin_rate_ = 0.0;   ///< r[origin_], rad/s
 };
 
 /// First-order Gauss-Markov, exact AR(1): x[n] = phi x[n-1] + sqrt(1 - phi^2) w[n],
