@@ -11,7 +11,7 @@
 //   white rate N:   y[n] = c[n] sqrt(fs) w[n]
 //   white angle Q:  E[n+1] = c[n] e[n+1], y[n] = (E[n+1] - E[n]) fs   (the angle error is scaled)
 //   RRW K:          increments and bridge terms scaled by c[n] (the walk stays continuous)
-//   ramp R:         r[n+1] = r[n] + c[n] tau0, y[n] = r[n]            (the slope is scaled)
+//   ramp R:         r[n+1] = r[n] + c[n] tau0, y[n] = r[n] (as r[o] + c tau0 (n - o) per run of equal c)
 //   Gauss-Markov:   y[n] = c[n] x[n] with x a unit AR(1)               (the output is scaled)
 //   flicker B:      y[n] = c[n] u[n] with u unit flicker               (the output is scaled:
 //                   increments of u are stationary, so c u is stationary within a segment
