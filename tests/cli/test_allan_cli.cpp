@@ -3,10 +3,8 @@
 // atomic outputs, standard input, plots and --help.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -32,34 +30,13 @@ using ::testing::Not;
 
 
 
-class AllanCli : public ::testing::Test {
+class AllanCli : public gyronoise::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gyronoise_test_allan_cli." + std::to_string(::getpid()) + "." + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Runs `gyronoise allan <args>` through the shell; `prefix` may set variables or a pipe.
   CliRun run(const std::string& args, const std::string& prefix = "") const {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = prefix + shell_quote(GYRONOISE_CLI) + " allan " + args + " >" +
-                            shell_quote(out.string()) + " 2>" + shell_quote(err.string());
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
+    return gyronoise::test::run_shell(prefix + shell_quote(GYRONOISE_CLI) + " allan " + args, dir_);
   }
 
-  fs::path dir_;
 };
 
 std::string ref(const std::string& name) {

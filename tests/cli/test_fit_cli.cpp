@@ -1,10 +1,8 @@
 // `gyronoise fit` end to end through the built executable (GYRONOISE_CLI): exit codes,
 // JSON keys, records and curve files, methods, Kalibr YAML, plot, degenerate input.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -30,26 +28,10 @@ namespace fs = std::filesystem;
 constexpr double kArw = 1e-3;  // rad/sqrt(s), the white rate noise of the test record
 constexpr double kRrw = 2e-4;  // rad/s^1.5: crosses the ARW at sqrt(3) N / K = 8.7 s
 
-class FitCli : public ::testing::Test {
+class FitCli : public gyronoise::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("gyronoise_test_fit_cli." + std::to_string(::getpid()) + "." + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   CliRun run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = quoted(GYRONOISE_CLI) + " fit " + args + " >" + quoted(out.string()) + " 2>" +
-                            quoted(err.string());
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return gyronoise::test::run_shell(quoted(GYRONOISE_CLI) + " fit " + args, dir_);
   }
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
@@ -78,7 +60,6 @@ class FitCli : public ::testing::Test {
     return quoted(path(name));
   }
 
-  fs::path dir_;
 };
 
 }  // namespace

@@ -1,12 +1,9 @@
 // End-to-end tests of `gyronoise simulate`: files, exact header, determinism, exit
 // codes, and no partial output after a failure.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -32,35 +29,15 @@ const fs::path kBad = fs::path(GYRONOISE_TEST_DATA_DIR) / "scenarios";
 
 
 
-class SimulateCli : public ::testing::Test {
+class SimulateCli : public gyronoise::test::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gyronoise_simcli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   /// Runs the gyronoise executable with `args` (already shell-quoted where needed).
   CliRun run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = shell_quote(GYRONOISE_CLI) + " " + args + " >" + shell_quote(out.string()) +
-                            " 2>" + shell_quote(err.string());
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
+    return gyronoise::test::run_shell(shell_quote(GYRONOISE_CLI) + " " + args, dir_);
   }
 
   std::string scenario(const char* name) const { return shell_quote((kScenarios / name).string()); }
   std::string out_dir(const char* name) const { return shell_quote((dir_ / name).string()); }
-  fs::path dir_;
 };
 
 std::vector<std::string> lines_of(const std::string& text) {

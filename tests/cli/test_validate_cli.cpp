@@ -7,26 +7,19 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
+
+#include "cli_support.hpp"
 
 namespace {
 
+using gyronoise::test::CliRun;
+using gyronoise::test::run_shell;
+using gyronoise::test::shell_quote;
+using gyronoise::test::slurp;
+
 const std::string kCli = GYRONOISE_CLI;
 const std::filesystem::path kScenarios = std::filesystem::path(GYRONOISE_SOURCE_DIR) / "scenarios";
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::filesystem::path scratch(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() / ("gyronoise_validate_cli_" + name + "_" + std::to_string(getpid()));
@@ -38,13 +31,7 @@ std::filesystem::path scratch(const std::string& name) {
 /// Runs the CLI with `args` (shell words), stdin closed, capturing stdout and stderr.
 CliRun validate(const std::string& args) {
   const auto dir = scratch("io");
-  const std::string cmd = kCli + " validate " + args + " </dev/null >" + (dir / "out").string() + " 2>" +
-                          (dir / "err").string();
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "out");
-  r.err = slurp(dir / "err");
+  CliRun r = run_shell(shell_quote(kCli) + " validate " + args + " </dev/null", dir);
   std::filesystem::remove_all(dir);
   return r;
 }
