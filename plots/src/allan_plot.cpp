@@ -62,14 +62,8 @@ void plot_allan(const std::filesystem::path& output, std::span<const AllanPlotCu
 
   GnuplotImage image(output, options.gnuplot);
   std::ostream& gp = image.script();
-  gp << "set logscale xy 10\n"
-        "set format x '10^{%L}'\n"
-        "set format y '10^{%L}'\n"
-        "set xlabel 'averaging time τ [s]'\n"
-        "set ylabel "
-     << quote(y_label(curves)) << " noenhanced\n"
-     << "set grid xtics ytics mxtics mytics lt 1 lw 1 lc rgb '#c8c8c8', lt 1 lw 1 lc rgb '#ececec'\n"
-        "set key top right box opaque\n"
+  write_tau_axes(gp, y_label(curves));
+  gp << "set key top right box opaque\n"
         "set bars small\n";
   if (!options.title.empty()) gp << "set title " << quote(options.title) << " noenhanced\n";
   // ColorBrewer "Dark2": distinct at print and for the common colour-vision deficiencies.

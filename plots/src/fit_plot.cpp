@@ -86,14 +86,8 @@ void plot_fit(const std::filesystem::path& output, std::span<const analysis::All
 
   GnuplotImage image(output, options.gnuplot);
   std::ostream& gp = image.script();
-  gp << "set logscale xy 10\n"
-        "set format x '10^{%L}'\n"
-        "set format y '10^{%L}'\n"
-        "set xlabel 'averaging time τ [s]'\n"
-        "set ylabel "
-     << quote(uppercase(analysis::name(estimator)) + " [" + options.unit + "]") << " noenhanced\n"
-     << "set grid xtics ytics mxtics mytics lt 1 lw 1 lc rgb '#c8c8c8', lt 1 lw 1 lc rgb '#ececec'\n"
-        "set key bottom left box opaque noenhanced\n"
+  write_tau_axes(gp, uppercase(analysis::name(estimator)) + " [" + options.unit + "]");
+  gp << "set key bottom left box opaque noenhanced\n"
         "set bars small\n"
         "set yrange ["
      << y_low / 5.0 << ":" << y_high * 2.0 << "]\n";

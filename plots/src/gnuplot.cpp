@@ -92,6 +92,16 @@ void GnuplotOptions::validate() const {
                      {.key = "height_px", .value = std::to_string(height_px)});
 }
 
+void write_tau_axes(std::ostream& gp, std::string_view y_label) {
+  gp << "set logscale xy 10\n"
+        "set format x '10^{%L}'\n"
+        "set format y '10^{%L}'\n"
+        "set xlabel 'averaging time τ [s]'\n"
+        "set ylabel "
+     << quote(y_label) << " noenhanced\n"
+     << "set grid xtics ytics mxtics mytics lt 1 lw 1 lc rgb '#c8c8c8', lt 1 lw 1 lc rgb '#ececec'\n";
+}
+
 std::string quote(std::string_view text) {
   std::string out = "\"";
   for (char c : text) {

@@ -79,4 +79,8 @@ class GnuplotImage {
 /// A gnuplot double-quoted string literal of `text` (backslash and quote escaped).
 std::string quote(std::string_view text);
 
+/// The axes every deviation-against-tau picture shares: log-log with decade labels,
+/// tau in s on x, `y_label` (quoted here) on y, major and minor grid.
+void write_tau_axes(std::ostream& gp, std::string_view y_label);
+
 }  // namespace gyronoise::plots
