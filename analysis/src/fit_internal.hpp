@@ -60,11 +60,9 @@ struct PointStatistics {
 /// Statistics from the input EDFs and alphas.
 PointStatistics input_statistics(const Curve& curve);
 /// Statistics with each point's EDF recomputed (analysis::edf) for the noise type of
-/// the model's dominant term there. Requires curve.knows_record().
+/// the model's dominant term there (with a deterministic ramp dominant: the scatter
+/// model's EDF). Requires curve.knows_record().
 PointStatistics model_statistics(const Curve& curve, const SquaredCoefficients& a);
-/// The alpha of the dominant term of model `a` at each point.
-std::vector<int> dominant_alphas(const Curve& curve, const SquaredCoefficients& a);
-
 /// Model AVAR sum_i a_i basis_i(tau) at each point.
 Eigen::VectorXd model_avar(const Curve& curve, const SquaredCoefficients& a);
 

@@ -84,26 +84,23 @@ NoiseTerm dominant_term(const Curve& curve, const SquaredCoefficients& a, std::s
 }
 }  // namespace
 
-std::vector<int> dominant_alphas(const Curve& curve, const SquaredCoefficients& a) {
-  std::vector<int> alphas(curve.size(), 0);
-  for (std::size_t j = 0; j < curve.size(); ++j) alphas[j] = term_alpha(dominant_term(curve, a, j));
-  return alphas;
-}
-
 PointStatistics model_statistics(const Curve& curve, const SquaredCoefficients& a) {
   GYRONOISE_EXPECTS(curve.knows_record());
   PointStatistics s = sized(curve.size());
-  s.alpha = dominant_alphas(curve, a);
-  std::shared_ptr<const CorrelationTable> table;
+  std::shared_ptr<const CorrelationTable> table;  // only for deterministic-ramp points
+  Eigen::VectorXd model;
   for (std::size_t j = 0; j < curve.size(); ++j) {
-    if (curve.deterministic_ramp && dominant_term(curve, a, j) == NoiseTerm::R) {
+    const NoiseTerm dominant = dominant_term(curve, a, j);
+    s.alpha[j] = term_alpha(dominant);
+    if (curve.deterministic_ramp && dominant == NoiseTerm::R) {
       // A deterministic ramp has no EDF of its own: the point's scatter is that of the
       // noise around it (fit_correlation.hpp), usually far less than RW FM's.
-      if (!table)
+      if (!table) {
         table = CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m, terms_averaged(curve));
-      double avar = 0.0;
-      for (auto t : kAllTerms) avar += a[static_cast<std::size_t>(t)] * model::basis(t, curve.tau[j]);
-      s.edf[j] = table->model_edf(j, scatter_weights(a, curve.tau0, curve.tau.back(), curve.deterministic_ramp), avar, curve.tau0);
+        model = model_avar(curve, a);
+      }
+      s.edf[j] = table->model_edf(j, scatter_weights(a, curve.tau0, curve.tau.back(), true),
+                                  model[static_cast<Eigen::Index>(j)], curve.tau0);
     } else {
       s.edf[j] = curve.edf_of(s.alpha[j], j);
     }
