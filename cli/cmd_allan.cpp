@@ -20,6 +20,7 @@
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/allan_output.hpp"
 #include "gyronoise/io/atomic_file.hpp"
+#include "gyronoise/io/output_target.hpp"
 #include "gyronoise/plots/allan_plot.hpp"
 #include "record_options.hpp"
 
@@ -193,6 +194,10 @@ void draw_plot(const std::string& file, const io::AllanReport& report) {
 }
 
 int run_allan(const AllanArgs& a) {
+  // Outputs are checked before the work: the same file twice, or a directory, is refused.
+  io::check_distinct_outputs({{"--out", a.out_file}, {"--plot", a.plot_file}});
+  if (!a.out_file.empty()) io::check_output_target(a.out_file);
+  if (!a.plot_file.empty()) io::check_output_target(a.plot_file);
   const analysis::AllanOptions options = allan_options(a);
   const io::Record record = load_record(a.record);
   const io::AllanReport report = build_report(a, record, options);
@@ -251,8 +256,9 @@ void add_allan_options(CLI::App& sub, AllanArgs& a) {
       ->check(CLI::IsMember({"table", "csv", "json"}))
       ->capture_default_str();
   sub.add_option("-o,--out", a.out_file,
-                 "write the result to FILE (atomically: a temporary renamed into place) "
-                 "instead of standard output")
+                 "write the result to FILE instead of standard output (a regular file is "
+                 "replaced atomically; a FIFO or device such as /dev/stdout is written as a stream; "
+                 "a directory is refused)")
       ->type_name("FILE");
   sub.add_option("--plot", a.plot_file,
                  "also draw deviation against tau (log-log, s on x, the units on y, "

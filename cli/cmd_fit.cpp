@@ -27,6 +27,7 @@
 #include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/atomic_file.hpp"
+#include "gyronoise/io/output_target.hpp"
 #include "gyronoise/io/curve_reader.hpp"
 #include "gyronoise/io/fit_output.hpp"
 #include "gyronoise/plots/fit_plot.hpp"
@@ -217,6 +218,11 @@ analysis::FitResult run_fit(const Prepared& p, const analysis::FitOptions& o, co
 }
 
 int run_fit_command(const FitArgs& a) {
+  // Outputs are checked before the work: two naming one file (also through a symlink
+  // or ./X) is a usage error; a directory or socket is refused.
+  io::check_distinct_outputs({{"--out", a.out_file}, {"--kalibr", a.kalibr_file}, {"--plot", a.plot_file}});
+  for (const std::string* file : {&a.out_file, &a.kalibr_file, &a.plot_file})
+    if (!file->empty()) io::check_output_target(*file);
   const bool curve = is_curve(a);
   check_options_for_input(a, curve);
   const analysis::FitOptions options = fit_options(a);

@@ -1,10 +1,11 @@
 // gyronoise simulate: a gyro record with its exact truth, from a scenario file.
 //
-// Writes DIR/data.csv (or data.f64 / data_<axis>.f64) and DIR/truth.json, each through
-// io::AtomicFile. Everything that can fail on the input (the scenario, the options) is
+// Writes DIR/data.csv (or data.f64 / data_<axis>.f64) and DIR/truth.json by the
+// protocol of io::write_run (io/output_run.hpp): everything that can fail on the input
+// (the scenario, the options, a sample or truth value that cannot be represented) is
 // checked and the whole record generated before the first file is written; the
-// optional plot comes first, then the data, and truth.json last, so a truth.json in a
-// directory means the run finished.
+// optional plot comes first, then data and truth become visible together, truth.json
+// (with each data file's size and CRC-32) last.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -17,6 +18,8 @@
 #include "command.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/units.hpp"
+#include "gyronoise/io/output_run.hpp"
+#include "gyronoise/io/output_target.hpp"
 #include "gyronoise/io/record_writer.hpp"
 #include "gyronoise/io/scenario_yaml.hpp"
 #include "gyronoise/io/truth_json.hpp"
@@ -48,6 +51,7 @@ const units::Unit& rate_unit(const std::string& symbol) {
 }
 
 std::filesystem::path prepare_directory(const std::string& dir) {
+  io::check_output_directory(dir);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
@@ -66,20 +70,24 @@ int run_simulate(const SimulateArgs& a) {
   overrides.seed = a.seed;
   overrides.duration_s = a.duration_s;
   const simulator::Scenario scenario = io::read_scenario_file(a.scenario_file, overrides);
+  const std::string out_dir = a.out_dir.empty() ? "out/" + scenario.name : a.out_dir;
+  io::check_output_directory(out_dir);  // before the work
+  if (!a.plot.empty()) io::check_output_target(a.plot);
   simulator::SimulateOptions options;
   options.threads = a.threads;
   const simulator::SimulationResult result = simulator::simulate(scenario, options);
 
-  const std::filesystem::path dir =
-      prepare_directory(a.out_dir.empty() ? "out/" + scenario.name : a.out_dir);
+  const auto format = f64 ? io::RecordWriteFormat::f64 : io::RecordWriteFormat::csv;
+  io::check_run_writable(result.axes, format, unit, result.truth);  // before any file is touched
+  const std::filesystem::path dir = prepare_directory(out_dir);
+  for (const auto& p : io::run_file_paths(dir, result.axes, format, unit))
+    io::check_distinct_outputs({{"--plot", a.plot}, {"--out", p.string()}});
   if (!a.plot.empty()) {
     plots::SignalPlotOptions plot_options;
     if (!a.units.empty()) plot_options.unit = unit;
     plots::write_signal_plot(a.plot, result.axes, result.truth, plot_options);
   }
-  const io::RecordFiles record = io::write_record(
-      dir, result.axes, f64 ? io::RecordWriteFormat::f64 : io::RecordWriteFormat::csv, unit);
-  io::write_truth_json(dir / "truth.json", result.truth, &record);
+  const io::RecordFiles record = io::write_run(dir, result.axes, format, unit, result.truth);
 
   const std::size_t samples = result.axes.empty() ? 0 : result.axes.front().values.size();
   std::cout << "gyronoise simulate: " << scenario.name << ", seed " << scenario.seed << ", "

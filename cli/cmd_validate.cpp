@@ -127,6 +127,7 @@ int run_validate(const ValidateArgs& a) {
   overrides.duration_s = a.duration_s;
   const simulator::Scenario scenario = io::read_scenario_file(a.scenario_file, overrides);
   const validation::ValidationOptions options = make_options(a, scenario);
+  if (!a.out_dir.empty()) io::check_validation_outputs(a.out_dir);  // before the first trial
 
   std::unique_ptr<ProgressBar> bar;
   validation::ProgressCallback progress;

@@ -1,10 +1,16 @@
 // gyronoise: simulate gyro records with known truth, analyse them, score estimators.
+#include <signal.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
 #include <vector>
 
 #include "command.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/io/output_cleanup.hpp"
+#include "gyronoise/io/output_stream.hpp"
 
 namespace gyronoise::cli {
 namespace {
@@ -12,9 +18,38 @@ std::vector<CommandSpec>& registry() {
   static std::vector<CommandSpec> specs;
   return specs;
 }
+
+/// The reader of an output went away (`gyronoise allan d.csv | head -1`): stop quietly,
+/// as the conventional SIGPIPE death (status 141), temporaries already removed by the
+/// unwinding (and by the handler, had the signal itself arrived).
+[[noreturn]] void quiet_stop_on_broken_pipe() {
+  io::remove_registered_temporaries();
+  ::signal(SIGPIPE, SIG_DFL);
+  ::raise(SIGPIPE);
+  std::_Exit(128 + SIGPIPE);  // SIGPIPE blocked by the parent: the same status by hand
+}
+
+/// What is still buffered for standard output goes out before an error message.
+void flush_standard_output_quietly() {
+  try {
+    io::finish_standard_output();
+  } catch (const std::exception&) {  // the error being reported matters more
+  }
+}
 }  // namespace
 
 Registrar::Registrar(CommandSpec spec) { registry().push_back(std::move(spec)); }
+
+int finish_output(int status) {
+  try {
+    io::finish_standard_output();
+  } catch (const io::OutputError& e) {
+    if (e.errno_value() == EPIPE) quiet_stop_on_broken_pipe();
+    std::cerr << "gyronoise: error: " << e.what() << "\n";
+    return status == 0 ? 1 : status;
+  }
+  return status;
+}
 
 int run(int argc, char** argv) {
   CLI::App app{"gyronoise: gyroscope noise simulation, Allan analysis and estimator validation",
@@ -39,14 +74,26 @@ int run(int argc, char** argv) {
   }
   try {
     for (auto& [sub, action] : actions)
-      if (sub->parsed()) return action();
+      if (sub->parsed()) {
+        const int status = action();
+        io::finish_standard_output();  // every write to stdout checked, too
+        return status;
+      }
+  } catch (const io::OutputError& e) {
+    if (e.errno_value() == EPIPE) quiet_stop_on_broken_pipe();
+    flush_standard_output_quietly();
+    std::cerr << "gyronoise: error: " << e.what() << "\n";
+    return 1;
   } catch (const InputError& e) {
+    flush_standard_output_quietly();
     std::cerr << "gyronoise: error: " << e.what() << "\n";
     return 1;
   } catch (const UsageError& e) {
+    flush_standard_output_quietly();
     std::cerr << "gyronoise: usage error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
+    flush_standard_output_quietly();
     // A broken internal precondition or resource exhaustion: never a crash, but not
     // the user's fault either, so a code of its own.
     std::cerr << "gyronoise: internal error: " << e.what() << "\n";
@@ -57,4 +104,9 @@ int run(int argc, char** argv) {
 
 }  // namespace gyronoise::cli
 
-int main(int argc, char** argv) { return gyronoise::cli::run(argc, argv); }
+int main(int argc, char** argv) {
+  // Temporaries go on Ctrl-C, SIGTERM, SIGHUP and SIGPIPE; stdout writes are checked.
+  gyronoise::io::install_interrupt_cleanup();
+  gyronoise::io::use_checked_standard_output();
+  return gyronoise::cli::finish_output(gyronoise::cli::run(argc, argv));
+}

@@ -5,6 +5,6 @@ if(GYRONOISE_PLOTS_SOURCES)
   gyronoise_library(plots
     SOURCES ${GYRONOISE_PLOTS_SOURCES}
     PUBLIC_DEPS gyronoise::core gyronoise::analysis gyronoise::simulator
-    PRIVATE_DEPS Boost::iostreams Boost::system Boost::filesystem)
+    PRIVATE_DEPS gyronoise::io Boost::iostreams Boost::system Boost::filesystem)
   target_include_directories(gyronoise_plots PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 endif()

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <ostream>
 #include <vector>
 
 #include "gyronoise/core/error.hpp"
@@ -26,6 +27,7 @@ void expect_rate_records(std::span<const TimeSeries> axes) {
 }
 
 /// Appends the shortest round-trip text of `value` (std::to_chars without a precision).
+/// check_record_writable() has ruled out non-finite values before the first byte.
 void append_number(std::string& out, double value) {
   GYRONOISE_EXPECTS(std::isfinite(value));
   std::array<char, 32> buffer{};
@@ -66,13 +68,30 @@ std::string rate_column_name(std::string_view axis, const units::Unit& unit) {
   return name;
 }
 
-void write_csv_record(const std::filesystem::path& path, std::span<const TimeSeries> axes,
-                      const units::Unit& unit) {
+void check_record_writable(std::span<const TimeSeries> axes, RecordWriteFormat format,
+                           const units::Unit& unit) {
+  expect_rate_records(axes);
+  const units::Unit& written = format == RecordWriteFormat::csv ? unit : units::si_unit(units::Dimension::rate);
+  for (const auto& a : axes) {
+    const double factor = conversion_factor(a.unit, written);
+    for (std::size_t n = 0; n < a.values.size(); ++n) {
+      const double v = a.values[n] * factor;
+      if (std::isfinite(v)) continue;
+      const double t = static_cast<double>(n) / a.sample_rate_hz();
+      throw InputError("the simulated sample is not a finite number in " + std::string(written.symbol) +
+                           " (at t = " + std::to_string(t) + " s): the scenario's coefficients are too large "
+                           "to be represented; nothing was written",
+                       {.key = "axis " + a.name + ", sample " + std::to_string(n),
+                        .value = std::to_string(a.values[n]) + " " + std::string(a.unit.symbol)});
+    }
+  }
+}
+
+void write_csv_record(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit) {
   expect_rate_records(axes);
   std::vector<double> factors;
   for (const auto& a : axes) factors.push_back(conversion_factor(a.unit, unit));
 
-  AtomicFile file(path);
   std::string chunk = "t_s";
   for (const auto& a : axes) {
     chunk += ',';
@@ -93,32 +112,64 @@ void write_csv_record(const std::filesystem::path& path, std::span<const TimeSer
     }
     chunk += '\n';
     if (chunk.size() >= kFlushBytes) {
-      file.stream().write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+      if (!out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()))) return;  // the owner reports it
       chunk.clear();
     }
   }
-  file.stream().write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+  out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+}
+
+void write_csv_record(const std::filesystem::path& path, std::span<const TimeSeries> axes,
+                      const units::Unit& unit) {
+  check_record_writable(axes, RecordWriteFormat::csv, unit);
+  AtomicFile file(path);
+  write_csv_record(file.stream(), axes, unit);
   file.commit();
 }
 
-void write_f64_record(const std::filesystem::path& path, const TimeSeries& axis) {
+void write_f64_record(std::ostream& out, const TimeSeries& axis) {
   expect_rate_records(std::span(&axis, 1));
   const double factor = conversion_factor(axis.unit, units::si_unit(units::Dimension::rate));
-  std::vector<std::uint64_t> words(axis.values.size());
-  for (std::size_t n = 0; n < words.size(); ++n) {
-    const double v = axis.values[n] * factor;
-    GYRONOISE_EXPECTS(std::isfinite(v));
-    words[n] = to_little_endian(std::bit_cast<std::uint64_t>(v));
+  // In blocks, so that the output needs no second copy of the record in memory.
+  constexpr std::size_t kBlockWords = 1 << 16;
+  std::vector<std::uint64_t> words;
+  words.reserve(std::min(kBlockWords, axis.values.size()));
+  for (std::size_t start = 0; start < axis.values.size(); start += kBlockWords) {
+    const std::size_t end = std::min(axis.values.size(), start + kBlockWords);
+    words.clear();
+    for (std::size_t n = start; n < end; ++n) {
+      const double v = axis.values[n] * factor;
+      GYRONOISE_EXPECTS(std::isfinite(v));
+      words.push_back(to_little_endian(std::bit_cast<std::uint64_t>(v)));
+    }
+    if (!out.write(reinterpret_cast<const char*>(words.data()),
+                   static_cast<std::streamsize>(words.size() * sizeof(std::uint64_t))))
+      return;  // the owner reports it
   }
+}
+
+void write_f64_record(const std::filesystem::path& path, const TimeSeries& axis) {
+  check_record_writable(std::span(&axis, 1), RecordWriteFormat::f64, units::si_unit(units::Dimension::rate));
   AtomicFile file(path, /*binary=*/true);
-  file.stream().write(reinterpret_cast<const char*>(words.data()),
-                      static_cast<std::streamsize>(words.size() * sizeof(std::uint64_t)));
+  write_f64_record(file.stream(), axis);
   file.commit();
+}
+
+std::vector<RecordFileName> record_file_names(std::span<const TimeSeries> axes, RecordWriteFormat format,
+                                              const units::Unit& unit) {
+  std::vector<RecordFileName> names;
+  for (const auto& a : axes) {
+    if (format == RecordWriteFormat::csv)
+      names.push_back({a.name, "data.csv", rate_column_name(a.name, unit)});
+    else
+      names.push_back({a.name, axes.size() == 1 ? "data.f64" : "data_" + a.name + ".f64", ""});
+  }
+  return names;
 }
 
 RecordFiles write_record(const std::filesystem::path& directory, std::span<const TimeSeries> axes,
                          RecordWriteFormat format, const units::Unit& unit) {
-  expect_rate_records(axes);
+  check_record_writable(axes, format, unit);
   RecordFiles record;
   if (format == RecordWriteFormat::csv) {
     record.format = "csv";

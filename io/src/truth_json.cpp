@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 #include <fstream>
 #include <sstream>
 
@@ -37,31 +39,63 @@ constexpr std::array<TermKeys, 5> kTermKeys{{
     {NoiseTerm::R, "R_rad_per_s2", "R_deg_per_h2"},
 }};
 
-/// nlohmann writes NaN and infinity as null, which would not read back: refuse them.
-double finite(double value) {
-  GYRONOISE_EXPECTS(std::isfinite(value));
-  return value;
+/// The first number in `node` that is not finite, as its JSON path ("" when none).
+/// nlohmann would write NaN and infinity as null, which would not read back.
+std::string first_non_finite(const json& node, const std::string& path, double& value) {
+  if (node.is_number_float() && !std::isfinite(node.get<double>())) {
+    value = node.get<double>();
+    return path.empty() ? "/" : path;
+  }
+  if (node.is_object())
+    for (const auto& [key, item] : node.items())
+      if (auto found = first_non_finite(item, path + "/" + key, value); !found.empty()) return found;
+  if (node.is_array())
+    for (std::size_t i = 0; i < node.size(); ++i)
+      if (auto found = first_non_finite(node[i], path + "/" + std::to_string(i), value); !found.empty())
+        return found;
+  return {};
+}
+
+void require_finite(const json& root) {
+  double value = 0;
+  const std::string path = first_non_finite(root, "", value);
+  if (!path.empty())
+    throw InputError("the truth value is not a finite number: the scenario's values are too large to be "
+                     "represented; nothing was written",
+                     {.key = path, .value = std::to_string(value)});
+}
+
+std::string crc32_text(std::uint32_t crc) {
+  std::array<char, 9> text{};
+  std::snprintf(text.data(), text.size(), "%08x", crc);
+  return text.data();
+}
+
+std::uint32_t parse_crc32(const std::string& text) {
+  if (text.size() != 8 || text.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw std::invalid_argument(text);
+  return static_cast<std::uint32_t>(std::stoul(text, nullptr, 16));
 }
 
 json expected_adev_json(const std::vector<ExpectedAdev>& points) {
   json out = json::array();
   for (const auto& p : points)
-    out.push_back({{"tau_s", finite(p.tau_s)}, {"m", p.m}, {"adev_rad_per_s", finite(p.adev)}});
+    out.push_back({{"tau_s", p.tau_s}, {"m", p.m}, {"adev_rad_per_s", p.adev}});
   return out;
 }
 
 json segment_json(const TruthSegment& seg) {
-  json out{{"start_s", finite(seg.start_s)},
-           {"end_s", finite(seg.end_s)},
+  json out{{"start_s", seg.start_s},
+           {"end_s", seg.end_s},
            {"stationary", seg.stationary},
            {"in_burst", seg.in_burst}};
-  for (const auto& k : kTermKeys) out[k.si] = finite(seg.coefficients[k.term]);
+  for (const auto& k : kTermKeys) out[k.si] = seg.coefficients[k.term];
   for (const auto& k : kTermKeys)
-    out[k.conventional] = finite(to_conventional(k.term, seg.coefficients[k.term]));
-  out["gauss_markov_sigma_rad_per_s"] = finite(seg.gauss_markov.sigma);
-  out["gauss_markov_correlation_time_s"] = finite(seg.gauss_markov.correlation_time);
-  out["vibration_amplitude_rad_per_s"] = finite(seg.vibration_amplitude);
-  out["vibration_frequency_hz"] = finite(seg.vibration_frequency_hz);
+    out[k.conventional] = to_conventional(k.term, seg.coefficients[k.term]);
+  out["gauss_markov_sigma_rad_per_s"] = seg.gauss_markov.sigma;
+  out["gauss_markov_correlation_time_s"] = seg.gauss_markov.correlation_time;
+  out["vibration_amplitude_rad_per_s"] = seg.vibration_amplitude;
+  out["vibration_frequency_hz"] = seg.vibration_frequency_hz;
   out["expected_adev"] = expected_adev_json(seg.expected_adev);
   return out;
 }
@@ -69,19 +103,24 @@ json segment_json(const TruthSegment& seg) {
 json axis_json(const AxisTruth& axis) {
   json segments = json::array();
   for (const auto& seg : axis.segments) segments.push_back(segment_json(seg));
-  return {{"name", axis.name}, {"bias_rad_per_s", finite(axis.bias)}, {"segments", segments}};
+  return {{"name", axis.name}, {"bias_rad_per_s", axis.bias}, {"segments", segments}};
 }
 
 json burst_json(const TruthBurst& b) {
-  return {{"start_s", finite(b.start_s)},         {"end_s", finite(b.end_s)},
-          {"frequency_hz", finite(b.frequency_hz)}, {"amplitude_rad_per_s", finite(b.amplitude)},
-          {"ramp_s", finite(b.ramp_s)},           {"axes", b.axes}};
+  return {{"start_s", b.start_s},         {"end_s", b.end_s},
+          {"frequency_hz", b.frequency_hz}, {"amplitude_rad_per_s", b.amplitude},
+          {"ramp_s", b.ramp_s},           {"axes", b.axes}};
 }
 
 json record_json(const RecordFiles& record) {
   json files = json::array();
   for (const auto& f : record.files)
-    files.push_back({{"axis", f.axis}, {"path", f.path}, {"column", f.column}});
+  {
+    json entry{{"axis", f.axis}, {"path", f.path}, {"column", f.column}};
+    if (f.size_bytes) entry["size_bytes"] = *f.size_bytes;
+    if (f.crc32) entry["crc32"] = crc32_text(*f.crc32);
+    files.push_back(entry);
+  }
   return {{"format", record.format}, {"unit", record.unit}, {"files", files}};
 }
 
@@ -204,8 +243,19 @@ RecordFiles read_record(const JsonNode& node) {
   RecordFiles r;
   r.format = node.at("format").string();
   r.unit = node.at("unit").string();
-  for (const auto& f : node.at("files").items())
-    r.files.push_back({f.at("axis").string(), f.at("path").string(), f.at("column").string()});
+  for (const auto& f : node.at("files").items()) {
+    RecordFiles::File file{f.at("axis").string(), f.at("path").string(), f.at("column").string()};
+    if (f.has("size_bytes")) file.size_bytes = f.at("size_bytes").unsigned_integer();
+    if (f.has("crc32")) {
+      const JsonNode crc = f.at("crc32");
+      try {
+        file.crc32 = parse_crc32(crc.string());
+      } catch (const std::invalid_argument&) {
+        crc.fail("expected 8 lowercase hexadecimal digits");
+      }
+    }
+    r.files.push_back(file);
+  }
   return r;
 }
 
@@ -226,13 +276,14 @@ std::string truth_to_json(const Truth& truth, const RecordFiles* record) {
            {"scenario_name", truth.scenario_name},
            {"generator_version", truth.generator_version},
            {"seed", truth.seed},
-           {"sample_rate_hz", finite(truth.sample_rate_hz)},
-           {"duration_s", finite(truth.duration_s)},
+           {"sample_rate_hz", truth.sample_rate_hz},
+           {"duration_s", truth.duration_s},
            {"flicker_method", truth.flicker_method},
-           {"axis_correlation", finite(truth.axis_correlation)},
+           {"axis_correlation", truth.axis_correlation},
            {"axes", axes},
            {"bursts", bursts}};
   if (record) out["record"] = record_json(*record);
+  require_finite(out);
   return out.dump(2) + "\n";
 }
 

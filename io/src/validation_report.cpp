@@ -10,6 +10,7 @@
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/atomic_file.hpp"
+#include "gyronoise/io/output_target.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -475,11 +476,18 @@ std::string validation_report_markdown(const ValidationResult& r, const Validati
 
 void write_validation_outputs(const std::filesystem::path& directory, const ValidationResult& result,
                               const ValidationProvenance& provenance) {
+  check_validation_outputs(directory);
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec) throw InputError("cannot create the output directory: " + ec.message(), {.source = directory.string()});
   write_file_atomically(directory / "results.json", validation_results_json(result, provenance));
   write_file_atomically(directory / "report.md", validation_report_markdown(result, provenance));
+}
+
+void check_validation_outputs(const std::filesystem::path& directory) {
+  check_output_directory(directory);
+  check_output_target(directory / "results.json");
+  check_output_target(directory / "report.md");
 }
 
 const RecordedCoefficient* RecordedValidation::find(std::string_view method, NoiseTerm term) const {

@@ -14,6 +14,8 @@
 #include <gnuplot-iostream.h>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/io/atomic_file.hpp"
+#include "gyronoise/io/output_cleanup.hpp"
 
 namespace gyronoise::plots {
 namespace {
@@ -117,8 +119,13 @@ std::string quote(std::string_view text) {
 
 struct GnuplotImage::Impl {
   std::filesystem::path output;
+  // gnuplot draws into `temporary` inside the private scratch directory; commit()
+  // delivers it through io::AtomicFile, so a picture reaches a FIFO, a device, a
+  // symlink's target or a regular file by the same rule as every other output.
   std::filesystem::path temporary;
   std::filesystem::path scratch;
+  std::unique_ptr<io::AtomicFile> destination;
+  std::vector<io::TemporaryRegistration> registrations;  // removed on SIGINT/SIGTERM too
   ImageFormat format = ImageFormat::png;
   std::string program;
   std::unique_ptr<Gnuplot> gp;
@@ -139,8 +146,21 @@ struct GnuplotImage::Impl {
     }
     restore_sigpipe();
     std::error_code ec;
-    if (!committed && !temporary.empty()) std::filesystem::remove(temporary, ec);
     if (!scratch.empty()) std::filesystem::remove_all(scratch, ec);
+  }
+
+  void register_scratch() {
+    registrations.emplace_back(scratch);
+    for (const char* name : {"stderr", "status"}) registrations.emplace_back(scratch / name);
+    registrations.emplace_back(temporary);
+  }
+
+  // Copies the drawn picture to its destination and commits it there.
+  void deliver() {
+    std::ifstream in(temporary, std::ios::binary);
+    if (!in) fail("cannot read the picture gnuplot drew");
+    destination->stream() << in.rdbuf();
+    destination->commit();
   }
 
   void ignore_sigpipe() {
@@ -196,9 +216,11 @@ GnuplotImage::GnuplotImage(std::filesystem::path output, GnuplotOptions options)
   options.validate();
   impl_->output = std::move(output);
   impl_->format = image_format(impl_->output);
-  impl_->temporary = impl_->output.string() + ".tmp." + std::to_string(::getpid());
+  impl_->destination = std::make_unique<io::AtomicFile>(impl_->output, /*binary=*/true);
   impl_->program = gnuplot_program(options);
   impl_->scratch = make_scratch_dir();
+  impl_->temporary = impl_->scratch / (impl_->format == ImageFormat::png ? "picture.png" : "picture.svg");
+  impl_->register_scratch();
   // The shell wrapper keeps gnuplot's stderr and exit status, which popen() would lose.
   const std::string command = shell_quote(impl_->program) + " 2>" +
                               shell_quote((impl_->scratch / "stderr").string()) + " >/dev/null; echo $? >" +
@@ -239,9 +261,7 @@ void GnuplotImage::finish() {
 
 void GnuplotImage::commit() {
   finish();
-  std::error_code ec;
-  std::filesystem::rename(impl_->temporary, impl_->output, ec);
-  if (ec) impl_->fail("cannot rename the picture into place: " + ec.message());
+  impl_->deliver();
   impl_->committed = true;
 }
 

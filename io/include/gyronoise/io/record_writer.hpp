@@ -7,8 +7,11 @@
 //         byte-identical for identical samples and reading it loses nothing.
 //  * f64  raw little-endian IEEE-754 float64, one column: one file per axis, always in
 //         rad/s (the file has no header that could name another unit).
-// Files are written through io::AtomicFile: a failure leaves no partial file.
+// Files are written through io::AtomicFile: a failure leaves no partial file. Samples
+// that are not finite in the written unit are refused (InputError) before any byte.
 #include <filesystem>
+#include <ostream>
+#include <vector>
 #include <span>
 #include <string>
 #include <string_view>
@@ -28,6 +31,27 @@ std::string unit_column_suffix(const units::Unit& unit);
 
 /// "rate_<axis>_<suffix>", e.g. rate_x_rad_s.
 std::string rate_column_name(std::string_view axis, const units::Unit& unit);
+
+/// Throws InputError (naming the axis, the sample and its value) unless every sample,
+/// converted to the unit it would be written in (`unit` for csv, rad/s for f64), is a
+/// finite double. Preconditions as write_csv_record.
+void check_record_writable(std::span<const TimeSeries> axes, RecordWriteFormat format,
+                           const units::Unit& unit);
+
+/// One data file entry of a run as write_record() names it (truth.json's "record").
+using RecordFileName = RecordFiles::File;
+
+/// The file names write_record() uses: data.csv for csv; data.f64 for one f64 axis,
+/// else data_<axis>.f64.
+std::vector<RecordFileName> record_file_names(std::span<const TimeSeries> axes, RecordWriteFormat format,
+                                              const units::Unit& unit);
+
+/// The CSV text of write_csv_record() into `out` (checked by the caller).
+/// Precondition: check_record_writable() passed.
+void write_csv_record(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit);
+
+/// The f64 bytes of write_f64_record() into `out`. Precondition: check_record_writable().
+void write_f64_record(std::ostream& out, const TimeSeries& axis);
 
 /// Writes all axes as columns of one CSV file, converted to `unit` (a rate unit).
 /// Preconditions: at least one axis; all axes rate records of equal length and

@@ -5,6 +5,7 @@
 // the coefficients are repeated in conventional units (N_deg_per_sqrt_h, ...) for
 // people. Doubles are written as the shortest text that reads back to the same value,
 // so write -> read gives back a Truth equal in every bit.
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -26,6 +27,11 @@ struct RecordFiles {
     std::string axis;    ///< axis name
     std::string path;    ///< file name relative to truth.json's directory
     std::string column;  ///< CSV column name; empty for a one-column f64 file
+    /// The file's size in bytes and the CRC-32 (ISO-HDLC, as zlib's crc32) of all its
+    /// bytes, so that a reader can check that data and truth belong together
+    /// (check_run_directory); absent in files written before they were recorded.
+    std::optional<std::uint64_t> size_bytes;
+    std::optional<std::uint32_t> crc32;
     bool operator==(const File&) const = default;
   };
   std::string format;    ///< "csv" or "f64"
@@ -41,7 +47,8 @@ struct TruthFile {
 };
 
 /// The JSON text (2-space indented, keys in a fixed order, ends with a newline).
-/// Precondition: every number in `truth` is finite.
+/// Throws InputError naming the JSON path of the first number that is not finite
+/// (JSON cannot hold it): a scenario whose values cannot be represented.
 std::string truth_to_json(const simulator::Truth& truth, const RecordFiles* record = nullptr);
 
 /// Parses truth.json text. Throws InputError naming `source`, the line (for syntax

@@ -41,6 +41,11 @@ std::string validation_summary_markdown(const validation::ValidationResult& resu
 void write_validation_outputs(const std::filesystem::path& directory, const validation::ValidationResult& result,
                               const ValidationProvenance& provenance = {});
 
+/// The checks of write_validation_outputs that need no result, for before the study:
+/// `directory`, if it exists, is a directory, and results.json and report.md in it are
+/// acceptable outputs (io/output_target.hpp). Throws InputError naming the path.
+void check_validation_outputs(const std::filesystem::path& directory);
+
 /// One scored coefficient as recorded in a results.json (SI).
 struct RecordedCoefficient {
   std::string method;

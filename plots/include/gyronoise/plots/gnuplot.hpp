@@ -7,13 +7,15 @@
 //   image.script() << "set logscale xy\n"
 //                  << "plot '-' using 1:2 with lines title " << plots::quote("x") << "\n";
 //   image.send_rows({{1.0, 2.0}, {2.0, 3.0}});            // one inline data block per '-'
-//   image.commit();                                       // wait for gnuplot, rename into place
+//   image.commit();                                       // wait for gnuplot, deliver the picture
 //
 // * The terminal (pngcairo or svg, enhanced text, UTF-8) and the output are already set
 //   when script() is first used; write only the plot's own commands.
-// * The picture goes to "<path>.tmp.<pid>" in the same directory and is renamed over
-//   <path> by commit(), so a failed or interrupted plot never leaves a partial file; the
-//   destructor removes an uncommitted temporary.
+// * gnuplot draws into a private scratch directory; commit() delivers the picture
+//   through io::AtomicFile (the output rule of io/output_target.hpp: a regular file is
+//   replaced atomically, a FIFO or device written as a stream, a directory refused,
+//   checked when the image is created). A failed or interrupted plot never leaves a
+//   partial file; the destructor and the interrupt handlers remove the temporaries.
 // * gnuplot's exit status and standard error are captured: a missing gnuplot, a
 //   script error or an empty picture throws InputError naming the output file and
 //   quoting gnuplot's own message.
@@ -65,7 +67,7 @@ class GnuplotImage {
   /// Ends the script and waits for gnuplot; throws InputError with gnuplot's message if
   /// it is missing, failed, or drew nothing. The picture is then in the temporary.
   void finish();
-  /// finish() if not done yet, then renames the temporary over the output path.
+  /// finish() if not done yet, then delivers the picture to the output path.
   void commit();
 
   const std::filesystem::path& path() const;
