@@ -3,9 +3,10 @@
 // Reads the record (record_options.hpp), turns it into phase (analysis/phase.hpp), runs
 // every estimator asked for over the tau grid (analysis/allan.hpp), converts the
 // results to the output units, and writes them as a table, CSV or JSON to standard
-// output or atomically to -o FILE, and optionally a log-log plot. Everything is
-// computed before anything is written; the plot and -o FILE are drawn to temporaries
-// and renamed into place only once both are complete.
+// output or to -o FILE, and optionally a log-log plot. The outputs are checked first
+// (io/output_target.hpp: kinds, the same file twice); everything is computed before
+// anything is written, and -o FILE and the plot are committed only once both are
+// complete (io::AtomicFile: atomic for regular files, streamed to FIFOs and devices).
 #include <charconv>
 #include <filesystem>
 #include <iostream>

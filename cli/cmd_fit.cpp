@@ -8,7 +8,8 @@
 // --input auto tells them apart by the header (a tau and a deviation column: curve).
 // Method, terms and confidence go to analysis::fit; the result is written as a table or
 // JSON (io/fit_output.hpp), optionally as Kalibr YAML and as a plot. Everything is
-// computed before anything is written; files go through temporaries renamed into place.
+// computed before anything is written (the outputs are checked before the work, see
+// io/output_target.hpp); files go through io::AtomicFile.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -344,7 +345,8 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
                  "method; the fit quality)")
       ->check(CLI::IsMember({"table", "json"}))
       ->capture_default_str();
-  sub.add_option("-o,--out", a.out_file, "write the result to FILE (atomically) instead of standard output")
+  sub.add_option("-o,--out", a.out_file, "write the result to FILE instead of standard output (a regular file is replaced "
+                 "atomically; a FIFO or device is written as a stream; a directory is refused)")
       ->type_name("FILE");
   sub.add_option("--kalibr", a.kalibr_file,
                  "also write Kalibr / OpenVINS / VINS-Mono gyroscope noise YAML: "

@@ -252,6 +252,9 @@ TEST_F(OutputSafetyCli, FullStandardOutputOrFileIsAnErrorNamingIt) {
       {"simulate " + shell_quote(kStatic.string()) + " --duration 2 --out " + shell_quote((dir_ / "s").string()) +
            " > /dev/full",
        "gyronoise: error: standard output" + full},
+      {"allan --help > /dev/full", "gyronoise: error: standard output" + full},
+      {"--version > /dev/full", "gyronoise: error: standard output" + full},
+      {"allan " + rec + " >&-", std::string("gyronoise: error: standard output: ") + std::strerror(EBADF)},
       {"allan " + rec + " --out /dev/full", "gyronoise: error: /dev/full" + full},
       {"fit " + rec + " --terms N,K --kalibr /dev/full", "gyronoise: error: /dev/full" + full},
   };
