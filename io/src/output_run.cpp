@@ -1,5 +1,6 @@
 #include "gyronoise/io/output_run.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <boost/crc.hpp>
@@ -49,6 +50,16 @@ void retire_old_truth(const AtomicFile& truth) {
   if (::unlink(truth.target_path().c_str()) != 0 && errno != ENOENT)
     throw InputError(std::string("cannot remove the previous truth file: ") + std::strerror(errno),
                      {.source = truth.path().string()});
+}
+
+/// Makes the renames and the unlink so far durable before the next step (after a power
+/// loss the directory must not show truth.json renamed before its data). Best effort:
+/// a file system that cannot sync a directory still keeps the order for a SIGKILL.
+void sync_directory(const std::filesystem::path& directory) {
+  const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
 }
 
 std::uint32_t file_crc32(const std::filesystem::path& path, std::uint64_t& size) {
@@ -106,7 +117,9 @@ RecordFiles write_run(const std::filesystem::path& directory, std::span<const Ti
   truth_file.finish();
 
   retire_old_truth(truth_file);
+  sync_directory(directory);
   for (auto& d : data) d->commit();
+  sync_directory(directory);
   truth_file.commit();
   return record;
 }
