@@ -80,8 +80,10 @@ int run_simulate(const SimulateArgs& a) {
   const auto format = f64 ? io::RecordWriteFormat::f64 : io::RecordWriteFormat::csv;
   io::check_run_writable(result.axes, format, unit, result.truth);  // before any file is touched
   const std::filesystem::path dir = prepare_directory(out_dir);
-  for (const auto& p : io::run_file_paths(dir, result.axes, format, unit))
+  for (const auto& p : io::run_file_paths(dir, result.axes, format, unit)) {
+    io::check_output_target(p);  // e.g. a directory named truth.json: refused before any temporary
     io::check_distinct_outputs({{"--plot", a.plot}, {"--out", p.string()}});
+  }
   if (!a.plot.empty()) {
     plots::SignalPlotOptions plot_options;
     if (!a.units.empty()) plot_options.unit = unit;

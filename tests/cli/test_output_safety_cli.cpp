@@ -236,6 +236,33 @@ TEST_F(OutputSafetyCli, DirectoryAndSocketAreRefusedAndLeftAlone) {
   }
 }
 
+TEST_F(OutputSafetyCli, SimulateChecksItsOutputsBeforeTheWork) {
+  std::ofstream(dir_ / "file") << "mine";
+  fs::create_directories(dir_ / "pic.png");
+  fs::create_directories(dir_ / "run" / "truth.json");
+  const std::string s = "simulate " + shell_quote(kStatic.string()) + " --duration 5 ";
+  struct Case {
+    std::string args;
+    std::string what;
+  };
+  const std::vector<Case> cases{
+      {"--out " + shell_quote((dir_ / "file").string()), "not a directory"},
+      {"--out " + shell_quote((dir_ / "o").string()) + " --plot " + shell_quote((dir_ / "pic.png").string()),
+       "is a directory"},
+      {"--out " + shell_quote((dir_ / "run").string()), "is a directory"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const CliRun r = run(s + c.args);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(c.what), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  EXPECT_EQ(slurp(dir_ / "file"), "mine");
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "data.csv"));
+  EXPECT_EQ(entries(dir_ / "run"), (std::vector<std::string>{"truth.json"})) << "no data without its truth";
+}
+
 TEST_F(OutputSafetyCli, FullStandardOutputOrFileIsAnErrorNamingIt) {
   const std::string rec = record();
   struct Case {
