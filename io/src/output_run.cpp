@@ -30,16 +30,16 @@ std::vector<std::string> distinct_files(const std::vector<RecordFileName>& names
   return files;
 }
 
-void write_data_file(AtomicFile& file, std::span<const TimeSeries> axes, RecordWriteFormat format,
+/// Writes data file `name` (an entry of record_file_names) into `file` and finishes it.
+void write_data_file(AtomicFile& file, std::span<const TimeSeries> axes, const RecordFiles& record,
                      const units::Unit& unit, const std::string& name) {
-  if (format == RecordWriteFormat::csv) {
+  if (record.format == "csv") {
     write_csv_record(file.stream(), axes, unit);
   } else {
-    const auto axis = std::find_if(axes.begin(), axes.end(), [&](const TimeSeries& a) {
-      return name == (axes.size() == 1 ? "data.f64" : "data_" + a.name + ".f64");
-    });
-    GYRONOISE_EXPECTS(axis != axes.end());
-    write_f64_record(file.stream(), *axis);
+    const auto entry = std::find_if(record.files.begin(), record.files.end(),
+                                    [&](const RecordFiles::File& f) { return f.path == name; });
+    GYRONOISE_EXPECTS(entry != record.files.end());
+    write_f64_record(file.stream(), axes[static_cast<std::size_t>(entry - record.files.begin())]);
   }
   file.finish();
 }
@@ -105,7 +105,7 @@ RecordFiles write_run(const std::filesystem::path& directory, std::span<const Ti
   std::vector<std::unique_ptr<AtomicFile>> data;
   for (const auto& name : distinct_files(record.files)) {
     data.push_back(std::make_unique<AtomicFile>(directory / name, format == RecordWriteFormat::f64));
-    write_data_file(*data.back(), axes, format, unit, name);
+    write_data_file(*data.back(), axes, record, unit, name);
     for (auto& f : record.files)
       if (f.path == name) {
         f.size_bytes = data.back()->bytes_written();

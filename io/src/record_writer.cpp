@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <ostream>
 #include <vector>
@@ -77,12 +78,11 @@ void check_record_writable(std::span<const TimeSeries> axes, RecordWriteFormat f
     for (std::size_t n = 0; n < a.values.size(); ++n) {
       const double v = a.values[n] * factor;
       if (std::isfinite(v)) continue;
-      const double t = static_cast<double>(n) / a.sample_rate_hz();
+      std::array<char, 64> value{};  // %g: never a 300-digit number in the message
+      std::snprintf(value.data(), value.size(), "%.6g %s", a.values[n], std::string(a.unit.symbol).c_str());
       throw InputError("the simulated sample is not a finite number in " + std::string(written.symbol) +
-                           " (at t = " + std::to_string(t) + " s): the scenario's coefficients are too large "
-                           "to be represented; nothing was written",
-                       {.key = "axis " + a.name + ", sample " + std::to_string(n),
-                        .value = std::to_string(a.values[n]) + " " + std::string(a.unit.symbol)});
+                           ": the scenario's coefficients are too large to be represented; nothing was written",
+                       {.key = "axis " + a.name + ", sample " + std::to_string(n), .value = value.data()});
     }
   }
 }
@@ -170,23 +170,16 @@ std::vector<RecordFileName> record_file_names(std::span<const TimeSeries> axes, 
 RecordFiles write_record(const std::filesystem::path& directory, std::span<const TimeSeries> axes,
                          RecordWriteFormat format, const units::Unit& unit) {
   check_record_writable(axes, format, unit);
-  RecordFiles record;
-  if (format == RecordWriteFormat::csv) {
-    record.format = "csv";
-    record.unit = std::string(unit.symbol);
+  const bool csv = format == RecordWriteFormat::csv;
+  const units::Unit& si = units::si_unit(units::Dimension::rate);
+  GYRONOISE_EXPECTS(csv || unit.symbol == si.symbol);
+  RecordFiles record{csv ? "csv" : "f64", std::string(csv ? unit.symbol : si.symbol),
+                     record_file_names(axes, format, unit)};
+  if (csv) {
     write_csv_record(directory / "data.csv", axes, unit);
-    for (const auto& a : axes) record.files.push_back({a.name, "data.csv", rate_column_name(a.name, unit)});
     return record;
   }
-  const units::Unit& si = units::si_unit(units::Dimension::rate);
-  GYRONOISE_EXPECTS(unit.symbol == si.symbol);
-  record.format = "f64";
-  record.unit = std::string(si.symbol);
-  for (const auto& a : axes) {
-    const std::string name = axes.size() == 1 ? "data.f64" : "data_" + a.name + ".f64";
-    write_f64_record(directory / name, a);
-    record.files.push_back({a.name, name, ""});
-  }
+  for (std::size_t k = 0; k < axes.size(); ++k) write_f64_record(directory / record.files[k].path, axes[k]);
   return record;
 }
 
