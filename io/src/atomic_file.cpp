@@ -24,9 +24,18 @@ AtomicFile::AtomicFile(std::filesystem::path path, bool /*binary*/) : target_(re
 void AtomicFile::open_temporary() {
   remove_stale_temporaries(target_.path);
   tmp_ = temporary_path_for(target_.path);
-  registration_ = TemporaryRegistration(tmp_);
-  ::unlink(tmp_.c_str());  // our own pid's leftover, if any (a pid is reused only after death)
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  // Preferred: an unnamed file (O_TMPFILE) in the target's directory, given its name
+  // only at commit, so that no signal, not even SIGKILL, can leave it behind while it
+  // is written. File systems without O_TMPFILE get the named temporary, registered
+  // for removal on signals.
+  const std::filesystem::path dir = target_.path.parent_path().empty() ? "." : target_.path.parent_path();
+  fd_ = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  unnamed_ = fd_ >= 0;
+  if (!unnamed_) {
+    registration_ = TemporaryRegistration(tmp_);
+    ::unlink(tmp_.c_str());  // our own pid's leftover, if any (a pid is reused only after death)
+    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  }
   if (fd_ < 0)
     throw InputError(std::string("cannot create the output file: ") + std::strerror(errno) +
                          " (does the directory exist and is it writable?)",
@@ -52,7 +61,19 @@ void AtomicFile::open_stream() {
 
 AtomicFile::~AtomicFile() {
   if (owns_fd_) ::close(fd_);
-  if (!committed_ && !tmp_.empty()) ::unlink(tmp_.c_str());
+  if (!committed_ && !tmp_.empty() && (!unnamed_ || linked_)) ::unlink(tmp_.c_str());
+}
+
+void AtomicFile::link_unnamed_temporary() {
+  registration_ = TemporaryRegistration(tmp_);
+  ::unlink(tmp_.c_str());  // our own pid's leftover, if any
+  const std::string fd_path = "/proc/self/fd/" + std::to_string(fd_);
+  int rc = ::linkat(AT_FDCWD, fd_path.c_str(), AT_FDCWD, tmp_.c_str(), AT_SYMLINK_FOLLOW);
+  if (rc != 0 && errno == ENOENT) rc = ::linkat(fd_, "", AT_FDCWD, tmp_.c_str(), AT_EMPTY_PATH);  // no /proc
+  if (rc != 0)
+    throw InputError(std::string("cannot give the written file its name: ") + std::strerror(errno),
+                     {.source = target_.requested.string()});
+  linked_ = true;
 }
 
 void AtomicFile::fail(int errno_value) const {
@@ -67,16 +88,24 @@ void AtomicFile::finish() {
   if (owns_fd_) {
     // fsync before the rename: after a power loss the name must not point at an empty file.
     if (target_.kind == OutputKind::replace && ::fsync(fd_) != 0) fail(errno);
-    const int rc = ::close(fd_);
-    owns_fd_ = false;
-    if (rc != 0 && errno != EINTR) fail(errno);
+    if (!unnamed_) close_checked();  // an unnamed file needs its descriptor until commit()
   }
   finished_ = true;
+}
+
+void AtomicFile::close_checked() {
+  const int rc = ::close(fd_);
+  owns_fd_ = false;
+  if (rc != 0 && errno != EINTR) fail(errno);
 }
 
 void AtomicFile::commit() {
   finish();
   if (target_.kind == OutputKind::replace) {
+    if (unnamed_) {
+      link_unnamed_temporary();
+      close_checked();
+    }
     if (::rename(tmp_.c_str(), target_.path.c_str()) != 0)
       throw InputError(std::string("cannot rename into place: ") + std::strerror(errno),
                        {.source = target_.requested.string()});

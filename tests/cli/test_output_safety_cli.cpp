@@ -52,6 +52,23 @@ bool has_temporary(const fs::path& dir) {
   return false;
 }
 
+/// The size of a file `pid` has open for writing in `dir` that has no name yet (an
+/// O_TMPFILE, "/dir/#123 (deleted)" in /proc) or a named temporary's; -1 when none.
+long long temporary_size(pid_t pid, const fs::path& dir) {
+  std::error_code ec;
+  const std::string prefix = dir.string() + "/";
+  for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    const std::string target = fs::read_symlink(e.path(), ec).string();
+    if (ec || target.rfind(prefix, 0) != 0) continue;
+    const std::string name = target.substr(prefix.size());
+    if (name.rfind('#', 0) == 0 || name.find(".gyronoise-tmp.") != std::string::npos) {
+      struct stat st {};
+      if (::stat(e.path().c_str(), &st) == 0) return st.st_size;
+    }
+  }
+  return -1;
+}
+
 /// Starts the executable with `args`, stdout and stderr to the given descriptors (-1:
 /// /dev/null), SIGPIPE as `sigpipe` (SIG_DFL or SIG_IGN, inherited through exec).
 pid_t spawn(const std::vector<std::string>& args, int out_fd = -1, int err_fd = -1,
@@ -396,7 +413,7 @@ TEST_F(OutputSafetyCli, SignalDuringSimulateRemovesTheTemporariesAndKeepsThePrev
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     SCOPED_TRACE(strsignal(sig));
     const pid_t child = spawn(kBigRun(dir_ / "o"));
-    ASSERT_TRUE(wait_until([&] { return has_temporary(dir_ / "o"); })) << "the temporary never appeared";
+    ASSERT_TRUE(wait_until([&] { return temporary_size(child, dir_ / "o") > 0; })) << "no temporary was written";
     ::kill(child, sig);
     const int status = wait_for(child);
     ASSERT_TRUE(WIFSIGNALED(status)) << status;
@@ -408,12 +425,7 @@ TEST_F(OutputSafetyCli, SignalDuringSimulateRemovesTheTemporariesAndKeepsThePrev
 TEST_F(OutputSafetyCli, SigkillAtAnyPointNeverPairsNewDataWithOldTruth) {
   make_previous_run();
   const fs::path o = dir_ / "o";
-  auto data_size = [&] {
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(o, ec))
-      if (e.path().filename().string().rfind(".data.csv.gyronoise-tmp.", 0) == 0) return fs::file_size(e.path(), ec);
-    return std::uintmax_t{0};
-  };
+  pid_t child = -1;
   // Kill points: at fixed times (while generating), as soon as the temporary exists,
   // part-way through it, and when the old truth.json has gone (between the renames).
   const auto after = [](std::chrono::milliseconds delay) {
@@ -421,16 +433,16 @@ TEST_F(OutputSafetyCli, SigkillAtAnyPointNeverPairsNewDataWithOldTruth) {
   };
   const std::vector<std::pair<std::string, std::function<std::function<bool()>()>>> points{
       {"after 0.3 s", [&] { return after(300ms); }},
-      {"temporary created", [&] { return [&] { return has_temporary(o); }; }},
-      {"10 MB written", [&] { return [&] { return data_size() > 10'000'000; }; }},
+      {"temporary created", [&] { return [&] { return temporary_size(child, o) >= 0; }; }},
+      {"10 MB written", [&] { return [&] { return temporary_size(child, o) > 10'000'000; }; }},
       {"old truth.json removed", [&] { return [&] { return !fs::exists(o / "truth.json"); }; }},
   };
   int saw_incomplete = 0;
   for (const auto& [name, make_condition] : points) {
     SCOPED_TRACE(name);
     const auto condition = make_condition();
-    const pid_t child = spawn(kBigRun(o));
-    wait_until(condition);
+    child = spawn(kBigRun(o));
+    EXPECT_TRUE(wait_until(condition)) << "the kill point never came";
     ::kill(child, SIGKILL);
     wait_for(child);
     if (fs::exists(o / "truth.json")) {
@@ -441,7 +453,8 @@ TEST_F(OutputSafetyCli, SigkillAtAnyPointNeverPairsNewDataWithOldTruth) {
     }
     EXPECT_EQ(slurp(o / "notes.txt"), "the user's own file");
   }
-  // The next run finds the stale temporaries of the killed ones and removes them.
+  // The next run finds any stale temporary of the killed ones (a named one: without
+  // O_TMPFILE, or killed inside a commit) and removes it.
   const CliRun r = run("simulate " + shell_quote(kStatic.string()) + " --duration 5 --out " + shell_quote(o.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(has_temporary(o)) << ::testing::PrintToString(entries(o));

@@ -214,8 +214,12 @@ TEST_F(OutputTarget, UncommittedFileLeavesNoTemporaryAndTheOldContent) {
   {
     io::AtomicFile file(dir_ / "out.txt");
     file.stream() << "half";
-    EXPECT_TRUE(fs::exists(file.temporary_path()));
+    file.finish();
     EXPECT_EQ(file.temporary_path().filename().string(), ".out.txt.gyronoise-tmp." + std::to_string(::getpid()));
+    if (file.is_unnamed())  // O_TMPFILE: nothing in the directory to leave behind
+      EXPECT_EQ(entries(dir_), (std::vector<std::string>{"out.txt"}));
+    else
+      EXPECT_TRUE(fs::exists(file.temporary_path()));
   }
   EXPECT_EQ(slurp(dir_ / "out.txt"), "old");
   EXPECT_EQ(entries(dir_), (std::vector<std::string>{"out.txt"}));
@@ -323,6 +327,11 @@ TEST_F(OutputTarget, SignalRemovesTheTemporaryAndKillsWithThatSignal) {
       io::AtomicFile file(target);
       file.stream() << "partial";
       file.stream().flush();
+      // A named temporary as the registry knows them (the fallback without O_TMPFILE,
+      // the moment inside commit(), gnuplot's scratch files).
+      const fs::path named = io::temporary_path_for(target);
+      std::ofstream(named) << "named";
+      const io::TemporaryRegistration registered(named);
       ::raise(sig);
       ::_exit(0);  // not reached
     }

@@ -1,12 +1,14 @@
 #pragma once
 // Every output file of the tool is written through AtomicFile, which never destroys
 // anything (see io/output_target.hpp for how a path is classified):
-//  * replace (a regular file or a new name, symlinks followed): the content goes to
-//    "<dir>/.<name>.gyronoise-tmp.<pid>" beside the final target and is renamed over it
-//    only by commit(), after every write, fsync and close succeeded; the replaced file's
-//    permission bits are kept. A failure or an exception removes the temporary, and so
-//    do SIGINT/SIGTERM/SIGHUP/SIGPIPE (io/output_cleanup.hpp); stale temporaries of dead
-//    processes beside the target are removed first.
+//  * replace (a regular file or a new name, symlinks followed): the content goes to an
+//    unnamed file (O_TMPFILE) in the target's directory; commit(), after every write
+//    and the fsync succeeded, links it as "<dir>/.<name>.gyronoise-tmp.<pid>" and renames
+//    that over the target, so even a SIGKILL while writing leaves nothing. Where the
+//    file system has no O_TMPFILE the temporary is that named file from the start. The
+//    replaced file's permission bits are kept. A failure or an exception removes the
+//    temporary, and so do SIGINT/SIGTERM/SIGHUP/SIGPIPE (io/output_cleanup.hpp); stale
+//    temporaries of dead processes beside the target are removed first.
 //  * stream ("-", a FIFO, a character device): written in place, no rename.
 // Every write is checked: a failure throws OutputError naming the path and strerror.
 #include <cstdint>
@@ -41,8 +43,11 @@ class AtomicFile {
   const std::filesystem::path& path() const { return target_.requested; }
   /// Where the bytes end up (symlinks followed; "-" for standard output).
   const std::filesystem::path& target_path() const { return target_.path; }
-  /// The temporary; empty for a stream target.
+  /// The name of the temporary (it exists from the start only without O_TMPFILE, else
+  /// only inside commit()); empty for a stream target.
   const std::filesystem::path& temporary_path() const { return tmp_; }
+  /// True when the content is in an unnamed O_TMPFILE file until commit().
+  bool is_unnamed() const { return unnamed_; }
   bool is_stream() const { return target_.kind == OutputKind::stream; }
   std::uint64_t bytes_written() const { return buffer_->bytes_written(); }
   std::uint32_t crc32() const { return buffer_->crc32(); }
@@ -50,6 +55,8 @@ class AtomicFile {
  private:
   void open_temporary();
   void open_stream();
+  void link_unnamed_temporary();
+  void close_checked();
   [[noreturn]] void fail(int errno_value) const;
 
   OutputTarget target_;
@@ -57,6 +64,8 @@ class AtomicFile {
   TemporaryRegistration registration_;
   int fd_ = -1;
   bool owns_fd_ = false;
+  bool unnamed_ = false;  // O_TMPFILE: no name until commit()
+  bool linked_ = false;   // the unnamed file got its temporary name
   std::unique_ptr<FdStreamBuf> buffer_;
   std::unique_ptr<std::ostream> out_;
   bool finished_ = false;
