@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
@@ -28,8 +29,11 @@ void AtomicFile::open_temporary() {
   // only at commit, so that no signal, not even SIGKILL, can leave it behind while it
   // is written. File systems without O_TMPFILE get the named temporary, registered
   // for removal on signals.
+  // GYRONOISE_NAMED_TEMPORARIES=1 asks for the fallback (tests; file systems whose
+  // O_TMPFILE misbehaves).
+  const char* named = std::getenv("GYRONOISE_NAMED_TEMPORARIES");
   const std::filesystem::path dir = target_.path.parent_path().empty() ? "." : target_.path.parent_path();
-  fd_ = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  fd_ = named != nullptr && *named == '1' ? -1 : ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
   unnamed_ = fd_ >= 0;
   if (!unnamed_) {
     registration_ = TemporaryRegistration(tmp_);

@@ -72,9 +72,10 @@ long long temporary_size(pid_t pid, const fs::path& dir) {
 /// Starts the executable with `args`, stdout and stderr to the given descriptors (-1:
 /// /dev/null), SIGPIPE as `sigpipe` (SIG_DFL or SIG_IGN, inherited through exec).
 pid_t spawn(const std::vector<std::string>& args, int out_fd = -1, int err_fd = -1,
-            void (*sigpipe)(int) = SIG_DFL) {
+            void (*sigpipe)(int) = SIG_DFL, bool named_temporaries = false) {
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
+  if (named_temporaries) ::setenv("GYRONOISE_NAMED_TEMPORARIES", "1", 1);
   const int null_fd = ::open("/dev/null", O_WRONLY);
   ::dup2(out_fd >= 0 ? out_fd : null_fd, STDOUT_FILENO);
   ::dup2(err_fd >= 0 ? err_fd : null_fd, STDERR_FILENO);
@@ -410,15 +411,20 @@ const std::vector<std::string> kBigRun(const fs::path& out) {
 
 TEST_F(OutputSafetyCli, SignalDuringSimulateRemovesTheTemporariesAndKeepsThePreviousRun) {
   make_previous_run();
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
-    SCOPED_TRACE(strsignal(sig));
-    const pid_t child = spawn(kBigRun(dir_ / "o"));
-    ASSERT_TRUE(wait_until([&] { return temporary_size(child, dir_ / "o") > 0; })) << "no temporary was written";
-    ::kill(child, sig);
-    const int status = wait_for(child);
-    ASSERT_TRUE(WIFSIGNALED(status)) << status;
-    EXPECT_EQ(WTERMSIG(status), sig);
-    expect_previous_run_intact();
+  // Unnamed (O_TMPFILE) temporaries, and the named ones of the fallback, which the
+  // signal handler must remove.
+  for (const bool named : {false, true}) {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      SCOPED_TRACE(std::string(strsignal(sig)) + (named ? ", named temporaries" : ""));
+      const pid_t child = spawn(kBigRun(dir_ / "o"), -1, -1, SIG_DFL, named);
+      if (named) ASSERT_TRUE(wait_until([&] { return has_temporary(dir_ / "o"); }));
+      ASSERT_TRUE(wait_until([&] { return temporary_size(child, dir_ / "o") > 0; })) << "no temporary was written";
+      ::kill(child, sig);
+      const int status = wait_for(child);
+      ASSERT_TRUE(WIFSIGNALED(status)) << status;
+      EXPECT_EQ(WTERMSIG(status), sig);
+      expect_previous_run_intact();
+    }
   }
 }
 
@@ -438,20 +444,29 @@ TEST_F(OutputSafetyCli, SigkillAtAnyPointNeverPairsNewDataWithOldTruth) {
       {"old truth.json removed", [&] { return [&] { return !fs::exists(o / "truth.json"); }; }},
   };
   int saw_incomplete = 0;
-  for (const auto& [name, make_condition] : points) {
-    SCOPED_TRACE(name);
-    const auto condition = make_condition();
-    child = spawn(kBigRun(o));
-    EXPECT_TRUE(wait_until(condition)) << "the kill point never came";
-    ::kill(child, SIGKILL);
-    wait_for(child);
-    if (fs::exists(o / "truth.json")) {
-      EXPECT_NO_THROW(gyronoise::io::check_run_directory(o)) << "a truth.json always matches its data";
-    } else {
-      ++saw_incomplete;
-      EXPECT_THROW(gyronoise::io::check_run_directory(o), gyronoise::InputError);
+  for (const bool named : {false, true}) {
+    for (const auto& [name, make_condition] : points) {
+      SCOPED_TRACE(name + (named ? ", named temporaries" : ""));
+      // A complete pair before each kill; its run also removes the stale temporary
+      // the previous kill left.
+      make_previous_run();
+      EXPECT_FALSE(has_temporary(o)) << "the stale temporary of the last kill was removed";
+      const auto condition = make_condition();
+      child = spawn(kBigRun(o), -1, -1, SIG_DFL, named);
+      EXPECT_TRUE(wait_until(condition)) << "the kill point never came";
+      ::kill(child, SIGKILL);
+      wait_for(child);
+      if (fs::exists(o / "truth.json")) {
+        EXPECT_NO_THROW(gyronoise::io::check_run_directory(o)) << "a truth.json always matches its data";
+      } else {
+        ++saw_incomplete;
+        EXPECT_THROW(gyronoise::io::check_run_directory(o), gyronoise::InputError);
+      }
+      if (name == "10 MB written") {
+        EXPECT_EQ(has_temporary(o), named) << "only a named temporary survives SIGKILL";
+      }
+      EXPECT_EQ(slurp(o / "notes.txt"), "the user's own file");
     }
-    EXPECT_EQ(slurp(o / "notes.txt"), "the user's own file");
   }
   // The next run finds any stale temporary of the killed ones (a named one: without
   // O_TMPFILE, or killed inside a commit) and removes it.

@@ -5,7 +5,8 @@
 //    unnamed file (O_TMPFILE) in the target's directory; commit(), after every write
 //    and the fsync succeeded, links it as "<dir>/.<name>.gyronoise-tmp.<pid>" and renames
 //    that over the target, so even a SIGKILL while writing leaves nothing. Where the
-//    file system has no O_TMPFILE the temporary is that named file from the start. The
+//    file system has no O_TMPFILE (or GYRONOISE_NAMED_TEMPORARIES=1 is set) the
+//    temporary is that named file from the start. The
 //    replaced file's permission bits are kept. A failure or an exception removes the
 //    temporary, and so do SIGINT/SIGTERM/SIGHUP/SIGPIPE (io/output_cleanup.hpp); stale
 //    temporaries of dead processes beside the target are removed first.
