@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "seed_option.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/units.hpp"
 #include "gyronoise/io/record_writer.hpp"
@@ -65,6 +66,8 @@ int run_simulate(const SimulateArgs& a) {
   io::ScenarioOverrides overrides;
   overrides.seed = a.seed;
   overrides.duration_s = a.duration_s;
+  // The writer's buffer beside the record: f64 converts one axis at a time (8 bytes a sample).
+  overrides.memory = simulator::MemoryPlan{.threads = a.threads, .after_bytes_per_sample = f64 ? sizeof(double) : 0};
   const simulator::Scenario scenario = io::read_scenario_file(a.scenario_file, overrides);
   simulator::SimulateOptions options;
   options.threads = a.threads;
@@ -105,7 +108,8 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("scenario", args->scenario_file,
                      "Scenario file (YAML; schema in scenarios/README.md)")
           ->required();
-      sub.add_option("--seed", args->seed, "Seed of the random streams (default: the scenario's)");
+      sub.add_option("--seed", args->seed, "Seed of the random streams (default: the scenario's)")
+          ->check(seed_rule());
       sub.add_option("--duration", args->duration_s,
                      "Record length in s (default: the scenario's)")
           ->check(CLI::PositiveNumber);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "seed_option.hpp"
 #include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/scenario_yaml.hpp"
@@ -125,6 +126,7 @@ std::string command_line(const ValidateArgs& a, const validation::ValidationOpti
 int run_validate(const ValidateArgs& a) {
   io::ScenarioOverrides overrides;
   overrides.duration_s = a.duration_s;
+  overrides.memory = validation::trial_memory_plan(a.trials, a.threads);
   const simulator::Scenario scenario = io::read_scenario_file(a.scenario_file, overrides);
   const validation::ValidationOptions options = make_options(a, scenario);
 
@@ -159,7 +161,8 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--trials,-n", args->trials, "Independent trials (default 100)");
       sub.add_option("--threads,-j", args->threads,
                      "Worker threads (default 1); the results are identical for any value");
-      sub.add_option("--seed", args->seed, "Master seed of the study (default: the scenario's seed)");
+      sub.add_option("--seed", args->seed, "Master seed of the study (default: the scenario's seed)")
+          ->check(seed_rule());
       sub.add_option("--methods", args->methods,
                      "Comma-separated fit methods: ceres, nlopt, slopes, paper, unweighted, or all (default)");
       sub.add_option("--out,-o", args->out_dir, "Directory for results.json and report.md");

@@ -1,18 +1,23 @@
 #include "gyronoise/io/scenario_yaml.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <system_error>
 #include <vector>
 
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/units.hpp"
+#include "gyronoise/simulator/limits.hpp"
+#include "gyronoise/simulator/memory.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -43,6 +48,31 @@ long line_of(const YAML::Node& node) {
 std::string join(const std::vector<std::string_view>& items) {
   std::string out;
   for (auto item : items) out += (out.empty() ? "" : ", ") + std::string(item);
+  return out;
+}
+
+/// A value or key quoted in a message: at most ~80 characters (cut at a UTF-8 character
+/// boundary, the full length stated), control characters shown as \xNN. The one place
+/// where the reader shortens what it quotes (a one-line 1.7 MB file is one YAML scalar).
+std::string shown(std::string_view text) {
+  constexpr std::size_t kMax = 80;
+  std::string out;
+  std::size_t i = 0;
+  for (; i < text.size() && out.size() < kMax; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (i < text.size()) {
+    while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80) out.pop_back();  // continuation bytes
+    if (!out.empty() && static_cast<unsigned char>(out.back()) >= 0xC0) out.pop_back();              // a lead byte
+    out += "... (" + std::to_string(text.size()) + " bytes)";
+  }
   return out;
 }
 
@@ -113,13 +143,12 @@ class Reader {
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const Field& field, const std::string& rule) const {
-    throw InputError(rule, {.source = source_, .line = field.line, .key = field.path,
-                            .value = field.node.IsScalar() ? field.node.Scalar() : ""});
+    fail(field, rule, field.node.IsScalar() ? field.node.Scalar() : "");
   }
   [[noreturn]] void fail(const Field& field, const std::string& rule,
                          const std::string& value) const {
-    throw InputError(rule, {.source = source_, .line = field.line, .key = field.path,
-                            .value = value});
+    throw InputError(rule, {.source = source_, .line = field.line, .key = shown(field.path),
+                            .value = shown(value)});
   }
 
   const std::string& source() const { return source_; }
@@ -163,7 +192,7 @@ class MapView {
   const Field& require(std::string_view name) const {
     if (const Field* f = find(name)) return *f;
     const std::string where = self_.path.empty() ? "the top level" : "'" + self_.path + "'";
-    throw InputError("missing required key in " + where,
+    throw InputError("missing required key in " + shown(where),
                      {.source = reader_->source(), .line = self_.line,
                       .key = self_.path.empty() ? std::string(name)
                                                 : self_.path + "." + std::string(name)});
@@ -214,13 +243,11 @@ double plain_number(const Reader& reader, const Field& field, std::string_view u
   return parsed->first;
 }
 
-std::uint64_t unsigned_integer(const Reader& reader, const Field& field) {
+std::uint64_t seed_value(const Reader& reader, const Field& field) {
   const std::string& text = scalar_text(reader, field, "a non-negative integer");
-  std::uint64_t value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size())
-    reader.fail(field, "expected a non-negative integer below 2^64");
-  return value;
+  const auto seed = parse_seed(text);
+  if (!seed) reader.fail(field, std::string(kSeedRule));
+  return *seed;
 }
 
 /// A physical value with its unit, in SI: "1.72 deg/sqrt(h)" or {value: 1.72, unit: ...}.
@@ -288,23 +315,39 @@ class ScenarioReader {
                        "axis_correlation", "axes", "timeline"});
     Scenario s;
     s.name = default_name;
-    if (const Field* f = top.find("name")) s.name = scalar_text(reader_, *f, "a name");
+    if (const Field* f = top.find("name")) {
+      s.name = scalar_text(reader_, note("name", *f), "a name");
+      if (s.name.empty()) reader_.fail(*f, "a scenario name must not be empty (it names the output directory out/<name>)");
+    } else {
+      check_default_name(default_name);
+    }
     if (const Field* f = top.find("description"))
       s.description = scalar_text(reader_, *f, "a description");
     s.sample_rate_hz = number(top.require("sample_rate_hz"), "sample_rate_hz", "hertz");
     s.duration_s = number(top.require("duration_s"), "duration_s", "seconds");
-    s.seed = unsigned_integer(reader_, note("seed", top.require("seed")));
+    s.seed = seed_value(reader_, note("seed", top.require("seed")));
     if (const Field* f = top.find("flicker")) s.flicker = flicker_method(note("flicker", *f));
     if (const Field* f = top.find("axis_correlation"))
       s.axis_correlation = number(*f, "axis_correlation", "dimensionless, in [0, 1)");
     s.axes = axes(note("axes", top.require("axes")));
-    if (const Field* f = top.find("timeline")) timeline(*f, s);
+    if (const Field* f = top.find("timeline")) timeline(note("timeline", *f), s);
     return s;
   }
 
   const Reader& reader() const { return reader_; }
 
  private:
+  /// Without a `name` key the scenario is named after the file's stem, which must then
+  /// pass the same rule (a file "...yaml" would otherwise name the directory out/..).
+  void check_default_name(const std::string& stem) const {
+    try {
+      simulator::validate_scenario_name(stem);
+    } catch (const InputError& e) {
+      throw InputError(e.rule() + "; the file has no 'name' key, so its stem would be the name: add a 'name' key",
+                       {.source = reader_.source(), .key = "name", .value = shown(stem)});
+    }
+  }
+
   /// Records where a Scenario field came from; returns the field for chaining.
   const Field& note(const std::string& scenario_path, const Field& field) {
     reader_.origins().add(scenario_path, field);
@@ -493,11 +536,138 @@ class ScenarioReader {
   Reader reader_;
 };
 
+/// What the text is when it is not UTF-8 YAML, named with what to do; checked before
+/// the YAML parser sees it (which would echo raw bytes or stop at a NUL).
+void check_text(std::string_view text, const std::string& source) {
+  auto refuse = [&](const std::string& rule, long line = 0) {
+    throw InputError(rule + "; a scenario is a YAML text file in UTF-8 (scenarios/README.md)",
+                     {.source = source, .line = line});
+  };
+  auto starts = [&](std::string_view magic) { return text.substr(0, magic.size()) == magic; };
+  if (starts("\x1f\x8b")) refuse("the file is gzip-compressed: decompress it first (gunzip)");
+  if (starts("\xfd" "7zXZ") || starts("BZh") || starts("\x28\xb5\x2f\xfd") || starts("PK\x03\x04"))
+    refuse("the file is compressed or an archive (xz, bzip2, zstd or zip): extract the YAML file first");
+  if (starts("\xff\xfe") || starts("\xfe\xff")) refuse("the file is UTF-16 text (byte-order mark): convert it to UTF-8 (iconv -f UTF-16 -t UTF-8)");
+  long line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    if (c == 0)
+      refuse("the file holds a NUL byte at offset " + std::to_string(i) +
+                 ": it is binary data or UTF-16/UTF-32 text, not UTF-8",
+             line);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    // A UTF-8 sequence: lead byte, then 1-3 continuation bytes, no overlong forms.
+    const std::size_t length = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c < 0xE0 ? 2 : 0;
+    bool ok = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; ok && k < length; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
+    if (ok && length == 3) {
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0);  // overlong; UTF-16 surrogates
+    }
+    if (ok && length == 4) {
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      ok = !(c == 0xF0 && c1 < 0x90) && !(c == 0xF4 && c1 >= 0x90);
+    }
+    if (!ok) {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02x", c);
+      refuse("the file is not UTF-8 text: invalid byte " + std::string(byte) + " at offset " + std::to_string(i) +
+                 " (Latin-1 or another encoding? convert it: iconv -t UTF-8)",
+             line);
+    }
+    i += length;
+  }
+}
+
+/// A first pass over the YAML events, before any node is built: the nesting depth, the
+/// size the document expands to when every alias is replaced by its anchor's content
+/// (what the reader would visit), and the number of documents.
+class ExpansionCheck : public YAML::EventHandler {
+ public:
+  explicit ExpansionCheck(const std::string& source) : source_(source) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1)
+      fail(mark, "the file holds more than one YAML document (a second '---'): a scenario is one document");
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    add(mark, anchor < sizes_.size() ? std::max<std::uint64_t>(sizes_[anchor], 1) : 1);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    leaf(mark, anchor);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Open {
+    YAML::anchor_t anchor;
+    std::uint64_t first;  ///< total_ when it opened
+  };
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& rule) const {
+    throw InputError(rule, {.source = source_, .line = mark.is_null() ? 0 : mark.line + 1});
+  }
+  void add(const YAML::Mark& mark, std::uint64_t nodes) {
+    total_ += nodes;
+    if (total_ > kMaxScenarioNodes)
+      fail(mark, "the file expands to more than " + std::to_string(kMaxScenarioNodes) +
+                     " YAML nodes (each alias '*name' counts as the whole content of its anchor '&name'): "
+                     "a scenario is far smaller; nested aliases multiply (\"billion laughs\")");
+  }
+  void remember(YAML::anchor_t anchor, std::uint64_t nodes) {
+    if (anchor == 0) return;
+    if (sizes_.size() <= anchor) sizes_.resize(anchor + 1, 0);
+    sizes_[anchor] = nodes;
+  }
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    add(mark, 1);
+    remember(anchor, 1);
+  }
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (open_.size() >= static_cast<std::size_t>(kMaxScenarioDepth))
+      fail(mark, "the YAML nests deeper than " + std::to_string(kMaxScenarioDepth) + " levels: a scenario needs 5");
+    open_.push_back({anchor, total_});
+    add(mark, 1);
+  }
+  void close() {
+    if (open_.empty()) return;
+    const Open o = open_.back();
+    open_.pop_back();
+    remember(o.anchor, total_ - o.first);
+  }
+
+  const std::string& source_;
+  std::vector<Open> open_;
+  std::vector<std::uint64_t> sizes_;  ///< expanded nodes per anchor id
+  std::uint64_t total_ = 0;
+  int documents_ = 0;
+};
+
 YAML::Node load_yaml(std::string_view text, const std::string& source) {
   try {
+    {
+      std::istringstream in{std::string(text)};
+      YAML::Parser parser(in);
+      ExpansionCheck check(source);
+      while (parser.HandleNextDocument(check)) {
+      }
+    }
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
-    throw InputError("YAML syntax error: " + e.msg,
+    throw InputError("YAML syntax error: " + shown(e.msg),
                      {.source = source, .line = e.mark.is_null() ? 0 : e.mark.line + 1});
   }
 }
@@ -519,12 +689,26 @@ std::string written_text(const YAML::Node& node) {
   return "";
 }
 
-/// Runs Scenario::validate() and gives its error the file, line and YAML path of the
-/// key it names.
+/// A --duration that breaks duration_s's own rule is wrong on the command line alone.
+void check_duration_override(const ScenarioOverrides& o) {
+  if (!o.duration_s) return;
+  const double d = *o.duration_s;
+  if (!(std::isfinite(d) && d > 0.0 && d <= simulator::limits::kMaxDurationS))
+    throw UsageError("--duration: value '" + format_seconds(d) + "': must be a finite number of seconds in (0, " +
+                     format_seconds(simulator::limits::kMaxDurationS) + "]");
+}
+
+/// Runs Scenario::validate() (and the memory check when asked) and gives its error the
+/// file, line and YAML path of the key it names; an error on duration_s while
+/// --duration overrides it names the option and its value instead.
 void validate_with_origins(const Scenario& s, const Reader& reader, const ScenarioOverrides& o) {
   try {
     s.validate();
+    if (o.memory) simulator::check_memory(s, *o.memory);
   } catch (const InputError& e) {
+    if (o.duration_s && e.context().key == "duration_s")
+      throw InputError(e.rule() + " (the scenario's duration_s is overridden by --duration)",
+                       {.source = "--duration", .value = format_seconds(*o.duration_s)});
     const Field* origin = reader.origins().find(e.context().key);
     std::string rule = e.rule();
     if (o.duration_s)
@@ -534,24 +718,39 @@ void validate_with_origins(const Scenario& s, const Reader& reader, const Scenar
     const std::string written = origin ? written_text(origin->node) : "";
     throw InputError(rule, {.source = reader.source(),
                             .line = origin ? origin->line : 0,
-                            .key = origin ? origin->path : e.context().key,
-                            .value = written.empty() ? e.context().value : written});
+                            .key = shown(origin ? origin->path : e.context().key),
+                            .value = shown(written.empty() ? e.context().value : written)});
   }
 }
 
 }  // namespace
 
+std::optional<std::uint64_t> parse_seed(std::string_view text) {
+  if (text.empty() || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  std::uint64_t value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
 Scenario parse_scenario_yaml(std::string_view yaml_text, const std::string& source,
                              const ScenarioOverrides& overrides) {
+  check_duration_override(overrides);
+  if (yaml_text.size() > kMaxScenarioFileBytes)
+    throw InputError("the scenario text is " + std::to_string(yaml_text.size()) + " bytes, more than the " +
+                         std::to_string(kMaxScenarioFileBytes >> 20) + " MiB a scenario file may hold",
+                     {.source = source});
+  check_text(yaml_text, source);
   const YAML::Node root = load_yaml(yaml_text, source);
   if (!root.IsDefined() || root.IsNull())
-    throw InputError("the scenario file is empty", {.source = source, .line = 1});
+    throw InputError("the scenario file is empty (no YAML content)", {.source = source, .line = 1});
   ScenarioReader reader(source);
   Scenario s;
   try {
     s = reader.read(root, std::filesystem::path(source).stem().string());
   } catch (const YAML::Exception& e) {  // yaml-cpp's own conversions, should any escape
-    throw InputError(e.msg, {.source = source, .line = e.mark.is_null() ? 0 : e.mark.line + 1});
+    throw InputError(shown(e.msg), {.source = source, .line = e.mark.is_null() ? 0 : e.mark.line + 1});
   }
   if (overrides.seed) s.seed = *overrides.seed;
   if (overrides.duration_s) s.duration_s = *overrides.duration_s;
@@ -560,12 +759,36 @@ Scenario parse_scenario_yaml(std::string_view yaml_text, const std::string& sour
 }
 
 Scenario read_scenario_file(const std::filesystem::path& path, const ScenarioOverrides& overrides) {
+  check_duration_override(overrides);  // the command line first: exit 2 before any file
+  const std::string name = path.string();
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw InputError("cannot open the scenario file" + (ec ? ": " + ec.message() : std::string(": no such file")),
+                     {.source = name});
+  if (std::filesystem::is_directory(status))
+    throw InputError("is a directory, not a scenario file (give the path of a .yaml file)", {.source = name});
+  if (std::filesystem::is_regular_file(status)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxScenarioFileBytes)
+      throw InputError("the scenario file is " + std::to_string(size) + " bytes, more than the " +
+                           std::to_string(kMaxScenarioFileBytes >> 20) + " MiB a scenario file may hold (is it a "
+                           "record? records go to 'gyronoise allan' or 'fit')",
+                       {.source = name});
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open the scenario file", {.source = path.string()});
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError("cannot read the scenario file", {.source = path.string()});
-  return parse_scenario_yaml(text.str(), path.string(), overrides);
+  if (!in) throw InputError("cannot open the scenario file", {.source = name});
+  // Read at most one block past the limit: a pipe or device has no size to check first.
+  std::string text;
+  char block[1 << 16];
+  while (text.size() <= kMaxScenarioFileBytes && in.read(block, sizeof block).gcount() > 0)
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw InputError("cannot read the scenario file", {.source = name});
+  if (text.size() > kMaxScenarioFileBytes)
+    throw InputError("the scenario input is more than the " + std::to_string(kMaxScenarioFileBytes >> 20) +
+                         " MiB a scenario file may hold",
+                     {.source = name});
+  return parse_scenario_yaml(text, name, overrides);
 }
 
 }  // namespace gyronoise::io

@@ -50,6 +50,9 @@ AxisSchedule::AxisSchedule(const Scenario& scenario, std::size_t axis, const std
     bursts_.push_back({i, b.start_s, b.start_s + b.duration_s, b.ramp_s, v, b.noise});
   }
   std::stable_sort(bursts_.begin(), bursts_.end(), [](const AxisBurst& a, const AxisBurst& b) { return a.start_s < b.start_s; });
+  after_steps_.reserve(steps_.size() + 1);
+  after_steps_.push_back(baseline_);
+  for (const AxisStep& s : steps_) after_steps_.push_back(apply(s.change, after_steps_.back()));
 
   // Every edge where a level or a burst amplitude starts or stops changing.
   const double duration = scenario.duration_s;
@@ -65,14 +68,6 @@ AxisSchedule::AxisSchedule(const Scenario& scenario, std::size_t axis, const std
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
 
-  auto in_ramp = [&](double t) {
-    for (const AxisStep& s : steps_)
-      if (s.ramp_s > 0.0 && t > s.time_s && t < s.time_s + s.ramp_s) return true;
-    for (const AxisBurst& b : bursts_)
-      if (b.ramp_s > 0.0 && ((t > b.start_s && t < b.start_s + b.ramp_s) || (t > b.end_s - b.ramp_s && t < b.end_s)))
-        return true;
-    return false;
-  };
   for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
     ScheduleSegment seg;
     seg.start_s = edges[i];
@@ -99,30 +94,46 @@ std::size_t AxisSchedule::first_sample_at_or_after(double t) const {
   return n;
 }
 
+std::size_t AxisSchedule::step_at(double t) const {
+  const auto it = std::upper_bound(steps_.begin(), steps_.end(), t,
+                                   [](double time, const AxisStep& s) { return time < s.end_s(); });
+  return static_cast<std::size_t>(it - steps_.begin());
+}
+
+int AxisSchedule::burst_at(double t) const {
+  const auto it = std::upper_bound(bursts_.begin(), bursts_.end(), t,
+                                   [](double time, const AxisBurst& b) { return time < b.start_s; });
+  if (it == bursts_.begin()) return -1;
+  const auto i = static_cast<std::size_t>(it - bursts_.begin()) - 1;  // the last burst started at or before t
+  return t < bursts_[i].end_s ? static_cast<int>(i) : -1;
+}
+
+bool AxisSchedule::in_ramp(double t) const {
+  const std::size_t k = step_at(t);
+  if (k < steps_.size() && steps_[k].ramp_s > 0.0 && t > steps_[k].time_s && t < steps_[k].end_s()) return true;
+  const int i = burst_at(t);
+  if (i < 0) return false;
+  const AxisBurst& b = bursts_[static_cast<std::size_t>(i)];
+  return b.ramp_s > 0.0 && ((t > b.start_s && t < b.start_s + b.ramp_s) || (t > b.end_s - b.ramp_s && t < b.end_s));
+}
+
 Levels AxisSchedule::base_at(double t) const {
-  Levels v = baseline_;
-  for (const AxisStep& s : steps_) {
-    if (t >= s.time_s + s.ramp_s) {
-      v = apply(s.change, v);
-    } else {
-      if (s.ramp_s > 0.0 && t > s.time_s) v = blend(v, apply(s.change, v), (t - s.time_s) / s.ramp_s);
-      break;  // steps do not overlap (validated): none later has begun
-    }
-  }
+  // The steps that have ended have acted in full (after_steps_, the same sequence of
+  // apply() as one step after the other, so bit-identical); the next one may be ramping.
+  const std::size_t k = step_at(t);
+  const Levels& v = after_steps_[k];
+  if (k == steps_.size()) return v;
+  const AxisStep& s = steps_[k];
+  if (s.ramp_s > 0.0 && t > s.time_s) return blend(v, apply(s.change, v), (t - s.time_s) / s.ramp_s);
   return v;
 }
 
 double AxisSchedule::burst_weight_at(double t, int* burst) const {
-  *burst = -1;
-  for (std::size_t i = 0; i < bursts_.size(); ++i) {
-    const AxisBurst& b = bursts_[i];
-    if (t >= b.start_s && t < b.end_s) {
-      *burst = static_cast<int>(i);
-      if (b.ramp_s <= 0.0) return 1.0;
-      return std::min({1.0, (t - b.start_s) / b.ramp_s, (b.end_s - t) / b.ramp_s});
-    }
-  }
-  return 0.0;
+  *burst = burst_at(t);
+  if (*burst < 0) return 0.0;
+  const AxisBurst& b = bursts_[static_cast<std::size_t>(*burst)];
+  if (b.ramp_s <= 0.0) return 1.0;
+  return std::min({1.0, (t - b.start_s) / b.ramp_s, (b.end_s - t) / b.ramp_s});
 }
 
 Levels AxisSchedule::levels_at(double t) const {

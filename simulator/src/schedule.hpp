@@ -55,14 +55,24 @@ class AxisSchedule {
   struct AxisStep {
     double time_s, ramp_s;
     CoefficientChange change;
+    double end_s() const { return time_s + ramp_s; }
   };
   Levels base_at(double t) const;
+  /// Index of the step that has not ended at t (the first with end > t), or
+  /// steps_.size(); steps do not overlap (validated), so their ends are in order too.
+  std::size_t step_at(double t) const;
+  /// Index of the burst that contains t, or -1 (bursts do not overlap on an axis).
+  int burst_at(double t) const;
+  bool in_ramp(double t) const;
   std::size_t first_sample_at_or_after(double t) const;
 
   double sample_rate_hz_;
   std::size_t samples_;
   Levels baseline_{};
   std::vector<AxisStep> steps_;     ///< in time order
+  /// after_steps_[k]: the levels once steps 0 .. k-1 have acted (after_steps_[0] is the
+  /// baseline), so that the level at any time is one search away (O(log events)).
+  std::vector<Levels> after_steps_;
   std::vector<AxisBurst> bursts_;   ///< in time order
   std::vector<ScheduleSegment> segments_;
   std::array<bool, kLevelCount> present_{};

@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <unordered_map>
+#include <utility>
 
 #include <sys/mman.h>
 
 #include "axis_generator.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/simulator/expected.hpp"
+#include "gyronoise/simulator/memory.hpp"
 #include "gyronoise/simulator/record_stream.hpp"
 #include "gyronoise/simulator/version.hpp"
 #include "parallel.hpp"
@@ -35,7 +39,7 @@ std::vector<std::string> affected_axes(const Scenario& s, const VibrationBurst& 
 }
 
 TruthSegment truth_segment(const Scenario& s, const AxisSpec& spec, const detail::AxisSchedule& schedule,
-                           const detail::ScheduleSegment& seg) {
+                           const detail::ScheduleSegment& seg, const std::optional<StreamingFlickerDesign>& streaming) {
   TruthSegment t;
   t.start_s = seg.start_s;
   t.end_s = seg.end_s;
@@ -55,11 +59,31 @@ TruthSegment truth_segment(const Scenario& s, const AxisSpec& spec, const detail
   terms.quantizer_step = spec.quantizer_step;
   terms.sinusoids = spec.vibration;
   if (t.in_burst) terms.sinusoids.push_back({t.vibration_frequency_hz, t.vibration_amplitude, 0.0});
-  if (s.flicker == FlickerMethod::streaming && t.coefficients.B > 0.0)
-    terms.streaming_flicker = detail::streaming_design_for(s.sample_count());
+  if (streaming && t.coefficients.B > 0.0) terms.streaming_flicker = *streaming;
   const auto samples = static_cast<long>(seg.end - seg.begin);
   t.expected_adev = expected_adev_octaves(terms, 1.0 / s.sample_rate_hz, samples / 4);
   return t;
+}
+
+/// The phase of every (burst, axis) pair, as truth.json lists them: for each burst, one
+/// per axis of its `axes` (in that order; all axes in scenario order when empty). Each
+/// axis's phases are drawn once (burst_phases), not once per burst.
+std::vector<std::vector<double>> burst_phase_table(const Scenario& s, const std::vector<std::vector<std::string>>& axes_of) {
+  std::unordered_map<std::string, std::size_t> index;
+  for (std::size_t a = 0; a < s.axes.size(); ++a) index.emplace(s.axes[a].name, a);
+  // slots[a]: (burst, position in that burst's axis list) for every burst acting on axis a.
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> slots(s.axes.size());
+  std::vector<std::vector<double>> table(s.bursts.size());
+  for (std::size_t i = 0; i < s.bursts.size(); ++i) {
+    table[i].resize(axes_of[i].size());
+    for (std::size_t j = 0; j < axes_of[i].size(); ++j) slots[index.at(axes_of[i][j])].push_back({i, j});
+  }
+  for (std::size_t a = 0; a < s.axes.size(); ++a) {
+    if (slots[a].empty()) continue;
+    const std::vector<double> phases = detail::burst_phases(s, a);
+    for (const auto& [burst, position] : slots[a]) table[burst][position] = phases[burst];
+  }
+  return table;
 }
 
 Truth truth_of(const Scenario& s) {
@@ -71,6 +95,9 @@ Truth truth_of(const Scenario& s) {
   truth.duration_s = s.duration_s;
   truth.flicker_method = s.flicker == FlickerMethod::exact ? "exact" : "streaming";
   truth.axis_correlation = s.axis_correlation;
+  // One design for every segment (designing it costs an eigendecomposition).
+  std::optional<StreamingFlickerDesign> streaming;
+  if (s.flicker == FlickerMethod::streaming) streaming = detail::streaming_design_for(s.sample_count());
   for (std::size_t a = 0; a < s.axes.size(); ++a) {
     const AxisSpec& spec = s.axes[a];
     const detail::AxisSchedule schedule(s, a, detail::burst_phases(s, a));
@@ -79,9 +106,13 @@ Truth truth_of(const Scenario& s) {
     axis.bias = spec.bias;
     axis.quantizer_step = spec.quantizer_step;
     axis.vibration = spec.vibration;
-    for (const detail::ScheduleSegment& seg : schedule.segments()) axis.segments.push_back(truth_segment(s, spec, schedule, seg));
+    for (const detail::ScheduleSegment& seg : schedule.segments())
+      axis.segments.push_back(truth_segment(s, spec, schedule, seg, streaming));
     truth.axes.push_back(std::move(axis));
   }
+  std::vector<std::vector<std::string>> axes_of;
+  for (const VibrationBurst& b : s.bursts) axes_of.push_back(affected_axes(s, b));
+  std::vector<std::vector<double>> phases = burst_phase_table(s, axes_of);
   for (std::size_t i = 0; i < s.bursts.size(); ++i) {
     const VibrationBurst& b = s.bursts[i];
     TruthBurst tb;
@@ -90,12 +121,8 @@ Truth truth_of(const Scenario& s) {
     tb.frequency_hz = b.vibration.frequency_hz;
     tb.amplitude = b.vibration.amplitude;
     tb.ramp_s = b.ramp_s;
-    tb.axes = affected_axes(s, b);
-    for (const std::string& name : tb.axes) {
-      const auto a = static_cast<std::size_t>(
-          std::find_if(s.axes.begin(), s.axes.end(), [&](const AxisSpec& x) { return x.name == name; }) - s.axes.begin());
-      tb.phase_rad.push_back(detail::burst_phases(s, a)[i]);
-    }
+    tb.axes = std::move(axes_of[i]);
+    tb.phase_rad = std::move(phases[i]);
     truth.bursts.push_back(std::move(tb));
   }
   return truth;
@@ -126,6 +153,7 @@ Truth make_truth(const Scenario& scenario, const SimulateOptions& options) {
 
 SimulationResult simulate(const Scenario& scenario, const SimulateOptions& options) {
   const Scenario s = effective_scenario(scenario, options);
+  if (options.check_memory) check_memory(s, MemoryPlan{.threads = options.threads});
   const std::size_t n = s.sample_count();
   SimulationResult result;
   result.axes.resize(s.axes.size());
@@ -160,6 +188,7 @@ struct RecordStream::Impl {
 
 RecordStream::RecordStream(const Scenario& scenario, const SimulateOptions& options) : impl_(std::make_unique<Impl>()) {
   impl_->scenario = effective_scenario(scenario, options);
+  if (options.check_memory) check_memory(impl_->scenario, MemoryPlan{.threads = options.threads, .holds_record = false});
   impl_->threads = options.threads;
   const Scenario& s = impl_->scenario;
   impl_->generators.resize(s.axes.size());

@@ -86,6 +86,7 @@ TrialRecord run_trial(const StudyPlan& plan, long t, std::vector<double>* taus_o
   simulate_options.seed = record.seed;
   simulate_options.duration_s = options.duration_s;
   simulate_options.threads = 1;  // the study parallelises over trials
+  simulate_options.check_memory = false;  // checked once for all trials (run_validation)
   const simulator::SimulationResult simulated = simulator::simulate(plan.scenario, simulate_options);
   const TimeSeries& series = simulated.axes.at(plan.axis_index);
   const double tau0 = series.sample_interval_s;
@@ -315,10 +316,24 @@ NoiseCoefficients stationary_truth(const simulator::Truth& truth, std::string_vi
                                                  .key = "axes", .value = std::string(axis_name)});
 }
 
+simulator::MemoryPlan trial_memory_plan(long trials, int threads) {
+  simulator::MemoryPlan plan;
+  plan.threads = 1;
+  plan.concurrent_runs = static_cast<std::size_t>(std::clamp<long>(std::min<long>(trials, threads), 1, 256));
+  plan.after_bytes_per_sample = 3 * sizeof(double);  // the rate in SI, the phase, a margin for the estimator
+  return plan;
+}
+
 ValidationResult run_validation(const simulator::Scenario& scenario, const ValidationOptions& options,
                                 const ProgressCallback& progress) {
   options.validate();
   scenario.validate();
+  {
+    simulator::Scenario as_run = scenario;
+    if (options.duration_s) as_run.duration_s = *options.duration_s;
+    as_run.validate();
+    simulator::check_memory(as_run, trial_memory_plan(options.trials, options.threads));
+  }
   const std::size_t axis_index = find_axis(scenario, options.axis);
   simulator::SimulateOptions truth_options;
   truth_options.duration_s = options.duration_s;

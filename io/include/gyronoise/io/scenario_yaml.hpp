@@ -24,19 +24,46 @@
 #include <string>
 #include <string_view>
 
+#include "gyronoise/simulator/memory.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 
 namespace gyronoise::io {
 
 /// Values that replace the file's before validation (the command line's --seed and
-/// --duration). An error that an override causes says so.
+/// --duration). A --duration that breaks duration_s's rule by itself (not > 0, not
+/// finite, above the bound) is a UsageError naming --duration; an error the override
+/// causes together with the file (an event beyond the shortened record, a record too
+/// large for memory) is an InputError naming --duration and its value.
 struct ScenarioOverrides {
   std::optional<std::uint64_t> seed;
   std::optional<double> duration_s;  ///< s, > 0
+  /// When set, the run's memory need is checked against what the process may allocate
+  /// (simulator::check_memory), so that a record too large is refused with the file and
+  /// line of duration_s (or --duration) before anything is allocated.
+  std::optional<simulator::MemoryPlan> memory;
 };
 
+/// The largest scenario file read (checked before reading), bytes.
+inline constexpr std::size_t kMaxScenarioFileBytes = std::size_t{16} << 20;
+/// The most YAML nodes a file may expand to, aliases (*name) counted as the nodes of
+/// their anchor (a "billion laughs" file of nested aliases is refused, not expanded).
+inline constexpr std::size_t kMaxScenarioNodes = std::size_t{4} << 20;
+/// The deepest nesting of YAML collections accepted (the schema needs 5).
+inline constexpr int kMaxScenarioDepth = 32;
+
+/// The rule of a seed, the YAML key `seed` and the options --seed alike.
+inline constexpr std::string_view kSeedRule = "expected a non-negative decimal integer below 2^64";
+/// A seed as text: decimal digits only, at most 2^64 - 1; nullopt otherwise (a sign,
+/// spaces, a fraction, an exponent, hex, or a value that does not fit).
+std::optional<std::uint64_t> parse_seed(std::string_view text);
+
 /// Reads, converts to SI and validates a scenario file. When the file has no `name`
-/// key, the scenario is named after the file's stem. Throws InputError (see above).
+/// key, the scenario is named after the file's stem. Throws InputError (see above);
+/// before parsing: a directory, a file above kMaxScenarioFileBytes, compressed, binary
+/// or UTF-16 content, invalid UTF-8; then a file that nests or expands beyond the
+/// limits above or holds more than one YAML document. A `name` must be a single
+/// file-name component (simulator::validate_scenario_name), and so must the stem
+/// when there is no `name`. Values quoted in messages are cut to about 80 characters.
 simulator::Scenario read_scenario_file(const std::filesystem::path& path,
                                        const ScenarioOverrides& overrides = {});
 

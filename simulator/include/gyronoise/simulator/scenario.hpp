@@ -85,8 +85,15 @@ struct Scenario {
 
   std::size_t sample_count() const;  ///< round(duration_s * sample_rate_hz)
   /// Throws InputError naming the field for a rule broken (negative coefficient, an
-  /// event outside the record, overlapping bursts on one axis, unknown axis name, ...).
+  /// event outside the record, overlapping bursts on one axis, unknown axis name, a
+  /// value or count above its bound in limits.hpp, ...). An empty name is allowed here
+  /// (library use); a non-empty one must pass validate_scenario_name().
   void validate() const;
 };
+
+/// A scenario name names the default output directory out/<name>, so it must be a
+/// single file-name component: not empty, not '.' or '..', no '/' or '\\', printable,
+/// at most 128 bytes. Throws InputError with key "name".
+void validate_scenario_name(const std::string& name);
 
 }  // namespace gyronoise::simulator

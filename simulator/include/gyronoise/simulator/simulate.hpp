@@ -14,6 +14,10 @@ struct SimulateOptions {
   std::optional<std::uint64_t> seed;      ///< overrides the scenario's seed
   std::optional<double> duration_s;       ///< overrides the scenario's duration
   int threads = 1;                        ///< output is bit-identical for any value >= 1
+  /// Refuse (InputError naming duration_s) a run whose memory need (memory.hpp) is above
+  /// what the process may allocate, before allocating. A caller that checked once for
+  /// many runs (validation) turns it off, so that the runs do not depend on each other.
+  bool check_memory = true;
 };
 
 struct SimulationResult {

@@ -26,6 +26,7 @@
 #include "gyronoise/analysis/allan.hpp"
 #include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/core/coefficients.hpp"
+#include "gyronoise/simulator/memory.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 #include "gyronoise/simulator/truth.hpp"
 #include "gyronoise/validation/scoring.hpp"
@@ -133,8 +134,15 @@ struct ValidationResult {
 /// but never concurrently. Keep it cheap (it holds up the trial that called it).
 using ProgressCallback = std::function<void(long done, long total)>;
 
+/// The memory a study's trials need at once (simulator/memory.hpp): min(threads, trials)
+/// records in flight, each simulated on one thread and then held beside its rate copy
+/// and phase (the analysis). run_validation() checks it before the first trial; a
+/// caller may check it earlier (the CLI, through the scenario reader, to name the line).
+simulator::MemoryPlan trial_memory_plan(long trials, int threads);
+
 /// Runs the study. Throws InputError for invalid options, a non-stationary or
-/// otherwise unusable scenario, or a record too short for the tau grid; an InputError
+/// otherwise unusable scenario, a study whose trials do not fit in the memory
+/// available (trial_memory_plan), or a record too short for the tau grid; an InputError
 /// from fit() is not an error of the study but a failure of that method in that trial.
 ValidationResult run_validation(const simulator::Scenario& scenario, const ValidationOptions& options,
                                 const ProgressCallback& progress = {});

@@ -1,0 +1,55 @@
+#pragma once
+// Memory checked before it is allocated: what a run of a scenario needs at its peak,
+// what the process may still use, and the refusal (an InputError naming duration_s,
+// since the record's length is what the user can change) when the first exceeds the
+// second. A record that cannot fit is refused up front instead of growing until the
+// kernel kills the process or std::bad_alloc ends it as an internal error.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "gyronoise/simulator/scenario.hpp"
+
+namespace gyronoise::simulator {
+
+/// How a caller runs the simulator, for memory_needed().
+struct MemoryPlan {
+  int threads = 1;                   ///< simulate()'s workers over the axes
+  std::size_t concurrent_runs = 1;   ///< records simulated at once (validate: trials in flight)
+  bool holds_record = true;          ///< simulate() holds every sample; RecordStream does not
+  /// What the caller holds per run once the record is generated, beside it (the writer's
+  /// or the analysis's copies): bytes per sample of one axis, and fixed bytes.
+  std::size_t after_bytes_per_sample = 0;
+  std::size_t after_bytes = 0;
+};
+
+struct MemoryNeed {
+  std::size_t samples = 0;   ///< per axis
+  std::uint64_t bytes = 0;   ///< at the peak, saturated at UINT64_MAX
+  std::string breakdown;     ///< e.g. "1 axis x 8 B/sample + exact flicker 24 B/sample"
+};
+
+/// The peak memory of running `scenario` (validated) as `plan` says. Upper bounds of
+/// each part: the records (8 bytes per sample per axis), the exact flicker's three FFT
+/// buffers (~24 bytes per sample, for each axis generated at once), the streaming
+/// generators and the truth (per segment), the caller's part.
+MemoryNeed memory_needed(const Scenario& scenario, const MemoryPlan& plan);
+
+struct AvailableMemory {
+  std::uint64_t bytes = UINT64_MAX;
+  std::string limited_by;  ///< e.g. "MemAvailable in /proc/meminfo", "RLIMIT_AS (ulimit -v)"
+};
+
+/// What this process may still allocate: the smallest of MemAvailable (/proc/meminfo),
+/// the room left under RLIMIT_AS and RLIMIT_DATA (the limit minus the current VmSize /
+/// VmData), and under the memory.max of the process's cgroup and its ancestors
+/// (cgroup v2; memory.limit_in_bytes on cgroup v1). Whatever cannot be read is skipped.
+AvailableMemory available_memory();
+
+/// Throws InputError (key "duration_s", the value the scenario's) when the need is
+/// above `available`, naming the sample count, the bytes needed and available.
+void check_memory(const Scenario& scenario, const MemoryPlan& plan, const AvailableMemory& available);
+/// As above, against available_memory().
+void check_memory(const Scenario& scenario, const MemoryPlan& plan);
+
+}  // namespace gyronoise::simulator

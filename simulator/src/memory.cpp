@@ -1,0 +1,194 @@
+#include "gyronoise/simulator/memory.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string_view>
+
+#include "gyronoise/core/error.hpp"
+#include "gyronoise/simulator/fft.hpp"
+
+namespace gyronoise::simulator {
+namespace {
+
+// Bytes per sample of one axis: the record itself (a double), and the exact flicker's
+// peak, three buffers of M complex values with M >= n / 2 (fft.hpp, CausalConvolver).
+constexpr long double kRecordBytesPerSample = 8.0L;
+// Upper bounds of the small parts, measured with generous margins: one axis's
+// generator (streams, six per-sample coefficient buffers of a 4096-sample block, the
+// streaming flicker's design), one truth segment with its expected ADEV curve (up to
+// 40 octaves) and its share of truth.json as it is built, and a worker thread (8 MiB
+// of stack and the 64 MiB of address space glibc reserves for a thread's arena).
+constexpr long double kGeneratorBytesPerAxis = 256.0L * 1024;
+constexpr long double kTruthBytesPerSegment = 16.0L * 1024;
+constexpr long double kBytesPerThread = 72.0L * 1024 * 1024;
+
+bool uses_flicker(const Scenario& s, const AxisSpec& axis) {
+  if (axis.coefficients.B > 0.0) return true;
+  auto sets_b = [](const CoefficientChange& c) { return c.terms[static_cast<std::size_t>(NoiseTerm::B)].mode == Change::Mode::absolute; };
+  return std::any_of(s.bursts.begin(), s.bursts.end(), [&](const VibrationBurst& b) { return sets_b(b.noise); }) ||
+         std::any_of(s.steps.begin(), s.steps.end(), [&](const CoefficientStep& st) { return sets_b(st.change); });
+}
+
+/// Bytes of the exact flicker's FFT buffers at their peak, for one axis of n samples.
+long double exact_flicker_bytes(std::size_t n) {
+  const FftShape shape = choose_fft_shape((n + 1) / 2);
+  return 3.0L * 16.0L * static_cast<long double>(shape.m);
+}
+
+std::uint64_t saturate(long double bytes) {
+  return bytes >= 18446744073709551615.0L ? UINT64_MAX : static_cast<std::uint64_t>(bytes);
+}
+
+std::string bytes_text(std::uint64_t bytes) {
+  char buf[64];
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  double v = static_cast<double>(bytes);
+  int u = 0;
+  while (v >= 1024.0 && u < 6) {
+    v /= 1024.0;
+    ++u;
+  }
+  std::snprintf(buf, sizeof buf, "%.3g bytes (%.1f %s)", static_cast<double>(bytes), v, units[u]);
+  return buf;
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
+/// The first number after `key` in a "Key:   123 kB" file, in bytes; nullopt if absent.
+std::optional<std::uint64_t> kib_field(const char* path, std::string_view key) {
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.compare(0, key.size(), key) != 0 || line.size() <= key.size() || line[key.size()] != ':') continue;
+    std::istringstream value(line.substr(key.size() + 1));
+    std::uint64_t kib = 0;
+    if (value >> kib) return kib * 1024;
+  }
+  return std::nullopt;
+}
+
+/// A file holding one number ("max" or unreadable: nullopt).
+std::optional<std::uint64_t> number_file(const std::string& path) {
+  std::ifstream in(path);
+  std::uint64_t v = 0;
+  if (in >> v) return v;
+  return std::nullopt;
+}
+
+void take(AvailableMemory& out, std::uint64_t bytes, std::string what) {
+  if (bytes < out.bytes) out = {bytes, std::move(what)};
+}
+
+void rlimit_room(AvailableMemory& out, int resource, std::string_view status_key, const char* name) {
+  rlimit limit{};
+  if (::getrlimit(resource, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return;
+  const std::uint64_t used = kib_field("/proc/self/status", status_key).value_or(0);
+  const std::uint64_t max = limit.rlim_cur;
+  take(out, max > used ? max - used : 0, std::string(name) + " (" + bytes_text(max) + ", of which " + bytes_text(used) +
+                                             " in use)");
+}
+
+/// The room under the memory limits of the process's cgroup and of its ancestors.
+void cgroup_room(AvailableMemory& out) {
+  std::ifstream in("/proc/self/cgroup");
+  for (std::string line; std::getline(in, line);) {
+    const auto first = line.find(':'), second = line.find(':', first + 1);
+    if (first == std::string::npos || second == std::string::npos) continue;
+    const std::string controllers = line.substr(first + 1, second - first - 1);
+    std::string path = line.substr(second + 1);
+    const bool v2 = line.compare(0, first, "0") == 0 && controllers.empty();
+    const bool v1 = controllers.find("memory") != std::string::npos;
+    if (!v2 && !v1) continue;
+    const std::string root = v2 ? "/sys/fs/cgroup" : "/sys/fs/cgroup/memory";
+    const char* max_file = v2 ? "/memory.max" : "/memory.limit_in_bytes";
+    const char* current_file = v2 ? "/memory.current" : "/memory.usage_in_bytes";
+    for (;;) {  // the cgroup, then each ancestor: any of them may hold the limit
+      const std::string dir = root + (path == "/" ? "" : path);
+      const auto max = number_file(dir + max_file);
+      if (max && *max < (std::uint64_t{1} << 62)) {
+        const std::uint64_t current = number_file(dir + current_file).value_or(0);
+        take(out, *max > current ? *max - current : 0,
+             "the cgroup's memory limit (" + dir + max_file + " = " + bytes_text(*max) + ")");
+      }
+      if (path.empty() || path == "/") break;
+      const auto slash = path.rfind('/');
+      path = slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
+    }
+  }
+}
+
+}  // namespace
+
+MemoryNeed memory_needed(const Scenario& s, const MemoryPlan& plan) {
+  const std::size_t n = s.sample_count();
+  const auto samples = static_cast<long double>(n);
+  const auto axes = static_cast<long double>(s.axes.size());
+  // Axes generated at once by one run, and whether any of them draws exact flicker.
+  const auto workers = static_cast<long double>(
+      std::clamp<std::size_t>(static_cast<std::size_t>(std::max(plan.threads, 1)), 1, s.axes.size()));
+  std::size_t flicker_axes = 0;
+  if (s.flicker == FlickerMethod::exact)
+    for (const AxisSpec& a : s.axes) flicker_axes += uses_flicker(s, a) ? 1 : 0;
+
+  long double records = plan.holds_record ? kRecordBytesPerSample * samples * axes : 0.0L;
+  long double generation = 0.0L;  // transient, while the axes are generated
+  if (flicker_axes > 0) {
+    const long double per_axis = exact_flicker_bytes(n);
+    // RecordStream keeps each axis's flicker (a third of the peak) until the end.
+    generation = plan.holds_record ? std::min(workers, static_cast<long double>(flicker_axes)) * per_axis
+                                   : static_cast<long double>(flicker_axes) * per_axis / 3.0L + 2.0L * per_axis / 3.0L;
+  }
+  const long double after =
+      static_cast<long double>(plan.after_bytes_per_sample) * samples + static_cast<long double>(plan.after_bytes);
+  std::size_t segments = 0;
+  for (const VibrationBurst& b : s.bursts) segments += 4 * (b.axes.empty() ? s.axes.size() : b.axes.size());
+  for (const CoefficientStep& st : s.steps) segments += 2 * (st.axes.empty() ? s.axes.size() : st.axes.size());
+  segments += s.axes.size();
+  const long double fixed = kGeneratorBytesPerAxis * axes + kTruthBytesPerSegment * static_cast<long double>(segments);
+  const long double per_run = records + std::max(generation, after) + fixed;
+  const auto runs = static_cast<long double>(std::max<std::size_t>(plan.concurrent_runs, 1));
+  const long double threads = runs * static_cast<long double>(std::max(plan.threads, 1)) - 1.0L;
+
+  MemoryNeed need;
+  need.samples = n;
+  need.bytes = saturate(runs * per_run + threads * kBytesPerThread);
+  std::ostringstream parts;
+  if (runs > 1) parts << plan.concurrent_runs << " runs at once, each ";
+  parts << s.axes.size() << " axis(es) x 8 bytes per sample";
+  if (flicker_axes > 0) parts << ", exact flicker ~24 bytes per sample for " << static_cast<std::size_t>(std::min(workers, static_cast<long double>(flicker_axes))) << " axis(es) at once";
+  if (plan.after_bytes_per_sample > 0) parts << ", " << plan.after_bytes_per_sample << " bytes per sample for the output or analysis";
+  need.breakdown = parts.str();
+  return need;
+}
+
+AvailableMemory available_memory() {
+  AvailableMemory out;
+  if (const auto bytes = kib_field("/proc/meminfo", "MemAvailable")) take(out, *bytes, "MemAvailable in /proc/meminfo");
+  rlimit_room(out, RLIMIT_AS, "VmSize", "RLIMIT_AS (ulimit -v)");
+  rlimit_room(out, RLIMIT_DATA, "VmData", "RLIMIT_DATA (ulimit -d)");
+  cgroup_room(out);
+  return out;
+}
+
+void check_memory(const Scenario& s, const MemoryPlan& plan, const AvailableMemory& available) {
+  const MemoryNeed need = memory_needed(s, plan);
+  if (need.bytes <= available.bytes) return;
+  throw InputError("a record of " + std::to_string(need.samples) + " samples per axis (duration_s x sample_rate_hz = " +
+                       number_text(s.sample_rate_hz) + " Hz) needs " + bytes_text(need.bytes) + " of memory (" +
+                       need.breakdown + ") but " + bytes_text(available.bytes) + " are available (limited by " +
+                       available.limited_by + "); shorten duration_s or lower sample_rate_hz",
+                   {.key = "duration_s", .value = number_text(s.duration_s)});
+}
+
+void check_memory(const Scenario& s, const MemoryPlan& plan) { check_memory(s, plan, available_memory()); }
+
+}  // namespace gyronoise::simulator
