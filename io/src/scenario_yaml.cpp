@@ -611,6 +611,7 @@ class ExpansionCheck : public YAML::EventHandler {
     open(mark, anchor);
   }
   void OnMapEnd() override { close(); }
+  std::uint64_t nodes() const { return total_; }
 
  private:
   struct Open {
@@ -664,6 +665,15 @@ YAML::Node load_yaml(std::string_view text, const std::string& source) {
       ExpansionCheck check(source);
       while (parser.HandleNextDocument(check)) {
       }
+      // yaml-cpp's node tree, measured at ~480 bytes a node: refused before it is built
+      // when it would not fit (counting an alias's nodes again over-estimates, safely).
+      constexpr std::uint64_t kBytesPerNode = 512;
+      const simulator::AvailableMemory available = simulator::available_memory();
+      if (check.nodes() * kBytesPerNode > available.bytes)
+        throw InputError("the file's " + std::to_string(check.nodes()) + " YAML nodes need about " +
+                             std::to_string(check.nodes() * kBytesPerNode) + " bytes to load, more than the " +
+                             std::to_string(available.bytes) + " available (limited by " + available.limited_by + ")",
+                         {.source = source});
     }
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {

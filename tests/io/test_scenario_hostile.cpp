@@ -233,6 +233,9 @@ INSTANTIATE_TEST_SUITE_P(
         HostileCase{"OnlyComments", [] { return std::string("# nothing\n# here\n"); }, "", 1, "empty"},
         // Resource bombs: aliases, nesting, huge arrays, a huge value.
         HostileCase{"BillionLaughs", billion_laughs, "", -1, "billion laughs"},
+        HostileCase{"TooManyNodes",  // 4 bytes a node: 2.2 million nodes in 9 MB, ~1 GB as a yaml-cpp tree
+                    [] { return scenario() + "description: [" + repeated("1, ", 2'200'000) + "1]\n"; }, "", -1,
+                    "more than 2097152 YAML nodes"},
         HostileCase{"DeepNesting", [] { return scenario() + "description: " + std::string(100'000, '[') + "\n"; }, "",
                     -1, "deeper than 32 levels"},
         HostileCase{"DeepNestingOfMaps",

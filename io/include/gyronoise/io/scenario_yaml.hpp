@@ -47,7 +47,10 @@ struct ScenarioOverrides {
 inline constexpr std::size_t kMaxScenarioFileBytes = std::size_t{16} << 20;
 /// The most YAML nodes a file may expand to, aliases (*name) counted as the nodes of
 /// their anchor (a "billion laughs" file of nested aliases is refused, not expanded).
-inline constexpr std::size_t kMaxScenarioNodes = std::size_t{4} << 20;
+/// A timeline of 100,000 events needs about 1.2 million. yaml-cpp holds ~480 bytes per
+/// node (measured: 1.9 GB for 4 million), so the tree's size is also checked against
+/// the memory available before it is built.
+inline constexpr std::size_t kMaxScenarioNodes = std::size_t{2} << 20;
 /// The deepest nesting of YAML collections accepted (the schema needs 5).
 inline constexpr int kMaxScenarioDepth = 32;
 
