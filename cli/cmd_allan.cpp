@@ -130,15 +130,12 @@ analysis::AllanOptions allan_options(const AllanArgs& a) {
   return o;
 }
 
-std::vector<double> phase_of(const TimeSeries& s) {
-  return s.kind == SampleKind::rate ? analysis::phase_from_rate(s.values, s.sample_interval_s)
-                                    : analysis::phase_from_angle(s.values);
-}
 
 // A rule broken inside the analysis (e.g. too few samples for a listed tau) is about
 // the record: name the file when the analysis did not.
 analysis::AllanCurve run_estimator(analysis::Estimator e, const std::vector<double>& x,
                                    const io::Record& record, const analysis::AllanOptions& o) {
+  analysis::check_record_length(e, record.series, record.info.source);
   try {
     return analysis::allan(e, x, record.series.sample_interval_s, o);
   } catch (const InputError& error) {
@@ -165,7 +162,7 @@ io::ReportedCurve in_output_units(analysis::AllanCurve curve, const ResultUnits&
 io::AllanReport build_report(const AllanArgs& a, const io::Record& record,
                              const analysis::AllanOptions& o) {
   const ResultUnits units = result_units(record.series, a.record.output_units);
-  const std::vector<double> x = phase_of(record.series);
+  const std::vector<double> x = analysis::record_phase(record.series, record.info.source);
   io::AllanReport report;
   report.source = record.info.source;
   report.data_column = record.info.data_column;

@@ -135,8 +135,7 @@ Prepared from_record(const FitArgs& a) {
   if (s.unit.dimension == units::Dimension::dimensionless || s.unit.dimension == units::Dimension::time)
     throw InputError("the fit needs a gyro record in rate or angle units, not dimensionless data",
                      {.source = record.info.source, .key = "units", .value = std::string(s.unit.symbol)});
-  const std::vector<double> x = s.kind == SampleKind::rate ? analysis::phase_from_rate(s.values, s.sample_interval_s)
-                                                           : analysis::phase_from_angle(s.values);
+  const std::vector<double> x = analysis::record_phase(s, record.info.source);
   analysis::AllanOptions o;
   o.taus = analysis::TauGrid::parse(a.taus);
   o.confidence = a.confidence;
@@ -148,6 +147,7 @@ Prepared from_record(const FitArgs& a) {
   const analysis::Estimator e = analysis::parse_estimator(a.estimator.empty() ? "oadev" : a.estimator);
   if (analysis::is_time_deviation(e))
     throw UsageError("--estimator tdev gives a time deviation; the fit needs a rate deviation");
+  analysis::check_record_length(e, s, record.info.source);
   analysis::AllanCurve curve;
   try {
     curve = analysis::allan(e, x, s.sample_interval_s, o);

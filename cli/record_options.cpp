@@ -33,6 +33,7 @@ io::RecordReadOptions RecordOptions::read_options() const {
   o.format = io::parse_record_format(format);
   o.data_column = column;
   o.time_column = time_column;
+  o.decimal_comma = decimal_comma;
   o.sample_rate_hz = rate_hz;
   o.time_tolerance = time_tolerance;
   o.kind = input_kind == "angle" ? SampleKind::angle : SampleKind::rate;
@@ -68,9 +69,15 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
                  "that is not the time column (a headerless file of several columns needs it)")
       ->type_name("NAME|N");
   app.add_option("--time-column", o.time_column,
-                 "time column in seconds, by name or 1-based index, or 'none' to ignore it. "
-                 "Default: a column named t, t_s, time, timestamp or time* (case-insensitive)")
+                 "time column, by name or 1-based index, or 'none' to ignore it. Default: the "
+                 "column named t, time, timestamp or stamp, with an optional unit (t_ms, "
+                 "time_us, timestamp_ns, 'time [s]', 'time (ms)'), or time* (seconds); "
+                 "case-insensitive. Its values are converted to seconds; two such columns are "
+                 "ambiguous")
       ->type_name("NAME|N|none");
+  app.add_flag("--decimal-comma", o.decimal_comma,
+               "the numbers are written with a decimal comma (0,0013); cells are then "
+               "separated by ';', tabs or blanks. Without it such a file is refused");
   app.add_option("--time-tolerance", o.time_tolerance,
                  "largest relative difference of a time step from the expected step (the "
                  "median of the first 1000 steps), plus 8 ulp of the timestamps for their "

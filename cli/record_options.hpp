@@ -1,8 +1,8 @@
 #pragma once
 // The record-input options shared by the sub-commands that analyse a record
 // (`gyronoise allan`, `gyronoise fit`): the positional FILE ("-" = standard input),
-// --format, --rate, --column, --time-column, --time-tolerance, --input-kind, --units,
-// and --output-units. Parsing rules live in io/record_reader.hpp; this file only
+// --format, --rate, --column, --time-column, --decimal-comma, --time-tolerance,
+// --input-kind, --units, and --output-units. Parsing rules live in io/record_reader.hpp; this file only
 // maps options to them and resolves the units results are reported in.
 //
 // Result units. Estimates come out in the record's own units: deviations in its rate
@@ -29,6 +29,7 @@ struct RecordOptions {
   double rate_hz = 0.0;            ///< --rate, Hz; 0 = from the time column
   std::string column;              ///< --column: name or 1-based index; "" = first non-time column
   std::string time_column;         ///< --time-column: name, index, "none"; "" = detect by name
+  bool decimal_comma = false;      ///< --decimal-comma: ',' is the decimal separator
   double time_tolerance = 1e-6;    ///< --time-tolerance, relative to the median step
   std::string input_kind = "rate"; ///< rate or angle
   std::string units;               ///< --units; "" = from the column name, else rad/s or rad

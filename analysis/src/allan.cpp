@@ -44,19 +44,17 @@ std::vector<int> given_alphas(const NoiseIdPolicy& policy, Estimator e, std::siz
   return policy.alphas;
 }
 
+std::string too_few_phase_points(Estimator e, long n) {
+  const long needed = minimum_phase_points(e);
+  return "too few samples: " + std::string(name(e)) + " needs at least " + std::to_string(needed) +
+         " phase points (" + std::to_string(needed - 1) + " rate or " + std::to_string(needed) +
+         " angle samples); the phase data has " + std::to_string(n);
+}
+
 std::vector<long> grid_or_throw(Estimator e, long n, double tau0, const TauGrid& taus) {
-  if (n < 3)
-    throw InputError(
-        "too few samples: an Allan analysis needs at least 3 phase points (2 "
-        "rate samples)",
-        {.key = "phase data", .value = std::to_string(n) + " points"});
+  if (n < minimum_phase_points(e)) throw InputError(too_few_phase_points(e, n));
   std::vector<long> ms = averaging_factors(taus, tau0, e, n);
-  if (ms.empty())
-    throw InputError("too few samples: " + std::to_string(n) +
-                         " phase points leave no "
-                         "averaging factor for " +
-                         std::string(name(e)),
-                     {.key = "phase data", .value = std::to_string(n) + " points"});
+  if (ms.empty()) throw InputError(too_few_phase_points(e, n));
   return ms;
 }
 

@@ -419,6 +419,8 @@ long max_averaging_factor(Estimator e, long n) {
   return n >= 2 ? (n - 2) / info(e).stop_divisor : 0;
 }
 
+long minimum_phase_points(Estimator e) { return info(e).stop_divisor + 2; }
+
 void BatchOptions::validate() const {
   if (threads < 1 || threads > 256)
     throw InputError("the number of threads must be between 1 and 256",

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 
 #include "chunked_sum.hpp"
 #include "gyronoise/core/error.hpp"
@@ -59,7 +61,68 @@ double mean_of(std::span<const double> y) {
   return (sum + comp) / static_cast<double>(n);
 }
 
+// The largest |d[i]| of the k-th differences (k = 1 or 2) of v.
+double largest_difference(std::span<const double> v, int k) {
+  double largest = 0.0;
+  for (std::size_t i = static_cast<std::size_t>(k); i < v.size(); ++i) {
+    const double d = k == 1 ? v[i] - v[i - 1] : (v[i] - v[i - 1]) - (v[i - 1] - v[i - 2]);
+    largest = std::max(largest, std::fabs(d));
+  }
+  return largest;
+}
+
+double largest_magnitude(std::span<const double> v) {
+  double largest = 0.0;
+  for (double x : v) largest = std::max(largest, std::fabs(x));
+  return largest;
+}
+
+std::string brief(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+constexpr double kRelativeVariation = 1e-13;
+constexpr double kSmallestVariation = 1e-150;
+
 }  // namespace
+
+void check_record_varies(const TimeSeries& record, const std::string& source) {
+  const bool rate = record.kind == SampleKind::rate;
+  const double variation = largest_difference(record.values, rate ? 1 : 2);
+  const double magnitude = largest_magnitude(record.values);
+  if (variation > kRelativeVariation * magnitude && variation > kSmallestVariation) return;
+  const std::string what = rate ? "rate" : "angle";
+  const std::string difference = rate ? "first difference" : "second difference";
+  const bool all_equal = largest_difference(record.values, 1) == 0.0;
+  const std::string first = brief(record.values.empty() ? 0.0 : record.values.front());
+  throw InputError(
+      variation > 0.0 ? "the " + what + " varies by at most " + brief(variation) + " (largest " + difference +
+                            ") against samples up to " + brief(magnitude) +
+                            ": below 1e-13 of their magnitude or 1e-150, the variation is lost in rounding "
+                            "(denormal or constant data; rescale the values, e.g. with --units)"
+      : all_equal ? "a constant " + what + " signal (every sample " + first + "): there is no noise to analyse"
+                  : "an angle growing at a constant rate (every second difference is 0): there is no noise "
+                    "to analyse",
+      {.source = source, .key = record.name});
+}
+
+std::vector<double> record_phase(const TimeSeries& record, const std::string& source) {
+  check_record_varies(record, source);
+  return record.kind == SampleKind::rate ? phase_from_rate(record.values, record.sample_interval_s)
+                                         : phase_from_angle(record.values);
+}
+
+void check_record_length(Estimator e, const TimeSeries& record, const std::string& source) {
+  const bool rate = record.kind == SampleKind::rate;
+  const long needed = minimum_phase_points(e) - (rate ? 1 : 0);
+  const auto has = static_cast<long>(record.values.size());
+  if (has >= needed) return;
+  throw InputError("too few samples: " + std::string(name(e)) + " needs at least " + std::to_string(needed) +
+                       (rate ? " rate" : " angle") + " samples (this record has " + std::to_string(has) + ")",
+                   {.source = source});
+}
 
 std::vector<double> phase_from_rate(std::span<const double> rate, double tau0) {
   GYRONOISE_EXPECTS(tau0 > 0.0);

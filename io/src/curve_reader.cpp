@@ -15,6 +15,7 @@
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/units.hpp"
+#include "input_text.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -116,7 +117,7 @@ Header parse_header(const std::pair<long, std::string>& line, const std::string&
     const auto [name, unit] = name_and_unit(field);
     const Role r = role_of(name);
     if (r != Role::other && std::find(h.roles.begin(), h.roles.end(), r) != h.roles.end())
-      throw InputError("the column appears twice in the header", {source, line.first, field, ""});
+      throw InputError("the column appears twice in the header", {source, line.first, detail::shown(field), ""});
     if (r == Role::deviation) h.deviation_unit = unit;
     h.roles.push_back(r);
   }
@@ -127,9 +128,11 @@ double parse_number(const std::string& text, const std::string& source, long lin
   double v = 0.0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec == std::errc::result_out_of_range && ptr == end)
+    throw InputError("not a finite number (out of range)", {source, line, key, detail::shown(text)});
   if (ec != std::errc{} || ptr != end || text.empty())
-    throw InputError("not a number", {source, line, key, text});
-  if (!std::isfinite(v)) throw InputError("not a finite number", {source, line, key, text});
+    throw InputError("not a number", {source, line, key, detail::shown(text)});
+  if (!std::isfinite(v)) throw InputError("not a finite number", {source, line, key, detail::shown(text)});
   return v;
 }
 
@@ -138,7 +141,7 @@ long parse_integer(const std::string& text, const std::string& source, long line
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, v);
   if (ec != std::errc{} || ptr != end || text.empty())
-    throw InputError("not an integer", {source, line, key, text});
+    throw InputError("not an integer", {source, line, key, detail::shown(text)});
   return v;
 }
 
@@ -328,16 +331,27 @@ bool looks_like_curve(std::string_view text) {
     tau |= r == Role::tau;
     deviation |= r == Role::deviation;
   }
-  return tau && deviation;
+  // Either column makes it a curve: one without the other is then named as missing.
+  return tau || deviation;
 }
 
 CurveFile parse_curve_text(std::string_view text, const std::string& source, const CurveReadOptions& options) {
   options.validate();
+  detail::check_text_bytes(text, source);
+  std::string converted;
+  if (detail::has_cr_only_line_ends(text)) {
+    converted = detail::with_lf_line_ends(text);
+    text = converted;
+  }
   const auto lines = content_lines(text);
   if (lines.empty()) throw InputError("the curve file is empty", {source, 0, "", ""});
   const Header header = parse_header(lines.front(), source);
-  if (header.column(Role::tau) < 0 || header.column(Role::deviation) < 0)
-    throw InputError("the header must name a tau_s and a deviation column", {source, header.line, "", lines.front().second});
+  for (const auto& [role, name] : {std::pair{Role::tau, "tau_s"}, std::pair{Role::deviation, "deviation"}})
+    if (header.column(role) < 0)
+      throw InputError(std::string("missing column '") + name +
+                           "': a curve file's header names a tau_s (or tau) and a deviation (or adev, "
+                           "oadev, dev, sigma) column",
+                       {source, header.line, "", detail::shown(lines.front().second)});
   CurveFile out;
   out.source = source;
   out.has_n = header.column(Role::n) >= 0;
@@ -367,16 +381,9 @@ CurveFile parse_curve_text(std::string_view text, const std::string& source, con
 }
 
 CurveFile read_curve_file(const std::filesystem::path& path, const CurveReadOptions& options) {
-  std::string text;
-  const std::string source = path.string();
-  if (source == "-") {
-    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
-  } else {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError("cannot open the curve file", {source, 0, "", ""});
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  return parse_curve_text(text, source, options);
+  // Bounded like a record: a device or endless pipe stops at the memory available.
+  const detail::InputBuffer buffer(path.string(), detail::StreamContent::text);
+  return parse_curve_text(buffer.view(), path.string(), options);
 }
 
 }  // namespace gyronoise::io

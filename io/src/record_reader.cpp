@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "gyronoise/core/error.hpp"
+#include "input_text.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -49,18 +50,7 @@ std::string format_double(double v) {
   return std::string(buf.data(), res.ptr);
 }
 
-// A value quoted from the input, made safe to print: at most 60 characters, and
-// control or non-ASCII bytes (e.g. binary data read as text) shown as '?'.
-std::string shown(std::string_view value) {
-  constexpr std::size_t kMax = 60;
-  std::string out;
-  for (char c : value.substr(0, kMax)) {
-    const auto u = static_cast<unsigned char>(c);
-    out += (u >= 0x20 && u < 0x7f) || c == '\t' ? c : '?';
-  }
-  if (value.size() > kMax) out += "...";
-  return out;
-}
+using detail::shown;
 
 // A time or step for a message: six significant digits, as a human reads them.
 std::string brief(double v) {
@@ -68,8 +58,6 @@ std::string brief(double v) {
   const int n = std::snprintf(buf.data(), buf.size(), "%.6g", v);
   return std::string(buf.data(), static_cast<std::size_t>(n));
 }
-
-std::string system_error_text() { return std::strerror(errno); }
 
 enum class NumberStatus { ok, not_a_number, not_finite };
 
@@ -86,116 +74,13 @@ NumberStatus parse_number(std::string_view cell, double& out) {
   return NumberStatus::ok;
 }
 
-// ---------------------------------------------------------------- whole-file buffers
-
-// Closes the descriptor it owns (standard input is borrowed, never closed).
-class FileDescriptor {
- public:
-  FileDescriptor(int fd, bool owned) : fd_(fd), owned_(owned) {}
-  FileDescriptor(FileDescriptor&& other) noexcept : fd_(other.fd_), owned_(other.owned_) {
-    other.owned_ = false;
-  }
-  FileDescriptor(const FileDescriptor&) = delete;
-  FileDescriptor& operator=(const FileDescriptor&) = delete;
-  FileDescriptor& operator=(FileDescriptor&&) = delete;
-  ~FileDescriptor() {
-    if (owned_) ::close(fd_);
-  }
-  int get() const { return fd_; }
-
- private:
-  int fd_;
-  bool owned_;
-};
-
-// Opens `path` ("-" = standard input) and returns its descriptor and its size when it
-// is a regular file (-1 for a pipe or terminal).
-FileDescriptor open_input(const std::string& path, long long& regular_size) {
-  regular_size = -1;
-  const bool is_stdin = path == "-";
-  const int fd = is_stdin ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError("cannot open: " + system_error_text(), {.source = path});
-  FileDescriptor file(fd, !is_stdin);
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) throw InputError("cannot stat: " + system_error_text(), {.source = path});
-  if (S_ISDIR(st.st_mode)) throw InputError("is a directory, not a record file", {.source = path});
-  if (S_ISREG(st.st_mode)) regular_size = static_cast<long long>(st.st_size);
-  return file;
-}
-
-// Reads exactly `size` bytes into `dest` (a regular file: normally one read()).
-void read_exactly(int fd, char* dest, std::size_t size, const std::string& path) {
-  std::size_t done = 0;
-  while (done < size) {
-    const ssize_t got = ::read(fd, dest + done, size - done);
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) throw InputError("read failed: " + system_error_text(), {.source = path});
-    if (got == 0) throw InputError("file shrank while being read", {.source = path});
-    done += static_cast<std::size_t>(got);
-  }
-}
-
-// Reads a stream of unknown length (standard input, a pipe) to its end.
-std::string read_stream(int fd, const std::string& path) {
-  std::string out;
-  std::size_t used = 0;
-  out.resize(1 << 16);
-  for (;;) {
-    if (used == out.size()) out.resize(out.size() * 2);
-    const ssize_t got = ::read(fd, out.data() + used, out.size() - used);
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) throw InputError("read failed: " + system_error_text(), {.source = path});
-    if (got == 0) break;
-    used += static_cast<std::size_t>(got);
-  }
-  out.resize(used);
-  return out;
-}
-
-// The whole input as one read-only buffer: a private read-only mapping of a regular
-// file (no copy), or the bytes of a stream read into memory.
-class InputBuffer {
- public:
-  explicit InputBuffer(const std::string& path) {
-    long long size = -1;
-    FileDescriptor file = open_input(path, size);
-    if (size < 0) {
-      owned_ = read_stream(file.get(), path);
-      view_ = owned_;
-      return;
-    }
-    if (size == 0) return;
-    // MAP_POPULATE maps the whole (cached) file in one call rather than by page faults.
-    void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ,
-                       MAP_PRIVATE | MAP_POPULATE, file.get(), 0);
-    if (map == MAP_FAILED) {  // e.g. a file system without mmap: fall back to read()
-      owned_.resize(static_cast<std::size_t>(size));
-      read_exactly(file.get(), owned_.data(), owned_.size(), path);
-      view_ = owned_;
-      return;
-    }
-    ::madvise(map, static_cast<std::size_t>(size), MADV_SEQUENTIAL);
-    map_ = map;
-    view_ = std::string_view(static_cast<const char*>(map), static_cast<std::size_t>(size));
-  }
-  InputBuffer(const InputBuffer&) = delete;
-  InputBuffer& operator=(const InputBuffer&) = delete;
-  ~InputBuffer() {
-    if (map_) ::munmap(map_, view_.size());
-  }
-  std::string_view view() const { return view_; }
-
- private:
-  void* map_ = nullptr;
-  std::string owned_;
-  std::string_view view_;
-};
-
 // A sample vector with room for `capacity` values and no element yet. For large
 // records its pages are marked for transparent huge pages before first use: on
 // virtual machines a 4 KiB page fault can cost ~15 us, so faulting in an 80 MB
 // vector page by page took 0.35 s where 2 MiB pages take 0.02 s (measured here).
-std::vector<double> sample_vector(std::size_t capacity) {
+std::vector<double> sample_vector(std::size_t capacity, const std::string& source) {
+  detail::check_memory_for(capacity * sizeof(double),
+                           "the " + std::to_string(capacity) + " samples", source);
   std::vector<double> v;
   v.reserve(capacity);
   constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
@@ -282,20 +167,31 @@ class LineCursor {
   long number_ = 0;
 };
 
+// The separator of a delimited record: a character, or kBlanks for runs of blanks.
+constexpr char kBlanks = '\0';
+
+std::string separator_name(char sep) {
+  return sep == kBlanks ? "blanks" : sep == '\t' ? "tabs" : std::string("'") + sep + "'";
+}
+
+// Padding around a cell: blanks, except the separator itself (a tab-separated file).
+bool is_pad(char c, char sep) { return c == ' ' || (c == '\t' && sep != '\t'); }
+
 // Calls f(index, cell) for every cell of a line; returns the number of cells.
-// csv: cells between commas, blanks around them trimmed; text: runs of non-blanks.
+// A separator character: the cells between them, blanks around them trimmed;
+// kBlanks: runs of non-blanks.
 template <class F>
-std::size_t for_each_cell(std::string_view line, bool csv, F&& f) {
+std::size_t for_each_cell(std::string_view line, char sep, F&& f) {
   std::size_t index = 0;
   const char* p = line.data();
   const char* end = p + line.size();
-  if (csv) {
+  if (sep != kBlanks) {
     for (;;) {
-      const char* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
-      const char* stop = comma ? comma : end;
+      const char* at = static_cast<const char*>(std::memchr(p, sep, static_cast<std::size_t>(end - p)));
+      const char* stop = at ? at : end;
       f(index++, trim(std::string_view(p, static_cast<std::size_t>(stop - p))));
-      if (!comma) return index;
-      p = comma + 1;
+      if (!at) return index;
+      p = at + 1;
     }
   }
   while (p < end) {
@@ -308,9 +204,9 @@ std::size_t for_each_cell(std::string_view line, bool csv, F&& f) {
   return index;
 }
 
-std::vector<std::string> split_cells(std::string_view line, bool csv) {
+std::vector<std::string> split_cells(std::string_view line, char sep) {
   std::vector<std::string> cells;
-  for_each_cell(line, csv, [&](std::size_t, std::string_view cell) {
+  for_each_cell(line, sep, [&](std::size_t, std::string_view cell) {
     if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"')
       cell = cell.substr(1, cell.size() - 2);
     cells.emplace_back(cell);
@@ -318,28 +214,77 @@ std::vector<std::string> split_cells(std::string_view line, bool csv) {
   return cells;
 }
 
+bool is_numeric(std::string_view cell) {
+  double v = 0.0;
+  return parse_number(cell, v) != NumberStatus::not_a_number;
+}
+
 bool all_numeric(const std::vector<std::string>& cells) {
-  return std::all_of(cells.begin(), cells.end(), [](const std::string& c) {
-    double v = 0.0;
-    return parse_number(c, v) != NumberStatus::not_a_number;
+  return std::all_of(cells.begin(), cells.end(), [](const std::string& c) { return is_numeric(c); });
+}
+
+// ---------------------------------------------------------------- decimal commas
+
+std::size_t skip_digits(std::string_view s, std::size_t i) {
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+  return i;
+}
+
+// "0,0013", "-12,5", "1,5e-3": a number written with a decimal comma.
+bool is_decimal_comma_number(std::string_view cell) {
+  std::size_t i = !cell.empty() && (cell[0] == '-' || cell[0] == '+') ? 1 : 0;
+  const std::size_t int_end = skip_digits(cell, i);
+  if (int_end == i || int_end >= cell.size() || cell[int_end] != ',') return false;
+  const std::size_t frac_end = skip_digits(cell, int_end + 1);
+  if (frac_end == int_end + 1) return false;
+  if (frac_end == cell.size()) return true;
+  if (cell[frac_end] != 'e' && cell[frac_end] != 'E') return false;
+  std::size_t e = frac_end + 1;
+  if (e < cell.size() && (cell[e] == '-' || cell[e] == '+')) ++e;
+  return skip_digits(cell, e) == cell.size() && skip_digits(cell, e) > e;
+}
+
+// A comma-separated row that is really decimal-comma numbers: every blank-separated
+// word is one ("0,0013568", "0,1 0,2"), and either there are several words or a
+// fraction keeps its leading zero ("0,0013568": no writer of integer columns puts a
+// leading zero before digits). "1,5" stays two integer columns.
+bool looks_like_decimal_comma_row(std::string_view text) {
+  std::size_t words = 0;
+  bool leading_zero = false, all = true;
+  for_each_cell(text, kBlanks, [&](std::size_t, std::string_view w) {
+    ++words;
+    all = all && is_decimal_comma_number(w);
+    const std::size_t comma = w.find(',');
+    leading_zero = leading_zero || (comma != std::string_view::npos && w.size() > comma + 2 &&
+                                    w[comma + 1] == '0' && w[comma + 2] >= '0' && w[comma + 2] <= '9');
   });
+  return all && words > 0 && (words > 1 || leading_zero);
+}
+
+[[noreturn]] void throw_decimal_comma(std::string_view cell, long line, const std::string& source) {
+  throw InputError("the values are written with a decimal comma; read them with --decimal-comma "
+                   "(the cells are then separated by ';', tabs or blanks)",
+                   {.source = source, .line = line, .value = shown(cell)});
 }
 
 // ---------------------------------------------------------------- columns
 
 struct Layout {
-  bool csv = true;
+  char sep = ',';
   bool has_header = false;
   std::vector<std::string> names;  // header names (empty without a header)
   std::size_t count = 0;           // cells per row
   long header_line = 0;
 
+  // A column as messages and reports show it (names made printable, cut to 80 chars).
   std::string label(std::size_t index) const {
-    return has_header ? names[index] : "column " + std::to_string(index + 1);
+    return has_header ? shown(names[index]) : "column " + std::to_string(index + 1);
   }
   std::string list() const {
+    constexpr std::size_t kListed = 20;
     std::string out;
-    for (std::size_t i = 0; i < count; ++i) out += (i ? ", " : "") + label(i);
+    for (std::size_t i = 0; i < count && i < kListed; ++i) out += (i ? ", " : "") + label(i);
+    if (count > kListed) out += ", ... (" + std::to_string(count) + " columns)";
     return out;
   }
 };
@@ -350,13 +295,21 @@ bool all_digits(std::string_view s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
+std::string column_list(const Layout& layout, const std::vector<std::size_t>& columns) {
+  std::string out;
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    out += (i ? " and " : "") + std::string("'") + layout.label(columns[i]) + "' (column " +
+           std::to_string(columns[i] + 1) + ")";
+  return out;
+}
+
 // A column given by name or 1-based index; `option` names the setting in messages.
 std::size_t resolve_column(const Layout& layout, const std::string& spec, const char* option,
                            const std::string& source) {
   if (all_digits(spec)) {
     unsigned long index = 0;
-    std::from_chars(spec.data(), spec.data() + spec.size(), index);
-    if (index < 1 || index > layout.count)
+    const auto [ptr, ec] = std::from_chars(spec.data(), spec.data() + spec.size(), index);
+    if (ec != std::errc{} || index < 1 || index > layout.count)
       throw InputError("column index out of range: the file has " + std::to_string(layout.count) +
                            " column(s), numbered from 1 (" + layout.list() + ")",
                        {.source = source, .key = option, .value = shown(spec)});
@@ -366,37 +319,48 @@ std::size_t resolve_column(const Layout& layout, const std::string& spec, const 
     throw InputError("unknown column: the file has no header line, so choose the column by its "
                      "1-based index (1.." + std::to_string(layout.count) + ")",
                      {.source = source, .key = option, .value = shown(spec)});
-  const auto it = std::find(layout.names.begin(), layout.names.end(), spec);
-  if (it == layout.names.end())
+  std::vector<std::size_t> matches;
+  for (std::size_t i = 0; i < layout.count; ++i)
+    if (layout.names[i] == spec) matches.push_back(i);
+  if (matches.empty())
     throw InputError("unknown column; the columns are: " + layout.list(),
                      {.source = source, .key = option, .value = shown(spec)});
-  return static_cast<std::size_t>(it - layout.names.begin());
+  if (matches.size() > 1)
+    throw InputError("ambiguous: the header names " + std::to_string(matches.size()) +
+                         " columns so (" + column_list(layout, matches) +
+                         "); choose one by its 1-based index",
+                     {.source = source, .key = option, .value = shown(spec)});
+  return matches.front();
 }
 
-// Time units other than seconds that a time column name might carry.
-bool names_non_second_time_unit(std::string_view name) {
-  const std::string lower = lowercase(name);
-  for (std::string_view suffix : {"_ms", "_us", "_ns", "_min", "_h", "[ms]", "[us]", "[ns]", "(ms)",
-                                  "(us)", "(ns)"})
-    if (ends_with_ci(lower, suffix)) return true;
-  return false;
-}
-
-// The time column: named by the option, or detected by its name. With "none" the
-// detected column is still returned (so it is not taken as the data column by
-// default) but its timestamps are not used.
-std::size_t resolve_time_column(const Layout& layout, const RecordReadOptions& options,
-                                const std::string& source) {
-  if (!options.time_column.empty() && options.time_column != "none")
-    return resolve_column(layout, options.time_column, "--time-column", source);
-  if (!layout.has_header) return kNoColumn;
+// The columns whose names make them time columns (see time_column_scale).
+std::vector<std::size_t> time_like_columns(const Layout& layout) {
+  std::vector<std::size_t> out;
+  if (!layout.has_header) return out;
   for (std::size_t i = 0; i < layout.count; ++i)
-    if (is_time_column_name(layout.names[i])) return i;
-  return kNoColumn;
+    if (time_column_scale(layout.names[i])) out.push_back(i);
+  return out;
 }
 
+// The time column: named by the option, or the one column whose name is a time
+// column's (several: ambiguous, refused). With "none" no column's timestamps are used.
+std::size_t resolve_time_column(const Layout& layout, const RecordReadOptions& options,
+                                const std::vector<std::size_t>& time_like, const std::string& source) {
+  if (options.time_column == "none") return kNoColumn;
+  if (!options.time_column.empty())
+    return resolve_column(layout, options.time_column, "--time-column", source);
+  if (time_like.size() > 1)
+    throw InputError("ambiguous time column: " + column_list(layout, time_like) +
+                         " are both named as time; choose one with --time-column (or none)",
+                     {.source = source, .line = layout.header_line});
+  return time_like.empty() ? kNoColumn : time_like.front();
+}
+
+// The data column: named by the option, else the first column that is neither the
+// time column nor named as one.
 std::size_t resolve_data_column(const Layout& layout, const RecordReadOptions& options,
-                                std::size_t time, const std::string& source) {
+                                std::size_t time, const std::vector<std::size_t>& time_like,
+                                const std::string& source) {
   std::size_t data = kNoColumn;
   if (!options.data_column.empty()) {
     data = resolve_column(layout, options.data_column, "--column", source);
@@ -406,11 +370,14 @@ std::size_t resolve_data_column(const Layout& layout, const RecordReadOptions& o
                          "index (--column), and the time column, if any (--time-column)",
                      {.source = source, .line = layout.header_line});
   } else {
+    const auto is_time = [&](std::size_t i) {
+      return i == time || std::find(time_like.begin(), time_like.end(), i) != time_like.end();
+    };
     for (std::size_t i = 0; i < layout.count && data == kNoColumn; ++i)
-      if (i != time) data = i;
+      if (!is_time(i)) data = i;
     if (data == kNoColumn)
       throw InputError("the only column is the time column; there is no data column",
-                       {.source = source, .key = layout.label(time)});
+                       {.source = source, .key = layout.label(time == kNoColumn ? time_like.front() : time)});
   }
   if (data == time)
     throw InputError("the data column and the time column are the same column",
@@ -497,6 +464,11 @@ units::Unit resolve_unit(const RecordReadOptions& options, const std::string& co
 }
 
 // ---------------------------------------------------------------- timestamps
+
+// The sample intervals (1 / --rate, or a time column's step) the analysis represents:
+// tau0 and the phase tau0 * rate stay far from underflow, and N * tau0 from overflow.
+constexpr double kMinSampleInterval = 1e-12;  // 1 THz
+constexpr double kMaxSampleInterval = 1e9;    // about 32 years
 
 // Checks a time column as it is read, without storing it: every step must be > 0 and
 // uniform. The expected step is the median of the first kWarmupSteps steps (those
@@ -643,8 +615,23 @@ void check_sample_count(std::size_t n, SampleKind kind, const std::string& sourc
   if (n < needed)
     throw InputError("too few samples: " + std::to_string(n) + " (a " +
                          (kind == SampleKind::rate ? "rate" : "angle") + " record needs at least " +
-                         std::to_string(needed) + ")",
+                         std::to_string(needed) + " samples; each estimator needs more, see its message)",
                      {.source = source});
+}
+
+// A sample interval from a time column must lie in the range --rate has (see
+// RecordReadOptions::validate), and the record's duration must be finite.
+void check_record_times(double tau0, std::size_t n, const std::string& time_column,
+                        const std::string& source) {
+  const bool from_column = !time_column.empty();
+  if (from_column && !(tau0 >= kMinSampleInterval && tau0 <= kMaxSampleInterval))
+    throw InputError("the time column's step " + brief(tau0) + " s is outside [" + brief(kMinSampleInterval) +
+                         ", " + brief(kMaxSampleInterval) + "] s, the sample intervals the analysis can represent",
+                     {.source = source, .key = time_column});
+  if (!std::isfinite(tau0 * static_cast<double>(n)))
+    throw InputError("the record's duration, " + std::to_string(n) + " samples of " + brief(tau0) +
+                         " s, is not a finite number of seconds",
+                     {.source = source, .key = from_column ? time_column : "--rate"});
 }
 
 Record assemble(std::vector<double> values, double tau0, const units::Unit& unit,
@@ -663,19 +650,28 @@ Record assemble(std::vector<double> values, double tau0, const units::Unit& unit
 
 [[noreturn]] void throw_bad_cell(NumberStatus status, std::string_view cell, const Layout& layout,
                                  std::size_t column, long line, const std::string& source) {
-  const std::string rule =
+  if (status == NumberStatus::not_a_number && is_decimal_comma_number(cell))
+    throw_decimal_comma(cell, line, source);
+  std::string rule =
       status == NumberStatus::not_finite
-          ? "not a finite number (NaN and infinite values are not allowed)"
+          ? "not a finite number (NaN, infinite and out-of-range values such as 1e999 are not allowed)"
           : (cell.empty() ? "empty cell where a number is expected" : "not a number");
+  for (const char other : {';', ',', '\t'})
+    if (other != layout.sep && cell.find(other) != std::string_view::npos) {
+      rule += "; the values seem separated by " + separator_name(other) + ", and this file is read as separated by " +
+              separator_name(layout.sep) + " (a .csv or a first line holding ';' or ',' is read as such; see --format)";
+      break;
+    }
   throw InputError(rule, {.source = source, .line = line, .key = layout.label(column),
                           .value = shown(cell)});
 }
 
 struct RowSpec {
-  bool csv = true;
+  char sep = ',';
   std::size_t count = 0;  // cells per row
   std::size_t data = kNoColumn;
   std::size_t time = kNoColumn;
+  double time_scale = 1.0;  // seconds per unit of the time column
 };
 
 // One ordinary data row parsed in a single pass straight from the buffer: blanks, the
@@ -687,10 +683,10 @@ struct RowSpec {
 bool fast_row(LineCursor& cursor, const RowSpec& spec, double& value, double& time) {
   const char* q = cursor.position();
   const char* const end = cursor.end();
-  while (q < end && is_blank(*q)) ++q;
+  while (q < end && is_pad(*q, spec.sep)) ++q;
   if (q == end || *q == '#') return false;
   for (std::size_t i = 0; i < spec.count; ++i) {
-    while (q < end && is_blank(*q)) ++q;
+    while (q < end && is_pad(*q, spec.sep)) ++q;
     if (i == spec.data || i == spec.time) {
       double x = 0.0;
       const auto [ptr, ec] = std::from_chars(q, end, x);
@@ -698,20 +694,20 @@ bool fast_row(LineCursor& cursor, const RowSpec& spec, double& value, double& ti
       q = ptr;
       (i == spec.data ? value : time) = x;
     } else {
-      while (q < end && *q != '\n' && *q != '\r' && (spec.csv ? *q != ',' : !is_blank(*q))) ++q;
+      while (q < end && *q != '\n' && *q != '\r' && (spec.sep != kBlanks ? *q != spec.sep : !is_blank(*q))) ++q;
     }
     const bool last = i + 1 == spec.count;
-    if (spec.csv) {
-      while (q < end && is_blank(*q)) ++q;
+    if (spec.sep != kBlanks) {
+      while (q < end && is_pad(*q, spec.sep)) ++q;
       if (!last) {
-        if (q == end || *q != ',') return false;
+        if (q == end || *q != spec.sep) return false;
         ++q;
       }
     } else if (!last && (q == end || !is_blank(*q))) {
       return false;
     }
   }
-  while (q < end && is_blank(*q)) ++q;
+  while (q < end && is_pad(*q, spec.sep)) ++q;
   if (q < end && *q == '\r') ++q;
   if (q < end) {
     if (*q != '\n') return false;
@@ -721,18 +717,28 @@ bool fast_row(LineCursor& cursor, const RowSpec& spec, double& value, double& ti
   return true;
 }
 
+bool has_digit_comma_digit(std::string_view text) {
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  for (std::size_t i = 1; i + 1 < text.size(); ++i)
+    if (text[i] == ',' && digit(text[i - 1]) && digit(text[i + 1])) return true;
+  return false;
+}
+
 // The general path: one content line, split into cells, every rule checked.
 void general_row(const Line& line, const Layout& layout, const RowSpec& spec,
                  const std::string& source, double& value, double& time) {
   std::string_view data_cell, time_cell;
-  const std::size_t cells = for_each_cell(line.text, spec.csv, [&](std::size_t i, std::string_view c) {
+  const std::size_t cells = for_each_cell(line.text, spec.sep, [&](std::size_t i, std::string_view c) {
     if (i == spec.data) data_cell = c;
     if (i == spec.time) time_cell = c;
   });
   if (cells != layout.count)
     throw InputError("row has " + std::to_string(cells) + " cell(s), expected " +
                          std::to_string(layout.count) + " as on line " +
-                         std::to_string(layout.header_line),
+                         std::to_string(layout.header_line) +
+                         (layout.sep == ',' && cells > layout.count && has_digit_comma_digit(line.text)
+                              ? " (if ',' is the decimal separator here, read with --decimal-comma)"
+                              : ""),
                      {.source = source, .line = line.number, .value = shown(line.text)});
   if (const auto s = parse_number(data_cell, value); s != NumberStatus::ok)
     throw_bad_cell(s, data_cell, layout, spec.data, line.number, source);
@@ -769,7 +775,7 @@ void read_rows(LineCursor& cursor, const Layout& layout, const RowSpec& spec,
       return;
     }
     if (sink.first_line == 0) sink.first_line = number;
-    if (sink.clock) sink.clock->add(t, number);
+    if (sink.clock) sink.clock->add(t * spec.time_scale, number);
     sink.values->push_back(v);
   }
 }
@@ -798,7 +804,7 @@ void read_rest(LineCursor& cursor, const Layout& layout, const RowSpec& spec,
 
   LineCursor first_half(begin, cut, cursor.line_number());
   LineCursor second_half(cut, end, lines_before_cut);
-  std::vector<double> second_values = sample_vector(second_half.remaining_lines() + 1);
+  std::vector<double> second_values = sample_vector(second_half.remaining_lines() + 1, source);
   std::optional<TimeChecker> second_clock;
   if (sink.clock) second_clock.emplace(sink.clock->continuation());
   RowSink second{&second_values, second_clock ? &*second_clock : nullptr, 0};
@@ -827,49 +833,106 @@ void read_rest(LineCursor& cursor, const Layout& layout, const RowSpec& spec,
   sink.values->insert(sink.values->end(), second_values.begin(), second_values.end());
 }
 
-Layout read_layout(LineCursor& cursor, Line& first, bool csv, const std::string& source,
-                   bool& first_is_data) {
+Layout read_layout(LineCursor& cursor, Line& first, char sep, const RecordReadOptions& options,
+                   const std::string& source, bool& first_is_data) {
   if (!cursor.next(first))
     throw InputError("no samples: the file holds only blank lines or '#' comments",
                      {.source = source});
   Layout layout;
-  layout.csv = csv;
+  layout.sep = sep;
   layout.header_line = first.number;
-  std::vector<std::string> cells = split_cells(first.text, csv);
+  std::vector<std::string> cells = split_cells(first.text, sep);
   layout.count = cells.size();
   layout.has_header = !all_numeric(cells);
+  if (!options.decimal_comma && sep == ',' && looks_like_decimal_comma_row(first.text))
+    throw_decimal_comma(first.text, first.number, source);
+  // "0;0,0013": numbers with decimal commas, not a header.
+  if (layout.has_header && !options.decimal_comma) {
+    const bool numbers = std::all_of(cells.begin(), cells.end(), [](const std::string& c) {
+      return is_numeric(c) || is_decimal_comma_number(c);
+    });
+    if (numbers) throw_decimal_comma(first.text, first.number, source);
+  }
   first_is_data = !layout.has_header;
   if (layout.has_header) layout.names = std::move(cells);
   return layout;
 }
 
-Record parse_delimited(std::string_view content, bool csv, const std::string& source,
+// Refuses a comma-separated file whose first data row is decimal-comma numbers read
+// as integer columns ("0,0013568" would be the columns 0 and 13568).
+void check_not_decimal_comma(const LineCursor& rows, const Layout& layout, const std::string& source) {
+  if (layout.sep != ',') return;
+  LineCursor peek = rows;
+  Line row;
+  if (peek.next(row) && looks_like_decimal_comma_row(row.text))
+    throw_decimal_comma(row.text, row.number, source);
+}
+
+// The first content line, to choose the separator by.
+std::string_view first_content_line(std::string_view content) {
+  LineCursor cursor(content);
+  Line first;
+  return cursor.next(first) ? first.text : std::string_view{};
+}
+
+// The separator: ';' when the first content line holds one (then ',' may be a decimal
+// comma), else ','; failing both, tabs (csv) or blanks (text, or an automatic format).
+char choose_separator(std::string_view content, RecordFormat format, bool decimal_comma) {
+  if (format == RecordFormat::text) return kBlanks;
+  const std::string_view first = first_content_line(content);
+  if (first.find(';') != std::string_view::npos) return ';';
+  if (!decimal_comma && first.find(',') != std::string_view::npos) return ',';
+  if (format == RecordFormat::csv) return first.find('\t') != std::string_view::npos ? '\t' : ',';
+  return kBlanks;
+}
+
+// The time column's seconds per unit (1 for a column chosen by index).
+double time_scale_of(const Layout& layout, std::size_t time) {
+  if (time == kNoColumn || !layout.has_header) return 1.0;
+  return time_column_scale(layout.names[time]).value_or(1.0);
+}
+
+Record parse_delimited(std::string_view content, RecordFormat format, const std::string& source,
                        const RecordReadOptions& options) {
   if (content.empty()) throw InputError("no samples: the file is empty", {.source = source});
+  detail::check_text_bytes(content, source);
+  std::string converted;  // old-Mac line ends or decimal commas rewritten
+  if (detail::has_cr_only_line_ends(content)) {
+    detail::check_memory_for(content.size(), "the text with its line ends converted", source);
+    converted = detail::with_lf_line_ends(content);
+    content = converted;
+  }
+  const char sep = choose_separator(content, format, options.decimal_comma);
+  if (options.decimal_comma) {
+    if (converted.empty()) {
+      detail::check_memory_for(content.size(), "the text with its decimal commas converted", source);
+      converted = std::string(content);
+    }
+    std::replace(converted.begin(), converted.end(), ',', '.');
+    content = converted;
+  }
   LineCursor cursor(content);
   const LineCursor at_start = cursor;
   Line line;
   bool first_is_data = false;
-  const Layout layout = read_layout(cursor, line, csv, source, first_is_data);
+  const Layout layout = read_layout(cursor, line, sep, options, source, first_is_data);
   if (first_is_data) cursor = at_start;  // no header: the first line is a row
-  const std::size_t named_time = resolve_time_column(layout, options, source);
-  const std::size_t data = resolve_data_column(layout, options, named_time, source);
-  const std::size_t time = options.time_column == "none" ? kNoColumn : named_time;
-  if (time != kNoColumn && names_non_second_time_unit(layout.label(time)))
-    throw InputError("the time column must be in seconds; give the sample rate with --rate and "
-                     "--time-column none",
-                     {.source = source, .key = layout.label(time)});
+  if (!options.decimal_comma) check_not_decimal_comma(cursor, layout, source);
+  const std::vector<std::size_t> time_like = time_like_columns(layout);
+  const std::size_t time = resolve_time_column(layout, options, time_like, source);
+  const std::size_t data = resolve_data_column(layout, options, time, time_like, source);
 
-  RecordInfo info{.source = source, .format = csv ? RecordFormat::csv : RecordFormat::text,
+  RecordInfo info{.source = source, .format = sep == kBlanks ? RecordFormat::text : RecordFormat::csv,
                   .data_column = layout.label(data),
                   .time_column = time == kNoColumn ? "" : layout.label(time)};
   const units::Unit unit =
-      resolve_unit(options, layout.label(data), layout.has_header, source, info.unit_origin);
+      resolve_unit(options, layout.has_header ? layout.names[data] : "", layout.has_header, source,
+                   info.unit_origin);
 
-  std::vector<double> values = sample_vector(cursor.remaining_lines() + 1);
+  std::vector<double> values = sample_vector(cursor.remaining_lines() + 1, source);
   std::optional<TimeChecker> clock;
   if (time != kNoColumn) clock.emplace(info.time_column, source, options.time_tolerance);
-  const RowSpec spec{csv, layout.count, data, time};
+  const RowSpec spec{sep, layout.count, data, time, time_scale_of(layout, time)};
   RowSink sink{&values, clock ? &*clock : nullptr, 0};
   // The first rows alone (they fix the expected time step), then the rest, split over
   // two threads when it is large.
@@ -883,12 +946,15 @@ Record parse_delimited(std::string_view content, bool csv, const std::string& so
   check_sample_count(values.size(), options.kind, source);
   const double from_time = clock ? clock->finish() : 0.0;
   const double tau0 = sample_interval(options, from_time, clock.has_value(), source);
+  check_record_times(tau0, values.size(), clock ? info.time_column : "", source);
   return assemble(std::move(values), tau0, unit, options, std::move(info));
 }
 
 // ---------------------------------------------------------------- f64
 
 void check_f64_options(const RecordReadOptions& options, const std::string& source) {
+  if (options.decimal_comma)
+    throw UsageError("--decimal-comma applies to text records; " + shown(source) + " is read as raw float64");
   if (!options.data_column.empty() && options.data_column != "1")
     throw InputError("a .f64 file has one column (1) and no names",
                      {.source = source, .key = "--column", .value = options.data_column});
@@ -930,6 +996,7 @@ Record finish_f64(std::vector<double> values, const std::string& source,
   RecordInfo info{.source = source, .format = RecordFormat::f64, .data_column = "column 1"};
   const units::Unit unit = resolve_unit(options, "", false, source, info.unit_origin);
   const double tau0 = sample_interval(options, 0.0, false, source);
+  check_record_times(tau0, values.size(), "", source);
   return assemble(std::move(values), tau0, unit, options, std::move(info));
 }
 
@@ -937,7 +1004,7 @@ Record parse_f64(std::string_view bytes, const std::string& source, const Record
   check_f64_options(options, source);
   check_f64_size(bytes.size(), source);
   const std::size_t n = bytes.size() / sizeof(double);
-  std::vector<double> values = sample_vector(n);
+  std::vector<double> values = sample_vector(n, source);
   values.resize(n);
   std::memcpy(values.data(), bytes.data(), bytes.size());
   return finish_f64(std::move(values), source, options);
@@ -947,21 +1014,15 @@ Record parse_f64(std::string_view bytes, const std::string& source, const Record
 Record read_f64_file(const std::string& path, const RecordReadOptions& options) {
   check_f64_options(options, path);
   long long size = -1;
-  FileDescriptor file = open_input(path, size);
-  if (size < 0) return parse_f64(read_stream(file.get(), path), path, options);
+  detail::FileDescriptor file = detail::open_input(path, size);
+  if (size < 0)
+    return parse_f64(detail::read_stream(file.get(), path, detail::StreamContent::binary), path, options);
   check_f64_size(static_cast<std::size_t>(size), path);
   const std::size_t n = static_cast<std::size_t>(size) / sizeof(double);
-  std::vector<double> values = sample_vector(n);
+  std::vector<double> values = sample_vector(n, path);
   values.resize(n);
-  read_exactly(file.get(), reinterpret_cast<char*>(values.data()), static_cast<std::size_t>(size), path);
+  detail::read_exactly(file.get(), reinterpret_cast<char*>(values.data()), static_cast<std::size_t>(size), path);
   return finish_f64(std::move(values), path, options);
-}
-
-// csv when the first content line has a comma, else whitespace text.
-bool sniff_csv(std::string_view content) {
-  LineCursor cursor(content);
-  Line first;
-  return cursor.next(first) && first.text.find(',') != std::string_view::npos;
 }
 
 RecordFormat effective_format(const RecordReadOptions& options, const std::string& source) {
@@ -991,15 +1052,19 @@ RecordFormat parse_record_format(std::string_view text) {
 }
 
 void RecordReadOptions::validate() const {
-  if (!(sample_rate_hz >= 0.0) || !std::isfinite(sample_rate_hz))
-    throw InputError("the sample rate must be a positive number of Hz",
-                     {.key = "--rate", .value = format_double(sample_rate_hz)});
+  // Option values alone are usage errors (exit 2), whatever the file holds.
+  const bool rate_ok = sample_rate_hz == 0.0 || (sample_rate_hz >= 1.0 / kMaxSampleInterval &&
+                                                 sample_rate_hz <= 1.0 / kMinSampleInterval);
+  if (!rate_ok)
+    throw UsageError("--rate: value '" + brief(sample_rate_hz) + "': the sample rate must be a number of Hz in [" +
+                     brief(1.0 / kMaxSampleInterval) + ", " + brief(1.0 / kMinSampleInterval) +
+                     "] (sample intervals of 1e-12 s to 1e9 s)");
   if (parser_threads < 0 || parser_threads > 2)
-    throw InputError("parser threads must be 0 (automatic), 1 or 2",
-                     {.key = "parser_threads", .value = std::to_string(parser_threads)});
+    throw UsageError("parser_threads: value '" + std::to_string(parser_threads) +
+                     "': parser threads must be 0 (automatic), 1 or 2");
   if (!(time_tolerance > 0.0 && time_tolerance < 1.0))
-    throw InputError("the relative time tolerance must be in (0, 1)",
-                     {.key = "--time-tolerance", .value = format_double(time_tolerance)});
+    throw UsageError("--time-tolerance: value '" + brief(time_tolerance) +
+                     "': the relative time tolerance must be in (0, 1)");
 }
 
 std::optional<units::Unit> unit_from_column_name(std::string_view column_name) {
@@ -1031,29 +1096,64 @@ std::optional<units::Unit> unit_from_column_name(std::string_view column_name) {
   return lookup_unit(name.substr(last + 1));
 }
 
-bool is_time_column_name(std::string_view column_name) {
-  std::string base = lowercase(trim(column_name));
-  if (const auto bracket = base.find_first_of("[("); bracket != std::string::npos)
-    base = std::string(trim(base.substr(0, bracket)));
-  return base == "t" || base == "t_s" || base.starts_with("time");
+namespace {
+
+// Seconds per unit of a time unit's name, or 0 when it names none.
+double seconds_per(std::string_view unit) {
+  const std::string u = lowercase(trim(unit));
+  if (u == "s" || u == "sec" || u == "secs" || u == "second" || u == "seconds") return 1.0;
+  if (u == "ms" || u == "msec") return 1e-3;
+  if (u == "us" || u == "usec" || u == "\xC2\xB5s" || u == "\xCE\xBCs") return 1e-6;  // µs, μs
+  if (u == "ns" || u == "nsec") return 1e-9;
+  if (u == "min") return 60.0;
+  if (u == "h") return 3600.0;
+  return 0.0;
 }
+
+bool is_time_base(std::string_view base) {
+  return base == "t" || base == "time" || base == "timestamp" || base == "stamp";
+}
+
+}  // namespace
+
+std::optional<double> time_column_scale(std::string_view column_name) {
+  std::string base = lowercase(trim(column_name));
+  // "time [ms]", "time (ms)"
+  if (const auto bracket = base.find_first_of("[("); bracket != std::string::npos) {
+    const char close = base[bracket] == '[' ? ']' : ')';
+    const std::string base_part(trim(std::string_view(base).substr(0, bracket)));
+    if (!is_time_base(base_part) && !base_part.starts_with("time")) return std::nullopt;
+    if (base.back() != close) return std::nullopt;
+    const double scale = seconds_per(std::string_view(base).substr(bracket + 1, base.size() - bracket - 2));
+    return scale > 0.0 ? std::optional<double>(scale) : std::nullopt;
+  }
+  // "t_ms", "timestamp_ns", "stamp_us", "time_s"
+  if (const auto last = base.rfind('_'); last != std::string::npos) {
+    const double scale = seconds_per(std::string_view(base).substr(last + 1));
+    if (scale > 0.0 && is_time_base(std::string_view(base).substr(0, last))) return scale;
+  }
+  if (is_time_base(base) || base.starts_with("time")) return 1.0;
+  return std::nullopt;
+}
+
+bool is_time_column_name(std::string_view column_name) { return time_column_scale(column_name).has_value(); }
 
 Record parse_record(std::string_view content, const std::string& source,
                     const RecordReadOptions& options) {
   options.validate();
   switch (effective_format(options, source)) {
     case RecordFormat::f64: return parse_f64(content, source, options);
-    case RecordFormat::csv: return parse_delimited(content, true, source, options);
-    case RecordFormat::text: return parse_delimited(content, false, source, options);
+    case RecordFormat::csv:
+    case RecordFormat::text:
     case RecordFormat::automatic: break;
   }
-  return parse_delimited(content, sniff_csv(content), source, options);
+  return parse_delimited(content, effective_format(options, source), source, options);
 }
 
 Record read_record(const std::string& path, const RecordReadOptions& options) {
   options.validate();
   if (effective_format(options, path) == RecordFormat::f64) return read_f64_file(path, options);
-  const InputBuffer buffer(path);
+  const detail::InputBuffer buffer(path, detail::StreamContent::text);
   return parse_record(buffer.view(), path, options);
 }
 

@@ -284,15 +284,28 @@ TEST(AllanEngine, PerTauAlphasMustMatchTheGrid) {
 }
 
 TEST(AllanEngine, TooFewSamples) {
+  // One minimum per estimator, in phase points and in rate or angle samples.
+  const auto has = [](const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+  };
   const std::vector<double> two{0.0, 1.0};
-  const std::string m2 =
-      input_error_key([&] { allan(Estimator::oadev, two, 1.0, {}); }, "phase data");
-  EXPECT_NE(m2.find("too few samples"), std::string::npos) << m2;
-  // Three points hold no third difference: nothing for the Hadamard estimators.
+  const std::string m2 = input_error_key([&] { allan(Estimator::oadev, two, 1.0, {}); }, "");
+  EXPECT_TRUE(has(m2, "too few samples: oadev needs at least 6 phase points (5 rate or 6 angle samples)"))
+      << m2;
+  EXPECT_TRUE(has(m2, "has 2")) << m2;
   const std::vector<double> three{0.0, 1.0, 0.5};
-  const std::string m3 =
-      input_error_key([&] { allan(Estimator::hdev, three, 1.0, {}); }, "phase data");
-  EXPECT_NE(m3.find("too few samples"), std::string::npos) << m3;
+  const std::string m3 = input_error_key([&] { allan(Estimator::hdev, three, 1.0, {}); }, "");
+  EXPECT_TRUE(has(m3, "hdev needs at least 7 phase points")) << m3;
+  // Exactly the minimum is analysed; one point less is refused.
+  for (const Estimator e : {Estimator::adev, Estimator::oadev, Estimator::mdev, Estimator::tdev,
+                            Estimator::hdev, Estimator::ohdev, Estimator::totdev}) {
+    const long n = minimum_phase_points(e);
+    std::vector<double> x;
+    for (long i = 0; i < n; ++i) x.push_back(std::sin(1.7 * static_cast<double>(i)));
+    EXPECT_FALSE(allan(e, x, 1.0, {}).points.empty()) << name(e);
+    x.pop_back();
+    EXPECT_TRUE(has(input_error_key([&] { allan(e, x, 1.0, {}); }, ""), "too few samples")) << name(e);
+  }
   // A listed tau beyond the estimator's maximum.
   AllanOptions o;
   o.taus = TauGrid::parse("1,500");

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/units.hpp"
@@ -122,4 +123,56 @@ TEST(CurveReader, TellsCurvesFromRecords) {
   EXPECT_TRUE(io::looks_like_curve("tau adev\n1 2\n"));
   EXPECT_FALSE(io::looks_like_curve("t_s,rate_x_rad_s\n0,1\n"));
   EXPECT_FALSE(io::looks_like_curve("0.1\n0.2\n"));
+}
+
+// Hostile curve files, one row each: the text and a part of the message it must give.
+TEST(CurveReader, HostileCurvesAreNamed) {
+  struct Row {
+    const char* what;
+    std::string text;
+    std::string expected;
+  };
+  const std::vector<Row> rows{
+      {"no deviation column", "estimator,unit,tau_s,m,n,ci_low\noadev,rad/s,1,1,99,0.5\n",
+       "missing column 'deviation'"},
+      {"no tau column", "estimator,unit,m,n,deviation\noadev,rad/s,1,99,0.5\n", "missing column 'tau_s'"},
+      {"UTF-16", std::string("\xFF\xFEt\0a\0u\0", 8), "UTF-16 text: convert it to UTF-8"},
+      {"gzip", std::string("\x1f\x8b\x08\0\0\0", 6), "gzip-compressed"},
+      {"binary", std::string("tau_s,deviation,edf\n1,\0\x01,2\n", 26), "binary data"},
+      {"out of range number", "tau_s,deviation,edf\n1,1e999,2\n", "not a finite number (out of range)"},
+      {"hex float", "tau_s,deviation,edf\n1,0x1p3,2\n", "value '0x1p3': not a number"},
+      {"long junk cell", "tau_s,deviation,edf\n1," + std::string(5000, 'z') + ",2\n", "zzz..."},
+  };
+  for (const Row& r : rows) {
+    try {
+      parse_curve_text(r.text, "c.csv", in_unit("rad/s"));
+      ADD_FAILURE() << r.what << ": parsed";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(r.expected), std::string::npos) << r.what << ": " << m;
+      EXPECT_NE(m.find("c.csv"), std::string::npos) << r.what << ": " << m;
+      EXPECT_LT(m.size(), 400u) << r.what;
+    }
+  }
+}
+
+TEST(CurveReader, CrOnlyLineEndsAreRead) {
+  const auto c = parse_curve_text("tau_s,deviation,edf\r1,1,10\r2,0.7,5\r", "c.csv", in_unit("rad/s"));
+  EXPECT_EQ(c.input.points.size(), 2u);
+}
+
+TEST(CurveReader, ACurveMissingAColumnIsStillACurve) {
+  // So that `gyronoise fit` names the missing column instead of reading it as a record.
+  EXPECT_TRUE(io::looks_like_curve("estimator,unit,tau_s,m,n\noadev,rad/s,1,1,99\n"));
+  EXPECT_TRUE(io::looks_like_curve("estimator,unit,deviation\noadev,rad/s,1\n"));
+}
+
+TEST(CurveReader, DirectoryAndDevZeroAreNamed) {
+  EXPECT_THROW(io::read_curve_file("/tmp"), InputError);
+  try {
+    io::read_curve_file("/dev/zero", in_unit("rad/s"));
+    ADD_FAILURE() << "/dev/zero parsed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("binary data"), std::string::npos) << e.what();
+  }
 }

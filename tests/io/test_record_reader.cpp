@@ -441,9 +441,12 @@ TEST(RecordReaderErrors, UnknownOrMismatchedUnit) {
                     HasSubstr("--input-kind")));
 }
 
-TEST(RecordReaderErrors, TimeColumnMustBeSeconds) {
-  EXPECT_THAT(input_error_of([] { read_record(data("bad_time_ms.csv"), {}); }),
-              AllOf(HasSubstr("bad_time_ms.csv"), HasSubstr("'time_ms'"), HasSubstr("seconds")));
+TEST(RecordReader, TimeColumnInMillisecondsIsConverted) {
+  // bad_time_ms.csv steps by 10 ms: its time column is read in ms and converted.
+  const Record r = read_record(data("bad_time_ms.csv"), {});
+  EXPECT_EQ(r.info.time_column, "time_ms");
+  EXPECT_EQ(r.info.data_column, "rate_x_rad_s");
+  EXPECT_NEAR(r.series.sample_interval_s, 0.01, 1e-15);
 }
 
 TEST(RecordReaderErrors, TooFewSamples) {
@@ -481,17 +484,27 @@ TEST(RecordReaderErrors, BinaryGarbageIsQuotedSafely) {
   o.sample_rate_hz = 1.0;
   const std::string garbage = "1.0\n\x01\x02\xff\xfe" + std::string(200, 'x') + "\n";
   const std::string msg = input_error_of([&] { parse_record(garbage, "bin.txt", o); });
-  EXPECT_THAT(msg, AllOf(HasSubstr("bin.txt:2"), HasSubstr("????"), HasSubstr("...")));
+  EXPECT_THAT(msg, AllOf(HasSubstr("bin.txt:2"), HasSubstr("binary data"), HasSubstr("byte 0x01 at offset 4")));
   EXPECT_LT(msg.size(), 200u);
 }
 
 TEST(RecordReaderErrors, OptionsAreValidated) {
+  // Option values wrong in themselves are usage errors (exit 2).
+  const auto usage_error_of = [](const RecordReadOptions& o) -> std::string {
+    try {
+      o.validate();
+    } catch (const UsageError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no UsageError thrown";
+    return {};
+  };
   RecordReadOptions o;
   o.sample_rate_hz = -5.0;
-  EXPECT_THAT(input_error_of([&] { o.validate(); }), HasSubstr("--rate"));
+  EXPECT_THAT(usage_error_of(o), HasSubstr("--rate"));
   o.sample_rate_hz = 0.0;
   o.time_tolerance = 0.0;
-  EXPECT_THAT(input_error_of([&] { o.validate(); }), HasSubstr("--time-tolerance"));
+  EXPECT_THAT(usage_error_of(o), HasSubstr("--time-tolerance"));
   EXPECT_THAT(input_error_of([] { parse_record_format("xls"); }), HasSubstr("'xls'"));
 }
 

@@ -80,6 +80,11 @@ long term_count(Estimator e, long n_phase_points, long m);
 /// (term_count >= 1). 0 when no factor fits (N < k + 2, e.g. adev on 3 points).
 long max_averaging_factor(Estimator e, long n_phase_points);
 
+/// The fewest phase points estimator e can analyse: k + 2 (max_averaging_factor >= 1),
+/// i.e. 7 for adev and hdev, 6 for oadev, mdev, tdev and ohdev, 4 for totdev. A record
+/// of M rate samples gives M + 1 phase points, one of M angle samples M.
+long minimum_phase_points(Estimator e);
+
 /// Options of the batch function `variances`.
 struct BatchOptions {
   /// Worker threads, >= 1 (default 1). Results are bit-identical for every value.

@@ -3,8 +3,10 @@
 //
 // Format: CSV (commas) or whitespace-separated text with a header line naming the
 // columns (case-insensitive, any order); blank lines and lines whose first non-blank
-// character is '#' are skipped; '\r\n' line ends and a UTF-8 byte-order mark are
-// accepted. The CSV that `gyronoise allan --output csv` writes is such a file.
+// character is '#' are skipped; '\r\n' and old-Mac '\r' line ends and a UTF-8
+// byte-order mark are accepted; UTF-16, compressed or binary data is refused, named
+// (see the record reader). Standard input or a device is read to at most half the
+// memory available. The CSV that `gyronoise allan --output csv` writes is such a file.
 //   tau_s      (required; alias "tau") averaging time, s, > 0, strictly increasing
 //   deviation  (required; aliases "adev", "oadev", "dev", "sigma") the Allan-family
 //              deviation of a RATE record, > 0, in the unit stated (see below)
@@ -66,8 +68,9 @@ CurveFile read_curve_file(const std::filesystem::path& path, const CurveReadOpti
 CurveFile parse_curve_text(std::string_view text, const std::string& source,
                            const CurveReadOptions& options = {});
 
-/// True when the text's first header line names both a tau and a deviation column, i.e.
-/// it is a curve file rather than a record (used by `gyronoise fit` to tell them apart).
+/// True when the text's first header line names a tau or a deviation column, i.e. it
+/// is a curve file rather than a record (used by `gyronoise fit` to tell them apart); a
+/// curve missing one of the two is then refused by parse_curve_text as "missing column".
 bool looks_like_curve(std::string_view text);
 
 }  // namespace gyronoise::io

@@ -8,17 +8,31 @@
 //          single-column phase or frequency files are this format.
 //  * f64   raw little-endian IEEE-754 float64, one sample after another, no header.
 // In csv and text, blank lines and lines whose first non-blank character is '#' are
-// skipped anywhere; '\r\n' line ends and a UTF-8 byte-order mark are accepted.
+// skipped anywhere; '\r\n' and old-Mac '\r' line ends and a UTF-8 byte-order mark are
+// accepted. Text that is not UTF-8 is refused with what it is and what to do: UTF-16
+// or UTF-32 ("convert to UTF-8"), gzip/xz/bzip2/zstd/zip ("decompress it first"),
+// other binary data (the offset of its first NUL or control byte).
 // RecordFormat::automatic picks f64 for a ".f64" name, csv for ".csv" or when the
-// first content line holds a comma, and text otherwise (standard input: by content).
+// first content line holds a ',' or ';', and text otherwise (standard input: by content).
+//
+// Separators (csv): ';' when the first content line holds one, else ','; a .csv with
+// neither but tabs is tab-separated. Decimal commas ("0,0013") are read only with
+// RecordReadOptions::decimal_comma (the cells are then separated by ';', tabs or
+// blanks); without it a file written so is refused, naming the line and the option:
+// a cell that holds a decimal-comma number, or a comma-separated first row whose
+// words all are ("0,0013568": a leading zero after the comma, or several words).
 //
 // Columns (csv, text) are chosen by name (exact, as in the header) or by 1-based
 // index, as gnuplot and cut count them.
-//  * Time column: by default a header name "t", "t_s", "time", "timestamp", or any
-//    name starting with "time" (case-insensitive) is the time column. Its values are
+//  * Time column: by default the one header name that time_column_scale() accepts:
+//    t, time, timestamp or stamp, optionally with a time unit ("t_ms", "time_us",
+//    "timestamp_ns", "time [s]", "time (ms)"; s, ms, us, ns, min, h), or any name
+//    starting with "time" (seconds); case-insensitive. Its values are converted to
 //    seconds; they must increase, and be uniform (see RecordReadOptions::time_tolerance);
-//    it is checked while reading and not kept.
-//  * Data column: by default the first column that is not the time column.
+//    it is checked while reading and not kept. Two such names (t_s,time,rate) are
+//    ambiguous: refused, naming both, unless --time-column chooses.
+//  * Data column: by default the first column that is neither the time column nor
+//    named as one. A name given twice in the header is refused when chosen by name.
 //  * A file of several columns without a header needs an explicit data column:
 //    with no names, a time column cannot be told from a data column.
 //
@@ -27,8 +41,15 @@
 // "gyro [deg/h]" -> deg/h); else rad/s for rate records and rad for angle records.
 //
 // Every rule broken throws InputError naming the source, the line (csv/text) or the
-// sample and byte offset (f64), the column and the value. The result never holds a
-// NaN or an infinity.
+// sample and byte offset (f64), the column and the value (made printable: non-printable
+// bytes as \xNN, cut to 80 characters). An option value wrong in itself (--rate outside
+// [1e-9, 1e12] Hz, --time-tolerance, --decimal-comma on f64) throws UsageError. The
+// result never holds a NaN or an infinity; its duration N * tau0 is finite.
+//
+// Sizes are checked before allocating: the sample vector (8 bytes per line or sample)
+// must fit in the memory available (MemAvailable and ulimit -v), and a stream (pipe,
+// device such as /dev/zero) is read to at most half of it; text streams holding binary
+// data stop after their first 64 KiB.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -55,9 +76,13 @@ struct RecordReadOptions {
   /// timestamps (a column detected by its name is still not the default data column),
   /// or empty to detect one by its name (see the file comment).
   std::string time_column;
-  /// Sample rate, Hz. 0: taken from the time column, which is then required. When both
-  /// are present they must agree within time_tolerance.
+  /// Sample rate, Hz, in [1e-9, 1e12] (a sample interval of 1e-12 s to 1e9 s; a time
+  /// column's step must lie there too). 0: taken from the time column, which is then
+  /// required. When both are present they must agree within time_tolerance.
   double sample_rate_hz = 0.0;
+  /// The numbers are written with a decimal comma ("0,0013"): every ',' is read as '.',
+  /// and cells are separated by ';' (when the first line holds one), tabs or blanks.
+  bool decimal_comma = false;
   /// rate: angular rate (or fractional frequency); angle: integrated angle (phase).
   SampleKind kind = SampleKind::rate;
   /// Unit of the data column (a symbol of core/units.hpp). Rate records: a rate unit
@@ -81,7 +106,7 @@ struct RecordReadOptions {
   /// See parser_threads; default 16 MiB (about 500,000 rows of the simulator's CSV).
   std::size_t parallel_min_bytes = std::size_t{16} << 20;
 
-  /// Throws InputError naming the option and the value if one is out of range.
+  /// Throws UsageError naming the option and the value if one is out of range.
   void validate() const;
 };
 
@@ -118,7 +143,11 @@ Record parse_record(std::string_view content, const std::string& source,
 /// Only symbols and aliases of core/units.hpp count.
 std::optional<units::Unit> unit_from_column_name(std::string_view column_name);
 
-/// True for the names taken as a time column by default (see the file comment).
+/// Seconds per unit of a column so named when the name is a time column's (see the
+/// file comment): "t" 1, "t_ms" 1e-3, "timestamp_ns" 1e-9, "time (ms)" 1e-3; else nullopt.
+std::optional<double> time_column_scale(std::string_view column_name);
+
+/// True for the names taken as a time column by default (time_column_scale has a value).
 bool is_time_column_name(std::string_view column_name);
 
 }  // namespace gyronoise::io
