@@ -12,9 +12,11 @@
 #include <array>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <utility>
 
 #include "gyronoise/core/error.hpp"
 
@@ -120,33 +122,59 @@ void read_exactly(int fd, char* dest, std::size_t size, const std::string& path)
   }
 }
 
-std::string read_stream(int fd, const std::string& path, StreamContent content) {
+StreamBytes::StreamBytes(StreamBytes&& other) noexcept
+    : data_(std::exchange(other.data_, nullptr)),
+      size_(std::exchange(other.size_, 0)),
+      capacity_(std::exchange(other.capacity_, 0)) {}
+
+StreamBytes& StreamBytes::operator=(StreamBytes&& other) noexcept {
+  if (this != &other) {
+    std::free(data_);
+    data_ = std::exchange(other.data_, nullptr);
+    size_ = std::exchange(other.size_, 0);
+    capacity_ = std::exchange(other.capacity_, 0);
+  }
+  return *this;
+}
+
+StreamBytes::~StreamBytes() { std::free(data_); }
+
+void StreamBytes::reserve(std::size_t capacity, const std::string& source) {
+  if (capacity <= capacity_) return;
+  void* grown = std::realloc(data_, capacity);
+  if (!grown)
+    throw InputError("reading the input needs " + std::to_string(capacity) + " bytes of memory, and " +
+                         std::to_string(available_memory_bytes()) + " bytes are available",
+                     {.source = source});
+  data_ = static_cast<char*>(grown);
+  capacity_ = capacity;
+}
+
+StreamBytes read_stream(int fd, const std::string& path, StreamContent content) {
   // Half the memory: the parsed samples need room too.
-  const std::size_t limit = available_memory_bytes() / 2;
-  std::string out;
-  std::size_t used = 0;
+  const std::size_t limit = std::max<std::size_t>(available_memory_bytes() / 2, 1);
+  StreamBytes out;
   bool sniffed = content != StreamContent::text;
-  out.resize(std::min<std::size_t>(std::size_t{1} << 16, std::max<std::size_t>(limit, 1)));
+  out.reserve(std::min<std::size_t>(std::size_t{1} << 16, limit), path);
   for (;;) {
-    if (used == out.size()) {
-      if (out.size() >= limit)
+    if (out.size() == out.capacity()) {
+      if (out.capacity() >= limit)
         throw InputError("the input holds more than " + std::to_string(limit) +
                              " bytes, half the memory available: read it from a regular file, or "
                              "a shorter stretch of it",
                          {.source = path});
-      out.resize(std::min(out.size() * 2, limit));
+      out.reserve(std::min(out.capacity() * 2, limit), path);
     }
-    const ssize_t got = ::read(fd, out.data() + used, out.size() - used);
+    const ssize_t got = ::read(fd, out.data() + out.size(), out.capacity() - out.size());
     if (got < 0 && errno == EINTR) continue;
     if (got < 0) throw InputError("read failed: " + system_error_text(), {.source = path});
-    used += static_cast<std::size_t>(got);
-    if (!sniffed && (got == 0 || used >= kSniffBytes)) {
-      check_text_bytes(std::string_view(out.data(), used), path);
+    out.set_size(out.size() + static_cast<std::size_t>(got));
+    if (!sniffed && (got == 0 || out.size() >= kSniffBytes)) {
+      check_text_bytes(out.view(), path);
       sniffed = true;
     }
     if (got == 0) break;
   }
-  out.resize(used);
   return out;
 }
 
@@ -155,7 +183,7 @@ InputBuffer::InputBuffer(const std::string& path, StreamContent content) {
   FileDescriptor file = open_input(path, size);
   if (size < 0) {
     owned_ = read_stream(file.get(), path, content);
-    view_ = owned_;
+    view_ = owned_.view();
     return;
   }
   if (size == 0) return;
@@ -164,9 +192,10 @@ InputBuffer::InputBuffer(const std::string& path, StreamContent content) {
                      file.get(), 0);
   if (map == MAP_FAILED) {  // e.g. a file system without mmap: fall back to read()
     check_memory_for(static_cast<std::size_t>(size), "the file's text", path);
-    owned_.resize(static_cast<std::size_t>(size));
-    read_exactly(file.get(), owned_.data(), owned_.size(), path);
-    view_ = owned_;
+    owned_.reserve(static_cast<std::size_t>(size), path);
+    read_exactly(file.get(), owned_.data(), static_cast<std::size_t>(size), path);
+    owned_.set_size(static_cast<std::size_t>(size));
+    view_ = owned_.view();
     return;
   }
   ::madvise(map, static_cast<std::size_t>(size), MADV_SEQUENTIAL);

@@ -37,11 +37,37 @@ void read_exactly(int fd, char* dest, std::size_t size, const std::string& path)
 /// What a stream (pipe, device) may hold.
 enum class StreamContent { text, binary };
 
+/// Bytes read into memory. Grown with realloc, which moves large blocks by remapping
+/// pages rather than copying them, and never zero-filled: reading 2 GB from a pipe
+/// costs the read alone.
+class StreamBytes {
+ public:
+  StreamBytes() = default;
+  StreamBytes(StreamBytes&& other) noexcept;
+  StreamBytes& operator=(StreamBytes&& other) noexcept;
+  StreamBytes(const StreamBytes&) = delete;
+  StreamBytes& operator=(const StreamBytes&) = delete;
+  ~StreamBytes();
+  /// Makes room for `capacity` bytes (keeping the first size()); InputError naming
+  /// `source` and the bytes when the memory is not there.
+  void reserve(std::size_t capacity, const std::string& source);
+  char* data() { return data_; }
+  std::size_t capacity() const { return capacity_; }
+  std::size_t size() const { return size_; }
+  void set_size(std::size_t size) { size_ = size; }
+  std::string_view view() const { return {data_, size_}; }
+
+ private:
+  char* data_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t capacity_ = 0;
+};
+
 /// Reads a stream of unknown length to its end, never more than half the memory
 /// available (InputError past it: /dev/zero ends there rather than eating the
 /// machine). A text stream is checked by check_text_bytes() as soon as its first
 /// 64 KiB are in, so binary data from a device stops at once.
-std::string read_stream(int fd, const std::string& path, StreamContent content);
+StreamBytes read_stream(int fd, const std::string& path, StreamContent content);
 
 /// The whole input as one read-only buffer: a private mapping of a regular file, or
 /// the bytes of a stream read into memory (read_stream).
@@ -55,7 +81,7 @@ class InputBuffer {
 
  private:
   void* map_ = nullptr;
-  std::string owned_;
+  StreamBytes owned_;
   std::string_view view_;
 };
 

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
 #include "input_text.hpp"
 
@@ -610,12 +611,26 @@ double sample_interval(const RecordReadOptions& options, double from_time, bool 
   return from_time;
 }
 
+// The estimators' minimums in samples of this kind ("adev 6, oadev 5, ...").
+std::string estimator_minimums(SampleKind kind) {
+  std::string out;
+  for (const auto e : {analysis::Estimator::adev, analysis::Estimator::oadev, analysis::Estimator::mdev,
+                       analysis::Estimator::tdev, analysis::Estimator::hdev, analysis::Estimator::ohdev,
+                       analysis::Estimator::totdev})
+    out += (out.empty() ? "" : ", ") + std::string(analysis::name(e)) + " " +
+           std::to_string(analysis::minimum_phase_points(e) - (kind == SampleKind::rate ? 1 : 0));
+  return out;
+}
+
+// The reader's own minimum (a rate record gives N + 1 phase points, an angle record
+// N; the phase needs 3); each estimator's, larger, is checked before it runs.
 void check_sample_count(std::size_t n, SampleKind kind, const std::string& source) {
-  const std::size_t needed = kind == SampleKind::rate ? 2 : 3;
+  const bool rate = kind == SampleKind::rate;
+  const std::size_t needed = rate ? 2 : 3;
   if (n < needed)
-    throw InputError("too few samples: " + std::to_string(n) + " (a " +
-                         (kind == SampleKind::rate ? "rate" : "angle") + " record needs at least " +
-                         std::to_string(needed) + " samples; each estimator needs more, see its message)",
+    throw InputError(std::string("too few samples: a ") + (rate ? "rate" : "angle") + " record needs at least " +
+                         std::to_string(needed) + " samples (this record has " + std::to_string(n) +
+                         "); the estimators need " + estimator_minimums(kind),
                      {.source = source});
 }
 
@@ -1015,8 +1030,10 @@ Record read_f64_file(const std::string& path, const RecordReadOptions& options) 
   check_f64_options(options, path);
   long long size = -1;
   detail::FileDescriptor file = detail::open_input(path, size);
-  if (size < 0)
-    return parse_f64(detail::read_stream(file.get(), path, detail::StreamContent::binary), path, options);
+  if (size < 0) {
+    const detail::StreamBytes bytes = detail::read_stream(file.get(), path, detail::StreamContent::binary);
+    return parse_f64(bytes.view(), path, options);
+  }
   check_f64_size(static_cast<std::size_t>(size), path);
   const std::size_t n = static_cast<std::size_t>(size) / sizeof(double);
   std::vector<double> values = sample_vector(n, path);

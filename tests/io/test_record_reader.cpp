@@ -453,7 +453,9 @@ TEST(RecordReaderErrors, TooFewSamples) {
   RecordReadOptions o;
   o.sample_rate_hz = 1.0;
   EXPECT_THAT(input_error_of([&] { parse_record("1.0\n", "one.txt", o); }),
-              AllOf(HasSubstr("one.txt"), HasSubstr("too few samples: 1")));
+              AllOf(HasSubstr("one.txt"), HasSubstr("too few samples: a rate record needs at least 2 "
+                                                    "samples (this record has 1); the estimators need "
+                                                    "adev 6, oadev 5")));
   o.kind = SampleKind::angle;
   EXPECT_THAT(input_error_of([&] { parse_record("1.0\n2.0\n", "two.txt", o); }),
               AllOf(HasSubstr("two.txt"), HasSubstr("at least 3")));

@@ -171,7 +171,7 @@ std::vector<Hostile> table() {
   t.push_back({"empty_file", ".csv", "", none, Outcome::input_error, "the file is empty"});
   t.push_back({"only_header", ".csv", "t_s,rate\n", none, Outcome::input_error, "no data rows"});
   t.push_back({"only_comments", ".txt", "# a\n\n# b\n", at_rate, Outcome::input_error, "only blank lines"});
-  t.push_back({"one_sample", ".txt", "1.0\n", at_rate, Outcome::input_error, "too few samples: 1"});
+  t.push_back({"one_sample", ".txt", "1.0\n", at_rate, Outcome::input_error, "needs at least 2 samples (this record has 1)"});
   t.push_back({"nan_text", ".txt", "rate\n1\nnan\n", at_rate, Outcome::input_error, "finite"});
   t.push_back({"inf_text", ".txt", "rate\n1\n-inf\n", at_rate, Outcome::input_error, "finite"});
   t.push_back({"huge_exponent", ".txt", "rate\n1\n1e999\n", at_rate, Outcome::input_error, "1e999"});
