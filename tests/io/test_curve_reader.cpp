@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -175,4 +176,38 @@ TEST(CurveReader, DirectoryAndDevZeroAreNamed) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("binary data"), std::string::npos) << e.what();
   }
+}
+
+// Seeded random mutations of a good curve: a curve or an InputError, never another
+// exception (an internal error, exit 3, in the CLI).
+TEST(CurveReader, MutationsOnlyGiveInputErrors) {
+  const std::string seed =
+      "# gyronoise allan\nestimator,unit,tau_s,m,n,deviation,ci_low,ci_high,edf,alpha\n"
+      "oadev,rad/s,0.01,1,998,0.01,0.009,0.011,500,0\noadev,rad/s,0.02,2,996,0.007,0.006,0.008,300,0\n"
+      "oadev,rad/s,0.04,4,992,0.005,0.004,0.006,200,0\n";
+  const std::string alphabet = std::string("0123456789.,;-+eE \t\r\n#xn") + std::string(1, '\0') + "\xFF";
+  std::mt19937_64 rng(20261216);
+  const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
+  int parsed = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string text = seed;
+    for (std::size_t k = 0, edits = 1 + pick(5); k < edits && !text.empty(); ++k) {
+      const std::size_t at = pick(text.size());
+      const char c = alphabet[pick(alphabet.size())];
+      switch (pick(3)) {
+        case 0: text[at] = c; break;
+        case 1: text.insert(text.begin() + static_cast<std::ptrdiff_t>(at), c); break;
+        default: text.erase(at, 1 + pick(6)); break;
+      }
+    }
+    try {
+      const auto c = parse_curve_text(text, "m.csv", pick(2) ? in_unit("rad/s") : CurveReadOptions{});
+      ++parsed;
+      for (const auto& p : c.input.points) ASSERT_TRUE(std::isfinite(p.deviation) && p.deviation > 0.0);
+    } catch (const InputError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "exception " << e.what();
+    }
+  }
+  EXPECT_GT(parsed, 0);
 }

@@ -13,9 +13,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/record_reader.hpp"
 
@@ -56,6 +59,16 @@ std::string lines_of(int n, const char* text) {
 }
 
 std::string repeat(std::size_t n, char c) { return std::string(n, c); }
+
+// Bytes for a failure message: printable, and not too many.
+std::string shown_for_test(const std::string& bytes) {
+  std::string out;
+  for (const char c : bytes.substr(0, 300)) {
+    const auto u = static_cast<unsigned char>(c);
+    out += u >= 0x20 && u < 0x7f ? std::string(1, c) : "\\x" + std::to_string(u);
+  }
+  return out;
+}
 
 const auto none = [](RecordReadOptions&) {};
 const auto at_rate = [](RecordReadOptions& o) { o.sample_rate_hz = 100.0; };
@@ -330,6 +343,69 @@ TEST(HostileRecordSource, SampleVectorIsCheckedAgainstMemoryBeforeAllocating) {
   });
   EXPECT_EQ(code, 1);
   std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace gyronoise::io
+
+namespace gyronoise::io {
+namespace {
+
+// Seeded random mutations of good records: whatever the bytes, the reader gives a
+// record without NaN or infinity, or an InputError / UsageError; never another
+// exception (which the CLI would report as an internal error, exit 3).
+TEST(HostileRecordMutations, OnlyInputOrUsageErrors) {
+  const std::vector<std::string> seeds{
+      "t_s,rate_x_rad_s\n" + rows(40, 0.01, ","),
+      "t_ms;rate\n" + rows(40, 0.01, ";", 1e-3),
+      "# comment\nrate\n" + rows(40, 0.01, " "),
+      rows(40, 0.01, "\t"),
+      "0,0013\n0,0014\n0,0012\n0,0011\n0,0013\n0,0016\n",
+  };
+  const std::string alphabet = std::string("0123456789.,;-+eE \t\r\n#\"xn") + std::string(1, '\0') + "\xFF\xFE\x1f\x8b";
+  std::mt19937_64 rng(20261216);
+  const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
+  long runs = 0, read = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string bytes = seeds[pick(seeds.size())];
+    const std::size_t edits = 1 + pick(6);
+    for (std::size_t k = 0; k < edits && !bytes.empty(); ++k) {
+      const std::size_t at = pick(bytes.size());
+      const char c = alphabet[pick(alphabet.size())];
+      switch (pick(4)) {
+        case 0: bytes[at] = c; break;
+        case 1: bytes.insert(bytes.begin() + static_cast<std::ptrdiff_t>(at), c); break;
+        case 2: bytes.erase(at, 1 + pick(8)); break;
+        default: bytes.insert(at, std::string(1 + pick(300), c)); break;
+      }
+    }
+    RecordReadOptions o;
+    o.sample_rate_hz = pick(2) ? 100.0 : 0.0;
+    o.decimal_comma = pick(4) == 0;
+    if (pick(3) == 0) o.data_column = std::to_string(1 + pick(3));
+    if (pick(5) == 0) o.time_column = pick(2) ? "none" : "1";
+    if (pick(4) == 0) o.kind = SampleKind::angle;
+    const char* names[] = {"m.csv", "m.txt", "m.f64", "-"};
+    const std::string source = names[pick(4)];
+    ++runs;
+    try {
+      const Record r = parse_record(bytes, source, o);
+      ++read;
+      for (const double v : r.series.values) ASSERT_TRUE(std::isfinite(v)) << bytes;
+      ASSERT_TRUE(std::isfinite(r.series.sample_interval_s) && r.series.sample_interval_s > 0.0);
+      // And what allan and fit do next: the record's checks, then an estimator.
+      analysis::check_record_length(analysis::Estimator::oadev, r.series, source);
+      const std::vector<double> x = analysis::record_phase(r.series, source);
+      const analysis::AllanCurve curve = analysis::allan(analysis::Estimator::oadev, x, r.series.sample_interval_s, {});
+      for (const auto& p : curve.points) ASSERT_TRUE(std::isfinite(p.deviation) && p.deviation > 0.0) << shown_for_test(bytes);
+    } catch (const InputError&) {
+    } catch (const UsageError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "exception " << e.what() << " for " << shown_for_test(bytes);
+    }
+  }
+  EXPECT_EQ(runs, 3000);
+  EXPECT_GT(read, 0);  // some mutations still read: the test exercises both paths
 }
 
 }  // namespace
