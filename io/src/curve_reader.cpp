@@ -130,6 +130,9 @@ double parse_number(const std::string& text, const std::string& source, long lin
   const auto [ptr, ec] = std::from_chars(text.data(), end, v);
   if (ec == std::errc::result_out_of_range && ptr == end)
     throw InputError("not a finite number (out of range)", {source, line, key, detail::shown(text)});
+  if (detail::is_decimal_comma_number(text))
+    throw InputError("not a number: a decimal comma; a curve file needs '.' as the decimal separator",
+                     {source, line, key, detail::shown(text)});
   if (ec != std::errc{} || ptr != end || text.empty())
     throw InputError("not a number", {source, line, key, detail::shown(text)});
   if (!std::isfinite(v)) throw InputError("not a finite number", {source, line, key, detail::shown(text)});

@@ -264,6 +264,40 @@ void check_text_bytes(std::string_view content, const std::string& source) {
   }
 }
 
+void check_binary_bytes(std::string_view content, const std::string& source) {
+  const std::string_view head = content.substr(0, kSniffBytes);
+  for (const auto& m : kCompressed)
+    if (head.starts_with(m.bytes)) throw InputError(std::string("not raw float64 but ") + m.what, {.source = source});
+  const bool text = !head.empty() && std::all_of(head.begin(), head.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return (u >= 0x20 && u < 0x7f) || c == '\n' || c == '\r' || c == '\t';
+  });
+  if (text)
+    throw InputError("text, not raw float64 samples (every byte is printable): read it as csv or text "
+                     "(--format csv|text, or a .csv/.txt name)",
+                     {.source = source});
+}
+
+namespace {
+std::size_t skip_digits(std::string_view s, std::size_t i) {
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+  return i;
+}
+}  // namespace
+
+bool is_decimal_comma_number(std::string_view cell) {
+  std::size_t i = !cell.empty() && (cell[0] == '-' || cell[0] == '+') ? 1 : 0;
+  const std::size_t int_end = skip_digits(cell, i);
+  if (int_end == i || int_end >= cell.size() || cell[int_end] != ',') return false;
+  const std::size_t frac_end = skip_digits(cell, int_end + 1);
+  if (frac_end == int_end + 1) return false;
+  if (frac_end == cell.size()) return true;
+  if (cell[frac_end] != 'e' && cell[frac_end] != 'E') return false;
+  std::size_t e = frac_end + 1;
+  if (e < cell.size() && (cell[e] == '-' || cell[e] == '+')) ++e;
+  return skip_digits(cell, e) == cell.size() && skip_digits(cell, e) > e;
+}
+
 bool has_cr_only_line_ends(std::string_view content) {
   return content.find('\r') != std::string_view::npos && content.find('\n') == std::string_view::npos;
 }

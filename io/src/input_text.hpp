@@ -103,6 +103,14 @@ std::string shown(std::string_view value, std::size_t max = 80);
 /// bytes), other binary data (a NUL or control byte, with its offset).
 void check_text_bytes(std::string_view content, const std::string& source);
 
+/// Refuses raw float64 content that is not: compressed data (named as in
+/// check_text_bytes), or text (every byte of the first 64 KiB printable or a line end:
+/// real samples' low mantissa bytes are not), which would read as garbage values.
+void check_binary_bytes(std::string_view content, const std::string& source);
+
+/// "0,0013", "-12,5", "1,5e-3": a number written with a decimal comma.
+bool is_decimal_comma_number(std::string_view cell);
+
 /// True when the content ends its lines with '\r' alone (old Mac OS): a '\r' and no '\n'.
 bool has_cr_only_line_ends(std::string_view content);
 /// The content with every '\r' turned into '\n' (for has_cr_only_line_ends content).

@@ -226,24 +226,7 @@ bool all_numeric(const std::vector<std::string>& cells) {
 
 // ---------------------------------------------------------------- decimal commas
 
-std::size_t skip_digits(std::string_view s, std::size_t i) {
-  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
-  return i;
-}
-
-// "0,0013", "-12,5", "1,5e-3": a number written with a decimal comma.
-bool is_decimal_comma_number(std::string_view cell) {
-  std::size_t i = !cell.empty() && (cell[0] == '-' || cell[0] == '+') ? 1 : 0;
-  const std::size_t int_end = skip_digits(cell, i);
-  if (int_end == i || int_end >= cell.size() || cell[int_end] != ',') return false;
-  const std::size_t frac_end = skip_digits(cell, int_end + 1);
-  if (frac_end == int_end + 1) return false;
-  if (frac_end == cell.size()) return true;
-  if (cell[frac_end] != 'e' && cell[frac_end] != 'E') return false;
-  std::size_t e = frac_end + 1;
-  if (e < cell.size() && (cell[e] == '-' || cell[e] == '+')) ++e;
-  return skip_digits(cell, e) == cell.size() && skip_digits(cell, e) > e;
-}
+using detail::is_decimal_comma_number;
 
 // A comma-separated row that is really decimal-comma numbers: every blank-separated
 // word is one ("0,0013568", "0,1 0,2"), and either there are several words or a
@@ -1018,6 +1001,7 @@ Record finish_f64(std::vector<double> values, const std::string& source,
 Record parse_f64(std::string_view bytes, const std::string& source, const RecordReadOptions& options) {
   check_f64_options(options, source);
   check_f64_size(bytes.size(), source);
+  detail::check_binary_bytes(bytes, source);
   const std::size_t n = bytes.size() / sizeof(double);
   std::vector<double> values = sample_vector(n, source);
   values.resize(n);
@@ -1039,6 +1023,7 @@ Record read_f64_file(const std::string& path, const RecordReadOptions& options) 
   std::vector<double> values = sample_vector(n, path);
   values.resize(n);
   detail::read_exactly(file.get(), reinterpret_cast<char*>(values.data()), static_cast<std::size_t>(size), path);
+  detail::check_binary_bytes(std::string_view(reinterpret_cast<const char*>(values.data()), static_cast<std::size_t>(size)), path);
   return finish_f64(std::move(values), path, options);
 }
 

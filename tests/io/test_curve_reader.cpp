@@ -142,6 +142,7 @@ TEST(CurveReader, HostileCurvesAreNamed) {
       {"binary", std::string("tau_s,deviation,edf\n1,\0\x01,2\n", 26), "binary data"},
       {"out of range number", "tau_s,deviation,edf\n1,1e999,2\n", "not a finite number (out of range)"},
       {"hex float", "tau_s,deviation,edf\n1,0x1p3,2\n", "value '0x1p3': not a number"},
+      {"decimal comma", "tau_s deviation edf\n1 0,01 2\n", "a decimal comma"},
       {"long junk cell", "tau_s,deviation,edf\n1," + std::string(5000, 'z') + ",2\n", "zzz..."},
   };
   for (const Row& r : rows) {

@@ -39,6 +39,7 @@ struct Hostile {
   std::size_t samples = 0;         // read: sample count
   double tau0 = 0.0;               // read: sample interval, s
   double first = 0.0;              // read: first sample
+  double tau_tolerance = 1e-9;     // read: relative
 };
 
 // n rows "t<sep>value" of times k * step (written in the given scale) and values.
@@ -215,6 +216,31 @@ std::vector<Hostile> table() {
                  o.time_tolerance = 0.0;
                },
                Outcome::usage_error, "--time-tolerance"});
+  // Cases beyond the list.
+  {
+    std::string epoch = "timestamp_ns,rate\n";
+    for (int k = 0; k < 50; ++k)
+      epoch += std::to_string(1'700'000'000'000'000'000LL + 1'000'000LL * k) + "," + std::to_string(k % 3) + "\n";
+    // 1.7e18 ns parse to doubles 256 ns apart: over 49 ms the mean step is good to ~5e-6.
+    t.push_back({"epoch_timestamps_in_ns", ".csv", epoch, none, Outcome::read, "", 50, 1e-3, 0.0, 1e-5});
+  }
+  t.push_back({"bom_and_cr_only", ".csv", "\xEF\xBB\xBFt_s;rate\r0;1\r0.5;2\r1;3\r", none, Outcome::read, "", 3, 0.5,
+               1.0});
+  t.push_back({"column_index_overflow", ".csv", "t_s,rate\n0,1\n1,2\n",
+               [](RecordReadOptions& o) { o.data_column = "99999999999999999999999"; }, Outcome::input_error,
+               "column index out of range"});
+  t.push_back({"column_index_zero", ".csv", "t_s,rate\n0,1\n1,2\n", [](RecordReadOptions& o) { o.data_column = "0"; },
+               Outcome::input_error, "column index out of range"});
+  t.push_back({"f64_that_is_text", ".f64", "t_s,rate\n0,1\n1,2\n0.5,30\n", at_rate, Outcome::input_error,
+               "text, not raw float64"});
+  t.push_back({"f64_that_is_gzip", ".f64", std::string("\x1f\x8b\x08\0\0\0\0\0", 8), at_rate, Outcome::input_error,
+               "not raw float64 but gzip-compressed"});
+  t.push_back({"whitespace_only", ".txt", "  \n\t\n \r\n", at_rate, Outcome::input_error, "only blank lines"});
+  t.push_back({"quoted_header_names", ".csv", "\"t_s\",\"rate\"\n0,1\n1,2\n", none, Outcome::read, "", 2, 1.0, 1.0});
+  t.push_back({"time_named_with_a_non_time_unit_is_data", ".csv", "time [deg],rate\n0,1\n1,2\n", at_rate,
+               Outcome::input_error, "'time [deg]': the column name gives the unit deg (angle)"});
+  t.push_back({"negative_time_step", ".csv", "t_s,rate\n1,1\n0,2\n", none, Outcome::input_error,
+               "timestamps must increase"});
   return t;
 }
 
@@ -244,7 +270,7 @@ TEST_P(HostileRecord, BehavesAsTheTableSays) {
     const Record r = read_record(path.string(), o);
     ASSERT_EQ(h.outcome, Outcome::read) << "read, expected an error with: " << h.expected;
     EXPECT_EQ(r.series.values.size(), h.samples);
-    EXPECT_NEAR(r.series.sample_interval_s, h.tau0, 1e-9 * h.tau0);
+    EXPECT_NEAR(r.series.sample_interval_s, h.tau0, h.tau_tolerance * h.tau0);
     ASSERT_FALSE(r.series.values.empty());
     EXPECT_NEAR(r.series.values.front(), h.first, 1e-9 * std::abs(h.first));  // %.10g text
   } catch (const InputError& e) {
