@@ -112,7 +112,7 @@ bool is_curve(const FitArgs& a) {
 void check_options_for_input(const FitArgs& a, bool curve) {
   const std::vector<std::string> record_only{"--rate",     "--column",         "--time-column",
                                              "--input-kind", "--taus",         "--noise-id",
-                                             "--time-tolerance", "--output-units"};
+                                             "--time-tolerance", "--output-units", "--decimal-comma"};
   const std::vector<std::string> curve_only{"--duration", "--tau0"};
   for (const std::string& o : curve ? record_only : curve_only)
     if (a.app->count(o) > 0)

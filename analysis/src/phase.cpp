@@ -61,20 +61,22 @@ double mean_of(std::span<const double> y) {
   return (sum + comp) / static_cast<double>(n);
 }
 
-// The largest |d[i]| of the k-th differences (k = 1 or 2) of v.
-double largest_difference(std::span<const double> v, int k) {
-  double largest = 0.0;
-  for (std::size_t i = static_cast<std::size_t>(k); i < v.size(); ++i) {
-    const double d = k == 1 ? v[i] - v[i - 1] : (v[i] - v[i - 1]) - (v[i - 1] - v[i - 2]);
-    largest = std::max(largest, std::fabs(d));
-  }
-  return largest;
-}
+// The largest |d[i]| of the k-th differences (k = 1 or 2) of v, and the largest |v[i]|,
+// in one pass (a 1e7-sample record: a few ms).
+struct Spread {
+  double difference = 0.0;
+  double magnitude = 0.0;
+};
 
-double largest_magnitude(std::span<const double> v) {
-  double largest = 0.0;
-  for (double x : v) largest = std::max(largest, std::fabs(x));
-  return largest;
+Spread spread_of(std::span<const double> v, int k) {
+  Spread s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    s.magnitude = std::max(s.magnitude, std::fabs(v[i]));
+    if (i < static_cast<std::size_t>(k)) continue;
+    const double d = k == 1 ? v[i] - v[i - 1] : (v[i] - v[i - 1]) - (v[i - 1] - v[i - 2]);
+    s.difference = std::max(s.difference, std::fabs(d));
+  }
+  return s;
 }
 
 std::string brief(double v) {
@@ -90,12 +92,11 @@ constexpr double kSmallestVariation = 1e-150;
 
 void check_record_varies(const TimeSeries& record, const std::string& source) {
   const bool rate = record.kind == SampleKind::rate;
-  const double variation = largest_difference(record.values, rate ? 1 : 2);
-  const double magnitude = largest_magnitude(record.values);
+  const auto [variation, magnitude] = spread_of(record.values, rate ? 1 : 2);
   if (variation > kRelativeVariation * magnitude && variation > kSmallestVariation) return;
   const std::string what = rate ? "rate" : "angle";
   const std::string difference = rate ? "first difference" : "second difference";
-  const bool all_equal = largest_difference(record.values, 1) == 0.0;
+  const bool all_equal = spread_of(record.values, 1).difference == 0.0;
   const std::string first = brief(record.values.empty() ? 0.0 : record.values.front());
   throw InputError(
       variation > 0.0 ? "the " + what + " varies by at most " + brief(variation) + " (largest " + difference +

@@ -40,6 +40,9 @@
 // unit named at the end of the column name ("rate_x_rad_s" -> rad/s,
 // "gyro [deg/h]" -> deg/h); else rad/s for rate records and rad for angle records.
 //
+// Exit codes (the project's rule, applied by the CLI): a command-line value wrong in
+// itself is usage (UsageError, 2); what only the file shows (content, a column it
+// lacks, its size against the memory) is input (InputError, 1); anything else is a bug.
 // Every rule broken throws InputError naming the source, the line (csv/text) or the
 // sample and byte offset (f64), the column and the value (made printable: non-printable
 // bytes as \xNN, cut to 80 characters). An option value wrong in itself (--rate outside
