@@ -243,7 +243,10 @@ const units::Unit& deviation_unit(const std::vector<Row>& rows, const Header& h,
     try {
       u = &units::find_unit(symbol, units::Dimension::rate);
     } catch (const InputError& e) {
-      throw InputError(e.rule() + " (the fit needs the deviation of a rate record)", context);
+      const std::string rule = e.rule() + " (the fit needs the deviation of a rate record)";
+      // --units is the command line's: a unit wrong in itself is a usage error.
+      if (context.source == "--units") throw UsageError("--units: value '" + detail::shown(symbol) + "': " + rule);
+      throw InputError(rule, context);
     }
     if (unit != nullptr && u->symbol != unit->symbol)
       throw InputError("the curve states two different units: " + std::string(unit->symbol) + " and " +

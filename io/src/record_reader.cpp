@@ -412,23 +412,29 @@ std::string accepted_units(SampleKind kind) {
                "fractional-frequency data; 1 means the same)";
 }
 
+// The unit --units names, for the record kind --input-kind names: both on the command
+// line, so a wrong one is a usage error.
+units::Unit unit_option(const RecordReadOptions& options) {
+  const units::Unit* unit = nullptr;
+  try {
+    unit = &units::find_unit(options.unit);
+  } catch (const InputError& e) {
+    throw UsageError("--units: value '" + shown(options.unit) + "': " + e.rule());
+  }
+  const units::Unit normalised = normalise_for_kind(*unit, options.kind);
+  if (!fits_kind(normalised, options.kind))
+    throw UsageError("--units: value '" + shown(options.unit) + "': is a unit of " +
+                     std::string(dimension_text(unit->dimension)) + "; " + accepted_units(options.kind) +
+                     " (see --input-kind)");
+  return normalised;
+}
+
 units::Unit resolve_unit(const RecordReadOptions& options, const std::string& column_name,
                          bool named_column, const std::string& source,
                          RecordInfo::UnitOrigin& origin) {
-  if (!options.unit.empty()) {
-    const units::Unit* unit = nullptr;
-    try {
-      unit = &units::find_unit(options.unit);
-    } catch (const InputError& e) {
-      throw InputError(e.rule(), {.source = "--units", .value = options.unit});
-    }
-    const units::Unit normalised = normalise_for_kind(*unit, options.kind);
-    if (!fits_kind(normalised, options.kind))
-      throw InputError("is a unit of " + std::string(dimension_text(unit->dimension)) + "; " +
-                           accepted_units(options.kind) + " (see --input-kind)",
-                       {.source = "--units", .value = options.unit});
+  if (!options.unit.empty()) {  // checked by RecordReadOptions::validate
     origin = RecordInfo::UnitOrigin::option;
-    return normalised;
+    return unit_option(options);
   }
   if (named_column) {
     if (const auto unit = unit_from_column_name(column_name)) {
@@ -438,7 +444,7 @@ units::Unit resolve_unit(const RecordReadOptions& options, const std::string& co
                              std::string(dimension_text(unit->dimension)) + "), but " +
                              accepted_units(options.kind) +
                              "; set --input-kind, or give the unit with --units",
-                         {.source = source, .key = column_name});
+                         {.source = source, .key = shown(column_name)});
       origin = RecordInfo::UnitOrigin::column_name;
       return normalised;
     }
@@ -1067,6 +1073,7 @@ void RecordReadOptions::validate() const {
   if (!(time_tolerance > 0.0 && time_tolerance < 1.0))
     throw UsageError("--time-tolerance: value '" + brief(time_tolerance) +
                      "': the relative time tolerance must be in (0, 1)");
+  if (!unit.empty()) unit_option(*this);
 }
 
 std::optional<units::Unit> unit_from_column_name(std::string_view column_name) {

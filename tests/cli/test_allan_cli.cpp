@@ -217,9 +217,9 @@ TEST_F(AllanCli, ExitCodes) {
   EXPECT_EQ(run(rec("bad_nan.csv")).exit_code, 1);
   EXPECT_EQ(run(rec("bad_empty.csv")).exit_code, 1);
   EXPECT_EQ(run(rec("sim_single_axis.csv") + " --column nope").exit_code, 1);
-  EXPECT_EQ(run(rec("sim_single_axis.csv") + " --units parsec").exit_code, 1);
   EXPECT_EQ(run(rec("no_such_file.csv")).exit_code, 1);
   // 2: bad usage.
+  EXPECT_EQ(run(rec("sim_single_axis.csv") + " --units parsec").exit_code, 2);
   EXPECT_EQ(run("").exit_code, 2);  // no FILE
   EXPECT_EQ(run(kPhaseDat + " --output xml").exit_code, 2);
   EXPECT_EQ(run(kPhaseDat + " --estimator adev,foo").exit_code, 2);

@@ -92,8 +92,13 @@ TEST(CurveReader, TheUnitMustBeStatedOnceAndBeARate) {
   EXPECT_NE(error_of("tau_s,deviation,edf\n1,1,10\n2,1,5\n", {}).rule().find("not stated"), std::string::npos);
   EXPECT_NE(error_of("tau_s,deviation [deg/h],edf\n1,1,10\n2,1,5\n", in_unit("rad/s")).rule().find("two different units"),
             std::string::npos);
-  const InputError angle = error_of("tau_s,deviation,edf\n1,1,10\n2,1,5\n", in_unit("rad"));
-  EXPECT_EQ(angle.context().source, "--units");
+  // An angle unit given to --units is wrong on the command line alone: a usage error.
+  try {
+    parse_curve_text("tau_s,deviation,edf\n1,1,10\n2,1,5\n", "c.csv", in_unit("rad"));
+    ADD_FAILURE() << "--units rad accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--units: value 'rad'"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(parse_curve_text("estimator,tau_s,deviation,edf\ntdev,1,1,10\ntdev,2,1,5\n", "c", in_unit("rad/s")),
                InputError);
 }

@@ -429,13 +429,21 @@ TEST(RecordReaderErrors, UnknownColumnListsTheColumns) {
 }
 
 TEST(RecordReaderErrors, UnknownOrMismatchedUnit) {
+  // --units (and --input-kind) are the command line's: a wrong one is a usage error.
+  const auto usage_error_of = [](const RecordReadOptions& o) -> std::string {
+    try {
+      read_record(data("sim_single_axis.csv"), o);
+    } catch (const UsageError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no UsageError thrown";
+    return {};
+  };
   RecordReadOptions o;
   o.unit = "furlong/fortnight";
-  EXPECT_THAT(input_error_of([&] { read_record(data("sim_single_axis.csv"), o); }),
-              AllOf(HasSubstr("--units"), HasSubstr("'furlong/fortnight'"), HasSubstr("unknown unit")));
+  EXPECT_THAT(usage_error_of(o), AllOf(HasSubstr("--units"), HasSubstr("'furlong/fortnight'"), HasSubstr("unknown unit")));
   o.unit = "deg";  // an angle unit for a rate record
-  EXPECT_THAT(input_error_of([&] { read_record(data("sim_single_axis.csv"), o); }),
-              AllOf(HasSubstr("--units"), HasSubstr("'deg'"), HasSubstr("angle")));
+  EXPECT_THAT(usage_error_of(o), AllOf(HasSubstr("--units"), HasSubstr("'deg'"), HasSubstr("angle")));
   EXPECT_THAT(input_error_of([] { read_record(data("bad_angle_column_as_rate.csv"), {}); }),
               AllOf(HasSubstr("bad_angle_column_as_rate.csv"), HasSubstr("'angle_x_rad'"),
                     HasSubstr("--input-kind")));

@@ -46,7 +46,8 @@
 // Every rule broken throws InputError naming the source, the line (csv/text) or the
 // sample and byte offset (f64), the column and the value (made printable: non-printable
 // bytes as \xNN, cut to 80 characters). An option value wrong in itself (--rate outside
-// [1e-9, 1e12] Hz, --time-tolerance, --decimal-comma on f64) throws UsageError. The
+// [1e-9, 1e12] Hz, --time-tolerance, an unknown --units or one of another kind than
+// --input-kind, --decimal-comma on f64) throws UsageError. The
 // result never holds a NaN or an infinity; its duration N * tau0 is finite.
 //
 // Sizes are checked before allocating: the sample vector (8 bytes per line or sample)
