@@ -1139,7 +1139,8 @@ std::optional<double> time_column_scale(std::string_view column_name) {
   // "t_ms", "timestamp_ns", "stamp_us", "time_s"
   if (const auto last = base.rfind('_'); last != std::string::npos) {
     const double scale = seconds_per(std::string_view(base).substr(last + 1));
-    if (scale > 0.0 && is_time_base(std::string_view(base).substr(0, last))) return scale;
+    const std::string_view prefix = std::string_view(base).substr(0, last);
+    if (scale > 0.0 && (is_time_base(prefix) || prefix.starts_with("time"))) return scale;
   }
   if (is_time_base(base) || base.starts_with("time")) return 1.0;
   return std::nullopt;

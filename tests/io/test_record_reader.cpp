@@ -351,6 +351,21 @@ TEST(UnitFromColumnName, DocumentedRule) {
   EXPECT_EQ(sym("value"), "<none>");
 }
 
+TEST(TimeColumnName, UnitsAreSecondsPerUnit) {
+  struct Row {
+    const char* name;
+    double scale;
+  };
+  for (const Row& r : {Row{"t", 1.0}, Row{"t_s", 1.0}, Row{"t_ms", 1e-3}, Row{"time_ms", 1e-3},
+                       Row{"time_us", 1e-6}, Row{"timestamp_ns", 1e-9}, Row{"stamp_ns", 1e-9},
+                       Row{"time [s]", 1.0}, Row{"time (ms)", 1e-3}, Row{"Time [us]", 1e-6},
+                       Row{"t_min", 60.0}, Row{"time_h", 3600.0}, Row{"time_utc_ms", 1e-3},
+                       Row{"timestamp", 1.0}, Row{"time_utc", 1.0}})
+    EXPECT_EQ(time_column_scale(r.name), std::optional<double>(r.scale)) << r.name;
+  for (const char* no : {"rate_ms", "x_time", "t0", "time [deg]", "stamp_x", "tau"})
+    EXPECT_FALSE(time_column_scale(no).has_value()) << no;
+}
+
 TEST(TimeColumnName, DocumentedRule) {
   for (const char* yes : {"t", "T", "t_s", "time", "Time", "time_s", "timestamp", "time [s]"})
     EXPECT_TRUE(is_time_column_name(yes)) << yes;
