@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/units.hpp"
@@ -90,8 +92,13 @@ TEST(CurveReader, TheUnitMustBeStatedOnceAndBeARate) {
   EXPECT_NE(error_of("tau_s,deviation,edf\n1,1,10\n2,1,5\n", {}).rule().find("not stated"), std::string::npos);
   EXPECT_NE(error_of("tau_s,deviation [deg/h],edf\n1,1,10\n2,1,5\n", in_unit("rad/s")).rule().find("two different units"),
             std::string::npos);
-  const InputError angle = error_of("tau_s,deviation,edf\n1,1,10\n2,1,5\n", in_unit("rad"));
-  EXPECT_EQ(angle.context().source, "--units");
+  // An angle unit given to --units is wrong on the command line alone: a usage error.
+  try {
+    parse_curve_text("tau_s,deviation,edf\n1,1,10\n2,1,5\n", "c.csv", in_unit("rad"));
+    ADD_FAILURE() << "--units rad accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--units: value 'rad'"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(parse_curve_text("estimator,tau_s,deviation,edf\ntdev,1,1,10\ntdev,2,1,5\n", "c", in_unit("rad/s")),
                InputError);
 }
@@ -122,4 +129,91 @@ TEST(CurveReader, TellsCurvesFromRecords) {
   EXPECT_TRUE(io::looks_like_curve("tau adev\n1 2\n"));
   EXPECT_FALSE(io::looks_like_curve("t_s,rate_x_rad_s\n0,1\n"));
   EXPECT_FALSE(io::looks_like_curve("0.1\n0.2\n"));
+}
+
+// Hostile curve files, one row each: the text and a part of the message it must give.
+TEST(CurveReader, HostileCurvesAreNamed) {
+  struct Row {
+    const char* what;
+    std::string text;
+    std::string expected;
+  };
+  const std::vector<Row> rows{
+      {"no deviation column", "estimator,unit,tau_s,m,n,ci_low\noadev,rad/s,1,1,99,0.5\n",
+       "missing column 'deviation'"},
+      {"no tau column", "estimator,unit,m,n,deviation\noadev,rad/s,1,99,0.5\n", "missing column 'tau_s'"},
+      {"UTF-16", std::string("\xFF\xFEt\0a\0u\0", 8), "UTF-16 text: convert it to UTF-8"},
+      {"gzip", std::string("\x1f\x8b\x08\0\0\0", 6), "gzip-compressed"},
+      {"binary", std::string("tau_s,deviation,edf\n1,\0\x01,2\n", 26), "binary data"},
+      {"out of range number", "tau_s,deviation,edf\n1,1e999,2\n", "not a finite number (out of range)"},
+      {"hex float", "tau_s,deviation,edf\n1,0x1p3,2\n", "value '0x1p3': not a number"},
+      {"decimal comma", "tau_s deviation edf\n1 0,01 2\n", "a decimal comma"},
+      {"long junk cell", "tau_s,deviation,edf\n1," + std::string(5000, 'z') + ",2\n", "zzz..."},
+  };
+  for (const Row& r : rows) {
+    try {
+      parse_curve_text(r.text, "c.csv", in_unit("rad/s"));
+      ADD_FAILURE() << r.what << ": parsed";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(r.expected), std::string::npos) << r.what << ": " << m;
+      EXPECT_NE(m.find("c.csv"), std::string::npos) << r.what << ": " << m;
+      EXPECT_LT(m.size(), 400u) << r.what;
+    }
+  }
+}
+
+TEST(CurveReader, CrOnlyLineEndsAreRead) {
+  const auto c = parse_curve_text("tau_s,deviation,edf\r1,1,10\r2,0.7,5\r", "c.csv", in_unit("rad/s"));
+  EXPECT_EQ(c.input.points.size(), 2u);
+}
+
+TEST(CurveReader, ACurveMissingAColumnIsStillACurve) {
+  // So that `gyronoise fit` names the missing column instead of reading it as a record.
+  EXPECT_TRUE(io::looks_like_curve("estimator,unit,tau_s,m,n\noadev,rad/s,1,1,99\n"));
+  EXPECT_TRUE(io::looks_like_curve("estimator,unit,deviation\noadev,rad/s,1\n"));
+}
+
+TEST(CurveReader, DirectoryAndDevZeroAreNamed) {
+  EXPECT_THROW(io::read_curve_file("/tmp"), InputError);
+  try {
+    io::read_curve_file("/dev/zero", in_unit("rad/s"));
+    ADD_FAILURE() << "/dev/zero parsed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("binary data"), std::string::npos) << e.what();
+  }
+}
+
+// Seeded random mutations of a good curve: a curve or an InputError, never another
+// exception (an internal error, exit 3, in the CLI).
+TEST(CurveReader, MutationsOnlyGiveInputErrors) {
+  const std::string seed =
+      "# gyronoise allan\nestimator,unit,tau_s,m,n,deviation,ci_low,ci_high,edf,alpha\n"
+      "oadev,rad/s,0.01,1,998,0.01,0.009,0.011,500,0\noadev,rad/s,0.02,2,996,0.007,0.006,0.008,300,0\n"
+      "oadev,rad/s,0.04,4,992,0.005,0.004,0.006,200,0\n";
+  const std::string alphabet = std::string("0123456789.,;-+eE \t\r\n#xn") + std::string(1, '\0') + "\xFF";
+  std::mt19937_64 rng(20261216);
+  const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
+  int parsed = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string text = seed;
+    for (std::size_t k = 0, edits = 1 + pick(5); k < edits && !text.empty(); ++k) {
+      const std::size_t at = pick(text.size());
+      const char c = alphabet[pick(alphabet.size())];
+      switch (pick(3)) {
+        case 0: text[at] = c; break;
+        case 1: text.insert(text.begin() + static_cast<std::ptrdiff_t>(at), c); break;
+        default: text.erase(at, 1 + pick(6)); break;
+      }
+    }
+    try {
+      const auto c = parse_curve_text(text, "m.csv", pick(2) ? in_unit("rad/s") : CurveReadOptions{});
+      ++parsed;
+      for (const auto& p : c.input.points) ASSERT_TRUE(std::isfinite(p.deviation) && p.deviation > 0.0);
+    } catch (const InputError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "exception " << e.what();
+    }
+  }
+  EXPECT_GT(parsed, 0);
 }

@@ -351,6 +351,21 @@ TEST(UnitFromColumnName, DocumentedRule) {
   EXPECT_EQ(sym("value"), "<none>");
 }
 
+TEST(TimeColumnName, UnitsAreSecondsPerUnit) {
+  struct Row {
+    const char* name;
+    double scale;
+  };
+  for (const Row& r : {Row{"t", 1.0}, Row{"t_s", 1.0}, Row{"t_ms", 1e-3}, Row{"time_ms", 1e-3},
+                       Row{"time_us", 1e-6}, Row{"timestamp_ns", 1e-9}, Row{"stamp_ns", 1e-9},
+                       Row{"time [s]", 1.0}, Row{"time (ms)", 1e-3}, Row{"Time [us]", 1e-6},
+                       Row{"t_min", 60.0}, Row{"time_h", 3600.0}, Row{"time_utc_ms", 1e-3},
+                       Row{"timestamp", 1.0}, Row{"time_utc", 1.0}})
+    EXPECT_EQ(time_column_scale(r.name), std::optional<double>(r.scale)) << r.name;
+  for (const char* no : {"rate_ms", "x_time", "t0", "time [deg]", "stamp_x", "tau"})
+    EXPECT_FALSE(time_column_scale(no).has_value()) << no;
+}
+
 TEST(TimeColumnName, DocumentedRule) {
   for (const char* yes : {"t", "T", "t_s", "time", "Time", "time_s", "timestamp", "time [s]"})
     EXPECT_TRUE(is_time_column_name(yes)) << yes;
@@ -429,28 +444,41 @@ TEST(RecordReaderErrors, UnknownColumnListsTheColumns) {
 }
 
 TEST(RecordReaderErrors, UnknownOrMismatchedUnit) {
+  // --units (and --input-kind) are the command line's: a wrong one is a usage error.
+  const auto usage_error_of = [](const RecordReadOptions& o) -> std::string {
+    try {
+      read_record(data("sim_single_axis.csv"), o);
+    } catch (const UsageError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no UsageError thrown";
+    return {};
+  };
   RecordReadOptions o;
   o.unit = "furlong/fortnight";
-  EXPECT_THAT(input_error_of([&] { read_record(data("sim_single_axis.csv"), o); }),
-              AllOf(HasSubstr("--units"), HasSubstr("'furlong/fortnight'"), HasSubstr("unknown unit")));
+  EXPECT_THAT(usage_error_of(o), AllOf(HasSubstr("--units"), HasSubstr("'furlong/fortnight'"), HasSubstr("unknown unit")));
   o.unit = "deg";  // an angle unit for a rate record
-  EXPECT_THAT(input_error_of([&] { read_record(data("sim_single_axis.csv"), o); }),
-              AllOf(HasSubstr("--units"), HasSubstr("'deg'"), HasSubstr("angle")));
+  EXPECT_THAT(usage_error_of(o), AllOf(HasSubstr("--units"), HasSubstr("'deg'"), HasSubstr("angle")));
   EXPECT_THAT(input_error_of([] { read_record(data("bad_angle_column_as_rate.csv"), {}); }),
               AllOf(HasSubstr("bad_angle_column_as_rate.csv"), HasSubstr("'angle_x_rad'"),
                     HasSubstr("--input-kind")));
 }
 
-TEST(RecordReaderErrors, TimeColumnMustBeSeconds) {
-  EXPECT_THAT(input_error_of([] { read_record(data("bad_time_ms.csv"), {}); }),
-              AllOf(HasSubstr("bad_time_ms.csv"), HasSubstr("'time_ms'"), HasSubstr("seconds")));
+TEST(RecordReader, TimeColumnInMillisecondsIsConverted) {
+  // bad_time_ms.csv steps by 10 ms: its time column is read in ms and converted.
+  const Record r = read_record(data("bad_time_ms.csv"), {});
+  EXPECT_EQ(r.info.time_column, "time_ms");
+  EXPECT_EQ(r.info.data_column, "rate_x_rad_s");
+  EXPECT_NEAR(r.series.sample_interval_s, 0.01, 1e-15);
 }
 
 TEST(RecordReaderErrors, TooFewSamples) {
   RecordReadOptions o;
   o.sample_rate_hz = 1.0;
   EXPECT_THAT(input_error_of([&] { parse_record("1.0\n", "one.txt", o); }),
-              AllOf(HasSubstr("one.txt"), HasSubstr("too few samples: 1")));
+              AllOf(HasSubstr("one.txt"), HasSubstr("too few samples: a rate record needs at least 2 "
+                                                    "samples (this record has 1); the estimators need "
+                                                    "adev 6, oadev 5")));
   o.kind = SampleKind::angle;
   EXPECT_THAT(input_error_of([&] { parse_record("1.0\n2.0\n", "two.txt", o); }),
               AllOf(HasSubstr("two.txt"), HasSubstr("at least 3")));
@@ -481,17 +509,27 @@ TEST(RecordReaderErrors, BinaryGarbageIsQuotedSafely) {
   o.sample_rate_hz = 1.0;
   const std::string garbage = "1.0\n\x01\x02\xff\xfe" + std::string(200, 'x') + "\n";
   const std::string msg = input_error_of([&] { parse_record(garbage, "bin.txt", o); });
-  EXPECT_THAT(msg, AllOf(HasSubstr("bin.txt:2"), HasSubstr("????"), HasSubstr("...")));
+  EXPECT_THAT(msg, AllOf(HasSubstr("bin.txt:2"), HasSubstr("binary data"), HasSubstr("byte 0x01 at offset 4")));
   EXPECT_LT(msg.size(), 200u);
 }
 
 TEST(RecordReaderErrors, OptionsAreValidated) {
+  // Option values wrong in themselves are usage errors (exit 2).
+  const auto usage_error_of = [](const RecordReadOptions& o) -> std::string {
+    try {
+      o.validate();
+    } catch (const UsageError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no UsageError thrown";
+    return {};
+  };
   RecordReadOptions o;
   o.sample_rate_hz = -5.0;
-  EXPECT_THAT(input_error_of([&] { o.validate(); }), HasSubstr("--rate"));
+  EXPECT_THAT(usage_error_of(o), HasSubstr("--rate"));
   o.sample_rate_hz = 0.0;
   o.time_tolerance = 0.0;
-  EXPECT_THAT(input_error_of([&] { o.validate(); }), HasSubstr("--time-tolerance"));
+  EXPECT_THAT(usage_error_of(o), HasSubstr("--time-tolerance"));
   EXPECT_THAT(input_error_of([] { parse_record_format("xls"); }), HasSubstr("'xls'"));
 }
 
