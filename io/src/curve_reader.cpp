@@ -14,6 +14,7 @@
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 #include "gyronoise/core/units.hpp"
 #include "input_text.hpp"
 
@@ -117,7 +118,7 @@ Header parse_header(const std::pair<long, std::string>& line, const std::string&
     const auto [name, unit] = name_and_unit(field);
     const Role r = role_of(name);
     if (r != Role::other && std::find(h.roles.begin(), h.roles.end(), r) != h.roles.end())
-      throw InputError("the column appears twice in the header", {source, line.first, detail::shown(field), ""});
+      throw InputError("the column appears twice in the header", {source, line.first, text::shown(field), ""});
     if (r == Role::deviation) h.deviation_unit = unit;
     h.roles.push_back(r);
   }
@@ -129,13 +130,13 @@ double parse_number(const std::string& text, const std::string& source, long lin
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, v);
   if (ec == std::errc::result_out_of_range && ptr == end)
-    throw InputError("not a finite number (out of range)", {source, line, key, detail::shown(text)});
+    throw InputError("not a finite number (out of range)", {source, line, key, text::shown(text)});
   if (detail::is_decimal_comma_number(text))
     throw InputError("not a number: a decimal comma; a curve file needs '.' as the decimal separator",
-                     {source, line, key, detail::shown(text)});
+                     {source, line, key, text::shown(text)});
   if (ec != std::errc{} || ptr != end || text.empty())
-    throw InputError("not a number", {source, line, key, detail::shown(text)});
-  if (!std::isfinite(v)) throw InputError("not a finite number", {source, line, key, detail::shown(text)});
+    throw InputError("not a number", {source, line, key, text::shown(text)});
+  if (!std::isfinite(v)) throw InputError("not a finite number", {source, line, key, text::shown(text)});
   return v;
 }
 
@@ -144,7 +145,7 @@ long parse_integer(const std::string& text, const std::string& source, long line
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, v);
   if (ec != std::errc{} || ptr != end || text.empty())
-    throw InputError("not an integer", {source, line, key, detail::shown(text)});
+    throw InputError("not an integer", {source, line, key, text::shown(text)});
   return v;
 }
 
@@ -245,7 +246,7 @@ const units::Unit& deviation_unit(const std::vector<Row>& rows, const Header& h,
     } catch (const InputError& e) {
       const std::string rule = e.rule() + " (the fit needs the deviation of a rate record)";
       // --units is the command line's: a unit wrong in itself is a usage error.
-      if (context.source == "--units") throw UsageError("--units: value '" + detail::shown(symbol) + "': " + rule);
+      if (context.source == "--units") throw UsageError("--units: value '" + text::shown(symbol) + "': " + rule);
       throw InputError(rule, context);
     }
     if (unit != nullptr && u->symbol != unit->symbol)
@@ -357,7 +358,7 @@ CurveFile parse_curve_text(std::string_view text, const std::string& source, con
       throw InputError(std::string("missing column '") + name +
                            "': a curve file's header names a tau_s (or tau) and a deviation (or adev, "
                            "oadev, dev, sigma) column",
-                       {source, header.line, "", detail::shown(lines.front().second)});
+                       {source, header.line, "", text::shown(lines.front().second)});
   CurveFile out;
   out.source = source;
   out.has_n = header.column(Role::n) >= 0;

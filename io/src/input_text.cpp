@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io::detail {
 namespace {
@@ -26,22 +27,6 @@ namespace {
 std::string system_error_text() { return std::strerror(errno); }
 
 constexpr std::size_t kSniffBytes = std::size_t{1} << 16;
-
-std::string hex_byte(unsigned char u) {
-  std::array<char, 8> buf{};
-  std::snprintf(buf.data(), buf.size(), "\\x%02X", u);
-  return buf.data();
-}
-
-// Length of the valid UTF-8 sequence starting at s[i] (2..4), or 0.
-std::size_t utf8_sequence(std::string_view s, std::size_t i) {
-  const auto u = static_cast<unsigned char>(s[i]);
-  const std::size_t n = u >= 0xC2 && u <= 0xDF ? 2 : u >= 0xE0 && u <= 0xEF ? 3 : u >= 0xF0 && u <= 0xF4 ? 4 : 0;
-  if (n == 0 || i + n > s.size()) return 0;
-  for (std::size_t k = 1; k < n; ++k)
-    if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return 0;
-  return n;
-}
 
 std::size_t meminfo_available() {
   std::ifstream in("/proc/meminfo");
@@ -217,24 +202,6 @@ void check_memory_for(std::size_t bytes, const std::string& what, const std::str
                      {.source = source});
 }
 
-std::string shown(std::string_view value, std::size_t max) {
-  std::string out;
-  std::size_t i = 0;
-  for (; i < value.size() && out.size() < max; ++i) {
-    const auto u = static_cast<unsigned char>(value[i]);
-    if (u >= 0x20 && u < 0x7f) {
-      out += value[i];
-    } else if (const std::size_t n = u >= 0x80 ? utf8_sequence(value, i) : 0; n > 0) {
-      out.append(value.substr(i, n));
-      i += n - 1;
-    } else {
-      out += value[i] == '\t' ? std::string("\\t") : hex_byte(u);
-    }
-  }
-  if (i < value.size()) out += "...";
-  return out;
-}
-
 void check_text_bytes(std::string_view content, const std::string& source) {
   const std::string_view head = content.substr(0, kSniffBytes);
   for (const auto& m : kCompressed)
@@ -257,7 +224,7 @@ void check_text_bytes(std::string_view content, const std::string& source) {
   if (bad != std::string_view::npos) {
     const long line = 1 + static_cast<long>(std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
     throw InputError("binary data, not text: byte 0x" +
-                         hex_byte(static_cast<unsigned char>(content[bad])).substr(2) + " at offset " +
+                         text::shown(content.substr(bad, 1)).substr(2) + " at offset " +
                          std::to_string(bad) +
                          " (raw float64 samples need --format f64 or a .f64 name)",
                      {.source = source, .line = line});

@@ -94,10 +94,6 @@ std::size_t available_memory_bytes();
 /// the input).
 void check_memory_for(std::size_t bytes, const std::string& what, const std::string& source);
 
-/// A value quoted from the input, safe to print: at most `max` characters (then
-/// "..."), printable ASCII and valid UTF-8 kept, every other byte shown as \xNN.
-std::string shown(std::string_view value, std::size_t max = 80);
-
 /// Refuses content that is not UTF-8/ASCII text, naming what it is and what to do:
 /// gzip, xz, bzip2, zstd or zip compression, UTF-16/UTF-32 (by byte-order mark or NUL
 /// bytes), other binary data (a NUL or control byte, with its offset).

@@ -24,6 +24,7 @@
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 #include "input_text.hpp"
 
 namespace gyronoise::io {
@@ -51,7 +52,7 @@ std::string format_double(double v) {
   return std::string(buf.data(), res.ptr);
 }
 
-using detail::shown;
+using text::shown;
 
 // A time or step for a message: six significant digits, as a human reads them.
 std::string brief(double v) {

@@ -15,6 +15,7 @@
 
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 #include "gyronoise/core/units.hpp"
 #include "gyronoise/simulator/limits.hpp"
 #include "gyronoise/simulator/memory.hpp"
@@ -51,30 +52,7 @@ std::string join(const std::vector<std::string_view>& items) {
   return out;
 }
 
-/// A value or key quoted in a message: at most ~80 characters (cut at a UTF-8 character
-/// boundary, the full length stated), control characters shown as \xNN. The one place
-/// where the reader shortens what it quotes (a one-line 1.7 MB file is one YAML scalar).
-std::string shown(std::string_view text) {
-  constexpr std::size_t kMax = 80;
-  std::string out;
-  std::size_t i = 0;
-  for (; i < text.size() && out.size() < kMax; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      out += hex;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (i < text.size()) {
-    while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80) out.pop_back();  // continuation bytes
-    if (!out.empty() && static_cast<unsigned char>(out.back()) >= 0xC0) out.pop_back();              // a lead byte
-    out += "... (" + std::to_string(text.size()) + " bytes)";
-  }
-  return out;
-}
+using text::shown;
 
 /// Scenario field paths as Scenario::validate() names them ("bursts[1].start_s") ->
 /// the key in the file they were read from, so that validate()'s errors get a line.
@@ -538,19 +516,19 @@ class ScenarioReader {
 
 /// What the text is when it is not UTF-8 YAML, named with what to do; checked before
 /// the YAML parser sees it (which would echo raw bytes or stop at a NUL).
-void check_text(std::string_view text, const std::string& source) {
+void check_text(std::string_view content, const std::string& source) {
   auto refuse = [&](const std::string& rule, long line = 0) {
     throw InputError(rule + "; a scenario is a YAML text file in UTF-8 (scenarios/README.md)",
                      {.source = source, .line = line});
   };
-  auto starts = [&](std::string_view magic) { return text.substr(0, magic.size()) == magic; };
+  auto starts = [&](std::string_view magic) { return content.substr(0, magic.size()) == magic; };
   if (starts("\x1f\x8b")) refuse("the file is gzip-compressed: decompress it first (gunzip)");
   if (starts("\xfd" "7zXZ") || starts("BZh") || starts("\x28\xb5\x2f\xfd") || starts("PK\x03\x04"))
     refuse("the file is compressed or an archive (xz, bzip2, zstd or zip): extract the YAML file first");
   if (starts("\xff\xfe") || starts("\xfe\xff")) refuse("the file is UTF-16 text (byte-order mark): convert it to UTF-8 (iconv -f UTF-16 -t UTF-8)");
   long line = 1;
-  for (std::size_t i = 0; i < text.size();) {
-    const auto c = static_cast<unsigned char>(text[i]);
+  for (std::size_t i = 0; i < content.size();) {
+    const auto c = static_cast<unsigned char>(content[i]);
     if (c == '\n') ++line;
     if (c == 0)
       refuse("the file holds a NUL byte at offset " + std::to_string(i) +
@@ -560,18 +538,8 @@ void check_text(std::string_view text, const std::string& source) {
       ++i;
       continue;
     }
-    // A UTF-8 sequence: lead byte, then 1-3 continuation bytes, no overlong forms.
-    const std::size_t length = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c < 0xE0 ? 2 : 0;
-    bool ok = length > 0 && i + length <= text.size();
-    for (std::size_t k = 1; ok && k < length; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
-    if (ok && length == 3) {
-      const auto c1 = static_cast<unsigned char>(text[i + 1]);
-      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0);  // overlong; UTF-16 surrogates
-    }
-    if (ok && length == 4) {
-      const auto c1 = static_cast<unsigned char>(text[i + 1]);
-      ok = !(c == 0xF0 && c1 < 0x90) && !(c == 0xF4 && c1 >= 0x90);
-    }
+    const std::size_t length = text::utf8_sequence_length(content, i);
+    const bool ok = length > 0;
     if (!ok) {
       char byte[8];
       std::snprintf(byte, sizeof byte, "0x%02x", c);

@@ -1,0 +1,20 @@
+#pragma once
+// Text helpers shared by every layer that quotes user input in a message.
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace gyronoise::text {
+
+/// Length (2..4) of the valid UTF-8 sequence that starts at s[i], or 0 when the bytes
+/// there are not one (a stray continuation byte, an overlong form, a UTF-16 surrogate,
+/// a truncated sequence). ASCII bytes are not sequences: 0 for them too.
+std::size_t utf8_sequence_length(std::string_view s, std::size_t i);
+
+/// A value from the input, safe to quote in a message: printable ASCII and valid UTF-8
+/// kept, a tab shown as \t, every other byte as \xNN, and at most `max` characters; a
+/// longer value is cut at a character boundary and ends in "... (N bytes)". The one
+/// place where messages shorten what they quote (a one-line 1.7 MB file is one value).
+std::string shown(std::string_view value, std::size_t max = 80);
+
+}  // namespace gyronoise::text
