@@ -6,7 +6,6 @@
 // output or atomically to -o FILE, and optionally a log-log plot. Everything is
 // computed before anything is written; the plot and -o FILE are drawn to temporaries
 // and renamed into place only once both are complete.
-#include <charconv>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -21,6 +20,7 @@
 #include "gyronoise/io/allan_output.hpp"
 #include "gyronoise/io/atomic_file.hpp"
 #include "gyronoise/plots/allan_plot.hpp"
+#include "option_checks.hpp"
 #include "record_options.hpp"
 
 namespace gyronoise::cli {
@@ -37,84 +37,6 @@ struct AllanArgs {
   std::string out_file;
   std::string plot_file;
 };
-
-// --noise-id: "auto" or an integer alpha; nullopt for auto.
-std::optional<int> parse_noise_id(const std::string& text) {
-  if (text == "auto") return std::nullopt;
-  int alpha = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, alpha);
-  if (ec != std::errc{} || ptr != end || alpha < -4 || alpha > 2)
-    throw UsageError("--noise-id '" + text + "': expected auto or an integer alpha in -4..2");
-  return alpha;
-}
-
-// CLI11 validators that reuse the library's own parsers, so that a malformed option
-// value is a usage error (exit 2) with the library's explanation.
-CLI::Validator estimator_list_validator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        try {
-          analysis::parse_estimators(text);
-          return {};
-        } catch (const InputError& e) {
-          return e.rule();
-        }
-      },
-      "LIST", "estimator list");
-}
-
-CLI::Validator tau_grid_validator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        try {
-          analysis::TauGrid::parse(text);
-          return {};
-        } catch (const InputError& e) {
-          return e.rule();
-        }
-      },
-      "GRID", "tau grid");
-}
-
-CLI::Validator open_unit_interval() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double v = 0.0;
-        const char* end = text.data() + text.size();
-        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-        if (ec != std::errc{} || ptr != end || !(v > 0.0 && v < 1.0))
-          return "must be a probability strictly between 0 and 1";
-        return {};
-      },
-      "(0,1)", "open unit interval");
-}
-
-CLI::Validator noise_id_validator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        try {
-          parse_noise_id(text);
-          return {};
-        } catch (const UsageError& e) {
-          return e.what();
-        }
-      },
-      "auto|ALPHA", "noise id");
-}
-
-CLI::Validator picture_name_validator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        try {
-          plots::image_format(text);
-          return {};
-        } catch (const InputError& e) {
-          return e.rule();
-        }
-      },
-      "FILE.png|FILE.svg", "picture name");
-}
 
 analysis::AllanOptions allan_options(const AllanArgs& a) {
   analysis::AllanOptions o;
@@ -193,6 +115,7 @@ void draw_plot(const std::string& file, const io::AllanReport& report) {
 }
 
 int run_allan(const AllanArgs& a) {
+  check_record_options(a.record);
   const analysis::AllanOptions options = allan_options(a);
   const io::Record record = load_record(a.record);
   const io::AllanReport report = build_report(a, record, options);
@@ -218,18 +141,18 @@ void add_allan_options(CLI::App& sub, AllanArgs& a) {
                  "estimators, comma-separated: adev, oadev, mdev, tdev, hdev, ohdev, totdev. "
                  "Deviations are in the rate unit (see --output-units); TDEV in the angle "
                  "unit it integrates to (rad for rad/s, s for dimensionless)")
-      ->check(estimator_list_validator())
+      ->check(parsed_by([](const std::string& t) { analysis::parse_estimators(t); }, "LIST"))
       ->capture_default_str();
   sub.add_option("--taus", a.taus,
                  "averaging times: octave (m = 1, 2, 4, ...), decade (1, 2, 4, 10, 20, ...), "
                  "all (Stable32's thinned all-tau), log:K (K per decade), or a list of taus "
                  "in s, e.g. 0.1,1,10 (multiples of the sample interval)")
-      ->check(tau_grid_validator())
+      ->check(tau_grid())
       ->capture_default_str();
   sub.add_option("--confidence", a.confidence,
                  "two-sided probability of the confidence interval [ci_low, ci_high] "
                  "(chi-square with the Greenhall-Riley EDF); 0.683 is Stable32's default")
-      ->check(open_unit_interval())
+      ->check(confidence_level())
       ->capture_default_str();
   sub.add_option("--edf-model", a.edf_model,
                  "EDF model of the intervals: sampled (phase point-sampled from rate samples, "
@@ -242,7 +165,7 @@ void add_allan_options(CLI::App& sub, AllanArgs& a) {
                  "each tau), or a fixed integer alpha (2 white PM / quantization, 1 flicker PM, "
                  "0 white FM / angle random walk, -1 flicker FM / bias instability, -2 random "
                  "walk FM / rate random walk)")
-      ->check(noise_id_validator())
+      ->check(parsed_by([](const std::string& t) { parse_noise_id(t); }, "auto|ALPHA"))
       ->capture_default_str();
   sub.add_option("--output", a.output,
                  "result format: table (text, units in the headers), csv (estimator,unit,tau_s,"
@@ -257,7 +180,7 @@ void add_allan_options(CLI::App& sub, AllanArgs& a) {
   sub.add_option("--plot", a.plot_file,
                  "also draw deviation against tau (log-log, s on x, the units on y, "
                  "confidence bars, one curve per estimator) to FILE.png or FILE.svg with gnuplot")
-      ->check(picture_name_validator());
+      ->check(picture_name());
 }
 
 const Registrar kRegistrar{CommandSpec{

@@ -10,11 +10,11 @@
 // JSON (io/fit_output.hpp), optionally as Kalibr YAML and as a plot. Everything is
 // computed before anything is written; files go through temporaries renamed into place.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -30,6 +30,7 @@
 #include "gyronoise/io/curve_reader.hpp"
 #include "gyronoise/io/fit_output.hpp"
 #include "gyronoise/plots/fit_plot.hpp"
+#include "option_checks.hpp"
 #include "record_options.hpp"
 
 namespace gyronoise::cli {
@@ -57,21 +58,6 @@ struct FitArgs {
   CLI::App* app = nullptr;
 };
 
-/// A CLI11 validator from a parser that throws InputError: its rule is the message.
-template <typename Parse>
-CLI::Validator parsed_by(Parse parse, const char* type_name) {
-  return CLI::Validator(
-      [parse](std::string& text) -> std::string {
-        try {
-          parse(text);
-          return {};
-        } catch (const InputError& e) {
-          return e.rule();
-        }
-      },
-      type_name, type_name);
-}
-
 /// --terms: "auto" (nullopt) or a comma-separated list of Q, N, B, K, R.
 std::optional<std::vector<NoiseTerm>> parse_terms(const std::string& text) {
   if (text == "auto") return std::nullopt;
@@ -85,16 +71,6 @@ std::optional<std::vector<NoiseTerm>> parse_terms(const std::string& text) {
   }
   if (terms.empty()) throw InputError("expected auto or a list such as N,B,K", {.key = "terms", .value = text});
   return terms;
-}
-
-std::optional<int> parse_noise_id(const std::string& text) {
-  if (text == "auto") return std::nullopt;
-  int alpha = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, alpha);
-  if (ec != std::errc{} || ptr != end || alpha < -4 || alpha > 2)
-    throw InputError("expected auto or an integer alpha in -4..2", {.key = "noise-id", .value = text});
-  return alpha;
 }
 
 bool is_curve(const FitArgs& a) {
@@ -112,7 +88,7 @@ bool is_curve(const FitArgs& a) {
 void check_options_for_input(const FitArgs& a, bool curve) {
   const std::vector<std::string> record_only{"--rate",     "--column",         "--time-column",
                                              "--input-kind", "--taus",         "--noise-id",
-                                             "--time-tolerance", "--output-units"};
+                                             "--time-tolerance", "--output-units", "--start", "--end"};
   const std::vector<std::string> curve_only{"--duration", "--tau0"};
   for (const std::string& o : curve ? record_only : curve_only)
     if (a.app->count(o) > 0)
@@ -128,6 +104,19 @@ struct Prepared {
   std::vector<long> lines;     // curve files: the file line of each point
   units::Unit display{"rad/s", units::Dimension::rate, 1.0};
 };
+
+/// The grid's points on this record within the fit's limit (analysis::kMaxFitPoints),
+/// checked before the Allan engine runs: only 'all' on a record of some 10^8 samples
+/// gets there, which the record shows (exit 1).
+void check_fit_points(const std::string& text, const analysis::TauGrid& grid, const TimeSeries& s,
+                      analysis::Estimator e, long n_phase_points) {
+  const std::size_t points = analysis::averaging_factors(grid, s.sample_interval_s, e, n_phase_points).size();
+  if (points > analysis::kMaxFitPoints)
+    throw InputError("gives " + std::to_string(points) + " taus on this record of " + std::to_string(s.values.size()) +
+                         " samples; a fit takes at most " + std::to_string(analysis::kMaxFitPoints) + " (use log:K, K <= " +
+                         std::to_string(analysis::kMaxFitPointsPerDecade) + ")",
+                     {.key = "--taus", .value = text});
+}
 
 Prepared from_record(const FitArgs& a) {
   const io::Record record = load_record(a.record);
@@ -150,6 +139,7 @@ Prepared from_record(const FitArgs& a) {
     throw UsageError("--estimator tdev gives a time deviation; the fit needs a rate deviation");
   analysis::AllanCurve curve;
   try {
+    check_fit_points(a.taus, o.taus, s, e, static_cast<long>(x.size()));
     curve = analysis::allan(e, x, s.sample_interval_s, o);
   } catch (const InputError& error) {
     if (!error.context().source.empty()) throw;
@@ -277,7 +267,7 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
                  "records: averaging times, as for gyronoise allan (octave, decade, all, log:K, or "
                  "a list of taus in s). The points' correlation is modelled on any grid; a denser "
                  "one adds little information")
-      ->check(parsed_by([](const std::string& t) { analysis::TauGrid::parse(t); }, "GRID"))
+      ->check(fit_tau_grid())
       ->capture_default_str();
   sub.add_option("--noise-id", a.noise_id,
                  "records: noise type alpha behind each point's first EDF, auto or an integer "
@@ -302,7 +292,7 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
                  "automatic terms (ceres, nlopt): the z = a / se(a) of its squared coefficient a "
                  "that a term needs to be kept; 1 keeps a term whose coefficient the curve fixes "
                  "to +-50 %")
-      ->check(CLI::PositiveNumber)
+      ->check(real_in(0.0, std::numeric_limits<double>::infinity(), End::open))
       ->capture_default_str();
   sub.add_option("--ramp-model", a.ramp_model,
                  "what a rate ramp's points scatter like (weighted methods): rw-fm (as random-walk FM "
@@ -313,7 +303,7 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
   sub.add_option("--confidence", a.confidence,
                  "two-sided probability of each coefficient's interval [ci_low, ci_high] (and of "
                  "the points' bars in the plot)")
-      ->check(CLI::Range(1e-6, 1.0 - 1e-6))
+      ->check(confidence_level())
       ->capture_default_str();
   sub.add_option("--tau-correlation", a.tau_correlation,
                  "modelled: the intervals include the correlation of the taus of one record "
@@ -325,12 +315,12 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
   sub.add_option("--duration", a.duration_s,
                  "curve files: length of the record the curve came from, s (gives N for the "
                  "EDFs when the file has no n column)")
-      ->check(CLI::PositiveNumber)
+      ->check(real_in(0.0, std::numeric_limits<double>::infinity(), End::open))
       ->type_name("S");
   sub.add_option("--tau0", a.tau0_s,
                  "curve files: sample interval of the record, s. Default: tau / m of an m column, "
                  "else the smallest tau")
-      ->check(CLI::PositiveNumber)
+      ->check(real_in(0.0, std::numeric_limits<double>::infinity(), End::open))
       ->type_name("S");
   sub.add_option("--output", a.output,
                  "result format: table (text) or json (each of Q, N, B, K, R with value, unit, "
@@ -348,7 +338,7 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
   sub.add_option("--plot", a.plot_file,
                  "also draw the ADEV with its intervals, the fitted total and each fitted term "
                  "(dashed, labelled with its value) to FILE.png or FILE.svg with gnuplot")
-      ->check(parsed_by([](const std::string& t) { plots::image_format(t); }, "FILE.png|FILE.svg"));
+      ->check(picture_name());
   sub.footer(
       "For a curve file, --units is the unit of its deviation column (required unless the "
       "file states it); coefficients are always reported in their conventional units "

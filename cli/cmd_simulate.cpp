@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,6 +23,7 @@
 #include "gyronoise/io/truth_json.hpp"
 #include "gyronoise/plots/signal_plot.hpp"
 #include "gyronoise/simulator/simulate.hpp"
+#include "option_checks.hpp"
 
 namespace gyronoise::cli {
 namespace {
@@ -37,14 +39,9 @@ struct SimulateArgs {
   int threads = 1;
 };
 
-/// The --units value as a rate unit; an unknown one is bad input (exit 1, as for
-/// `allan --units`): a value that breaks a rule, not a malformed command line.
+/// The --units value as a rate unit (checked when parsed: an unknown name is usage, exit 2).
 const units::Unit& rate_unit(const std::string& symbol) {
-  try {
-    return units::find_unit(symbol.empty() ? "rad/s" : symbol, units::Dimension::rate);
-  } catch (const InputError& e) {
-    throw InputError(e.rule(), {.key = "--units", .value = symbol});
-  }
+  return units::find_unit(symbol.empty() ? "rad/s" : symbol, units::Dimension::rate);
 }
 
 std::filesystem::path prepare_directory(const std::string& dir) {
@@ -108,20 +105,22 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--seed", args->seed, "Seed of the random streams (default: the scenario's)");
       sub.add_option("--duration", args->duration_s,
                      "Record length in s (default: the scenario's)")
-          ->check(CLI::PositiveNumber);
+          ->check(real_in(0.0, std::numeric_limits<double>::infinity(), End::open));
       sub.add_option("--out,-o", args->out_dir,
                      "Output directory, created if needed (default: out/<scenario name>)");
       sub.add_option("--format", args->format, "Data file format: csv (default) or f64")
           ->check(CLI::IsMember({"csv", "f64"}));
       sub.add_option("--units", args->units,
                      "Rate unit of the CSV columns, e.g. rad/s (default), deg/s, deg/h; the "
-                     "column names end in it (rate_x_deg_s)");
+                     "column names end in it (rate_x_deg_s)")
+          ->check(parsed_by([](const std::string& t) { units::find_unit(t, units::Dimension::rate); }, "UNIT"));
       sub.add_option("--plot", args->plot,
-                     "Also draw the signal with its bursts shaded to this PNG (in deg/s, or "
-                     "in --units when given)");
+                     "Also draw the signal with its bursts shaded to this FILE.png or FILE.svg (in "
+                     "deg/s, or in --units when given)")
+          ->check(picture_name());
       sub.add_option("--threads,-j", args->threads,
                      "Worker threads (default 1); the output is identical for any value")
-          ->check(CLI::Range(1, 256));
+          ->check(integer_in(1, 256));
       return [args] { return run_simulate(*args); };
     }}};
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "gyronoise/io/scenario_yaml.hpp"
 #include "gyronoise/io/validation_report.hpp"
 #include "gyronoise/validation/monte_carlo.hpp"
+#include "option_checks.hpp"
 
 namespace gyronoise::cli {
 namespace {
@@ -78,6 +80,9 @@ std::vector<analysis::FitMethod> parse_methods(const std::string& text) {
       throw InputError(e.rule(), {.source = "--methods", .value = item});
     }
   }
+  if (methods.empty())
+    throw InputError("expected all or a comma-separated list of ceres, nlopt, slopes, paper, unweighted",
+                     {.source = "--methods", .value = text});
   return methods;
 }
 
@@ -156,21 +161,31 @@ const Registrar kRegistrar{CommandSpec{
       auto args = std::make_shared<ValidateArgs>();
       sub.add_option("scenario", args->scenario_file, "Scenario file (YAML, scenarios/*.yaml); must be stationary")
           ->required();
-      sub.add_option("--trials,-n", args->trials, "Independent trials (default 100)");
+      const double kUnbounded = std::numeric_limits<double>::infinity();
+      sub.add_option("--trials,-n", args->trials, "Independent trials (default 100)")->check(integer_in(1, 10'000'000));
       sub.add_option("--threads,-j", args->threads,
-                     "Worker threads (default 1); the results are identical for any value");
+                     "Worker threads (default 1); the results are identical for any value")
+          ->check(integer_in(1, 256));
       sub.add_option("--seed", args->seed, "Master seed of the study (default: the scenario's seed)");
       sub.add_option("--methods", args->methods,
-                     "Comma-separated fit methods: ceres, nlopt, slopes, paper, unweighted, or all (default)");
+                     "Comma-separated fit methods: ceres, nlopt, slopes, paper, unweighted, or all (default)")
+          ->check(parsed_by([](const std::string& t) { parse_methods(t); }, "LIST"));
       sub.add_option("--out,-o", args->out_dir, "Directory for results.json and report.md");
-      sub.add_option("--duration", args->duration_s, "Record length in s (default: the scenario's)");
-      sub.add_option("--estimator", args->estimator, "Allan-family estimator of the curve (default oadev)");
-      sub.add_option("--taus", args->taus, "Tau grid: octave (default), decade, all, log:K, or a list in s");
+      sub.add_option("--duration", args->duration_s, "Record length in s (default: the scenario's)")
+          ->check(real_in(0.0, kUnbounded, End::open));
+      sub.add_option("--estimator", args->estimator,
+                     "Allan-family estimator of the curve: oadev (default) or adev, the two the fit takes")
+          ->check(CLI::IsMember({"oadev", "adev"}));
+      sub.add_option("--taus", args->taus, "Tau grid: octave (default), decade, all, log:K, or a list in s")
+          ->check(fit_tau_grid());
       sub.add_option("--terms", args->terms,
-                     "Model terms: auto (the fit selects, default), truth (the truth's terms), or e.g. N,B,K");
+                     "Model terms: auto (the fit selects, default), truth (the truth's terms), or e.g. N,B,K")
+          ->check(parsed_by([](const std::string& t) { validation::ModelTerms::parse(t); }, "auto|truth|LIST"));
       sub.add_option("--axis", args->axis, "Axis to validate (default: the first)");
-      sub.add_option("--confidence", args->confidence, "Level of the coefficient intervals (default 0.95)");
-      sub.add_option("--reweight", args->reweight, "EDF re-weighting passes of ceres and nlopt (default 5)");
+      sub.add_option("--confidence", args->confidence, "Level of the coefficient intervals (default 0.95)")
+          ->check(confidence_level());
+      sub.add_option("--reweight", args->reweight, "EDF re-weighting passes of ceres and nlopt (default 5)")
+          ->check(integer_in(1, 100));
       sub.add_option("--tau-correlation", args->tau_correlation,
                      "ceres, nlopt intervals: modelled (default) or ignored (points taken as independent)")
           ->check(CLI::IsMember({"modelled", "ignored"}));
@@ -179,9 +194,11 @@ const Registrar kRegistrar{CommandSpec{
           ->check(CLI::IsMember({"rw-fm", "deterministic"}));
       sub.add_option("--misfit-p", args->misfit_p,
                      "ceres, nlopt: widen the intervals by sqrt(chi2 / E chi2) when the fit's p-value is "
-                     "below this (default 0.01; 0 = never)");
+                     "below this (default 0.01; 0 = never)")
+          ->check(real_in(0.0, 1.0, End::closed, End::open));
       sub.add_option("--selection-z", args->selection_z,
-                     "Automatic terms (ceres, nlopt): the z = a / se(a) a term needs to be kept (default 1)");
+                     "Automatic terms (ceres, nlopt): the z = a / se(a) a term needs to be kept (default 1)")
+          ->check(real_in(0.0, kUnbounded, End::open));
       sub.add_flag("--no-trials", args->no_trials, "Leave the per-trial estimates out of results.json");
       sub.add_flag("--no-progress", args->no_progress, "Never show the progress bar (shown only on a terminal)");
       return [args] { return run_validate(*args); };

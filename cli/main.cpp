@@ -5,6 +5,7 @@
 
 #include "command.hpp"
 #include "gyronoise/core/error.hpp"
+#include "option_checks.hpp"
 
 namespace gyronoise::cli {
 namespace {
@@ -16,10 +17,20 @@ std::vector<CommandSpec>& registry() {
 
 Registrar::Registrar(CommandSpec spec) { registry().push_back(std::move(spec)); }
 
+namespace {
+/// CLI11's parse errors in the tool's own form: the prefix of every usage error, and
+/// cut to a readable length (CLI11 quotes unexpected arguments whole).
+std::string usage_failure(const CLI::App*, const CLI::Error& e) {
+  constexpr std::size_t kMaxMessageChars = 400;
+  return "gyronoise: usage error: " + shown(e.what(), kMaxMessageChars) + "\nRun with --help for more information.\n";
+}
+}  // namespace
+
 int run(int argc, char** argv) {
   CLI::App app{"gyronoise: gyroscope noise simulation, Allan analysis and estimator validation",
                "gyronoise"};
   app.require_subcommand(1);
+  app.failure_message(usage_failure);
   app.set_version_flag("--version", std::string("gyronoise ") + GYRONOISE_VERSION_STRING);
   auto specs = registry();
   std::sort(specs.begin(), specs.end(),

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "gyronoise/core/error.hpp"
+#include "option_checks.hpp"
 
 namespace gyronoise::cli {
 namespace {
@@ -41,12 +43,17 @@ io::RecordReadOptions RecordOptions::read_options() const {
 }
 
 void add_record_options(CLI::App& app, RecordOptions& o) {
+  const double kHuge = std::numeric_limits<double>::infinity();
   app.add_option("--start", o.start_s,
-                 "analyse from this time on, s from the record's first sample (default 0)")
-      ->check(CLI::NonNegativeNumber);
+                 "analyse from this time on, s from the record's first sample (default 0); must lie "
+                 "within the record")
+      ->check(real_in(0.0, kHuge))
+      ->type_name("S");
   app.add_option("--end", o.end_s,
-                 "analyse up to this time, s from the record's first sample (default: the end)")
-      ->check(CLI::NonNegativeNumber);
+                 "analyse up to this time, s from the record's first sample, > --start (default: the "
+                 "end); at most the record's length")
+      ->check(real_in(0.0, kHuge, End::open))
+      ->type_name("S");
   app.add_option("FILE", o.path,
                  "record to analyse, or - for standard input. Formats: CSV with a header, "
                  "whitespace-separated text (one or more numeric columns, '#' comments "
@@ -61,7 +68,7 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
                  "sample rate in Hz; needed when the file has no time column (f64, "
                  "single-column text). With a time column the two must agree. Default: "
                  "from the time column")
-      ->check(CLI::PositiveNumber)
+      ->check(real_in(0.0, kMaxRateHz, End::open))
       ->type_name("HZ");
   app.add_option("--column", o.column,
                  "data column, by header name or 1-based index. Default: the first column "
@@ -75,7 +82,7 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
                  "largest relative difference of a time step from the expected step (the "
                  "median of the first 1000 steps), plus 8 ulp of the timestamps for their "
                  "rounding; non-uniform or non-increasing timestamps are an error")
-      ->check(CLI::Range(1e-12, 0.5))
+      ->check(real_in(1e-12, 0.5))
       ->capture_default_str();
   app.add_option("--input-kind", o.input_kind,
                  "rate: angular rate or fractional frequency samples (averages over each "
@@ -89,11 +96,13 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
                      ", or s (phase of fractional frequency; 1 means the same). Default: named "
                      "by the column ('rate_x_rad_s' or 'rate [rad/s]' -> rad/s, 'x_deg_h' -> "
                      "deg/h, 'x_dps' -> deg/s), else rad/s (rate) or rad (angle)")
+      ->check(unit_name())
       ->type_name("UNIT");
   app.add_option("--output-units", o.output_units,
                  "rate unit to report results in (e.g. deg/h, deg/s, rad/s; 1 for "
                  "dimensionless data); TDEV goes to the angle unit it integrates to (deg/h -> "
                  "deg). Default: the input's unit")
+      ->check(rate_unit_name())
       ->type_name("UNIT");
 }
 
@@ -105,29 +114,49 @@ std::string seconds(double v) {
 }
 
 /// Keeps the samples of [start_s, end_s) (times counted from the first sample, n * tau0).
+/// The options' own rules were checked before (check_record_options); what is left is
+/// the record's length, which only the file shows (exit 1).
 void select_stretch(io::Record& record, const RecordOptions& o) {
-  if (o.start_s == 0.0 && o.end_s == 0.0) return;
+  if (!o.start_s && !o.end_s) return;
   auto& values = record.series.values;
   const double tau0 = record.series.sample_interval_s;
   const double length_s = static_cast<double>(values.size()) * tau0;
-  const double end_s = o.end_s == 0.0 ? length_s : o.end_s;
-  if (o.start_s < 0.0 || o.start_s >= length_s)
+  const double start_s = o.start_s.value_or(0.0);
+  const double end_s = o.end_s.value_or(length_s);
+  if (start_s >= length_s)
     throw InputError("must lie in [0, " + seconds(length_s) + ") s, the record's length",
-                     {.source = o.path, .key = "--start", .value = seconds(o.start_s)});
-  if (end_s <= o.start_s || end_s > length_s * (1 + 1e-12))
-    throw InputError("must lie in (--start, " + seconds(length_s) + "] s",
+                     {.source = o.path, .key = "--start", .value = seconds(start_s)});
+  if (end_s > length_s * (1 + 1e-12))
+    throw InputError("must lie in (--start, " + seconds(length_s) + "] s, the record's length",
                      {.source = o.path, .key = "--end", .value = seconds(end_s)});
-  const auto first = static_cast<std::size_t>(std::ceil(o.start_s / tau0 - 1e-9));
+  const auto first = static_cast<std::size_t>(std::ceil(start_s / tau0 - 1e-9));
   const auto last = std::min(values.size(), static_cast<std::size_t>(std::floor(end_s / tau0 + 1e-9)));
+  if (last <= first)
+    throw InputError("the stretch [" + seconds(start_s) + ", " + seconds(end_s) + ") s holds no sample (tau0 = " +
+                         seconds(tau0) + " s)",
+                     {.source = o.path, .key = "--end", .value = seconds(end_s)});
   values = std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(first),
                                values.begin() + static_cast<std::ptrdiff_t>(last));
 }
 }  // namespace
 
+void check_record_options(const RecordOptions& o) {
+  if (o.start_s && o.end_s && !(*o.end_s > *o.start_s))
+    throw UsageError("--end " + seconds(*o.end_s) + " s must be after --start " + seconds(*o.start_s) + " s");
+}
+
 io::Record load_record(const RecordOptions& options) {
-  io::Record record = io::read_record(options.path, options.read_options());
-  select_stretch(record, options);
-  return record;
+  check_record_options(options);
+  try {
+    io::Record record = io::read_record(options.path, options.read_options());
+    select_stretch(record, options);
+    return record;
+  } catch (const InputError& e) {
+    // The reader checks --units against --input-kind before it reads a byte: two
+    // options that conflict, a usage error.
+    if (e.context().source == "--units" && e.context().line == 0) throw UsageError(e.what());
+    throw;
+  }
 }
 
 const units::Unit& rate_unit_of_angle(const units::Unit& angle) {

@@ -12,6 +12,7 @@
 // same dimension (deg/h for a rad/s record, say); TDEV then goes to the angle unit
 // that rate unit integrates to (the symbol before '/': deg/h -> deg, urad/s -> urad;
 // rad when there is none, e.g. mrad/s; s for 1).
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -33,17 +34,28 @@ struct RecordOptions {
   std::string input_kind = "rate"; ///< rate or angle
   std::string units;               ///< --units; "" = from the column name, else rad/s or rad
   std::string output_units;        ///< --output-units; "" = the record's own units
-  double start_s = 0.0;            ///< --start: first sample analysed, s from the record's start
-  double end_s = 0.0;              ///< --end: end of the analysed stretch, s; 0 = the record's end
+  std::optional<double> start_s;   ///< --start: first sample analysed, s from the record's start
+  std::optional<double> end_s;     ///< --end: end of the analysed stretch, s; none = the record's end
 
   /// The reader options these values stand for (throws InputError on a bad value).
   io::RecordReadOptions read_options() const;
 };
 
-/// Adds FILE and the record options to a sub-command, bound to `options`.
+/// The sample rate the CLI accepts, Hz: (0, kMaxRateHz]. Past 1 GHz tau0^2 nears the
+/// smallest normal double in the variance formulas, and no gyro samples that fast.
+inline constexpr double kMaxRateHz = 1e9;
+
+/// Adds FILE and the record options to a sub-command, bound to `options`. Each value
+/// is checked as typed (cli/option_checks.hpp): a value outside its option's range is a
+/// usage error (exit 2).
 void add_record_options(CLI::App& app, RecordOptions& options);
 
-/// Reads the record the options describe (InputError on any bad input).
+/// The rules between record options that need no file (exit 2, UsageError): --end
+/// after --start. Called by each action before it opens the record.
+void check_record_options(const RecordOptions& options);
+
+/// Reads the record the options describe (InputError on any bad input; UsageError when
+/// the reader finds --units unfit for --input-kind, which needs no file either).
 io::Record load_record(const RecordOptions& options);
 
 /// Units results are reported in, and the factors from the record's own units.

@@ -27,9 +27,11 @@
 #include <algorithm>
 #include <array>
 #include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
@@ -359,6 +361,27 @@ double edf(Estimator e, int alpha, long m, long n_phase_points, EdfModel model) 
   return nu;
 }
 
+namespace {
+
+/// Past this EDF the chi-square quantiles come from the Wilson-Hilferty approximation:
+/// Boost.Math's incomplete-gamma series need ~sqrt(nu) terms (44 ms at 1e9) and give up
+/// near 1e12; at 1e8 the cube agrees with Boost to 6e-12 relative.
+constexpr double kWilsonHilfertyEdf = 1e8;
+
+/// The chi-square(nu) quantiles of lower-tail probability q and of upper-tail probability q.
+std::pair<double, double> chi_square_quantiles(double nu, double q) {
+  if (nu > kWilsonHilfertyEdf) {
+    const double z = boost::math::quantile(boost::math::complement(boost::math::normal(), q));
+    const double h = 2.0 / (9.0 * nu);
+    const auto cube = [&](double zz) { return nu * std::pow(1.0 - h + zz * std::sqrt(h), 3); };
+    return {cube(-z), cube(z)};
+  }
+  const boost::math::chi_squared chi2(nu);
+  return {boost::math::quantile(chi2, q), boost::math::quantile(boost::math::complement(chi2, q))};
+}
+
+}  // namespace
+
 Interval deviation_interval(double deviation, double nu, double confidence) {
   if (!(confidence > 0.0 && confidence < 1.0))
     throw InputError("the confidence level must lie strictly between 0 and 1 (e.g. 0.683)",
@@ -367,11 +390,14 @@ Interval deviation_interval(double deviation, double nu, double confidence) {
   GYRONOISE_EXPECTS(deviation >= 0.0 && std::isfinite(deviation));
   // NIST SP 1065 eq. (5.46): nu s^2 / chi2(1 - p/2) <= sigma^2 <= nu s^2 / chi2(p/2).
   const double p = 1.0 - confidence;
-  const boost::math::chi_squared chi2(nu);
-  const double q_low = boost::math::quantile(chi2, p / 2.0);
-  const double q_high = boost::math::quantile(chi2, 1.0 - p / 2.0);
+  const auto [q_low, q_high] = chi_square_quantiles(nu, p / 2.0);
   const double var = deviation * deviation;
-  return {std::sqrt(nu * var / q_high), std::sqrt(nu * var / q_low)};
+  const Interval interval{std::sqrt(nu * var / q_high), std::sqrt(nu * var / q_low)};
+  if (!std::isfinite(interval.high))
+    throw InputError("an EDF this small leaves the upper bound of a " + std::to_string(confidence) +
+                         " interval beyond the range of a double (an Allan-family estimate has EDF >= 1)",
+                     {.key = "edf", .value = std::to_string(nu)});
+  return interval;
 }
 
 }  // namespace gyronoise::analysis

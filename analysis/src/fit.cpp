@@ -116,6 +116,11 @@ Curve validated_curve(const FitInput& input) {
   if (pts.size() < 2)
     throw InputError("too few taus: a fit needs at least 2 points of the Allan curve",
                      {.source = "curve", .key = "points", .value = std::to_string(pts.size())});
+  if (pts.size() > kMaxFitPoints)
+    throw InputError("too many taus: a fit takes at most " + std::to_string(kMaxFitPoints) +
+                         " points (the taus' correlation costs O(M^2); neighbouring taus this dense add no "
+                         "information)",
+                     {.source = "curve", .key = "points", .value = std::to_string(pts.size())});
   const bool all_zero =
       std::all_of(pts.begin(), pts.end(), [](const AllanPoint& p) { return p.deviation == 0.0; });
   if (all_zero)

@@ -7,6 +7,7 @@
 #include <memory>
 #include <span>
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/special_functions/digamma.hpp>
 #include <boost/math/special_functions/trigamma.hpp>
 
@@ -292,6 +293,11 @@ void fill_quality(const Curve& curve, const SquaredCoefficients& a, int fitted_t
   result.degrees_of_freedom = std::max(0, static_cast<int>(curve.size()) - fitted_terms);
   result.chi2_per_dof = result.degrees_of_freedom > 0 ? q.chi2 / result.degrees_of_freedom : 0.0;
   result.chi2_expected = result.degrees_of_freedom;
+  // These methods do not model the taus' correlation: their chi2 is referred to
+  // chi-square on degrees_of_freedom, as chi2_expected states.
+  if (result.degrees_of_freedom > 0)
+    result.p_value = boost::math::cdf(
+        boost::math::complement(boost::math::chi_squared(result.degrees_of_freedom), q.chi2));
   result.edf = stats.edf;
   result.alpha = stats.alpha;
 }

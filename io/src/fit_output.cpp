@@ -66,7 +66,11 @@ nlohmann::ordered_json quality_json(const FitReport& report) {
   q["degrees_of_freedom"] = r.degrees_of_freedom;
   q["chi2_per_dof"] = finite(r.chi2_per_dof, "chi2_per_dof");
   q["chi2_expected"] = finite(r.chi2_expected, "chi2_expected");
-  q["p_value"] = finite(r.p_value, "p_value");
+  // No degrees of freedom, no test: null rather than a p-value of 1 that means nothing.
+  if (r.degrees_of_freedom > 0)
+    q["p_value"] = finite(r.p_value, "p_value");
+  else
+    q["p_value"] = nullptr;
   q["interval_inflation"] = finite(r.interval_inflation, "interval_inflation");
   q["correlation_modelled"] = r.correlation_modelled;
   q["reweight_iterations"] = r.reweight_iterations;
@@ -139,7 +143,8 @@ std::string format_fit_table(const FitReport& report) {
   out << "# fit quality: chi2 = " << g5(r.chi2) << " with " << r.degrees_of_freedom
       << " degrees of freedom (chi2/dof = " << g5(r.chi2_per_dof) << "; expected chi2 "
       << g5(r.chi2_expected) << (r.correlation_modelled ? " with the taus' correlation" : "")
-      << "), p = " << g5(r.p_value) << "\n";
+      << "), p = "
+      << (r.degrees_of_freedom > 0 ? g5(r.p_value) : "none (no degrees of freedom left to test the fit)") << "\n";
   if (r.interval_inflation != 1.0)
     out << "# intervals widened by " << g5(r.interval_inflation) << " (model misfit)\n";
   for (const auto& w : r.warnings) out << "# warning: " << w << "\n";

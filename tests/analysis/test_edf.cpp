@@ -425,3 +425,66 @@ TEST(EdfMonteCarlo, OadevIntervalCoverageForWhiteFm) {
         observed, nu, observed_s32, nu_s32, predicted);
   }
 }
+
+// --confidence's usable range (kMinConfidence, kMaxConfidence) gives finite intervals
+// for every EDF the engine produces (>= 1) up to far beyond any record's (1e15), and
+// never a Boost.Math overflow or evaluation error: the upper quantile is a complement
+// (1 - p/2 rounds to 1 at 0.9999999999999999), and past nu = 1e8 the Wilson-Hilferty
+// cube replaces Boost's series, which give up near nu = 1e12.
+TEST(DeviationInterval, FiniteAtTheEndsOfTheConfidenceRangeForSmallAndHugeEdf) {
+  for (double nu : {1.0, 1.5, 2.0, 10.0, 1e3, 1e6, 1e8, 1.0000001e8, 1e9, 1e12, 1e15})
+    for (double confidence : {kMinConfidence, 0.683, 0.95, kMaxConfidence, 0.9999999999999999}) {
+      Interval ci;
+      ASSERT_NO_THROW(ci = deviation_interval(2.0, nu, confidence)) << "nu " << nu << " confidence " << confidence;
+      EXPECT_TRUE(std::isfinite(ci.low) && std::isfinite(ci.high)) << nu << " " << confidence;
+      EXPECT_GT(ci.low, 0.0) << nu << " " << confidence;
+      EXPECT_LE(ci.low, ci.high) << nu << " " << confidence;
+      // Both ends bracket the chi-square median, which lies below nu: high >= dev.
+      EXPECT_GE(ci.high, 2.0) << nu << " " << confidence;
+    }
+}
+
+TEST(DeviationInterval, WilsonHilfertyTakesOverContinuously) {
+  // Just below and above the switch the two quantile sources agree to ~1e-11.
+  for (double confidence : {0.683, 0.95, kMaxConfidence}) {
+    const Interval below = deviation_interval(1.0, 1e8, confidence);
+    const Interval above = deviation_interval(1.0, 1e8 * (1.0 + 1e-15), confidence);
+    EXPECT_NEAR(above.low / below.low, 1.0, 1e-10) << confidence;
+    EXPECT_NEAR(above.high / below.high, 1.0, 1e-10) << confidence;
+  }
+  // Far above it the interval is the normal one, 1 -+ z / sqrt(2 nu), to O(1/nu).
+  const Interval ci = deviation_interval(1.0, 1e12, 0.95);
+  EXPECT_NEAR(ci.high - 1.0, 1.959963984540054 / std::sqrt(2e12), 1e-9);
+}
+
+TEST(DeviationInterval, MatchesBoostWhereBoostIsExact) {
+  // Below the switch the bounds are NIST SP 1065 eq. 5.46 with Boost's quantiles.
+  for (double nu : {1.0, 7.5, 300.0})
+    for (double confidence : {0.683, 0.95}) {
+      const boost::math::chi_squared chi2(nu);
+      const double p = 1.0 - confidence;
+      const Interval ci = deviation_interval(1.5, nu, confidence);
+      EXPECT_NEAR(ci.low, std::sqrt(nu * 2.25 / boost::math::quantile(chi2, 1.0 - p / 2.0)), 1e-12);
+      EXPECT_NEAR(ci.high, std::sqrt(nu * 2.25 / boost::math::quantile(chi2, p / 2.0)), 1e-12);
+    }
+}
+
+TEST(DeviationInterval, AnEdfBelowOneThatLeavesNoFiniteBoundIsNamed) {
+  // Only a curve file can state such an EDF; the engine's are >= 1.
+  try {
+    deviation_interval(1.0, 1e-3, 0.95);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.context().key, "edf");
+  }
+}
+
+TEST(DeviationInterval, EngineEdfsAreAtLeastOne) {
+  // The premise of the usable confidence range: every EDF the engine computes is >= 1.
+  for (EdfModel model : {EdfModel::stable32, EdfModel::sampled_phase})
+    for (Estimator e : kAllEstimators)
+      for (int alpha = 2; alpha >= min_alpha(e); --alpha)
+        for (long n : {3L, 4L, 5L, 7L, 10L, 31L, 100L, 1001L, 100000L})
+          for (long m = 1; term_count(e, n, m) >= 1; m = m < 8 ? m + 1 : m * 3)
+            EXPECT_GE(edf(e, alpha, m, n, model), 1.0) << name(e) << " alpha " << alpha << " m " << m << " N " << n;
+}

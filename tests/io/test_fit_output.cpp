@@ -116,3 +116,15 @@ TEST(FitOutput, FormatNames) {
   EXPECT_EQ(io::name(io::parse_fit_output_format("table")), "table");
   EXPECT_THROW(io::parse_fit_output_format("csv"), InputError);
 }
+
+TEST(FitOutput, NoDegreesOfFreedomPrintNoPValue) {
+  io::FitReport r = report();
+  r.result.degrees_of_freedom = 0;
+  r.result.p_value = 1.0;
+  const auto j = nlohmann::json::parse(io::format_fit_json(r));
+  EXPECT_TRUE(j["quality"]["p_value"].is_null());
+  const std::string table = io::format_fit(r, io::FitOutputFormat::table);
+  EXPECT_NE(table.find("p = none (no degrees of freedom left to test the fit)"), std::string::npos) << table;
+  // With degrees of freedom the p-value is printed as computed.
+  EXPECT_NE(io::format_fit(report(), io::FitOutputFormat::table).find("p = 0.2"), std::string::npos);
+}

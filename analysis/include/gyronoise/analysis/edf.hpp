@@ -49,9 +49,25 @@ struct Interval {
   double high = 0.0;
 };
 
+/// The usable range of confidence levels, [1e-6, 1 - 1e-9] (what every --confidence
+/// accepts). Every EDF the engine computes is >= 1: a mean of squared Gaussian
+/// differences of one variance has nu = 2 E^2 / Var >= 1 (Cauchy-Schwarz), and TOTDEV's
+/// b N/m - c is >= 1.5 at its largest m. For nu >= 1 and a confidence in this range both
+/// chi-square quantiles are finite and > 0 (at nu = 1, 1 - 1e-9: chi2_{p/2} = 3.9e-19,
+/// an upper bound 1.6e9 times the deviation); below 1e-6 the interval has no width
+/// worth printing, and past 1 - 1e-9 its upper end grows without use (tested at both
+/// ends for nu from 1 to 1e12 in tests/analysis/test_edf.cpp).
+inline constexpr double kMinConfidence = 1e-6;
+inline constexpr double kMaxConfidence = 1.0 - 1e-9;
+
 /// Two-sided interval on a DEVIATION (not variance) with EDF nu > 0 at `confidence`
 /// in (0, 1), e.g. 0.683 for Stable32's default. Throws InputError (key "confidence")
-/// for a confidence outside (0, 1). low <= deviation <= high.
+/// for a confidence outside (0, 1), and InputError (key "edf") when an EDF below 1
+/// (only a curve file can state one) leaves the upper bound beyond the range of a
+/// double. low <= deviation <= high. Never throws from Boost.Math: the upper quantile
+/// is taken as a complement (1 - p/2 would round to 1 near confidence 1), and past
+/// nu = 1e8 (where Boost's series stop converging, e.g. at 1e12) both quantiles come
+/// from the Wilson-Hilferty cube, exact there to 6e-12 relative.
 Interval deviation_interval(double deviation, double nu, double confidence);
 
 }  // namespace gyronoise::analysis

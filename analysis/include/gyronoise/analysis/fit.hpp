@@ -129,8 +129,11 @@ struct FitResult {
   /// Expected chi2 under the model: degrees_of_freedom for independent points, the
   /// trace tr((I - H) V) when the points' covariance V is modelled (weighted methods).
   double chi2_expected = 0.0;
-  /// P(chi2 at least this large | model), Satterthwaite's scaled chi-square for the
-  /// correlated case; 1 when there are no degrees of freedom.
+  /// P(chi2 at least this large | model): for ceres and nlopt Satterthwaite's scaled
+  /// chi-square when the correlation is modelled, else (and for slopes, paper,
+  /// unweighted, which take the points as independent) chi-square on
+  /// degrees_of_freedom. 1 when there are no degrees of freedom (no test: the output
+  /// says "none").
   double p_value = 1.0;
   double interval_inflation = 1.0;  ///< factor applied to the interval standard errors
   bool correlation_modelled = false;  ///< the intervals include the taus' correlation
@@ -142,8 +145,17 @@ struct FitResult {
   const TermEstimate& operator[](NoiseTerm t) const { return terms[static_cast<std::size_t>(t)]; }
 };
 
+/// The most points a fit takes. The weighted methods' tau-correlation tables cost
+/// about 112 M^2 bytes and 13 us per pair of points (at M = 1000: 110 MB and about
+/// 6 s), and past a few tens of points per decade neighbouring taus are so correlated
+/// that they add no information. kMaxFitPointsPerDecade is the densest log:K grid the
+/// CLI accepts for a fit; it keeps a record of up to 10^9 samples below kMaxFitPoints.
+inline constexpr std::size_t kMaxFitPoints = 1000;
+inline constexpr int kMaxFitPointsPerDecade = 100;
+
 /// Fits the curve. Throws InputError for degenerate input (too few points, a zero
-/// or non-finite deviation, all-zero curve) rather than returning nonsense.
+/// or non-finite deviation, all-zero curve, more than kMaxFitPoints points) rather than
+/// returning nonsense.
 FitResult fit(const FitInput& input, const FitOptions& options = {});
 
 /// The model of the points' joint scatter that the weighted fits' intervals rest on,

@@ -18,7 +18,7 @@
 //              "si_ci_low": ..., "si_ci_high": ..., "z_score": 230.1 },
 //       "B": { "fitted": false }, ... one entry for each of Q, N, B, K, R },
 //     "quality": { "chi2", "degrees_of_freedom", "chi2_per_dof", "chi2_expected",
-//                  "p_value", "interval_inflation", "correlation_modelled",
+//                  "p_value" (null with no degrees of freedom), "interval_inflation", "correlation_modelled",
 //                  "reweight_iterations",
 //                  "residuals": [ { "tau_s", "log_ratio", "edf", "alpha" }, ... ] },
 //     "warnings": [ "...", ... ] }

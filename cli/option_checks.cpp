@@ -1,0 +1,184 @@
+#include "option_checks.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <system_error>
+
+#include "gyronoise/analysis/edf.hpp"
+#include "gyronoise/analysis/fit.hpp"
+#include "gyronoise/analysis/tau_grid.hpp"
+#include "gyronoise/core/units.hpp"
+#include "gyronoise/plots/gnuplot.hpp"
+
+namespace gyronoise::cli {
+namespace {
+
+bool utf8_continuation(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
+
+std::string escaped(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7F) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02X", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+/// "in [1e-12, 0.5]", "in (0, 1e+09]"; a range with an infinite end is one-sided ("> 0").
+std::string range_text(double low, double high, End low_end, End high_end) {
+  const bool no_low = std::isinf(low), no_high = std::isinf(high);
+  if (no_low && no_high) return "finite";
+  if (no_high) return std::string(low_end == End::open ? "> " : ">= ") + readable(low);
+  if (no_low) return std::string(high_end == End::open ? "< " : "<= ") + readable(high);
+  return "in " + std::string(low_end == End::open ? "(" : "[") + readable(low) + ", " + readable(high) +
+         (high_end == End::open ? ")" : "]");
+}
+
+bool inside(double v, double low, double high, End low_end, End high_end) {
+  const bool above = low_end == End::open ? v > low : v >= low;
+  const bool below = high_end == End::open ? v < high : v <= high;
+  return above && below;
+}
+
+/// Why `text` is not a finite decimal real, or "" (and the value) when it is one.
+std::string parse_finite_real(std::string_view text, double& value) {
+  const char* first = text.data();
+  const char* last = first + text.size();
+  if (first != last && *first == '+') ++first;  // CLI11 and strtod accept a leading '+'
+  const auto [ptr, ec] = std::from_chars(first, last, value, std::chars_format::general);
+  if (text.empty() || ptr != last || (ec != std::errc{} && ec != std::errc::result_out_of_range))
+    return "not a number";
+  if (ec == std::errc::result_out_of_range)
+    return "out of the range of a double (magnitudes from about 2.2e-308 to 1.8e+308)";
+  if (!std::isfinite(value)) return "not a finite number";
+  return {};
+}
+
+std::string message(std::string_view text, const std::string& rule) {
+  return "value '" + shown(text) + "': " + rule;
+}
+
+/// The exact text CLI11's conversion (strtold) reads back as `v`: a hexadecimal float.
+std::string exact_text(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+
+std::string unit_rule(std::string_view symbol, bool rate_like) {
+  try {
+    const units::Unit& unit = units::find_unit(symbol);
+    if (rate_like && unit.dimension != units::Dimension::rate && unit.dimension != units::Dimension::dimensionless) {
+      std::string known;
+      for (const auto s : units::symbols(units::Dimension::rate)) known += (known.empty() ? "" : ", ") + std::string(s);
+      return message(symbol, "not a rate unit; expected one of " + known + ", or 1 (dimensionless)");
+    }
+    return {};
+  } catch (const InputError& e) {
+    return message(symbol, e.rule());
+  }
+}
+
+}  // namespace
+
+std::string shown(std::string_view text, std::size_t max_chars) {
+  if (text.size() <= max_chars) return escaped(text);
+  std::size_t cut = max_chars;
+  while (cut > 0 && utf8_continuation(text[cut])) --cut;
+  return escaped(text.substr(0, cut)) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+std::string readable(double v) {
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
+  return ec == std::errc{} ? std::string(buf, ptr) : std::to_string(v);
+}
+
+CLI::Validator real_in(double low, double high, End low_end, End high_end) {
+  const std::string range = range_text(low, high, low_end, high_end);
+  const std::string rule = "must be " + range;
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        if (const std::string why = parse_finite_real(text, v); !why.empty()) return message(text, why);
+        if (!inside(v, low, high, low_end, high_end)) return message(text, rule);
+        text = exact_text(v);
+        return {};
+      },
+      range, "real " + range);
+}
+
+CLI::Validator integer_in(std::int64_t low, std::int64_t high) {
+  const std::string range = "[" + std::to_string(low) + ", " + std::to_string(high) + "]";
+  const std::string rule = "must be an integer in " + range;
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        const char* first = text.data();
+        const char* last = first + text.size();
+        if (first != last && *first == '+') ++first;
+        std::int64_t v = 0;
+        const auto [ptr, ec] = std::from_chars(first, last, v);
+        if (text.empty() || ptr != last || (ec != std::errc{} && ec != std::errc::result_out_of_range))
+          return message(text, "not an integer");
+        if (ec == std::errc::result_out_of_range || v < low || v > high) return message(text, rule);
+        text = std::to_string(v);  // decimal: CLI11 would read a leading 0 as octal
+        return {};
+      },
+      "in " + range, "integer in " + range);
+}
+
+std::optional<int> parse_noise_id(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  int alpha = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, alpha);
+  if (ec != std::errc{} || ptr != end || alpha < -4 || alpha > 2)
+    throw InputError("expected auto or an integer alpha in -4..2", {.key = "--noise-id", .value = shown(text)});
+  return alpha;
+}
+
+CLI::Validator tau_grid() {
+  return parsed_by([](const std::string& t) { analysis::TauGrid::parse(t); }, "GRID");
+}
+
+CLI::Validator fit_tau_grid() {
+  return parsed_by(
+      [](const std::string& t) {
+        const analysis::TauGrid grid = analysis::TauGrid::parse(t);
+        const bool too_dense = grid.kind == analysis::TauGrid::Kind::per_decade &&
+                               grid.points_per_decade > analysis::kMaxFitPointsPerDecade;
+        const bool too_many = grid.taus_s.size() > analysis::kMaxFitPoints;
+        if (too_dense || too_many)
+          throw UsageError("a fit takes at most log:" + std::to_string(analysis::kMaxFitPointsPerDecade) +
+                           " or a list of " + std::to_string(analysis::kMaxFitPoints) +
+                           " taus (neighbouring taus are correlated: a denser grid adds no information "
+                           "but costs O(M^2) time and memory)");
+      },
+      "GRID");
+}
+
+CLI::Validator picture_name() {
+  return parsed_by([](const std::string& t) { plots::image_format(t); }, "FILE.png|FILE.svg");
+}
+
+CLI::Validator unit_name() {
+  return CLI::Validator([](std::string& text) { return unit_rule(text, false); }, "UNIT", "unit name");
+}
+
+CLI::Validator rate_unit_name() {
+  return CLI::Validator([](std::string& text) { return unit_rule(text, true); }, "UNIT", "rate unit name");
+}
+
+CLI::Validator confidence_level() {
+  return real_in(analysis::kMinConfidence, analysis::kMaxConfidence);
+}
+
+}  // namespace gyronoise::cli
