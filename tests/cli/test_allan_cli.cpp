@@ -162,9 +162,9 @@ TEST_F(AllanCli, SimulatorCsvWithNoFlagsAndOutputUnits) {
   EXPECT_NEAR(b["estimators"]["tdev"]["points"][0]["deviation"].get<double>() /
                   a["estimators"]["tdev"]["points"][0]["deviation"].get<double>(),
               rad_to_deg, 1e-12 * rad_to_deg);
-  // An output unit of another dimension is bad input, named.
+  // An angle unit is never an output unit (a rate unit is): usage, named.
   const CliRun bad = run(rec("sim_single_axis.csv") + " --output-units deg");
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, AllOf(HasSubstr("--output-units"), HasSubstr("'deg'")));
 }
 
@@ -217,9 +217,9 @@ TEST_F(AllanCli, ExitCodes) {
   EXPECT_EQ(run(rec("bad_nan.csv")).exit_code, 1);
   EXPECT_EQ(run(rec("bad_empty.csv")).exit_code, 1);
   EXPECT_EQ(run(rec("sim_single_axis.csv") + " --column nope").exit_code, 1);
-  EXPECT_EQ(run(rec("sim_single_axis.csv") + " --units parsec").exit_code, 1);
   EXPECT_EQ(run(rec("no_such_file.csv")).exit_code, 1);
-  // 2: bad usage.
+  // 2: bad usage (an unknown unit name on the command line too; in a header it is input).
+  EXPECT_EQ(run(rec("sim_single_axis.csv") + " --units parsec").exit_code, 2);
   EXPECT_EQ(run("").exit_code, 2);  // no FILE
   EXPECT_EQ(run(kPhaseDat + " --output xml").exit_code, 2);
   EXPECT_EQ(run(kPhaseDat + " --estimator adev,foo").exit_code, 2);

@@ -9,9 +9,11 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -82,6 +84,27 @@ std::vector<std::string> boundary_values() {
           "0." + std::string(500, '0') + "1"};
 }
 
+/// Plausible values of each option, so that the fuzz also gets past the parser and
+/// into the readers and the analysis with the hostile values given to other options.
+const std::map<std::string, std::vector<std::string>> kPlausible{
+    {"--start", {"0", "0.05"}},           {"--end", {"0.15", "0.2"}},
+    {"--format", {"auto", "csv", "text"}}, {"--rate", {"100"}},
+    {"--column", {"rate_x_rad_s", "2"}},  {"--time-column", {"t_s", "none", "1"}},
+    {"--time-tolerance", {"1e-6"}},       {"--input-kind", {"rate", "angle"}},
+    {"--units", {"rad/s", "deg/h"}},      {"--output-units", {"deg/h"}},
+    {"--estimator", {"oadev", "adev"}},   {"--taus", {"octave", "all", "log:10"}},
+    {"--confidence", {"0.95", "0.683"}},  {"--edf-model", {"stable32"}},
+    {"--noise-id", {"0", "auto"}},        {"--output", {"json", "csv"}},
+    {"--plot", {"p.svg"}},                {"--input", {"record"}},
+    {"--method", {"slopes", "unweighted", "paper"}}, {"--terms", {"N,K", "auto"}},
+    {"--selection-z", {"2"}},             {"--ramp-model", {"deterministic"}},
+    {"--tau-correlation", {"ignored"}},   {"--duration", {"30"}},
+    {"--tau0", {"0.01"}},                 {"--seed", {"5"}},
+    {"--threads", {"2"}},                 {"--methods", {"slopes", "unweighted,paper"}},
+    {"--axis", {"x"}},                    {"--reweight", {"3"}},
+    {"--misfit-p", {"0.05"}},             {"--trials", {"2"}},
+};
+
 std::string random_text(std::mt19937_64& rng) {
   static const std::string alphabet = "0123456789.eE+-,:/ _xXnaNifINFpP\t\x01\x7F\xC3\xA9";
   std::uniform_int_distribution<int> length(0, 24);
@@ -127,8 +150,12 @@ TEST_F(CliFuzz, NoOptionValueReachesAnInternalErrorOrASignal) {
     for (int k = option_count(rng); k > 0; --k) {
       const std::string& option =
           c.options[std::uniform_int_distribution<std::size_t>(0, c.options.size() - 1)(rng)];
-      std::string value = coin(rng) == 0 ? random_text(rng)
-                                         : boundary[std::uniform_int_distribution<std::size_t>(0, boundary.size() - 1)(rng)];
+      const int kind = coin(rng);  // 0 random text, 1 boundary value, 2 and 3 a plausible one
+      const auto& plausible = kPlausible.at(option);
+      std::string value =
+          kind == 0   ? random_text(rng)
+          : kind == 1 ? boundary[std::uniform_int_distribution<std::size_t>(0, boundary.size() - 1)(rng)]
+                      : plausible[std::uniform_int_distribution<std::size_t>(0, plausible.size() - 1)(rng)];
       if (option == "--trials" && c.name == "validate") continue;  // given once above
       if (costly(option, value)) value = "1";
       line += " " + option + " " + shell_quote(value);
@@ -143,6 +170,7 @@ TEST_F(CliFuzz, NoOptionValueReachesAnInternalErrorOrASignal) {
     EXPECT_LT(r.err.size(), 2000u) << c.name << shown << ": a message must cut what it quotes";
     (r.exit_code == 0 ? accepted : r.exit_code == 1 ? input_errors : usage_errors)++;
   }
+  std::printf("%d runs: %d exit 0, %d exit 1, %d exit 2\n", kRuns, accepted, input_errors, usage_errors);
   // The fuzz reaches past the parser too, not only into usage errors.
   EXPECT_GT(accepted + input_errors, kRuns / 20) << accepted << " accepted, " << input_errors << " input errors";
   EXPECT_GT(usage_errors, kRuns / 4);

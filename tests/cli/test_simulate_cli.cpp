@@ -171,11 +171,11 @@ TEST_F(SimulateCli, BadUsageExitsTwo) {
   EXPECT_TRUE(entries(dir_).empty()) << "bad usage writes nothing";
 }
 
-TEST_F(SimulateCli, UnknownUnitIsBadInputLikeAllans) {
-  // A value that breaks a rule exits 1 (as `allan --units parsec`), naming the option
-  // and the value; the output directory stays empty.
+TEST_F(SimulateCli, UnknownUnitIsUsageLikeAllans) {
+  // An unknown unit name on the command line is usage, exit 2 (as `allan --units
+  // parsec`), naming the option and the value; the output directory stays empty.
   const auto r = run("simulate " + scenario("pid_davar_paper_static.yaml") + " --units furlong/s");
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--units"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("furlong/s"), std::string::npos) << r.err;
   EXPECT_TRUE(entries(dir_).empty());

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 #include <unistd.h>
 
 #include "cli_support.hpp"
@@ -78,23 +80,24 @@ TEST(ValidateCli, BadInputExitsOneWithAClearMessage) {
   CliRun r = validate("/nonexistent/scenario.yaml --trials 2");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("/nonexistent/scenario.yaml"), std::string::npos) << r.err;
-  r = validate(kPaper + " --trials 0");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("trials"), std::string::npos) << r.err;
-  r = validate(kPaper + " --trials 2 --methods ceres,bogus");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
-  r = validate(kPaper + " --trials 2 --terms N,X");
-  EXPECT_EQ(r.exit_code, 1);
   r = validate((kScenarios / "pid_davar_paper_vibration.yaml").string() + " --trials 2");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("stationary"), std::string::npos) << r.err;
-  r = validate(kPaper + " --trials 2 --selection-z 0");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("selection_z"), std::string::npos) << r.err;
-  r = validate(kPaper + " --trials 2 --misfit-p 1.5");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("misfit_p_value"), std::string::npos) << r.err;
+}
+
+TEST(ValidateCli, OptionValuesOutsideTheirRangeAreUsage) {
+  // Seen without opening the scenario: exit 2, naming the option and the value
+  // (tests/cli/test_cli_rules.cpp holds the rule for every sub-command).
+  for (const auto& [args, named] : std::vector<std::pair<std::string, std::string>>{
+           {" --trials 0", "--trials: value '0'"},
+           {" --trials 2 --methods ceres,bogus", "bogus"},
+           {" --trials 2 --terms N,X", "--terms: value 'N,X'"},
+           {" --trials 2 --selection-z 0", "--selection-z: value '0'"},
+           {" --trials 2 --misfit-p 1.5", "--misfit-p: value '1.5'"}}) {
+    const CliRun r = validate(kPaper + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
+  }
 }
 
 TEST(ValidateCli, FitOptionsReachTheFitAndTheRecord) {
