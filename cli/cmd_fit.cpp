@@ -266,7 +266,7 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
   sub.add_option("--taus", a.taus,
                  "records: averaging times, as for gyronoise allan (octave, decade, all, log:K, or "
                  "a list of taus in s). The points' correlation is modelled on any grid; a denser "
-                 "one adds little information")
+                 "one adds little information: at most log:100, 1000 listed taus, 1000 points")
       ->check(fit_tau_grid())
       ->capture_default_str();
   sub.add_option("--noise-id", a.noise_id,

@@ -176,12 +176,12 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--estimator", args->estimator,
                      "Allan-family estimator of the curve: oadev (default) or adev, the two the fit takes")
           ->check(CLI::IsMember({"oadev", "adev"}));
-      sub.add_option("--taus", args->taus, "Tau grid: octave (default), decade, all, log:K, or a list in s")
+      sub.add_option("--taus", args->taus, "Tau grid: octave (default), decade, all, log:K (K <= 100), or a list in s (at most 1000)")
           ->check(fit_tau_grid());
       sub.add_option("--terms", args->terms,
                      "Model terms: auto (the fit selects, default), truth (the truth's terms), or e.g. N,B,K")
           ->check(parsed_by([](const std::string& t) { validation::ModelTerms::parse(t); }, "auto|truth|LIST"));
-      sub.add_option("--axis", args->axis, "Axis to validate (default: the first)");
+      sub.add_option("--axis", args->axis, "Axis to validate (default: the first)")->check(non_empty());
       sub.add_option("--confidence", args->confidence, "Level of the coefficient intervals (default 0.95)")
           ->check(confidence_level());
       sub.add_option("--reweight", args->reweight, "EDF re-weighting passes of ceres and nlopt (default 5)")

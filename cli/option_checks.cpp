@@ -165,6 +165,14 @@ CLI::Validator fit_tau_grid() {
       "GRID");
 }
 
+CLI::Validator non_empty() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        return text.empty() ? "value '': must not be empty (leave the option out for its default)" : "";
+      },
+      "", "non-empty");
+}
+
 CLI::Validator picture_name() {
   return parsed_by([](const std::string& t) { plots::image_format(t); }, "FILE.png|FILE.svg");
 }

@@ -70,6 +70,10 @@ CLI::Validator tau_grid();
 /// K <= kMaxFitPointsPerDecade, a list of at most kMaxFitPoints taus.
 CLI::Validator fit_tau_grid();
 
+/// A name or an index that must not be empty (--column, --time-column, --axis): an
+/// empty value would silently mean the default.
+CLI::Validator non_empty();
+
 /// --plot: a picture name the plots can draw (FILE.png or FILE.svg).
 CLI::Validator picture_name();
 

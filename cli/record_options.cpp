@@ -73,10 +73,12 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
   app.add_option("--column", o.column,
                  "data column, by header name or 1-based index. Default: the first column "
                  "that is not the time column (a headerless file of several columns needs it)")
+      ->check(non_empty())
       ->type_name("NAME|N");
   app.add_option("--time-column", o.time_column,
                  "time column in seconds, by name or 1-based index, or 'none' to ignore it. "
                  "Default: a column named t, t_s, time, timestamp or time* (case-insensitive)")
+      ->check(non_empty())
       ->type_name("NAME|N|none");
   app.add_option("--time-tolerance", o.time_tolerance,
                  "largest relative difference of a time step from the expected step (the "
@@ -134,7 +136,8 @@ void select_stretch(io::Record& record, const RecordOptions& o) {
   if (last <= first)
     throw InputError("the stretch [" + seconds(start_s) + ", " + seconds(end_s) + ") s holds no sample (tau0 = " +
                          seconds(tau0) + " s)",
-                     {.source = o.path, .key = "--end", .value = seconds(end_s)});
+                     o.end_s ? ErrorContext{.source = o.path, .key = "--end", .value = seconds(end_s)}
+                             : ErrorContext{.source = o.path, .key = "--start", .value = seconds(start_s)});
   values = std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(first),
                                values.begin() + static_cast<std::ptrdiff_t>(last));
 }

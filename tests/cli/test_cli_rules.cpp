@@ -107,6 +107,11 @@ const std::vector<Rule> kRules{
     {kRecords, "--start 10", 1, "'--start': value '10': must lie in [0, 0.2) s, the record's length"},
     {kRecords, "--end 10", 1, "'--end': value '10': must lie in (--start, 0.2] s, the record's length"},
     {kRecords, "--start 0.101 --end 0.109", 1, "holds no sample"},
+    {kRecords, "--start 0.19999", 1, "'--start': value '0.19999': the stretch [0.19999, 0.2) s holds no sample"},
+    // An empty name would silently mean the default.
+    {kRecords, "--column ''", 2, "--column: value '': must not be empty"},
+    {kRecords, "--time-column ''", 2, "--time-column: value '': must not be empty"},
+    {{"validate"}, "--axis ''", 2, "--axis: value '': must not be empty"},
     // Values only the file can judge stay input errors.
     {kRecords, "--rate 50", 1, "--rate"},
     {kRecords, "--column nosuch", 1, "nosuch"},
