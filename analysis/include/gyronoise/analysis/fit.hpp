@@ -146,9 +146,10 @@ struct FitResult {
 };
 
 /// The most points a fit takes. The weighted methods' tau-correlation tables cost
-/// about 112 M^2 bytes and 13 us per pair of points (at M = 1000: 110 MB and about
-/// 6 s), and past a few tens of points per decade neighbouring taus are so correlated
-/// that they add no information. kMaxFitPointsPerDecade is the densest log:K grid the
+/// about 112 M^2 bytes and some 10 us per pair of points (measured on 10^6 samples:
+/// 1000 listed taus take 10 s and 128 MB; log:1000, 3500 points, took 117 s and
+/// 1.2 GB), and past a few tens of points per decade neighbouring taus are so
+/// correlated that they add no information. kMaxFitPointsPerDecade is the densest log:K grid the
 /// CLI accepts for a fit; it keeps a record of up to 10^9 samples below kMaxFitPoints.
 inline constexpr std::size_t kMaxFitPoints = 1000;
 inline constexpr int kMaxFitPointsPerDecade = 100;
