@@ -1,5 +1,6 @@
-# One libFuzzer target per reader (tests/fuzz/README.md), and a ctest per target that
-# replays its seed corpus and its saved crash reproducers once (label "fuzz").
+# One libFuzzer target per reader (tests/fuzz/README.md), and ctests (label "fuzz") that
+# replay each target's seed corpus, its crash reproducers and its over-long-message
+# reproducers once (the last with GYRONOISE_FUZZ_MAX_MESSAGE set, see fuzz_support.hpp).
 # Only the libraries the readers need are built: `cmake --build build/fuzz --target fuzz`.
 set(GYRONOISE_FUZZ_TARGETS fuzz_record_csv fuzz_record_f64 fuzz_curve fuzz_scenario_yaml)
 add_custom_target(fuzz)
@@ -13,11 +14,16 @@ foreach(_target ${GYRONOISE_FUZZ_TARGETS})
 
   # libFuzzer given files (not directories) runs each once and exits; a crash, a leak,
   # UB or an escaped exception fails the test.
-  foreach(_set corpus crashes)
+  foreach(_set corpus crashes messages)
     file(GLOB _inputs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_set}/${_target}/*)
     if(_inputs)
       add_test(NAME ${_target}_${_set} COMMAND ${_target} -rss_limit_mb=2048 -timeout=10 ${_inputs})
       set_tests_properties(${_target}_${_set} PROPERTIES LABELS fuzz)
     endif()
   endforeach()
+  if(TEST ${_target}_messages)
+    # A quoted value is cut to about 80 characters: 600 leaves room for the source, the
+    # key, the value and the longest rule, and catches a whole line or file echoed.
+    set_tests_properties(${_target}_messages PROPERTIES ENVIRONMENT GYRONOISE_FUZZ_MAX_MESSAGE=600)
+  endif()
 endforeach()

@@ -9,7 +9,8 @@
 //    result never holds a NaN") aborts through require().
 // With GYRONOISE_FUZZ_MAX_MESSAGE=<n> in the environment, an InputError message longer
 // than n characters is a defect as well (the project's rule: a quoted value is cut to a
-// readable length, never a whole file). It is off by default (see the README).
+// readable length, never a whole file). Off by default; tests/fuzz/messages/ is replayed
+// with it set (see the README).
 #include <unistd.h>
 
 #include <cstdint>
