@@ -55,7 +55,7 @@ const std::vector<Rule> kRules{
     {kScenarios, "--threads 1.5", 2, "--threads: value '1.5': not an integer"},
     {{"validate"}, "--trials 0", 2, "--trials: value '0': must be an integer in [1, 10000000]"},
     {{"validate"}, "--trials 99999999999999999999", 2, "value '99999999999999999999': must be an integer"},
-    {{"validate"}, "--trials " + k400Digits, 2, "... (400 characters)': must be an integer"},
+    {{"validate"}, "--trials " + k400Digits, 2, "... (400 bytes)': must be an integer"},
     {{"validate"}, "--reweight 0", 2, "--reweight: value '0': must be an integer in [1, 100]"},
     // Reals: not a number, not finite, out of a double's range, out of the option's range.
     {kRecords, "--rate abc", 2, "--rate: value 'abc': not a number"},
@@ -67,7 +67,7 @@ const std::vector<Rule> kRules{
     {kRecords, "--rate 1e308", 2, "--rate: value '1e308': must be in (0, 1e+09]"},
     {kRecords, "--rate 1e400", 2, "--rate: value '1e400': out of the range of a double"},
     {kRecords, "--rate 0x1p3", 2, "not a number"},
-    {kRecords, "--rate " + kLongWord, 2, "... (5000 characters)': not a number"},
+    {kRecords, "--rate " + kLongWord, 2, "... (5000 bytes)': not a number"},
     {kRecords, "--time-tolerance 0", 2, "--time-tolerance: value '0': must be in [1e-12, 0.5]"},
     {kScenarios, "--duration -1", 2, "--duration: value '-1': must be > 0"},
     {kScenarios, "--duration nan", 2, "not a finite number"},
