@@ -51,10 +51,10 @@ FitInput model_curve(const NoiseCoefficients& c, bool log_mean, long n = 60001, 
     const PointScatterModel scatter = point_scatter_model(in, c, ramp);
     for (std::size_t j = 0; j < in.points.size(); ++j) {
       const double tau = in.points[j].tau_s;
-      bool ramp = true;
+      bool ramp_dominates = true;
       for (auto t : {NoiseTerm::Q, NoiseTerm::N, NoiseTerm::B, NoiseTerm::K})
-        ramp = ramp && c.R * c.R * model::basis(NoiseTerm::R, tau) > c[t] * c[t] * model::basis(t, tau);
-      if (ramp) in.points[j].edf = scatter.edf[j];
+        ramp_dominates = ramp_dominates && c.R * c.R * model::basis(NoiseTerm::R, tau) > c[t] * c[t] * model::basis(t, tau);
+      if (ramp_dominates) in.points[j].edf = scatter.edf[j];
     }
   }
   for (auto& p : in.points)
