@@ -114,7 +114,8 @@ const Registrar kRegistrar{CommandSpec{
       auto args = std::make_shared<SimulateArgs>();
       sub.add_option("scenario", args->scenario_file,
                      "Scenario file (YAML; schema in scenarios/README.md)")
-          ->required();
+          ->required()
+          ->check(non_empty(Default::none));
       sub.add_option("--seed", args->seed, "Seed of the random streams (default: the scenario's)")
           ->check(seed_rule());
       sub.add_option("--duration", args->duration_s,

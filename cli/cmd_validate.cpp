@@ -163,7 +163,8 @@ const Registrar kRegistrar{CommandSpec{
     [](CLI::App& sub) -> std::function<int()> {
       auto args = std::make_shared<ValidateArgs>();
       sub.add_option("scenario", args->scenario_file, "Scenario file (YAML, scenarios/*.yaml); must be stationary")
-          ->required();
+          ->required()
+          ->check(non_empty(Default::none));
       const double kUnbounded = std::numeric_limits<double>::infinity();
       sub.add_option("--trials,-n", args->trials, "Independent trials (default 100)")->check(integer_in(1, 10'000'000));
       sub.add_option("--threads,-j", args->threads,

@@ -19,9 +19,9 @@ namespace {
 std::string range_text(double low, double high, End low_end, End high_end) {
   const bool no_low = std::isinf(low), no_high = std::isinf(high);
   if (no_low && no_high) return "finite";
-  if (no_high) return std::string(low_end == End::open ? "> " : ">= ") + readable(low);
-  if (no_low) return std::string(high_end == End::open ? "< " : "<= ") + readable(high);
-  return "in " + std::string(low_end == End::open ? "(" : "[") + readable(low) + ", " + readable(high) +
+  if (no_high) return std::string(low_end == End::open ? "> " : ">= ") + text::number(low);
+  if (no_low) return std::string(high_end == End::open ? "< " : "<= ") + text::number(high);
+  return "in " + std::string(low_end == End::open ? "(" : "[") + text::number(low) + ", " + text::number(high) +
          (high_end == End::open ? ")" : "]");
 }
 
@@ -71,12 +71,6 @@ std::string unit_rule(std::string_view symbol, bool rate_like) {
 }
 
 }  // namespace
-
-std::string readable(double v) {
-  char buf[32];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
-  return ec == std::errc{} ? std::string(buf, ptr) : std::to_string(v);
-}
 
 CLI::Validator real_in(double low, double high, End low_end, End high_end) {
   const std::string range = range_text(low, high, low_end, high_end);
@@ -141,12 +135,10 @@ CLI::Validator fit_tau_grid() {
       "GRID");
 }
 
-CLI::Validator non_empty() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        return text.empty() ? "value '': must not be empty (leave the option out for its default)" : "";
-      },
-      "", "non-empty");
+CLI::Validator non_empty(Default fallback) {
+  const std::string rule = fallback == Default::exists ? "value '': must not be empty (leave the option out for its default)"
+                                                       : "value '': must not be empty (a file name, or - where standard input serves)";
+  return CLI::Validator([rule](std::string& text) -> std::string { return text.empty() ? rule : ""; }, "", "non-empty");
 }
 
 CLI::Validator picture_name() {

@@ -25,9 +25,6 @@ namespace gyronoise::cli {
 /// A typed value as messages show it (core/text.hpp: escaped, cut, the length stated).
 using text::shown;
 
-/// A number as messages print it: the shortest text that reads back as it (0.5, 1e-12,
-/// 1e+09, 0.999999999), never a 309-digit %f.
-std::string readable(double v);
 
 /// Whether an end of a range belongs to it.
 enum class End { closed, open };
@@ -71,8 +68,9 @@ CLI::Validator tau_grid();
 CLI::Validator fit_tau_grid();
 
 /// A name or an index that must not be empty (--column, --time-column, --axis): an
-/// empty value would silently mean the default.
-CLI::Validator non_empty();
+/// empty value would silently mean the default. A positional file name has none.
+enum class Default { exists, none };
+CLI::Validator non_empty(Default fallback = Default::exists);
 
 /// --plot: a picture name the plots can draw (FILE.png or FILE.svg).
 CLI::Validator picture_name();

@@ -59,7 +59,8 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
                  "record to analyse, or - for standard input. Formats: CSV with a header, "
                  "whitespace-separated text (one or more numeric columns, '#' comments "
                  "skipped), raw little-endian float64 (.f64)")
-      ->required();
+      ->required()
+      ->check(non_empty(Default::none));
   app.add_option("--format", o.format,
                  "input format: auto (by the name: .f64, .csv; else by the content), csv, "
                  "text, f64 (standard input holding float64 needs --format f64)")

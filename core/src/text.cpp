@@ -1,6 +1,7 @@
 #include "gyronoise/core/text.hpp"
 
 #include <array>
+#include <charconv>
 #include <cstdio>
 
 namespace gyronoise::text {
@@ -37,6 +38,12 @@ std::string shown(std::string_view value, std::size_t max) {
   }
   if (i < value.size()) out += "... (" + std::to_string(value.size()) + " bytes)";
   return out;
+}
+
+std::string number(double value) {
+  std::array<char, 32> buffer{};
+  const auto [end, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return ec == std::errc{} ? std::string(buffer.data(), end) : std::to_string(value);
 }
 
 }  // namespace gyronoise::text

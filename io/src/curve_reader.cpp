@@ -288,7 +288,7 @@ void resolve_record(std::vector<Row>& rows, const Header& h, const CurveReadOpti
     const long m = r.m > 0 ? r.m : std::lround(r.tau / tau0);
     if (m < 1 || std::fabs(static_cast<double>(m) * tau0 - r.tau) > 1e-6 * r.tau) {
       if (has_m || !tau0_assumed)
-        throw InputError("tau is not m * tau0 with tau0 = " + std::to_string(tau0) + " s", {source, r.line, "tau_s", std::to_string(r.tau)});
+        throw InputError("tau is not m * tau0 with tau0 = " + text::number(tau0) + " s", {source, r.line, "tau_s", text::number(r.tau)});
       multiples = false;
       break;
     }
@@ -323,9 +323,9 @@ void resolve_record(std::vector<Row>& rows, const Header& h, const CurveReadOpti
 
 void CurveReadOptions::validate() const {
   if (duration_s && !(std::isfinite(*duration_s) && *duration_s > 0.0))
-    throw InputError("must be a positive number of seconds", {"--duration", 0, "duration", std::to_string(*duration_s)});
+    throw InputError("must be a positive number of seconds", {"--duration", 0, "duration", text::number(*duration_s)});
   if (tau0_s && !(std::isfinite(*tau0_s) && *tau0_s > 0.0))
-    throw InputError("must be a positive number of seconds", {"--tau0", 0, "tau0", std::to_string(*tau0_s)});
+    throw InputError("must be a positive number of seconds", {"--tau0", 0, "tau0", text::number(*tau0_s)});
 }
 
 bool looks_like_curve(std::string_view text) {
@@ -370,7 +370,7 @@ CurveFile parse_curve_text(std::string_view text, const std::string& source, con
   out.input.estimator = choose_estimator(rows, options, source);
   for (std::size_t i = 1; i < rows.size(); ++i)
     if (!(rows[i].tau > rows[i - 1].tau))
-      throw InputError("taus must be strictly increasing", {source, rows[i].line, "tau_s", std::to_string(rows[i].tau)});
+      throw InputError("taus must be strictly increasing", {source, rows[i].line, "tau_s", text::number(rows[i].tau)});
   const units::Unit& unit = deviation_unit(rows, header, options, source, out.unit);
   resolve_record(rows, header, options, source, out);
   for (const auto& r : rows) {

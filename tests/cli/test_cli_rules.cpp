@@ -142,4 +142,14 @@ TEST_F(CliRules, EverySubCommandAppliesTheSameExitCodeRule) {
   }
 }
 
+// An empty positional name is a malformed command line, named as such (it used to be
+// "cannot open" with no name at all).
+TEST_F(CliRules, AnEmptyFileNameIsAUsageError) {
+  for (const std::string& command : kAll) {
+    const CliRun r = gyronoise::test::run_shell(shell_quote(GYRONOISE_CLI) + " " + command + " '' </dev/null", dir_);
+    EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.err;
+    EXPECT_THAT(r.err, HasSubstr("must not be empty")) << command;
+  }
+}
+
 }  // namespace

@@ -17,4 +17,8 @@ std::size_t utf8_sequence_length(std::string_view s, std::size_t i);
 /// place where messages shorten what they quote (a one-line 1.7 MB file is one value).
 std::string shown(std::string_view value, std::size_t max = 80);
 
+/// A number as messages print it: the shortest text that reads back as the same double
+/// (0.5, 1e-12, 1e+300), never std::to_string's fixed six decimals or a 309-digit %f.
+std::string number(double value);
+
 }  // namespace gyronoise::text
