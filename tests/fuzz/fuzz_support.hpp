@@ -1,6 +1,7 @@
 #pragma once
 // What the fuzz targets count as a defect, in one place (tests/fuzz/README.md):
-//  * a reader refusing its input with gyronoise::InputError is correct (the CLI: exit 1);
+//  * a reader refusing its input with gyronoise::InputError is correct (the CLI: exit 1),
+//    and so is a UsageError for an option value (--rate, --duration) out of its range (exit 2);
 //  * any other exception escapes LLVMFuzzerTestOneInput; std::terminate then aborts and
 //    libFuzzer saves the input as a crash (the CLI would exit 3, "internal error");
 //  * sanitizer reports (memory errors, leaks, undefined behaviour) and allocations beyond
@@ -40,18 +41,27 @@ inline std::size_t max_message_length() {
   return limit;
 }
 
-/// Runs one reader call; an InputError is its correct refusal, anything else escapes.
+/// Aborts when a refusal's message is longer than GYRONOISE_FUZZ_MAX_MESSAGE.
+inline void check_message_length(const std::exception& e) {
+  const std::size_t limit = max_message_length();
+  if (limit != 0 && std::string_view(e.what()).size() > limit) {
+    std::fprintf(stderr, "fuzz: message of %zu characters (limit %zu): %.300s...\n",
+                 std::string_view(e.what()).size(), limit, e.what());
+    std::abort();
+  }
+}
+
+/// Runs one reader call; an InputError (exit 1) or, for an option value the fuzzer
+/// chose that breaks its option's rule, a UsageError (exit 2) is its correct refusal;
+/// anything else escapes.
 template <class Read>
 void read_or_refuse(Read&& read) {
   try {
     read();
   } catch (const InputError& e) {
-    const std::size_t limit = max_message_length();
-    if (limit != 0 && std::string_view(e.what()).size() > limit) {
-      std::fprintf(stderr, "fuzz: message of %zu characters (limit %zu): %.300s...\n",
-                   std::string_view(e.what()).size(), limit, e.what());
-      std::abort();
-    }
+    check_message_length(e);
+  } catch (const UsageError& e) {
+    check_message_length(e);
   }
 }
 
