@@ -6,7 +6,18 @@
 // checked and the whole record generated before the first file is written; the
 // optional plot comes first, then data and truth become visible together, truth.json
 // (with each data file's size and CRC-32) last.
+//
+// Before any work the memory and the disk are checked (simulator::choose_record_holding,
+// io::check_run_disk_space). A record that does not fit in memory, but whose generators
+// can run in blocks (RecordStream: anything but a too large exact flicker), is
+// generated in blocks and each block written to the run's temporaries as it comes: the
+// same bytes, the same protocol (the streamed io::write_run), a non-finite block still
+// refused with nothing changed. Such a record cannot be plotted (the plot needs every
+// sample): --plot is refused with it, exit 1, before the work. The environment variable
+// GYRONOISE_SIMULATE_BLOCK_SAMPLES=N (for tests) forces the block path with N samples a
+// block.
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,6 +36,8 @@
 #include "gyronoise/io/scenario_yaml.hpp"
 #include "gyronoise/io/truth_json.hpp"
 #include "gyronoise/plots/signal_plot.hpp"
+#include "gyronoise/simulator/memory.hpp"
+#include "gyronoise/simulator/record_stream.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 
 namespace gyronoise::cli {
@@ -61,44 +74,108 @@ std::filesystem::path prepare_directory(const std::string& dir) {
   return dir;
 }
 
+/// How the record is held and written (chosen in the scenario reader's check, so that
+/// a refusal names duration_s with its file and line).
+struct RecordPlan {
+  simulator::RecordHolding holding = simulator::RecordHolding::whole;
+  std::size_t block_samples = 0;  ///< per axis, for RecordHolding::blocks
+  bool forced = false;            ///< by GYRONOISE_SIMULATE_BLOCK_SAMPLES
+};
+
+/// GYRONOISE_SIMULATE_BLOCK_SAMPLES (tests only): a positive count forces blocks of it.
+std::size_t forced_block_samples() {
+  const char* text = std::getenv("GYRONOISE_SIMULATE_BLOCK_SAMPLES");
+  if (text == nullptr || *text == '\0') return 0;
+  char* end = nullptr;
+  const unsigned long long n = std::strtoull(text, &end, 10);
+  if (*end != '\0' || n == 0 || n > (1ULL << 30))
+    throw InputError("must be a sample count in [1, 2^30]", {.source = "environment", .key = "GYRONOISE_SIMULATE_BLOCK_SAMPLES", .value = text});
+  return static_cast<std::size_t>(n);
+}
+
+/// Samples per axis in a block: about 2^18 samples in all, at least 4096 an axis.
+std::size_t block_samples_for(const simulator::Scenario& s) {
+  return std::max<std::size_t>(4096, std::min<std::size_t>(65536, (std::size_t{1} << 18) / s.axes.size()));
+}
+
+RecordPlan plan_record(const simulator::Scenario& s, const SimulateArgs& a, bool f64) {
+  // The writer's buffer beside a whole record: f64 converts one axis at a time (8 bytes a sample).
+  const simulator::MemoryPlan whole{.threads = a.threads, .after_bytes_per_sample = f64 ? sizeof(double) : 0};
+  const std::size_t block = block_samples_for(s);
+  // In blocks: each block twice (the generator's output and the writer's), the writer's text buffers.
+  const simulator::MemoryPlan blocks{.threads = a.threads, .holds_record = false,
+                                     .after_bytes = 2 * block * s.axes.size() * sizeof(double) + (std::size_t{4} << 20)};
+  if (const std::size_t forced = forced_block_samples()) {
+    simulator::check_memory(s, blocks);
+    return {simulator::RecordHolding::blocks, forced, true};
+  }
+  const simulator::RecordHolding holding = simulator::choose_record_holding(s, whole, blocks, simulator::available_memory());
+  return {holding, block};
+}
+
+void print_summary(const simulator::Scenario& scenario, const RecordPlan& plan, std::size_t axes,
+                   std::size_t bursts) {
+  std::cout << "gyronoise simulate: " << scenario.name << ", seed " << scenario.seed << ", " << axes
+            << " axis(es) x " << scenario.sample_count() << " samples at " << scenario.sample_rate_hz << " Hz ("
+            << scenario.duration_s << " s), " << bursts << " burst(s)\n";
+  if (plan.holding == simulator::RecordHolding::blocks)
+    std::cout << "generated and written in blocks of " << plan.block_samples
+              << " samples (" << (plan.forced ? "GYRONOISE_SIMULATE_BLOCK_SAMPLES" : "the whole record does not fit in memory")
+              << ")\n";
+}
+
 int run_simulate(const SimulateArgs& a) {
   const units::Unit& unit = rate_unit(a.units);
   const bool f64 = a.format == "f64";
   if (f64 && unit.symbol != "rad/s")
     throw UsageError("--units applies to csv only: f64 files have no header and are always rad/s");
+  const auto format = f64 ? io::RecordWriteFormat::f64 : io::RecordWriteFormat::csv;
 
+  RecordPlan plan;
   io::ScenarioOverrides overrides;
   overrides.seed = a.seed;
   overrides.duration_s = a.duration_s;
-  // The writer's buffer beside the record: f64 converts one axis at a time (8 bytes a sample).
-  overrides.memory = simulator::MemoryPlan{.threads = a.threads, .after_bytes_per_sample = f64 ? sizeof(double) : 0};
+  overrides.check = [&](const simulator::Scenario& s) {
+    plan = plan_record(s, a, f64);
+    if (plan.holding == simulator::RecordHolding::blocks && !a.plot.empty())
+      throw InputError("the record (" + std::to_string(s.sample_count()) + " samples per axis) is generated in blocks " +
+                           "to disk, and --plot needs it whole in memory: leave out --plot, or plot a shorter run",
+                       {.key = "duration_s", .value = std::to_string(s.duration_s)});
+    io::check_run_disk_space(a.out_dir.empty() ? "out/" + s.name : a.out_dir, s, format, unit);
+  };
   const simulator::Scenario scenario = io::read_scenario_file(a.scenario_file, overrides);
   const std::string out_dir = a.out_dir.empty() ? "out/" + scenario.name : a.out_dir;
   io::check_output_directory(out_dir);  // before the work
   if (!a.plot.empty()) io::check_output_target(a.plot);
   simulator::SimulateOptions options;
   options.threads = a.threads;
-  const simulator::SimulationResult result = simulator::simulate(scenario, options);
+  options.check_memory = false;  // checked above, for the holding chosen
 
-  const auto format = f64 ? io::RecordWriteFormat::f64 : io::RecordWriteFormat::csv;
-  io::check_run_writable(result.axes, format, unit, result.truth);  // before any file is touched
+  const std::vector<TimeSeries> layout = io::run_layout(scenario);
+  std::optional<simulator::SimulationResult> whole;
+  std::optional<simulator::RecordStream> stream;
+  if (plan.holding == simulator::RecordHolding::whole) {
+    whole = simulator::simulate(scenario, options);
+    io::check_run_writable(whole->axes, format, unit, whole->truth);  // before any file is touched
+  } else {
+    stream.emplace(scenario, options);  // the blocks are checked as they are written
+  }
+  const simulator::Truth& truth = whole ? whole->truth : stream->truth();
   const std::filesystem::path dir = prepare_directory(out_dir);
-  for (const auto& p : io::run_file_paths(dir, result.axes, format, unit)) {
+  for (const auto& p : io::run_file_paths(dir, layout, format, unit)) {
     io::check_output_target(p);  // e.g. a directory named truth.json: refused before any temporary
     io::check_distinct_outputs({{"--plot", a.plot}, {"--out", p.string()}});
   }
-  if (!a.plot.empty()) {
+  if (!a.plot.empty()) {  // only with a whole record (plan_record)
     plots::SignalPlotOptions plot_options;
     if (!a.units.empty()) plot_options.unit = unit;
-    plots::write_signal_plot(a.plot, result.axes, result.truth, plot_options);
+    plots::write_signal_plot(a.plot, whole->axes, truth, plot_options);
   }
-  const io::RecordFiles record = io::write_run(dir, result.axes, format, unit, result.truth);
+  const io::RecordFiles record =
+      whole ? io::write_run(dir, whole->axes, format, unit, truth)
+            : io::write_run(dir, io::record_blocks(*stream, plan.block_samples), format, unit, truth);
 
-  const std::size_t samples = result.axes.empty() ? 0 : result.axes.front().values.size();
-  std::cout << "gyronoise simulate: " << scenario.name << ", seed " << scenario.seed << ", "
-            << result.axes.size() << " axis(es) x " << samples << " samples at "
-            << scenario.sample_rate_hz << " Hz (" << scenario.duration_s << " s), "
-            << result.truth.bursts.size() << " burst(s)\n";
+  print_summary(scenario, plan, layout.size(), truth.bursts.size());
   std::vector<std::string> data_files;  // a CSV holds every axis: name it once
   for (const auto& f : record.files)
     if (std::find(data_files.begin(), data_files.end(), f.path) == data_files.end())
@@ -115,6 +192,11 @@ const Registrar kRegistrar{CommandSpec{
     10,
     [](CLI::App& sub) -> std::function<int()> {
       auto args = std::make_shared<SimulateArgs>();
+      sub.footer(
+          "Memory and disk are checked before any work (exit 1 naming duration_s, the samples, the bytes needed "
+          "and available). A record too large for memory is generated in blocks and written to disk as it is "
+          "generated (the same bytes), unless its exact flicker needs the whole record (then `flicker: "
+          "streaming` in the scenario allows it).");
       sub.add_option("scenario", args->scenario_file,
                      "Scenario file (YAML; schema in scenarios/README.md)")
           ->required();
@@ -132,7 +214,7 @@ const Registrar kRegistrar{CommandSpec{
                      "column names end in it (rate_x_deg_s)");
       sub.add_option("--plot", args->plot,
                      "Also draw the signal with its bursts shaded to this PNG (in deg/s, or "
-                     "in --units when given)");
+                     "in --units when given); refused (exit 1) for a record generated in blocks");
       sub.add_option("--threads,-j", args->threads,
                      "Worker threads (default 1); the output is identical for any value")
           ->check(CLI::Range(1, 256));

@@ -1,6 +1,7 @@
 #include "gyronoise/io/output_run.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <boost/crc.hpp>
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -95,21 +97,26 @@ void check_run_writable(std::span<const TimeSeries> axes, RecordWriteFormat form
   (void)truth_to_json(truth);  // throws naming the first non-finite key
 }
 
-RecordFiles write_run(const std::filesystem::path& directory, std::span<const TimeSeries> axes,
-                      RecordWriteFormat format, const units::Unit& unit, const simulator::Truth& truth) {
-  check_run_writable(axes, format, unit, truth);
-  const units::Unit& written = format == RecordWriteFormat::csv ? unit : units::si_unit(units::Dimension::rate);
-  RecordFiles record{format == RecordWriteFormat::csv ? "csv" : "f64", std::string(written.symbol),
-                     record_file_names(axes, format, unit)};
+namespace {
 
-  std::vector<std::unique_ptr<AtomicFile>> data;
-  for (const auto& name : distinct_files(record.files)) {
+using DataFiles = std::vector<std::unique_ptr<AtomicFile>>;
+
+/// Steps 2-4 of the protocol (one home for both forms of write_run): opens a temporary
+/// for each distinct file of `record`, lets `write_data` fill them (in that order),
+/// finishes them and records their sizes and CRCs, then truth.json, and the renames.
+RecordFiles publish_run(const std::filesystem::path& directory, RecordFiles record, RecordWriteFormat format,
+                        const std::function<void(DataFiles&)>& write_data, const simulator::Truth& truth) {
+  (void)truth_to_json(truth);  // step 1 for the truth: throws naming the first non-finite key
+  DataFiles data;
+  for (const auto& name : distinct_files(record.files))
     data.push_back(std::make_unique<AtomicFile>(directory / name, format == RecordWriteFormat::f64));
-    write_data_file(*data.back(), axes, record, unit, name);
+  write_data(data);
+  for (auto& file : data) {
+    file->finish();
     for (auto& f : record.files)
-      if (f.path == name) {
-        f.size_bytes = data.back()->bytes_written();
-        f.crc32 = data.back()->crc32();
+      if (directory / f.path == file->path()) {
+        f.size_bytes = file->bytes_written();
+        f.crc32 = file->crc32();
       }
   }
   AtomicFile truth_file(directory / kTruthName);
@@ -122,6 +129,140 @@ RecordFiles write_run(const std::filesystem::path& directory, std::span<const Ti
   sync_directory(directory);
   truth_file.commit();
   return record;
+}
+
+RecordFiles record_entry(std::span<const TimeSeries> axes, RecordWriteFormat format, const units::Unit& unit) {
+  const units::Unit& written = format == RecordWriteFormat::csv ? unit : units::si_unit(units::Dimension::rate);
+  return {format == RecordWriteFormat::csv ? "csv" : "f64", std::string(written.symbol),
+          record_file_names(axes, format, unit)};
+}
+
+/// A failed write stops the run at once (not after generating the rest of the record).
+void stop_on_write_error(DataFiles& files) {
+  for (auto& f : files)
+    if (!f->stream()) f->finish();  // throws OutputError naming the file and the system error
+}
+
+/// The room for this user on the file system holding `path` (or its nearest existing ancestor).
+std::filesystem::path existing_ancestor(std::filesystem::path path) {
+  std::error_code ec;
+  path = std::filesystem::absolute(path, ec);
+  while (!std::filesystem::exists(path, ec) && path.has_relative_path()) path = path.parent_path();
+  return path;
+}
+
+std::string count_text(long double v) {
+  std::array<char, 32> text{};
+  std::snprintf(text.data(), text.size(), "%.15Lg", v);
+  return text.data();
+}
+
+}  // namespace
+
+RecordFiles write_run(const std::filesystem::path& directory, std::span<const TimeSeries> axes,
+                      RecordWriteFormat format, const units::Unit& unit, const simulator::Truth& truth) {
+  check_run_writable(axes, format, unit, truth);
+  const RecordFiles record = record_entry(axes, format, unit);
+  const std::vector<std::string> names = distinct_files(record.files);
+  return publish_run(
+      directory, record, format,
+      [&](DataFiles& files) {
+        for (std::size_t i = 0; i < files.size(); ++i) write_data_file(*files[i], axes, record, unit, names[i]);
+      },
+      truth);
+}
+
+RecordFiles write_run(const std::filesystem::path& directory, const RecordBlocks& blocks, RecordWriteFormat format,
+                      const units::Unit& unit, const simulator::Truth& truth) {
+  const RecordFiles record = record_entry(blocks.layout, format, unit);
+  const auto write_blocks = [&](DataFiles& files) {
+    if (format == RecordWriteFormat::csv) write_csv_header(files.front()->stream(), blocks.layout, unit);
+    std::vector<TimeSeries> block = blocks.layout;
+    std::size_t position = 0;
+    for (std::size_t count; (count = blocks.next(block)) > 0; position += count) {
+      for (const auto& a : block) GYRONOISE_EXPECTS(a.values.size() == count);
+      check_record_writable(block, format, unit, position);
+      if (format == RecordWriteFormat::csv) {
+        write_csv_rows(files.front()->stream(), block, unit, position);
+      } else {
+        // one f64 file per axis, in the order of the record's file entries
+        for (std::size_t a = 0; a < block.size(); ++a) write_f64_record(files[a]->stream(), block[a]);
+      }
+      stop_on_write_error(files);
+    }
+    GYRONOISE_EXPECTS(position == blocks.samples);
+  };
+  return publish_run(directory, record, format, write_blocks, truth);
+}
+
+std::vector<TimeSeries> run_layout(const simulator::Scenario& scenario) {
+  std::vector<TimeSeries> layout;
+  for (const auto& a : scenario.axes) {
+    TimeSeries ts;
+    ts.sample_interval_s = 1.0 / scenario.sample_rate_hz;
+    ts.kind = SampleKind::rate;
+    ts.name = a.name;
+    layout.push_back(std::move(ts));
+  }
+  return layout;
+}
+
+RecordBlocks record_blocks(simulator::RecordStream& stream, std::size_t block_samples) {
+  GYRONOISE_EXPECTS(block_samples > 0);
+  RecordBlocks blocks;
+  for (const auto& name : stream.axis_names()) {
+    TimeSeries ts;
+    ts.sample_interval_s = 1.0 / stream.sample_rate_hz();
+    ts.kind = SampleKind::rate;
+    ts.name = name;
+    blocks.layout.push_back(std::move(ts));
+  }
+  blocks.samples = stream.sample_count();
+  auto buffers = std::make_shared<std::vector<std::vector<double>>>();
+  blocks.next = [&stream, block_samples, buffers](std::vector<TimeSeries>& block) {
+    for (std::size_t a = 0; a < block.size() && a < buffers->size(); ++a) (*buffers)[a].swap(block[a].values);
+    const std::size_t count = stream.next(block_samples, *buffers);
+    for (std::size_t a = 0; a < block.size(); ++a) (*buffers)[a].swap(block[a].values);
+    return count;
+  };
+  return blocks;
+}
+
+void check_run_disk_space(const std::filesystem::path& directory, const simulator::Scenario& scenario,
+                          RecordWriteFormat format, const units::Unit& unit) {
+  const std::vector<TimeSeries> layout = run_layout(scenario);
+  const std::size_t samples = scenario.sample_count();
+  const RecordFiles record = record_entry(layout, format, unit);
+  std::map<dev_t, std::pair<std::uint64_t, std::filesystem::path>> need;  // per file system: bytes, a directory on it
+  for (const auto& name : distinct_files(record.files)) {
+    const std::filesystem::path path = directory / name;
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);  // symlinks followed
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) continue;
+    std::vector<TimeSeries> axes;  // the axes this file holds
+    for (std::size_t a = 0; a < layout.size(); ++a)
+      if (record.files[a].path == name) axes.push_back(layout[a]);
+    const std::filesystem::path where =
+        existing_ancestor(std::filesystem::exists(status) ? std::filesystem::canonical(path, ec).parent_path() : directory);
+    struct stat st {};
+    if (::stat(where.c_str(), &st) != 0) continue;  // nothing to measure: the write reports it
+    auto& entry = need[st.st_dev];
+    entry.first += record_bytes_bound(axes, samples, format, unit);
+    entry.second = where;
+  }
+  for (const auto& [device, bytes_where] : need) {
+    const auto& [bytes, where] = bytes_where;
+    std::error_code ec;
+    const std::filesystem::space_info space = std::filesystem::space(where, ec);
+    if (ec || bytes <= space.available) continue;
+    const bool exact = format == RecordWriteFormat::f64;
+    throw InputError("a record of " + std::to_string(samples) + " samples per axis x " + std::to_string(layout.size()) +
+                         " axis(es) takes " + (exact ? "" : "up to ") + count_text(bytes) + " bytes as " +
+                         record.format + (exact ? " (8 bytes a sample)" : " (at most 25 bytes a number)") +
+                         " but the file system of " + where.string() + " has " + count_text(space.available) +
+                         " bytes free; free space, write elsewhere (--out), or shorten duration_s",
+                     {.key = "duration_s", .value = count_text(scenario.duration_s)});
+  }
 }
 
 TruthFile check_run_directory(const std::filesystem::path& directory) {

@@ -70,7 +70,7 @@ std::string rate_column_name(std::string_view axis, const units::Unit& unit) {
 }
 
 void check_record_writable(std::span<const TimeSeries> axes, RecordWriteFormat format,
-                           const units::Unit& unit) {
+                           const units::Unit& unit, std::size_t first_sample) {
   expect_rate_records(axes);
   const units::Unit& written = format == RecordWriteFormat::csv ? unit : units::si_unit(units::Dimension::rate);
   for (const auto& a : axes) {
@@ -82,30 +82,40 @@ void check_record_writable(std::span<const TimeSeries> axes, RecordWriteFormat f
       std::snprintf(value.data(), value.size(), "%.6g %s", a.values[n], std::string(a.unit.symbol).c_str());
       throw InputError("the simulated sample is not a finite number in " + std::string(written.symbol) +
                            ": the scenario's coefficients are too large to be represented; nothing was written",
-                       {.key = "axis " + a.name + ", sample " + std::to_string(n), .value = value.data()});
+                       {.key = "axis " + a.name + ", sample " + std::to_string(first_sample + n), .value = value.data()});
     }
   }
 }
 
-void write_csv_record(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit) {
+static std::string csv_header(std::span<const TimeSeries> axes, const units::Unit& unit) {
+  std::string header = "t_s";
+  for (const auto& a : axes) {
+    header += ',';
+    header += rate_column_name(a.name, unit);
+  }
+  header += '\n';
+  return header;
+}
+
+void write_csv_header(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit) {
+  expect_rate_records(axes);
+  const std::string header = csv_header(axes, unit);
+  out.write(header.data(), static_cast<std::streamsize>(header.size()));
+}
+
+void write_csv_rows(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit,
+                    std::size_t first_sample) {
   expect_rate_records(axes);
   std::vector<double> factors;
   for (const auto& a : axes) factors.push_back(conversion_factor(a.unit, unit));
-
-  std::string chunk = "t_s";
-  for (const auto& a : axes) {
-    chunk += ',';
-    chunk += rate_column_name(a.name, unit);
-  }
-  chunk += '\n';
-
   // t_n = n / fs rather than n * tau0: for fs = 100 Hz, n / 100 is the double nearest
   // to the decimal time, so the column reads 0.07, not 0.07000000000000001.
   const double fs = axes.front().sample_rate_hz();
   const std::size_t count = axes.front().values.size();
   constexpr std::size_t kFlushBytes = 1 << 20;
+  std::string chunk;
   for (std::size_t n = 0; n < count; ++n) {
-    append_number(chunk, static_cast<double>(n) / fs);
+    append_number(chunk, static_cast<double>(first_sample + n) / fs);
     for (std::size_t k = 0; k < axes.size(); ++k) {
       chunk += ',';
       append_number(chunk, axes[k].values[n] * factors[k]);
@@ -117,6 +127,21 @@ void write_csv_record(std::ostream& out, std::span<const TimeSeries> axes, const
     }
   }
   out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+}
+
+void write_csv_record(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit) {
+  write_csv_header(out, axes, unit);
+  if (out) write_csv_rows(out, axes, unit, 0);
+}
+
+std::uint64_t record_bytes_bound(std::span<const TimeSeries> axes, std::size_t samples, RecordWriteFormat format,
+                                 const units::Unit& unit) {
+  const auto n = static_cast<long double>(samples), columns = static_cast<long double>(axes.size());
+  constexpr long double kLongestNumber = 24;  // "-2.2250738585072014e-308"
+  const long double bytes = format == RecordWriteFormat::f64
+                                ? n * columns * sizeof(double)
+                                : static_cast<long double>(csv_header(axes, unit).size()) + n * (columns + 1) * (kLongestNumber + 1);
+  return bytes >= 18446744073709551615.0L ? UINT64_MAX : static_cast<std::uint64_t>(bytes);  // saturated
 }
 
 void write_csv_record(const std::filesystem::path& path, std::span<const TimeSeries> axes,

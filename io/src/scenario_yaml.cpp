@@ -715,6 +715,7 @@ void validate_with_origins(const Scenario& s, const Reader& reader, const Scenar
   try {
     s.validate();
     if (o.memory) simulator::check_memory(s, *o.memory);
+    if (o.check) o.check(s);
   } catch (const InputError& e) {
     if (o.duration_s && e.context().key == "duration_s")
       throw InputError(e.rule() + " (the scenario's duration_s is overridden by --duration)",

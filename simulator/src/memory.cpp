@@ -179,14 +179,48 @@ AvailableMemory available_memory() {
   return out;
 }
 
-void check_memory(const Scenario& s, const MemoryPlan& plan, const AvailableMemory& available) {
-  const MemoryNeed need = memory_needed(s, plan);
-  if (need.bytes <= available.bytes) return;
+namespace {
+
+[[noreturn]] void refuse(const Scenario& s, const MemoryNeed& need, const AvailableMemory& available,
+                         const std::string& note) {
   throw InputError("a record of " + std::to_string(need.samples) + " samples per axis (duration_s x sample_rate_hz = " +
                        number_text(s.sample_rate_hz) + " Hz) needs " + bytes_text(need.bytes) + " of memory (" +
                        need.breakdown + ") but " + bytes_text(available.bytes) + " are available (limited by " +
-                       available.limited_by + "); shorten duration_s or lower sample_rate_hz",
+                       available.limited_by + ")" + note + "; shorten duration_s or lower sample_rate_hz",
                    {.key = "duration_s", .value = number_text(s.duration_s)});
+}
+
+/// The axes whose exact flicker is generated over the whole record, e.g. "x, y".
+std::string exact_flicker_axes(const Scenario& s) {
+  std::string names;
+  if (s.flicker != FlickerMethod::exact) return names;
+  for (const AxisSpec& a : s.axes)
+    if (uses_flicker(s, a)) names += (names.empty() ? "" : ", ") + a.name;
+  return names;
+}
+
+}  // namespace
+
+void check_memory(const Scenario& s, const MemoryPlan& plan, const AvailableMemory& available) {
+  const MemoryNeed need = memory_needed(s, plan);
+  if (need.bytes > available.bytes) refuse(s, need, available, "");
+}
+
+RecordHolding choose_record_holding(const Scenario& s, const MemoryPlan& whole, const MemoryPlan& blocks,
+                                    const AvailableMemory& available) {
+  GYRONOISE_EXPECTS(!blocks.holds_record);
+  if (memory_needed(s, whole).bytes <= available.bytes) return RecordHolding::whole;
+  const MemoryNeed need = memory_needed(s, blocks);
+  if (need.bytes <= available.bytes) return RecordHolding::blocks;
+  const std::string axes = exact_flicker_axes(s);
+  if (axes.empty()) refuse(s, need, available, ", even generated in blocks and written as it is generated");
+  Scenario streaming = s;
+  streaming.flicker = FlickerMethod::streaming;
+  refuse(s, need, available,
+         ", even generated in blocks: the exact flicker generator (flicker: exact, axis " + axes +
+             ") computes each axis's whole 1/f sequence at once by FFT; `flicker: streaming` (a bank of "
+             "Gauss-Markov processes) would generate it in blocks and need " +
+             bytes_text(memory_needed(streaming, blocks).bytes));
 }
 
 void check_memory(const Scenario& s, const MemoryPlan& plan) { check_memory(s, plan, available_memory()); }

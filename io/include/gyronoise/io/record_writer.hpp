@@ -9,6 +9,8 @@
 //         rad/s (the file has no header that could name another unit).
 // Files are written through io::AtomicFile: a failure leaves no partial file. Samples
 // that are not finite in the written unit are refused (InputError) before any byte.
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <ostream>
 #include <vector>
@@ -34,9 +36,10 @@ std::string rate_column_name(std::string_view axis, const units::Unit& unit);
 
 /// Throws InputError (naming the axis, the sample and its value) unless every sample,
 /// converted to the unit it would be written in (`unit` for csv, rad/s for f64), is a
-/// finite double. Preconditions as write_csv_record.
+/// finite double. Preconditions as write_csv_record. `first_sample`: the index in the
+/// record of the axes' first sample (a block of a record written in blocks), for the message.
 void check_record_writable(std::span<const TimeSeries> axes, RecordWriteFormat format,
-                           const units::Unit& unit);
+                           const units::Unit& unit, std::size_t first_sample = 0);
 
 /// One data file entry of a run as write_record() names it (truth.json's "record").
 using RecordFileName = RecordFiles::File;
@@ -49,6 +52,20 @@ std::vector<RecordFileName> record_file_names(std::span<const TimeSeries> axes, 
 /// The CSV text of write_csv_record() into `out` (checked by the caller).
 /// Precondition: check_record_writable() passed.
 void write_csv_record(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit);
+
+/// write_csv_record() in parts, for a record written in blocks: the header line, then
+/// the rows of each block, `first_sample` being the index of the block's first sample
+/// in the record (its time t_s = first_sample / fs). The concatenation is byte-identical
+/// to write_csv_record() of the whole record.
+void write_csv_header(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit);
+void write_csv_rows(std::ostream& out, std::span<const TimeSeries> axes, const units::Unit& unit,
+                    std::size_t first_sample);
+
+/// An upper bound of the bytes of a run's data file(s) in `format` (all files together):
+/// exact for f64 (8 bytes a sample), for csv the header plus the longest text of each
+/// number (24 characters, std::to_chars' shortest round-trip form) and its separator.
+std::uint64_t record_bytes_bound(std::span<const TimeSeries> axes, std::size_t samples, RecordWriteFormat format,
+                                 const units::Unit& unit);
 
 /// The f64 bytes of write_f64_record() into `out`. Precondition: check_record_writable().
 void write_f64_record(std::ostream& out, const TimeSeries& axis);

@@ -20,6 +20,7 @@
 //    rules are therefore written once, in the simulator, and not repeated here.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -41,6 +42,10 @@ struct ScenarioOverrides {
   /// (simulator::check_memory), so that a record too large is refused with the file and
   /// line of duration_s (or --duration) before anything is allocated.
   std::optional<simulator::MemoryPlan> memory;
+  /// A caller's own check of the validated scenario's resources (simulate: memory in
+  /// blocks, disk space), run after `memory`; an InputError it throws on a key
+  /// (duration_s) gets that key's file and line, like the reader's own errors.
+  std::function<void(const simulator::Scenario&)> check;
 };
 
 /// The largest scenario file read (checked before reading), bytes.

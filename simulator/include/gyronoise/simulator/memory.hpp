@@ -52,4 +52,16 @@ void check_memory(const Scenario& scenario, const MemoryPlan& plan, const Availa
 /// As above, against available_memory().
 void check_memory(const Scenario& scenario, const MemoryPlan& plan);
 
+/// Where a run holds its record: whole in memory (simulate()), or in blocks
+/// (RecordStream), each written out as it is generated.
+enum class RecordHolding { whole, blocks };
+
+/// `whole` when the `whole` plan fits in `available`; else `blocks` when the `blocks`
+/// plan (holds_record = false) fits; else throws check_memory's InputError for the
+/// blocks plan. When exact flicker is part of what does not fit, the message names
+/// that generator (it computes each axis's whole 1/f sequence at once, by FFT) and
+/// the need with `flicker: streaming`, which generates it in blocks.
+RecordHolding choose_record_holding(const Scenario& scenario, const MemoryPlan& whole, const MemoryPlan& blocks,
+                                    const AvailableMemory& available);
+
 }  // namespace gyronoise::simulator
