@@ -163,8 +163,13 @@ MemoryNeed memory_needed(const Scenario& s, const MemoryPlan& plan) {
   need.bytes = saturate(runs * per_run + threads * kBytesPerThread);
   std::ostringstream parts;
   if (runs > 1) parts << plan.concurrent_runs << " runs at once, each ";
-  parts << s.axes.size() << " axis(es) x 8 bytes per sample";
-  if (flicker_axes > 0) parts << ", exact flicker ~24 bytes per sample for " << static_cast<std::size_t>(std::min(workers, static_cast<long double>(flicker_axes))) << " axis(es) at once";
+  if (plan.holds_record) {
+    parts << s.axes.size() << " axis(es) x 8 bytes per sample";
+    if (flicker_axes > 0) parts << ", exact flicker ~24 bytes per sample for " << static_cast<std::size_t>(std::min(workers, static_cast<long double>(flicker_axes))) << " axis(es) at once";
+  } else {
+    parts << s.axes.size() << " axis(es) generated in blocks";
+    if (flicker_axes > 0) parts << ", exact flicker of " << flicker_axes << " axis(es) held whole, 8 bytes per sample each, ~16 more while computed";
+  }
   if (plan.after_bytes_per_sample > 0) parts << ", " << plan.after_bytes_per_sample << " bytes per sample for the output or analysis";
   need.breakdown = parts.str();
   return need;
