@@ -98,14 +98,14 @@ std::size_t block_samples_for(const simulator::Scenario& s) {
   return std::max<std::size_t>(4096, std::min<std::size_t>(65536, (std::size_t{1} << 18) / s.axes.size()));
 }
 
-RecordPlan plan_record(const simulator::Scenario& s, const SimulateArgs& a, bool f64) {
+RecordPlan plan_record(const simulator::Scenario& s, const SimulateArgs& a, bool f64, std::size_t forced) {
   // The writer's buffer beside a whole record: f64 converts one axis at a time (8 bytes a sample).
   const simulator::MemoryPlan whole{.threads = a.threads, .after_bytes_per_sample = f64 ? sizeof(double) : 0};
   const std::size_t block = block_samples_for(s);
   // In blocks: each block twice (the generator's output and the writer's), the writer's text buffers.
   const simulator::MemoryPlan blocks{.threads = a.threads, .holds_record = false,
                                      .after_bytes = 2 * block * s.axes.size() * sizeof(double) + (std::size_t{4} << 20)};
-  if (const std::size_t forced = forced_block_samples()) {
+  if (forced > 0) {
     simulator::check_memory(s, blocks);
     return {simulator::RecordHolding::blocks, forced, true};
   }
@@ -131,12 +131,13 @@ int run_simulate(const SimulateArgs& a) {
     throw UsageError("--units applies to csv only: f64 files have no header and are always rad/s");
   const auto format = f64 ? io::RecordWriteFormat::f64 : io::RecordWriteFormat::csv;
 
+  const std::size_t forced = forced_block_samples();  // before the scenario: its error names no file
   RecordPlan plan;
   io::ScenarioOverrides overrides;
   overrides.seed = a.seed;
   overrides.duration_s = a.duration_s;
   overrides.check = [&](const simulator::Scenario& s) {
-    plan = plan_record(s, a, f64);
+    plan = plan_record(s, a, f64, forced);
     if (plan.holding == simulator::RecordHolding::blocks && !a.plot.empty())
       throw InputError("the record (" + std::to_string(s.sample_count()) + " samples per axis) is generated in blocks " +
                            "to disk, and --plot needs it whole in memory: leave out --plot, or plot a shorter run",

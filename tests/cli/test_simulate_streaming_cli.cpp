@@ -157,16 +157,23 @@ TEST_F(SimulateStreamingCli, ABadBlockSizeInTheEnvironmentIsNamed) {
 }
 
 // A signal while blocks are being written: the temporaries go, the previous run stays
-// (both kinds of temporary: O_TMPFILE, and the named fallback). Blocks of one sample
-// make the run slow enough (minutes) that the signal lands while it writes.
+// (both kinds of temporary: O_TMPFILE, and the named fallback). SIGKILL cannot be
+// caught: an O_TMPFILE leaves nothing, a named temporary stays until the next run into
+// the same place removes it. Blocks of one sample make the run slow enough (minutes)
+// that the signal lands while it writes.
 TEST_F(SimulateStreamingCli, ASignalPartWayLeavesNoTemporaryAndThePreviousRun) {
   write("small.yaml", scenario_text("100", "10", "streaming"));
   write("big.yaml", scenario_text("1000", "100000", "streaming"));
   ASSERT_EQ(run("simulate small.yaml --format f64 --out o").exit_code, 0);
   const std::string data = slurp(dir_ / "o" / "data.f64"), truth = slurp(dir_ / "o" / "truth.json");
+  const std::vector<std::string> pair{"data.f64", "truth.json"};
+  struct Signal {
+    const char* name;
+    const char* status;  ///< as the shell reports it: 128 + the signal's number
+  };
   for (const char* named : {"0", "1"}) {
-    for (const char* sig : {"TERM", "HUP"}) {
-      SCOPED_TRACE(std::string("SIG") + sig + ", GYRONOISE_NAMED_TEMPORARIES=" + named);
+    for (const Signal sig : {Signal{"TERM", "143"}, Signal{"HUP", "129"}, Signal{"KILL", "137"}}) {
+      SCOPED_TRACE(std::string("SIG") + sig.name + ", GYRONOISE_NAMED_TEMPORARIES=" + named);
       // Waits until the process has a temporary open in o (named, or an O_TMPFILE shown
       // as "o/#<inode> (deleted)" in /proc), then signals it; prints its status.
       const std::string o = (dir_ / "o").string();
@@ -176,12 +183,18 @@ TEST_F(SimulateStreamingCli, ASignalPartWayLeavesNoTemporaryAndThePreviousRun) {
               " simulate big.yaml --format f64 --out o) & pid=$!; i=0; "
               "until ls -l /proc/$pid/fd 2>/dev/null | grep -qE " +
               shell_quote(o + "/(#|\\.data\\.f64\\.gyronoise-tmp)") +
-              "; do i=$((i+1)); [ $i -gt 3000 ] && break; sleep 0.01; done; sleep 0.2; kill -" + sig +
+              "; do i=$((i+1)); [ $i -gt 3000 ] && break; sleep 0.01; done; sleep 0.2; kill -" + sig.name +
               " $pid; wait $pid; echo status=$?",
           dir_);
-      EXPECT_NE(r.out.find(std::string("status=") + (std::string(sig) == "TERM" ? "143" : "129")), std::string::npos)
-          << r.out << r.err;
-      EXPECT_EQ(entries(dir_ / "o"), (std::vector<std::string>{"data.f64", "truth.json"}));
+      EXPECT_NE(r.out.find(std::string("status=") + sig.status), std::string::npos) << r.out << r.err;
+      std::vector<std::string> left = entries(dir_ / "o");
+      if (std::string(sig.name) == "KILL" && std::string(named) == "1") {
+        ASSERT_EQ(left.size(), 3u) << "the named temporary a SIGKILL leaves";
+        EXPECT_NE(left.front().find(".gyronoise-tmp."), std::string::npos) << left.front();
+        ASSERT_EQ(run("simulate small.yaml --format f64 --out o").exit_code, 0);  // removes it
+        left = entries(dir_ / "o");
+      }
+      EXPECT_EQ(left, pair);
       EXPECT_TRUE(slurp(dir_ / "o" / "data.f64") == data);
       EXPECT_EQ(slurp(dir_ / "o" / "truth.json"), truth);
     }
