@@ -197,7 +197,7 @@ const Registrar kRegistrar{CommandSpec{
           "Memory and disk are checked before any work (exit 1 naming duration_s, the samples, the bytes needed "
           "and available). A record too large for memory is generated in blocks and written to disk as it is "
           "generated (the same bytes), unless its exact flicker needs the whole record (then `flicker: "
-          "streaming` in the scenario allows it).");
+          "streaming` in the scenario allows it).\n");
       sub.add_option("scenario", args->scenario_file,
                      "Scenario file (YAML; schema in scenarios/README.md)")
           ->required();

@@ -114,6 +114,7 @@ void write_csv_rows(std::ostream& out, std::span<const TimeSeries> axes, const u
   const std::size_t count = axes.front().values.size();
   constexpr std::size_t kFlushBytes = 1 << 20;
   std::string chunk;
+  chunk.reserve(std::min(kFlushBytes, count * 32 * (axes.size() + 1)) + 1024);
   for (std::size_t n = 0; n < count; ++n) {
     append_number(chunk, static_cast<double>(first_sample + n) / fs);
     for (std::size_t k = 0; k < axes.size(); ++k) {
