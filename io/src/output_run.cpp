@@ -143,7 +143,7 @@ void stop_on_write_error(DataFiles& files) {
     if (!f->stream()) f->finish();  // throws OutputError naming the file and the system error
 }
 
-/// The room for this user on the file system holding `path` (or its nearest existing ancestor).
+/// `path` made absolute, or its nearest ancestor that exists (the directory may be created later).
 std::filesystem::path existing_ancestor(std::filesystem::path path) {
   std::error_code ec;
   path = std::filesystem::absolute(path, ec);
