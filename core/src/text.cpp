@@ -46,4 +46,17 @@ std::string number(double value) {
   return ec == std::errc{} ? std::string(buffer.data(), end) : std::to_string(value);
 }
 
+std::string bytes(std::uint64_t count) {
+  char buf[64];
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  double v = static_cast<double>(count);
+  int u = 0;
+  while (v >= 1024.0 && u < 6) {
+    v /= 1024.0;
+    ++u;
+  }
+  std::snprintf(buf, sizeof buf, "%.3g bytes (%.1f %s)", static_cast<double>(count), v, units[u]);
+  return buf;
+}
+
 }  // namespace gyronoise::text

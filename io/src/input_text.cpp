@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io::detail {
@@ -28,28 +29,8 @@ std::string system_error_text() { return std::strerror(errno); }
 
 constexpr std::size_t kSniffBytes = std::size_t{1} << 16;
 
-std::size_t meminfo_available() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  std::size_t kb = 0;
-  while (in >> key >> kb) {
-    if (key == "MemAvailable:") return kb * 1024;
-    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-  }
-  return std::numeric_limits<std::size_t>::max();
-}
 
 // What `ulimit -v` leaves: the soft address-space limit minus the current size.
-std::size_t address_space_left() {
-  rlimit limit{};
-  if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY)
-    return std::numeric_limits<std::size_t>::max();
-  std::ifstream statm("/proc/self/statm");
-  std::size_t pages = 0;
-  statm >> pages;
-  const std::size_t used = pages * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
-  return limit.rlim_cur > used ? static_cast<std::size_t>(limit.rlim_cur) - used : 0;
-}
 
 struct Magic {
   std::string_view bytes;
@@ -192,7 +173,10 @@ InputBuffer::~InputBuffer() {
   if (map_) ::munmap(map_, view_.size());
 }
 
-std::size_t available_memory_bytes() { return std::min(meminfo_available(), address_space_left()); }
+std::size_t available_memory_bytes() {
+  const std::uint64_t bytes = system::available_memory().bytes;
+  return bytes > SIZE_MAX ? SIZE_MAX : static_cast<std::size_t>(bytes);
+}
 
 void check_memory_for(std::size_t bytes, const std::string& what, const std::string& source) {
   const std::size_t available = available_memory_bytes();

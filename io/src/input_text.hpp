@@ -85,8 +85,7 @@ class InputBuffer {
   std::string_view view_;
 };
 
-/// Memory this process may still allocate, bytes: the smaller of the system's
-/// MemAvailable and what the address-space limit (ulimit -v) leaves.
+/// Memory this process may still allocate, bytes (core/system_memory.hpp).
 std::size_t available_memory_bytes();
 
 /// Throws InputError naming `what`, the bytes needed and the bytes available when

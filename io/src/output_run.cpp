@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -52,6 +54,15 @@ void retire_old_truth(const AtomicFile& truth) {
   if (::unlink(truth.target_path().c_str()) != 0 && errno != ENOENT)
     throw InputError(std::string("cannot remove the previous truth file: ") + std::strerror(errno),
                      {.source = truth.path().string()});
+}
+
+/// A test's window into the protocol: with GYRONOISE_STOP_AT=<step> in the environment
+/// the process stops itself (SIGSTOP) at that step, so that a test can SIGKILL it at
+/// exactly that instant instead of hoping to catch a few microseconds by polling.
+/// Steps: "old-truth-removed", "data-renamed". Unset: nothing happens.
+void stop_point(const char* step) {
+  const char* wanted = std::getenv("GYRONOISE_STOP_AT");
+  if (wanted != nullptr && std::strcmp(wanted, step) == 0) ::raise(SIGSTOP);
 }
 
 /// Makes the renames and the unlink so far durable before the next step (after a power
@@ -125,8 +136,10 @@ RecordFiles publish_run(const std::filesystem::path& directory, RecordFiles reco
 
   retire_old_truth(truth_file);
   sync_directory(directory);
+  stop_point("old-truth-removed");
   for (auto& d : data) d->commit();
   sync_directory(directory);
+  stop_point("data-renamed");
   truth_file.commit();
   return record;
 }

@@ -1,7 +1,5 @@
 #include "gyronoise/simulator/memory.hpp"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <string_view>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 #include "gyronoise/simulator/fft.hpp"
 
 namespace gyronoise::simulator {
@@ -43,87 +42,6 @@ long double exact_flicker_bytes(std::size_t n) {
 
 std::uint64_t saturate(long double bytes) {
   return bytes >= 18446744073709551615.0L ? UINT64_MAX : static_cast<std::uint64_t>(bytes);
-}
-
-std::string bytes_text(std::uint64_t bytes) {
-  char buf[64];
-  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-  double v = static_cast<double>(bytes);
-  int u = 0;
-  while (v >= 1024.0 && u < 6) {
-    v /= 1024.0;
-    ++u;
-  }
-  std::snprintf(buf, sizeof buf, "%.3g bytes (%.1f %s)", static_cast<double>(bytes), v, units[u]);
-  return buf;
-}
-
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.15g", v);
-  return buf;
-}
-
-/// The first number after `key` in a "Key:   123 kB" file, in bytes; nullopt if absent.
-std::optional<std::uint64_t> kib_field(const char* path, std::string_view key) {
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    if (line.compare(0, key.size(), key) != 0 || line.size() <= key.size() || line[key.size()] != ':') continue;
-    std::istringstream value(line.substr(key.size() + 1));
-    std::uint64_t kib = 0;
-    if (value >> kib) return kib * 1024;
-  }
-  return std::nullopt;
-}
-
-/// A file holding one number ("max" or unreadable: nullopt).
-std::optional<std::uint64_t> number_file(const std::string& path) {
-  std::ifstream in(path);
-  std::uint64_t v = 0;
-  if (in >> v) return v;
-  return std::nullopt;
-}
-
-void take(AvailableMemory& out, std::uint64_t bytes, std::string what) {
-  if (bytes < out.bytes) out = {bytes, std::move(what)};
-}
-
-void rlimit_room(AvailableMemory& out, int resource, std::string_view status_key, const char* name) {
-  rlimit limit{};
-  if (::getrlimit(resource, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return;
-  const std::uint64_t used = kib_field("/proc/self/status", status_key).value_or(0);
-  const std::uint64_t max = limit.rlim_cur;
-  take(out, max > used ? max - used : 0, std::string(name) + " (" + bytes_text(max) + ", of which " + bytes_text(used) +
-                                             " in use)");
-}
-
-/// The room under the memory limits of the process's cgroup and of its ancestors.
-void cgroup_room(AvailableMemory& out) {
-  std::ifstream in("/proc/self/cgroup");
-  for (std::string line; std::getline(in, line);) {
-    const auto first = line.find(':'), second = line.find(':', first + 1);
-    if (first == std::string::npos || second == std::string::npos) continue;
-    const std::string controllers = line.substr(first + 1, second - first - 1);
-    std::string path = line.substr(second + 1);
-    const bool v2 = line.compare(0, first, "0") == 0 && controllers.empty();
-    const bool v1 = controllers.find("memory") != std::string::npos;
-    if (!v2 && !v1) continue;
-    const std::string root = v2 ? "/sys/fs/cgroup" : "/sys/fs/cgroup/memory";
-    const char* max_file = v2 ? "/memory.max" : "/memory.limit_in_bytes";
-    const char* current_file = v2 ? "/memory.current" : "/memory.usage_in_bytes";
-    for (;;) {  // the cgroup, then each ancestor: any of them may hold the limit
-      const std::string dir = root + (path == "/" ? "" : path);
-      const auto max = number_file(dir + max_file);
-      if (max && *max < (std::uint64_t{1} << 62)) {
-        const std::uint64_t current = number_file(dir + current_file).value_or(0);
-        take(out, *max > current ? *max - current : 0,
-             "the cgroup's memory limit (" + dir + max_file + " = " + bytes_text(*max) + ")");
-      }
-      if (path.empty() || path == "/") break;
-      const auto slash = path.rfind('/');
-      path = slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
-    }
-  }
 }
 
 }  // namespace
@@ -175,24 +93,15 @@ MemoryNeed memory_needed(const Scenario& s, const MemoryPlan& plan) {
   return need;
 }
 
-AvailableMemory available_memory() {
-  AvailableMemory out;
-  if (const auto bytes = kib_field("/proc/meminfo", "MemAvailable")) take(out, *bytes, "MemAvailable in /proc/meminfo");
-  rlimit_room(out, RLIMIT_AS, "VmSize", "RLIMIT_AS (ulimit -v)");
-  rlimit_room(out, RLIMIT_DATA, "VmData", "RLIMIT_DATA (ulimit -d)");
-  cgroup_room(out);
-  return out;
-}
-
 namespace {
 
 [[noreturn]] void refuse(const Scenario& s, const MemoryNeed& need, const AvailableMemory& available,
                          const std::string& note) {
   throw InputError("a record of " + std::to_string(need.samples) + " samples per axis (duration_s x sample_rate_hz = " +
-                       number_text(s.sample_rate_hz) + " Hz) needs " + bytes_text(need.bytes) + " of memory (" +
-                       need.breakdown + ") but " + bytes_text(available.bytes) + " are available (limited by " +
+                       text::number(s.sample_rate_hz) + " Hz) needs " + text::bytes(need.bytes) + " of memory (" +
+                       need.breakdown + ") but " + text::bytes(available.bytes) + " are available (limited by " +
                        available.limited_by + ")" + note + "; shorten duration_s or lower sample_rate_hz",
-                   {.key = "duration_s", .value = number_text(s.duration_s)});
+                   {.key = "duration_s", .value = text::number(s.duration_s)});
 }
 
 /// The axes whose exact flicker is generated over the whole record, e.g. "x, y".
@@ -225,7 +134,7 @@ RecordHolding choose_record_holding(const Scenario& s, const MemoryPlan& whole, 
          ", even generated in blocks: the exact flicker generator (flicker: exact, axis " + axes +
              ") computes each axis's whole 1/f sequence at once by FFT; `flicker: streaming` (a bank of "
              "Gauss-Markov processes) would generate it in blocks and need " +
-             bytes_text(memory_needed(streaming, blocks).bytes));
+             text::bytes(memory_needed(streaming, blocks).bytes));
 }
 
 void check_memory(const Scenario& s, const MemoryPlan& plan) { check_memory(s, plan, available_memory()); }

@@ -72,10 +72,11 @@ long long temporary_size(pid_t pid, const fs::path& dir) {
 /// Starts the executable with `args`, stdout and stderr to the given descriptors (-1:
 /// /dev/null), SIGPIPE as `sigpipe` (SIG_DFL or SIG_IGN, inherited through exec).
 pid_t spawn(const std::vector<std::string>& args, int out_fd = -1, int err_fd = -1,
-            void (*sigpipe)(int) = SIG_DFL, bool named_temporaries = false) {
+            void (*sigpipe)(int) = SIG_DFL, bool named_temporaries = false, const char* stop_at = nullptr) {
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
   if (named_temporaries) ::setenv("GYRONOISE_NAMED_TEMPORARIES", "1", 1);
+  if (stop_at != nullptr) ::setenv("GYRONOISE_STOP_AT", stop_at, 1);
   const int null_fd = ::open("/dev/null", O_WRONLY);
   ::dup2(out_fd >= 0 ? out_fd : null_fd, STDOUT_FILENO);
   ::dup2(err_fd >= 0 ? err_fd : null_fd, STDERR_FILENO);
@@ -441,8 +442,10 @@ TEST_F(OutputSafetyCli, SigkillAtAnyPointNeverPairsNewDataWithOldTruth) {
       {"after 0.3 s", [&] { return after(300ms); }},
       {"temporary created", [&] { return [&] { return temporary_size(child, o) >= 0; }; }},
       {"10 MB written", [&] { return [&] { return temporary_size(child, o) > 10'000'000; }; }},
-      {"old truth.json removed", [&] { return [&] { return !fs::exists(o / "truth.json"); }; }},
   };
+  // Inside the renames, where polling cannot catch the microseconds: the run stops
+  // itself there (GYRONOISE_STOP_AT, io/src/output_run.cpp) and is killed stopped.
+  const std::vector<std::string> steps{"old-truth-removed", "data-renamed"};
   int saw_incomplete = 0;
   for (const bool named : {false, true}) {
     for (const auto& [name, make_condition] : points) {
@@ -465,6 +468,20 @@ TEST_F(OutputSafetyCli, SigkillAtAnyPointNeverPairsNewDataWithOldTruth) {
       if (name == "10 MB written") {
         EXPECT_EQ(has_temporary(o), named) << "only a named temporary survives SIGKILL";
       }
+      EXPECT_EQ(slurp(o / "notes.txt"), "the user's own file");
+    }
+    for (const std::string& step : steps) {
+      SCOPED_TRACE(step + (named ? ", named temporaries" : ""));
+      make_previous_run();
+      child = spawn(kBigRun(o), -1, -1, SIG_DFL, named, step.c_str());
+      int status = 0;
+      ASSERT_EQ(::waitpid(child, &status, WUNTRACED), child);
+      ASSERT_TRUE(WIFSTOPPED(status)) << "the run did not reach " << step;
+      ::kill(child, SIGKILL);
+      wait_for(child);
+      ++saw_incomplete;
+      EXPECT_FALSE(fs::exists(o / "truth.json")) << "between the renames there is no truth.json";
+      EXPECT_THROW(gyronoise::io::check_run_directory(o), gyronoise::InputError);
       EXPECT_EQ(slurp(o / "notes.txt"), "the user's own file");
     }
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Text helpers shared by every layer that quotes user input in a message.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -20,5 +21,8 @@ std::string shown(std::string_view value, std::size_t max = 80);
 /// A number as messages print it: the shortest text that reads back as the same double
 /// (0.5, 1e-12, 1e+300), never std::to_string's fixed six decimals or a 309-digit %f.
 std::string number(double value);
+
+/// A byte count as messages print it: "2.15e+09 bytes (2.0 GiB)".
+std::string bytes(std::uint64_t count);
 
 }  // namespace gyronoise::text

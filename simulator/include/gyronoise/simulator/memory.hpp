@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "gyronoise/core/system_memory.hpp"
+
 #include "gyronoise/simulator/scenario.hpp"
 
 namespace gyronoise::simulator {
@@ -35,16 +37,9 @@ struct MemoryNeed {
 /// generators and the truth (per segment), the caller's part.
 MemoryNeed memory_needed(const Scenario& scenario, const MemoryPlan& plan);
 
-struct AvailableMemory {
-  std::uint64_t bytes = UINT64_MAX;
-  std::string limited_by;  ///< e.g. "MemAvailable in /proc/meminfo", "RLIMIT_AS (ulimit -v)"
-};
-
-/// What this process may still allocate: the smallest of MemAvailable (/proc/meminfo),
-/// the room left under RLIMIT_AS and RLIMIT_DATA (the limit minus the current VmSize /
-/// VmData), and under the memory.max of the process's cgroup and its ancestors
-/// (cgroup v2; memory.limit_in_bytes on cgroup v1). Whatever cannot be read is skipped.
-AvailableMemory available_memory();
+/// What this process may still allocate (core/system_memory.hpp).
+using system::AvailableMemory;
+using system::available_memory;
 
 /// Throws InputError (key "duration_s", the value the scenario's) when the need is
 /// above `available`, naming the sample count, the bytes needed and available.
