@@ -21,6 +21,11 @@
 namespace gyronoise::io {
 namespace {
 
+// The longest record a curve may describe, in samples (n, m and --duration / tau0): far
+// beyond any real one, and small enough that record lengths computed from n and m
+// (n + 2m, ...) never overflow a long.
+constexpr double kMaxRecordSamples = 1e15;
+
 enum class Role { tau, deviation, n, edf, m, alpha, estimator, unit, other };
 
 struct Line {
@@ -182,11 +187,13 @@ Row parse_row(const Line& l, const Header& h, const std::string& source) {
   }
   if (const auto* f = field(Role::n)) {
     r.n = parse_integer(*f, source, l.number, "n");
-    if (r.n < 1) throw InputError("n (terms averaged) must be >= 1", {source, l.number, "n", *f});
+    if (r.n < 1 || static_cast<double>(r.n) > kMaxRecordSamples)
+      throw InputError("n (terms averaged) must be in [1, 1e15]", {source, l.number, "n", text::shown(*f)});
   }
   if (const auto* f = field(Role::m)) {
     r.m = parse_integer(*f, source, l.number, "m");
-    if (r.m < 1) throw InputError("m (averaging factor) must be >= 1", {source, l.number, "m", *f});
+    if (r.m < 1 || static_cast<double>(r.m) > kMaxRecordSamples)
+      throw InputError("m (averaging factor) must be in [1, 1e15]", {source, l.number, "m", text::shown(*f)});
   }
   if (const auto* f = field(Role::alpha)) {
     const long a = parse_integer(*f, source, l.number, "alpha");
@@ -296,7 +303,12 @@ void resolve_record(std::vector<Row>& rows, const Header& h, const CurveReadOpti
   }
   long n_phase = 0;
   if (o.duration_s) {
-    n_phase = std::lround(*o.duration_s / tau0) + 1;
+    const double samples = *o.duration_s / tau0;
+    if (!(samples < kMaxRecordSamples))
+      throw InputError("the record is longer than " + text::number(kMaxRecordSamples) + " samples of tau0 = " +
+                           text::number(tau0) + " s",
+                       {"--duration", 0, "duration", text::number(*o.duration_s)});
+    n_phase = std::lround(samples) + 1;
   } else if (out.has_n) {
     long low = 0, high = std::numeric_limits<long>::max();
     for (const auto& r : rows) {
@@ -305,7 +317,7 @@ void resolve_record(std::vector<Row>& rows, const Header& h, const CurveReadOpti
       if (low > high)
         throw InputError("the n column disagrees with the other rows on the record length", {source, r.line, "n", std::to_string(r.n)});
     }
-    n_phase = (low + high) / 2;
+    n_phase = low + (high - low) / 2;  // the midpoint, without the overflow of low + high
   }
   if (n_phase > 0 && !multiples)
     throw InputError("the taus are not multiples of the smallest; give --tau0 or an m column", {source, h.line, "tau_s", ""});

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "file_support.hpp"
+
 namespace gyronoise::test {
 
 /// What one run of the executable produced.
@@ -19,14 +21,6 @@ struct CliRun {
   std::string out;
   std::string err;
 };
-
-/// The whole content of a file, bytes as they are ("" when it does not exist).
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Single-quotes a word for /bin/sh.
 inline std::string shell_quote(const std::string& s) {

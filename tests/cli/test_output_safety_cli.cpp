@@ -27,8 +27,12 @@
 #include "gyronoise/io/output_run.hpp"
 
 #include "cli/cli_support.hpp"
+#include "file_support.hpp"
 
 namespace {
+
+using gyronoise::test::entries;
+using gyronoise::test::make_socket;
 
 using gyronoise::test::CliRun;
 using gyronoise::test::shell_quote;
@@ -37,14 +41,6 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 const fs::path kStatic = fs::path(GYRONOISE_SOURCE_DIR) / "scenarios" / "pid_davar_paper_static.yaml";
-
-std::vector<std::string> entries(const fs::path& dir) {
-  std::vector<std::string> names;
-  if (!fs::exists(dir)) return names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 bool has_temporary(const fs::path& dir) {
   for (const auto& name : entries(dir))
@@ -103,16 +99,6 @@ bool wait_until(const std::function<bool()>& ready, std::chrono::milliseconds li
     std::this_thread::sleep_for(1ms);
   }
   return false;
-}
-
-void make_socket(const fs::path& path) {
-  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
-  ASSERT_GE(fd, 0);
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  std::strncpy(addr.sun_path, path.c_str(), sizeof(addr.sun_path) - 1);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0) << std::strerror(errno);
-  ::close(fd);
 }
 
 class OutputSafetyCli : public ::testing::Test {

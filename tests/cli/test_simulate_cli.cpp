@@ -14,8 +14,11 @@
 #include "gyronoise/io/truth_json.hpp"
 
 #include "cli/cli_support.hpp"
+#include "file_support.hpp"
 
 namespace {
+
+using gyronoise::test::entries;
 
 using gyronoise::test::CliRun;
 using gyronoise::test::slurp;
@@ -45,15 +48,6 @@ std::vector<std::string> lines_of(const std::string& text) {
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) out.push_back(line);
   return out;
-}
-
-/// Names of the entries of a directory (temporaries would show up here).
-std::vector<std::string> entries(const fs::path& dir) {
-  std::vector<std::string> names;
-  if (!fs::exists(dir)) return names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
 }
 
 TEST_F(SimulateCli, PaperStaticTenSecondsWritesDataAndTruth) {

@@ -14,8 +14,11 @@
 #include "cli/cli_support.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/output_run.hpp"
+#include "file_support.hpp"
 
 namespace {
+
+using gyronoise::test::entries;
 
 namespace fs = std::filesystem;
 using gyronoise::test::CliRun;
@@ -28,13 +31,6 @@ const fs::path kScenarios = fs::path(GYRONOISE_SOURCE_DIR) / "scenarios";
 std::string scenario_text(const std::string& rate, const std::string& duration, const std::string& flicker) {
   return "name: big\nsample_rate_hz: " + rate + "\nduration_s: " + duration + "\nseed: 7\nflicker: " + flicker +
          "\naxes:\n  - name: x\n    noise: {N: 1 deg/sqrt(h), B: 10 deg/h}\n";
-}
-
-std::vector<std::string> entries(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
 }
 
 class SimulateStreamingCli : public gyronoise::test::ScratchDirTest {

@@ -43,14 +43,6 @@ RecordReadOptions options_from(std::uint8_t bits) {
   return o;
 }
 
-void check_record(const gyronoise::io::Record& record) {
-  using gyronoise::fuzz::require;
-  const auto& s = record.series;
-  require(std::isfinite(s.sample_interval_s) && s.sample_interval_s > 0.0,
-          "sample interval finite and > 0");
-  for (const double v : s.values) require(std::isfinite(v), "the result never holds a NaN or an infinity");
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -59,6 +51,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const RecordReadOptions options = options_from(input.options);
   const std::string source = kSources[input.options & 3u].name;
   gyronoise::fuzz::read_or_refuse(
-      [&] { check_record(gyronoise::io::parse_record(input.content, source, options)); });
+      [&] { gyronoise::fuzz::check_record(gyronoise::io::parse_record(input.content, source, options)); });
   return 0;
 }

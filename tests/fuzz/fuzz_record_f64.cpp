@@ -30,14 +30,6 @@ RecordReadOptions options_from(std::uint8_t bits) {
   return o;
 }
 
-void check_record(const gyronoise::io::Record& record) {
-  using gyronoise::fuzz::require;
-  const auto& s = record.series;
-  require(std::isfinite(s.sample_interval_s) && s.sample_interval_s > 0.0,
-          "sample interval finite and > 0");
-  for (const double v : s.values) require(std::isfinite(v), "the result never holds a NaN or an infinity");
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -48,9 +40,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   gyronoise::fuzz::read_or_refuse([&] {
     if (through_file) {
       const auto path = gyronoise::fuzz::scratch_dir().write("record.f64", input.content);
-      check_record(gyronoise::io::read_record(path.string(), options));
+      gyronoise::fuzz::check_record(gyronoise::io::read_record(path.string(), options));
     } else {
-      check_record(gyronoise::io::parse_record(input.content, "record.f64", options));
+      gyronoise::fuzz::check_record(gyronoise::io::parse_record(input.content, "record.f64", options));
     }
   });
   return 0;

@@ -14,6 +14,7 @@
 // with it set (see the README).
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +24,7 @@
 #include <string_view>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/io/record_reader.hpp"
 
 namespace gyronoise::fuzz {
 
@@ -31,6 +33,13 @@ inline void require(bool ok, const char* promise) {
   if (ok) return;
   std::fprintf(stderr, "fuzz: the reader accepted the input but broke its promise: %s\n", promise);
   std::abort();
+}
+
+/// What every record reader promises of a record it accepts (record_reader.hpp).
+inline void check_record(const io::Record& record) {
+  const auto& s = record.series;
+  require(std::isfinite(s.sample_interval_s) && s.sample_interval_s > 0.0, "sample interval finite and > 0");
+  for (const double v : s.values) require(std::isfinite(v), "the result never holds a NaN or an infinity");
 }
 
 inline std::size_t max_message_length() {

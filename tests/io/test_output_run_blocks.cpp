@@ -21,8 +21,12 @@
 #include "gyronoise/io/record_writer.hpp"
 #include "gyronoise/simulator/record_stream.hpp"
 #include "gyronoise/simulator/simulate.hpp"
+#include "file_support.hpp"
 
 namespace {
+
+using gyronoise::test::slurp;
+using gyronoise::test::entries;
 
 namespace fs = std::filesystem;
 namespace io = gyronoise::io;
@@ -30,20 +34,6 @@ namespace units = gyronoise::units;
 namespace sim = gyronoise::simulator;
 using gyronoise::InputError;
 using gyronoise::TimeSeries;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> entries(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 TimeSeries axis(const std::string& name, std::size_t n, double scale) {
   TimeSeries s;

@@ -30,8 +30,13 @@
 #include "gyronoise/io/output_stream.hpp"
 #include "gyronoise/io/output_target.hpp"
 #include "gyronoise/io/truth_json.hpp"
+#include "file_support.hpp"
 
 namespace {
+
+using gyronoise::test::slurp;
+using gyronoise::test::entries;
+using gyronoise::test::make_socket;
 
 namespace fs = std::filesystem;
 namespace io = gyronoise::io;
@@ -40,20 +45,6 @@ using gyronoise::InputError;
 using gyronoise::TimeSeries;
 using gyronoise::UsageError;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> entries(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
@@ -61,17 +52,6 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
-}
-
-/// A bound AF_UNIX socket at `path` (a file system object that is no output).
-void make_socket(const fs::path& path) {
-  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
-  ASSERT_GE(fd, 0);
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  std::strncpy(addr.sun_path, path.c_str(), sizeof(addr.sun_path) - 1);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0) << std::strerror(errno);
-  ::close(fd);
 }
 
 /// A pid that surely runs no process: a child that has been reaped.

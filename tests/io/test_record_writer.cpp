@@ -16,8 +16,11 @@
 #include "gyronoise/core/units.hpp"
 #include "gyronoise/io/record_reader.hpp"
 #include "gyronoise/io/record_writer.hpp"
+#include "file_support.hpp"
 
 namespace {
+
+using gyronoise::test::slurp;
 
 namespace fs = std::filesystem;
 namespace units = gyronoise::units;
@@ -47,13 +50,6 @@ class TempDir {
   static inline int counter_ = 0;
   fs::path path_;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
