@@ -160,10 +160,13 @@ int run_simulate(const SimulateArgs& a) {
   }
   const simulator::Truth& truth = whole ? whole->truth : stream->truth();
   const std::filesystem::path dir = prepare_directory(out_dir);
+  std::vector<std::pair<std::string, std::string>> run_files;
   for (const auto& p : io::run_file_paths(dir, layout, format, unit)) {
     io::check_output_target(p);  // e.g. a directory named truth.json: refused before any temporary
     io::check_distinct_outputs({{"--plot", a.plot}, {"--out", p.string()}});
+    run_files.emplace_back("run file", p.string());
   }
+  io::check_distinct_run_files(run_files);  // e.g. truth.json a symlink to data.csv
   if (!a.plot.empty()) {  // only with a whole record (plan_record)
     plots::SignalPlotOptions plot_options;
     if (!a.units.empty()) plot_options.unit = unit;
@@ -205,7 +208,8 @@ const Registrar kRegistrar{CommandSpec{
                      "Record length in s (default: the scenario's)")
           ->check(real_in(0.0, std::numeric_limits<double>::infinity(), End::open));
       sub.add_option("--out,-o", args->out_dir,
-                     "Output directory, created if needed (default: out/<scenario name>)");
+                     "Output directory, created if needed (default: out/<scenario name>)")
+          ->check(non_empty());
       sub.add_option("--format", args->format, "Data file format: csv (default) or f64")
           ->check(CLI::IsMember({"csv", "f64"}));
       sub.add_option("--units", args->units,

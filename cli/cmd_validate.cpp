@@ -175,7 +175,8 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--methods", args->methods,
                      "Comma-separated fit methods: ceres, nlopt, slopes, paper, unweighted, or all (default)")
           ->check(parsed_by([](const std::string& t) { parse_methods(t); }, "LIST"));
-      sub.add_option("--out,-o", args->out_dir, "Directory for results.json and report.md");
+      sub.add_option("--out,-o", args->out_dir, "Directory for results.json and report.md")
+          ->check(non_empty());
       sub.add_option("--duration", args->duration_s, "Record length in s (default: the scenario's)")
           ->check(real_in(0.0, kUnbounded, End::open));
       sub.add_option("--estimator", args->estimator,

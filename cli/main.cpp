@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include "command.hpp"
@@ -102,10 +104,23 @@ int run(int argc, char** argv) {
     flush_standard_output_quietly();
     std::cerr << "gyronoise: usage error: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    // Memory the checks up front could not foresee (another process took it, or a limit
+    // below what MemAvailable shows): the environment, not a defect.
+    flush_standard_output_quietly();
+    std::cerr << "gyronoise: error: not enough memory for this run (std::bad_alloc); free memory, raise the "
+                 "limit (ulimit -v) or give a shorter record\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The file system refused something (a removed working directory, a permission):
+    // the environment as well.
+    flush_standard_output_quietly();
+    std::cerr << "gyronoise: error: " << text::shown(e.what(), 400) << "\n";
+    return 1;
   } catch (const std::exception& e) {
     flush_standard_output_quietly();
-    // A broken internal precondition or resource exhaustion: never a crash, but not
-    // the user's fault either, so a code of its own.
+    // A broken internal precondition: never a crash, but not the user's fault either,
+    // so a code of its own.
     std::cerr << "gyronoise: internal error: " << e.what() << "\n";
     return 3;
   }

@@ -295,7 +295,9 @@ void fill_quality(const Curve& curve, const SquaredCoefficients& a, int fitted_t
   result.chi2_expected = result.degrees_of_freedom;
   // These methods do not model the taus' correlation: their chi2 is referred to
   // chi-square on degrees_of_freedom, as chi2_expected states.
-  if (result.degrees_of_freedom > 0)
+  if (result.degrees_of_freedom > 0 && !std::isfinite(q.chi2))
+    result.p_value = 0.0;  // a misfit beyond any chi-square's tail
+  else if (result.degrees_of_freedom > 0)
     result.p_value = boost::math::cdf(
         boost::math::complement(boost::math::chi_squared(result.degrees_of_freedom), q.chi2));
   result.edf = stats.edf;

@@ -164,6 +164,7 @@ double satterthwaite_p(double chi2, double trace_a, double trace_a2) {
   if (!(trace_a > 0.0 && trace_a2 > 0.0)) return 1.0;
   const double g = trace_a2 / trace_a;
   const double h = trace_a * trace_a / trace_a2;
+  if (!std::isfinite(chi2 / g) || !std::isfinite(h)) return 0.0;  // a misfit beyond any chi-square's tail
   return boost::math::cdf(boost::math::complement(boost::math::chi_squared(h), chi2 / g));
 }
 

@@ -55,8 +55,11 @@ void AtomicFile::open_stream() {
     fd_ = STDOUT_FILENO;
     return;
   }
-  // No O_CREAT, no O_TRUNC: the FIFO or device exists and is written, never replaced.
-  fd_ = ::open(target_.path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+  // An inherited descriptor (/dev/fd/N) is written through a copy of it, keeping its
+  // offset and flags; else no O_CREAT, no O_TRUNC: the FIFO or device exists and is
+  // written, never replaced.
+  fd_ = target_.descriptor >= 0 ? ::fcntl(target_.descriptor, F_DUPFD_CLOEXEC, 0)
+                                : ::open(target_.path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
   if (fd_ < 0)
     throw InputError(std::string("cannot open the output for writing: ") + std::strerror(errno),
                      {.source = target_.requested.string()});

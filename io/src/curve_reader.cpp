@@ -183,7 +183,9 @@ Row parse_row(const Line& l, const Header& h, const std::string& source) {
                      {source, l.number, "deviation", *field(Role::deviation)});
   if (const auto* f = field(Role::edf)) {
     r.edf = parse_number(*f, source, l.number, "edf");
-    if (!(r.edf > 0.0)) throw InputError("edf must be > 0", {source, l.number, "edf", *f});
+    // Below 1e-3 trigamma(nu/2) overflows; above 1e15 no record holds the terms.
+    if (!(r.edf >= 1e-3 && r.edf <= 1e15))
+      throw InputError("edf must be in [1e-3, 1e15]", {source, l.number, "edf", text::shown(*f)});
   }
   if (const auto* f = field(Role::n)) {
     r.n = parse_integer(*f, source, l.number, "n");
@@ -268,7 +270,13 @@ const units::Unit& deviation_unit(const std::vector<Row>& rows, const Header& h,
 
 /// Phase points of the record from the terms averaged at m (inverse of the estimators'
 /// counts; non-overlapped ones give a range).
-std::pair<long, long> record_length_from_terms(analysis::Estimator e, long n, long m) {
+std::pair<long, long> record_length_from_terms(analysis::Estimator e, long n, long m, const std::string& source,
+                                               long line) {
+  // n and m are at most 1e15 each, so their product can overflow a long: the products
+  // are bounded in double first (a record of more than 1e15 samples is refused).
+  const double product = (static_cast<double>(n) + 3.0) * static_cast<double>(m);
+  if ((e == analysis::Estimator::adev || e == analysis::Estimator::hdev) && !(product <= kMaxRecordSamples))
+    throw InputError("n and m describe a record of more than 1e15 samples", {source, line, "n", std::to_string(n)});
   switch (e) {
     case analysis::Estimator::oadev: return {n + 2 * m, n + 2 * m};
     case analysis::Estimator::mdev:
@@ -292,6 +300,9 @@ void resolve_record(std::vector<Row>& rows, const Header& h, const CurveReadOpti
   if (tau0 == 0.0) tau0 = rows.front().tau, tau0_assumed = true;
   bool multiples = true;
   for (auto& r : rows) {
+    if (!(r.tau / tau0 <= kMaxRecordSamples))
+      throw InputError("tau is more than 1e15 samples of tau0 = " + text::number(tau0) + " s",
+                       {source, r.line, "tau_s", text::number(r.tau)});
     const long m = r.m > 0 ? r.m : std::lround(r.tau / tau0);
     if (m < 1 || std::fabs(static_cast<double>(m) * tau0 - r.tau) > 1e-6 * r.tau) {
       if (has_m || !tau0_assumed)
@@ -312,7 +323,7 @@ void resolve_record(std::vector<Row>& rows, const Header& h, const CurveReadOpti
   } else if (out.has_n) {
     long low = 0, high = std::numeric_limits<long>::max();
     for (const auto& r : rows) {
-      const auto [a, b] = record_length_from_terms(in.estimator, r.n, r.m);
+      const auto [a, b] = record_length_from_terms(in.estimator, r.n, r.m, source, r.line);
       low = std::max(low, a), high = std::min(high, b);
       if (low > high)
         throw InputError("the n column disagrees with the other rows on the record length", {source, r.line, "n", std::to_string(r.n)});
@@ -402,6 +413,13 @@ CurveFile parse_curve_text(std::string_view text, const std::string& source, con
 CurveFile read_curve_file(const std::filesystem::path& path, const CurveReadOptions& options) {
   // Bounded like a record: a device or endless pipe stops at the memory available.
   const detail::InputBuffer buffer(path.string(), detail::StreamContent::text);
+  // A fit takes at most 1000 points: 16 MiB is a curve of far more rows than that, and
+  // bounds the copies the line splitting makes.
+  constexpr std::size_t kMaxCurveBytes = std::size_t{16} << 20;
+  if (buffer.view().size() > kMaxCurveBytes)
+    throw InputError("the curve file holds " + std::to_string(buffer.view().size()) + " bytes, more than the " +
+                         std::to_string(kMaxCurveBytes) + " a curve of at most 1000 points can need",
+                     {path.string(), 0, "", ""});
   return parse_curve_text(buffer.view(), path.string(), options);
 }
 

@@ -51,8 +51,9 @@ std::string temporary_prefix(const std::filesystem::path& target) {
 }  // namespace
 
 TemporaryRegistration::TemporaryRegistration(const std::filesystem::path& path) {
-  const std::string text = std::filesystem::absolute(path).string();
-  if (text.size() >= kPathBytes) return;  // too long to watch; still removed by its owner
+  std::error_code ec;
+  const std::string text = std::filesystem::absolute(path, ec).string();
+  if (ec || text.size() >= kPathBytes) return;  // cannot be watched; still removed by its owner
   for (std::size_t i = 0; i < kSlots; ++i) {
     bool expected = false;
     if (!g_slots[i].claimed.compare_exchange_strong(expected, true)) continue;

@@ -1,6 +1,7 @@
 #include "gyronoise/io/output_run.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -75,6 +76,28 @@ void sync_directory(const std::filesystem::path& directory) {
   ::close(fd);
 }
 
+/// flock(LOCK_EX) on a directory for the lifetime of the object (advisory: every
+/// gyronoise run takes it; waits for the run holding it).
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const std::filesystem::path& directory)
+      : fd_(::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0)
+      throw InputError(std::string("cannot open the run directory: ") + std::strerror(errno), {.source = directory.string()});
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno == EINTR) continue;
+      ::close(fd_);
+      throw InputError(std::string("cannot lock the run directory: ") + std::strerror(errno), {.source = directory.string()});
+    }
+  }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+  ~DirectoryLock() { ::close(fd_); }  // closing releases the lock
+
+ private:
+  int fd_;
+};
+
 std::uint32_t file_crc32(const std::filesystem::path& path, std::uint64_t& size) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open the data file listed in truth.json", {.source = path.string()});
@@ -134,6 +157,10 @@ RecordFiles publish_run(const std::filesystem::path& directory, RecordFiles reco
   truth_file.stream() << truth_to_json(truth, &record);
   truth_file.finish();
 
+  // Two runs into one directory at once (two seeds into the default out/<name>) must
+  // not interleave their renames: the directory is locked from the old truth's removal
+  // to the new truth's rename, so each run's data and truth land together.
+  const DirectoryLock lock(directory);
   retire_old_truth(truth_file);
   sync_directory(directory);
   stop_point("old-truth-removed");

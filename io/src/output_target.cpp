@@ -1,13 +1,17 @@
 #include "gyronoise/io/output_target.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
+#include <charconv>
 #include <cstring>
 #include <optional>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -23,6 +27,17 @@ std::optional<struct stat> lstat_of(const std::filesystem::path& path) {
   if (::lstat(path.c_str(), &st) == 0) return st;
   if (errno == ENOENT) return std::nullopt;
   refuse(path, std::string("cannot examine the output path: ") + std::strerror(errno));
+}
+
+/// The temporary of a replaced file is ".<name>.gyronoise-tmp.<pid>" in its directory
+/// (output_cleanup.hpp): a name that leaves no room for that could never be committed,
+/// so it is refused before the work rather than after it.
+void check_name_length(const std::filesystem::path& path) {
+  constexpr std::size_t kTemporaryExtra = std::string_view(".").size() + std::string_view(".gyronoise-tmp.").size() + 10;
+  const std::size_t name_max = static_cast<std::size_t>(NAME_MAX);
+  if (path.filename().string().size() + kTemporaryExtra > name_max)
+    refuse(path, "the file name is longer than " + std::to_string(name_max - kTemporaryExtra) +
+                     " bytes, which leaves no room for the name of its temporary");
 }
 
 /// Follows symlinks one hop at a time, so that a dangling link yields the path it
@@ -41,6 +56,34 @@ std::filesystem::path follow_links(const std::filesystem::path& requested) {
     p = target.is_absolute() ? target : p.parent_path() / target;
   }
   refuse(requested, "too many levels of symbolic links");
+}
+
+/// The descriptor a path names when it is one of the process's own (/dev/stdout,
+/// /dev/fd/N, /proc/self/fd/N), else nullopt. Decided on the name, before any link is
+/// followed: following it would reach the file behind a redirection and replace it.
+std::optional<int> inherited_descriptor(const std::filesystem::path& path) {
+  const std::string p = path.lexically_normal().string();
+  if (p == "/dev/stdout") return STDOUT_FILENO;
+  if (p == "/dev/stderr") return STDERR_FILENO;
+  for (const std::string_view prefix : {"/dev/fd/", "/proc/self/fd/", "/proc/thread-self/fd/"}) {
+    if (p.rfind(prefix, 0) != 0) continue;
+    const std::string_view digits = std::string_view(p).substr(prefix.size());
+    int fd = -1;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), fd);
+    if (ec == std::errc{} && end == digits.data() + digits.size() && !digits.empty()) return fd;
+  }
+  return std::nullopt;
+}
+
+OutputTarget inherited_target(const std::filesystem::path& path, int fd) {
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags < 0) refuse(path, "names descriptor " + std::to_string(fd) + ", which is not open");
+  if ((flags & O_ACCMODE) == O_RDONLY)
+    refuse(path, "names descriptor " + std::to_string(fd) + ", which is open for reading only");
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) refuse(path, "names a descriptor of a directory");
+  if (fd == STDOUT_FILENO) return {path, "-", OutputKind::stream};
+  return {path, path, OutputKind::stream, fd};
 }
 
 /// stat() of the identity of an output (for duplicate detection).
@@ -67,8 +110,10 @@ Identity identity_of(const std::string& path) {
   if (::stat(path.c_str(), &st) == 0) return {true, st.st_dev, st.st_ino, S_ISCHR(st.st_mode), path};
   std::error_code ec;
   // absolute() first: weakly_canonical leaves a relative path with no existing prefix as it is.
-  id.canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(follow_links(path)), ec).string();
-  if (ec) id.canonical = std::filesystem::absolute(path).lexically_normal().string();
+  const std::filesystem::path absolute = std::filesystem::absolute(follow_links(path), ec);
+  if (ec) refuse(path, "cannot make the output path absolute (was the working directory removed?): " + ec.message());
+  id.canonical = std::filesystem::weakly_canonical(absolute, ec).string();
+  if (ec) id.canonical = absolute.lexically_normal().string();
   return id;
 }
 
@@ -88,6 +133,8 @@ std::string describe_file_type(unsigned mode) {
 OutputTarget resolve_output_target(const std::filesystem::path& path) {
   if (path.empty()) refuse(path, "empty output path");
   if (path == "-") return {path, path, OutputKind::stream};
+  if (const auto fd = inherited_descriptor(path)) return inherited_target(path, *fd);
+  check_name_length(path);
   const std::filesystem::path resolved = follow_links(path);
   struct stat st {};
   if (::stat(resolved.c_str(), &st) != 0) {
@@ -110,9 +157,18 @@ void check_distinct_outputs(const std::vector<std::pair<std::string, std::string
       if (outputs[j].second.empty()) continue;
       const Identity b = identity_of(outputs[j].second);
       if (a == b && !(a.char_device && b.char_device))
-        throw UsageError(outputs[i].first + " '" + outputs[i].second + "' and " + outputs[j].first + " '" +
-                         outputs[j].second + "' name the same file: give each output its own");
+        throw UsageError(outputs[i].first + " '" + text::shown(outputs[i].second) + "' and " + outputs[j].first +
+                         " '" + text::shown(outputs[j].second) + "' name the same file: give each output its own");
     }
+  }
+}
+
+void check_distinct_run_files(const std::vector<std::pair<std::string, std::string>>& files) {
+  try {
+    check_distinct_outputs(files);
+  } catch (const UsageError& e) {
+    const std::filesystem::path dir = files.empty() ? "" : std::filesystem::path(files.front().second).parent_path();
+    throw InputError(std::string(e.what()) + " (a symbolic link in the directory?)", {.source = dir.string()});
   }
 }
 

@@ -19,6 +19,7 @@
 #include <exception>
 #include <limits>
 #include <optional>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -815,21 +816,31 @@ void read_rest(LineCursor& cursor, const Layout& layout, const RowSpec& spec,
   RowSink second{&second_values, second_clock ? &*second_clock : nullptr, 0};
   std::atomic<bool> stop{false};
   std::exception_ptr second_error;
-  std::thread worker([&] {
+  const auto read_second_half = [&] {
     try {
       read_rows(second_half, layout, spec, source, second, 0, &stop);
     } catch (...) {
       second_error = std::current_exception();
     }
-  });
+  };
+  std::optional<std::thread> worker;
+  try {
+    worker.emplace(read_second_half);
+  } catch (const std::system_error&) {
+    // No thread to be had (a process or memory limit): the same halves, one after the
+    // other, give the same samples.
+  }
   try {
     read_rows(first_half, layout, spec, source, sink, 0, nullptr);
   } catch (...) {
     stop = true;
-    worker.join();
+    if (worker) worker->join();
     throw;
   }
-  worker.join();
+  if (worker)
+    worker->join();
+  else
+    read_second_half();
   cursor = second_half;
   if (second_error && second.values->empty()) std::rethrow_exception(second_error);
   if (sink.clock && second_clock) sink.clock->absorb(*second_clock);
@@ -894,7 +905,7 @@ char choose_separator(std::string_view content, RecordFormat format, bool decima
 // The time column's seconds per unit (1 for a column chosen by index).
 double time_scale_of(const Layout& layout, std::size_t time) {
   if (time == kNoColumn || !layout.has_header) return 1.0;
-  return time_column_scale(layout.names[time]).value_or(1.0);
+  return chosen_time_column_scale(layout.names[time]);
 }
 
 Record parse_delimited(std::string_view content, RecordFormat format, const std::string& source,
@@ -1111,12 +1122,15 @@ namespace {
 // Seconds per unit of a time unit's name, or 0 when it names none.
 double seconds_per(std::string_view unit) {
   const std::string u = lowercase(trim(unit));
-  if (u == "s" || u == "sec" || u == "secs" || u == "second" || u == "seconds") return 1.0;
-  if (u == "ms" || u == "msec") return 1e-3;
-  if (u == "us" || u == "usec" || u == "\xC2\xB5s" || u == "\xCE\xBCs") return 1e-6;  // µs, μs
-  if (u == "ns" || u == "nsec") return 1e-9;
-  if (u == "min") return 60.0;
-  if (u == "h") return 3600.0;
+  const auto any = [&](std::initializer_list<std::string_view> names) {
+    return std::find(names.begin(), names.end(), u) != names.end();
+  };
+  if (any({"s", "sec", "secs", "second", "seconds"})) return 1.0;
+  if (any({"ms", "msec", "millis", "millisecond", "milliseconds"})) return 1e-3;
+  if (any({"us", "usec", "micros", "microsecond", "microseconds", "\xC2\xB5s", "\xCE\xBCs"})) return 1e-6;  // µs, μs
+  if (any({"ns", "nsec", "nanos", "nanosecond", "nanoseconds"})) return 1e-9;
+  if (any({"min", "mins", "minute", "minutes"})) return 60.0;
+  if (any({"h", "hr", "hrs", "hour", "hours"})) return 3600.0;
   return 0.0;
 }
 
@@ -1134,8 +1148,16 @@ std::optional<double> time_column_scale(std::string_view column_name) {
     const std::string base_part(trim(std::string_view(base).substr(0, bracket)));
     if (!is_time_base(base_part) && !base_part.starts_with("time")) return std::nullopt;
     if (base.back() != close) return std::nullopt;
-    const double scale = seconds_per(std::string_view(base).substr(bracket + 1, base.size() - bracket - 2));
-    return scale > 0.0 ? std::optional<double>(scale) : std::nullopt;
+    const std::string_view unit = std::string_view(base).substr(bracket + 1, base.size() - bracket - 2);
+    const double scale = seconds_per(unit);
+    if (scale > 0.0) return scale;
+    // "time [deg]": a quantity's unit, so the column is data, not time. A unit that is
+    // neither ("time (UTC)", "time [days]") would be misread either as seconds or, left
+    // out, as the data: refused.
+    if (unit_from_column_name(column_name)) return std::nullopt;
+    throw InputError("a time column with a unit that is not a time unit (s, ms, us, ns, min, h): give "
+                       "--time-column none with --rate, or name the unit",
+                       {.key = text::shown(column_name), .value = text::shown(unit)});
   }
   // "t_ms", "timestamp_ns", "stamp_us", "time_s"
   if (const auto last = base.rfind('_'); last != std::string::npos) {
@@ -1148,6 +1170,14 @@ std::optional<double> time_column_scale(std::string_view column_name) {
 }
 
 bool is_time_column_name(std::string_view column_name) { return time_column_scale(column_name).has_value(); }
+
+double chosen_time_column_scale(std::string_view column_name) {
+  if (const auto scale = time_column_scale(column_name)) return *scale;
+  const std::string base = lowercase(trim(column_name));
+  if (const auto last = base.rfind('_'); last != std::string::npos)
+    if (const double scale = seconds_per(std::string_view(base).substr(last + 1)); scale > 0.0) return scale;
+  return 1.0;
+}
 
 Record parse_record(std::string_view content, const std::string& source,
                     const RecordReadOptions& options) {

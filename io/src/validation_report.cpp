@@ -488,6 +488,8 @@ void check_validation_outputs(const std::filesystem::path& directory) {
   check_output_directory(directory);
   check_output_target(directory / "results.json");
   check_output_target(directory / "report.md");
+  check_distinct_run_files({{"results.json", (directory / "results.json").string()},
+                            {"report.md", (directory / "report.md").string()}});
 }
 
 const RecordedCoefficient* RecordedValidation::find(std::string_view method, NoiseTerm term) const {

@@ -22,6 +22,27 @@ struct CliRun {
   std::string err;
 };
 
+/// True in a build with AddressSanitizer, whose shadow memory reserves terabytes of
+/// address space: `ulimit -v` cannot apply to the executable there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+/// "ulimit -v KIB && " for a shell command line, or nothing under AddressSanitizer (where
+/// the limit serves only as a safety net, the memory checks by MemAvailable still hold).
+inline std::string address_space_limit(long kib) {
+  return kAddressSanitizer ? std::string() : "ulimit -v " + std::to_string(kib) + " && ";
+}
+
+/// Skips a test whose subject is the behaviour under an address-space limit.
+#define GYRONOISE_SKIP_WITHOUT_ADDRESS_SPACE_LIMIT()                                      \
+  do {                                                                                 \
+    if (::gyronoise::test::kAddressSanitizer)                                          \
+      GTEST_SKIP() << "ulimit -v cannot apply under AddressSanitizer (shadow memory)"; \
+  } while (false)
+
 /// Single-quotes a word for /bin/sh.
 inline std::string shell_quote(const std::string& s) {
   std::string out = "'";

@@ -49,7 +49,8 @@ TEST_P(ScenarioLimitsCli, ExitCodeAndMessage) {
   args = replaced(args, "{D}", shell_quote(dir_.string()));
   // From the scratch directory, so that a default out/<name> lands (or escapes) there.
   const CliRun r = gyronoise::test::run_shell(
-      "cd " + shell_quote(dir_.string()) + " && ulimit -v 4000000 && " + shell_quote(GYRONOISE_CLI) + " " + args, dir_);
+      "cd " + shell_quote(dir_.string()) + " && " + gyronoise::test::address_space_limit(4000000) +
+          shell_quote(GYRONOISE_CLI) + " " + args, dir_);
   EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
   for (const std::string& part : c.says) EXPECT_NE(r.err.find(part), std::string::npos) << part << " in: " << r.err;
   EXPECT_LT(r.err.size(), 1500u) << "a readable message, not the input: " << r.err.substr(0, 300);
@@ -98,6 +99,7 @@ INSTANTIATE_TEST_SUITE_P(
 // A record that is fine by every bound but not for the memory this process may use:
 // refused naming the limit, before it is allocated (it would be exit 3, bad_alloc).
 TEST(ScenarioLimitsCliMemory, AnAddressSpaceLimitIsNamed) {
+  GYRONOISE_SKIP_WITHOUT_ADDRESS_SPACE_LIMIT();
   const fs::path dir = fs::temp_directory_path() / ("gyronoise_memory_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   // 10^8 samples with exact flicker: 0.8 GB of record and 2.4 GB of FFT buffers.

@@ -38,7 +38,7 @@ class SimulateStreamingCli : public gyronoise::test::ScratchDirTest {
   /// Runs the executable from the scratch directory; `env` is put before it (VAR=value),
   /// `limit_kib` > 0 runs it under ulimit -v.
   CliRun run(const std::string& args, const std::string& env = "", long limit_kib = 0) {
-    const std::string limit = limit_kib > 0 ? "ulimit -v " + std::to_string(limit_kib) + " && " : "";
+    const std::string limit = limit_kib > 0 ? gyronoise::test::address_space_limit(limit_kib) : "";
     return gyronoise::test::run_shell(
         "cd " + shell_quote(dir_.string()) + " && " + limit + env + " " + shell_quote(GYRONOISE_CLI) + " " + args, dir_);
   }
@@ -94,6 +94,7 @@ INSTANTIATE_TEST_SUITE_P(
 // 100 MB. Measured: the executable starts in 40 MB (ulimit -v 40000 runs a 1000-sample
 // scenario, 20000 does not load libc); this run peaks at 11 MB resident, 1.7 s.
 TEST_F(SimulateStreamingCli, ARecordLargerThanTheAddressSpaceLimitIsWrittenInBlocks) {
+  GYRONOISE_SKIP_WITHOUT_ADDRESS_SPACE_LIMIT();
   write("big.yaml", scenario_text("1000", "20000", "streaming"));
   const CliRun r = run("simulate big.yaml --format f64 --out o", "", 100000);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -110,6 +111,7 @@ TEST_F(SimulateStreamingCli, ARecordLargerThanTheAddressSpaceLimitIsWrittenInBlo
 
 // CSV of three axes, 2e6 samples each (48 MB as doubles, ~150 MB of text), under 60 MB.
 TEST_F(SimulateStreamingCli, ACsvRecordLargerThanTheLimitIsWrittenInBlocks) {
+  GYRONOISE_SKIP_WITHOUT_ADDRESS_SPACE_LIMIT();
   const std::string args = "simulate " + shell_quote((kScenarios / "three_axis.yaml").string()) + " --duration 20000";
   const CliRun r = run(args + " --out o", "", 60000);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -122,6 +124,7 @@ TEST_F(SimulateStreamingCli, ACsvRecordLargerThanTheLimitIsWrittenInBlocks) {
 // Exact flicker needs each axis's whole 1/f sequence: refused, the generator and the
 // key that would allow it named, nothing written.
 TEST_F(SimulateStreamingCli, ExactFlickerTooLargeIsRefusedNamingTheGenerator) {
+  GYRONOISE_SKIP_WITHOUT_ADDRESS_SPACE_LIMIT();
   write("big.yaml", scenario_text("1000", "20000", "exact"));
   const CliRun r = run("simulate big.yaml --format f64 --out o", "", 100000);
   EXPECT_EQ(r.exit_code, 1) << r.err;
@@ -132,6 +135,7 @@ TEST_F(SimulateStreamingCli, ExactFlickerTooLargeIsRefusedNamingTheGenerator) {
 }
 
 TEST_F(SimulateStreamingCli, PlotOfARecordInBlocksIsRefusedBeforeTheWork) {
+  GYRONOISE_SKIP_WITHOUT_ADDRESS_SPACE_LIMIT();
   write("big.yaml", scenario_text("1000", "20000", "streaming"));
   for (const std::string& env : {std::string(), std::string("GYRONOISE_SIMULATE_BLOCK_SAMPLES=100")}) {
     SCOPED_TRACE(env);

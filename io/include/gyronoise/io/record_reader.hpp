@@ -151,6 +151,11 @@ std::optional<units::Unit> unit_from_column_name(std::string_view column_name);
 /// file comment): "t" 1, "t_ms" 1e-3, "timestamp_ns" 1e-9, "time (ms)" 1e-3; else nullopt.
 std::optional<double> time_column_scale(std::string_view column_name);
 
+/// Seconds per unit of a column chosen as the time column (by --time-column or by its
+/// name): its time-column unit (time_column_scale), else the unit its name ends in
+/// ("elapsed_ms" -> 1e-3), else 1 (seconds).
+double chosen_time_column_scale(std::string_view column_name);
+
 /// True for the names taken as a time column by default (time_column_scale has a value).
 bool is_time_column_name(std::string_view column_name);
 
