@@ -355,14 +355,17 @@ bool looks_like_curve(std::string_view text) {
   const auto lines = content_lines(text.substr(0, std::min<std::size_t>(text.size(), 1 << 16)));
   if (lines.empty()) return false;
   const bool csv = lines.front().second.find(',') != std::string::npos;
-  bool tau = false, deviation = false;
+  bool tau = false, deviation = false, curve_only = false;
   for (const auto& f : split(lines.front().second, csv)) {
     const Role r = role_of(name_and_unit(f).first);
     tau |= r == Role::tau;
     deviation |= r == Role::deviation;
+    curve_only |= r == Role::estimator || r == Role::edf || r == Role::alpha;
   }
-  // Either column makes it a curve: one without the other is then named as missing.
-  return tau || deviation;
+  // A tau column makes it a curve; a deviation column too when a column only a curve
+  // has stands beside it (estimator, edf, alpha). The missing one is then named. A
+  // deviation-like name alone ("t,gx,sigma") is a record's column.
+  return tau || (deviation && curve_only);
 }
 
 CurveFile parse_curve_text(std::string_view text, const std::string& source, const CurveReadOptions& options) {

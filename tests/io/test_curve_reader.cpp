@@ -172,6 +172,10 @@ TEST(CurveReader, ACurveMissingAColumnIsStillACurve) {
   // So that `gyronoise fit` names the missing column instead of reading it as a record.
   EXPECT_TRUE(io::looks_like_curve("estimator,unit,tau_s,m,n\noadev,rad/s,1,1,99\n"));
   EXPECT_TRUE(io::looks_like_curve("estimator,unit,deviation\noadev,rad/s,1\n"));
+  // A deviation-like name alone is a record's column: `fit` of a record with a column
+  // named sigma or dev must read the record.
+  EXPECT_FALSE(io::looks_like_curve("t,gx,sigma\n0,1,2\n"));
+  EXPECT_FALSE(io::looks_like_curve("time,dev\n0,1\n"));
 }
 
 TEST(CurveReader, DirectoryAndDevZeroAreNamed) {
