@@ -4,7 +4,7 @@
 # B = 18.89 deg/h, K = 102.28 deg/h^1.5. Sampled as in its section 5: 100 Hz, 600 s
 # (60,000 samples). The paper analyses the gyro's Z axis; a single-axis scenario calls
 # its axis x, so the CSV column is rate_x_rad_s.
-# Note (domain-notes s.5): with these values the ADEV has no flat floor; its minimum,
+# Note (docs/theory.md s.5): with these values the ADEV has no flat floor; its minimum,
 # about 19 deg/h near tau = 105 s, is where the N and K asymptotes cross, so a 600 s
 # record cannot separate B from K. See pid_davar_paper_static_2h.yaml for a longer one.
 name: pid_davar_paper_static

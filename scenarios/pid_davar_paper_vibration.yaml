@@ -1,7 +1,7 @@
 # The seed paper's vibration experiment (Zhang et al., "PID-DAVAR", Micromachines 2023,
 # 14, 792, section 5): the MGZ211HC MEMS gyro on a shaker, 100 Hz, 600 s; shaker bursts
 # at 40 s for 30 s (60 Hz), at 230 s for 50 s (65 Hz) and at 460 s for 50 s (70 Hz).
-# At 100 Hz the 60/65/70 Hz vibrations alias to 40/35/30 Hz (domain-notes s.2).
+# At 100 Hz the 60/65/70 Hz vibrations alias to 40/35/30 Hz (docs/theory.md s.2).
 # Baseline: the paper's Table 3 reference gyro (as pid_davar_paper_static.yaml).
 #
 # ASSUMPTIONS (the paper gives no numbers for them; see scenarios/README.md):

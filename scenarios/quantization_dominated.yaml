@@ -1,7 +1,7 @@
 # A quantization-dominated gyro: an optical gyro whose output is a count of angle
 # pulses, so that angle quantization is its largest noise at short tau.
 # Q = 0.5 arcsec is generated as white angle noise (IEEE Std 952 quantization term,
-# AVAR = 3 Q^2 / tau^2 exactly; domain-notes s.2). A real quantizer (quantizer_step)
+# AVAR = 3 Q^2 / tau^2 exactly; docs/theory.md s.2). A real quantizer (quantizer_step)
 # would not do here: the white angle noise per sample, N * sqrt(1/fs) = 0.03 arcsec,
 # is far below a 1.7 arcsec step, so the quantizer would not dither and its error
 # would not be white.

@@ -1,5 +1,5 @@
 # A MEMS gyro warming up: a rate ramp R = 60 deg/h^2 on top of its noise.
-# AVAR of the ramp is R^2 tau^2 / 2 (IEEE Std 952; domain-notes s.1), i.e. ADEV
+# AVAR of the ramp is R^2 tau^2 / 2 (IEEE Std 952; docs/theory.md s.1), i.e. ADEV
 # R tau / sqrt(2): 7.1 deg/h at tau = 600 s, above the 0.664 B = 6.6 deg/h floor, so the
 # +1 slope shows in the last octaves of a 2 h record.
 # 100 Hz, 2 h.

@@ -5,7 +5,7 @@
 # Such units output integrated delta-angles with a finite LSB: quantizer_step is a real
 # quantizer of the integrated angle (step D = 0.1 arcsec). The white angle noise per
 # sample, N * sqrt(1/fs) = 0.42 arcsec, is about 4 D, so the quantizer dithers itself
-# and acts as quantization noise Q = D / sqrt(12) (domain-notes s.2).
+# and acts as quantization noise Q = D / sqrt(12) (docs/theory.md s.2).
 # 200 Hz, 2 h (1,440,000 samples).
 name: tactical_grade
 description: tactical-grade gyro with a delta-angle quantizer, 200 Hz, 2 h

@@ -8,7 +8,7 @@
 #  * a step of B on z at 900 s to an absolute 15 deg/h, spread over 60 s;
 #  * a ramp of N on every axis by a factor 1.3 from 1200 s to 1500 s.
 # The streaming flicker generator is used (bank of Gauss-Markov processes; about 1 %
-# ripple, see domain-notes s.2).
+# ripple, see docs/theory.md s.2).
 # 100 Hz, 30 min.
 name: three_axis
 description: three-axis consumer IMU with a burst, a step and a ramp, 100 Hz, 30 min

@@ -49,7 +49,7 @@ using SquaredCoefficients = std::array<double, 5>;
 int term_alpha(NoiseTerm term);
 
 /// Per-point statistics of ln(sigma_hat^2): EDF nu, weight 1/trigamma(nu/2) and the
-/// mean bias digamma(nu/2) - ln(nu/2) of the log of a scaled chi-square (domain-notes s.4).
+/// mean bias digamma(nu/2) - ln(nu/2) of the log of a scaled chi-square (docs/theory.md s.4).
 struct PointStatistics {
   std::vector<double> edf;
   std::vector<int> alpha;

@@ -22,7 +22,7 @@ namespace {
 
 /// Weight and bias of ln(s) for a chi-square estimate with nu degrees of freedom:
 /// nu s / sigma^2 ~ chi2(nu) gives E ln s = ln sigma^2 + psi(nu/2) - ln(nu/2) and
-/// Var ln s = psi1(nu/2) (domain-notes s.4; Boost.Math digamma, trigamma).
+/// Var ln s = psi1(nu/2) (docs/theory.md s.4; Boost.Math digamma, trigamma).
 void set_weight_and_bias(PointStatistics& s, std::size_t j) {
   const double half = 0.5 * s.edf[j];
   s.weight[j] = 1.0 / boost::math::trigamma(half);

@@ -14,7 +14,7 @@
 // Known biases, kept on purpose (this is the textbook): the read-off takes the whole
 // curve at the read-off tau as one term (overlapping terms inflate it), and the floor
 // of an N + B + K curve lies above 0.664 B (e.g. +51 % for the seed paper's gyro,
-// domain-notes s.5); short noisy curves produce spurious segments of any slope.
+// docs/theory.md s.5); short noisy curves produce spurious segments of any slope.
 #include <algorithm>
 #include <cmath>
 #include <optional>

@@ -3,7 +3,7 @@
 // follows the fitted model's local noise type; automatic term selection; intervals
 // from the sandwich covariance with the taus' correlation.
 //
-// Objective (domain-notes s.4):
+// Objective (docs/theory.md s.4):
 //   min_a sum_j w_j (ln s_j - bias_j - ln sum_i a_i basis_i(tau_j))^2,   a_i = c_i^2 >= 0,
 //   w_j = 1 / trigamma(nu_j / 2),   bias_j = digamma(nu_j / 2) - ln(nu_j / 2),
 // the variance and mean offset of ln of a chi-square estimate with nu_j EDF, so the fit

@@ -23,7 +23,7 @@ namespace {
 
 using test::dominant_alpha;
 
-/// Mean of ln(s / sigma^2) for a chi-square estimate s with nu EDF (domain-notes s.4).
+/// Mean of ln(s / sigma^2) for a chi-square estimate s with nu EDF (docs/theory.md s.4).
 double log_bias(double nu) { return boost::math::digamma(nu / 2.0) - std::log(nu / 2.0); }
 
 /// The model curve of c on an octave grid of an N-point record (OADEV), each point with

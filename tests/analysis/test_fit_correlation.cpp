@@ -139,7 +139,7 @@ TEST(FitScatterModel, ClosedFormsAndGreenhallRiley) {
 }
 
 TEST(FitScatterModel, MatchesMonteCarloRecords) {
-  // 400 records each of white FM and of random-walk FM (interval-averaged, domain-notes
+  // 400 records each of white FM and of random-walk FM (interval-averaged, docs/theory.md
   // s.2), 4097 phase points. Tolerances, 3 standard errors: of a correlation estimate
   // (1 - rho^2) / sqrt(T), of a variance ratio sqrt(2 / (T - 1)).
   constexpr int kTrials = 400;

@@ -3,7 +3,7 @@
 //    (the model's own assumptions; taus treated as independent, as they are here):
 //    unbiasedness of ln c^2, interval coverage, spurious-term rate of the selection;
 //  * on simulated RECORDS (white PM + white FM + random-walk FM made with Boost.Random,
-//    domain-notes s.2), whose Allan points are correlated across taus: coverage with the
+//    docs/theory.md s.2), whose Allan points are correlated across taus: coverage with the
 //    correlation modelled, and its failure when the correlation is ignored.
 // Every tolerance is derived from the number of trials (binomial or normal Monte Carlo
 // standard error, 3 sigma; the one design bound, in AutomaticSelectionRates, says so);

@@ -40,7 +40,7 @@ TEST(NoiseModel, TermsAddInVarianceNotDeviation) {
 }
 
 TEST(NoiseModel, SeedPaperGyroMinimum) {
-  // domain-notes s.5: N = 1.72 deg/sqrt(h), B = 18.89 deg/h, K = 102.28 deg/h^1.5 has its
+  // docs/theory.md s.5: N = 1.72 deg/sqrt(h), B = 18.89 deg/h, K = 102.28 deg/h^1.5 has its
   // ADEV minimum near 19.0 deg/h around tau ~ 105 s (no flat region).
   NoiseCoefficients c;
   c.N = from_conventional(NoiseTerm::N, 1.72);

@@ -50,7 +50,7 @@ TEST(ExpectedAvar, KasdinFlickerMatchesSpectralQuadrature) {
   }
 }
 
-// domain-notes s.2: ADEV / plateau = 1.2011 (m=1), 1.0247 (4), 1.0077 (8), 1.0023 (16),
+// docs/theory.md s.2: ADEV / plateau = 1.2011 (m=1), 1.0247 (4), 1.0077 (8), 1.0023 (16),
 // 1.0006 (32); m = 1 is exactly 1/sqrt(ln 2).
 TEST(ExpectedAvar, KasdinFlickerSmallMRatiosAndPlateau) {
   const double plateau = 2.0 * std::log(2.0) / std::numbers::pi;

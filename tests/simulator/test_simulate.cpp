@@ -177,7 +177,7 @@ TEST(Simulate, AxisCorrelationIsTheRequestedOne) {
   }
 }
 
-// domain-notes s.2: a 65 Hz sinusoid sampled at 100 Hz appears at 35 Hz. The periodogram
+// docs/theory.md s.2: a 65 Hz sinusoid sampled at 100 Hz appears at 35 Hz. The periodogram
 // of 1000 samples (0.1 Hz bins) peaks in the 35 Hz bin and nowhere near 65 Hz (which is
 // above the Nyquist frequency and cannot appear).
 TEST(Simulate, AliasedVibrationAppearsAt35Hz) {

@@ -306,7 +306,7 @@ NoiseCoefficients stationary_truth(const simulator::Truth& truth, std::string_vi
     NoiseCoefficients coefficients = axis.segments.front().coefficients;
     // A real quantizer of step D on the integrated angle acts as white angle noise with
     // Q^2 = D^2 / 12 when the signal dithers it (Widrow's quantization theorem;
-    // domain-notes s.2; the simulator's expected ADEV uses the same equivalent), and
+    // docs/theory.md s.2; the simulator's expected ADEV uses the same equivalent), and
     // independent terms add in variance.
     const double quantizer_q2 = axis.quantizer_step * axis.quantizer_step / 12.0;
     coefficients.Q = std::sqrt(coefficients.Q * coefficients.Q + quantizer_q2);

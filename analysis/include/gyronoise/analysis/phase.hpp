@@ -1,7 +1,7 @@
 #pragma once
 // Conversion of records to the phase (integrated angle) form every estimator uses.
 // Removing the mean rate first keeps the prefix sums small: a DC bias 100x the noise
-// over 1e7 samples would otherwise cost ~4e-7 relative accuracy (domain-notes s.3).
+// over 1e7 samples would otherwise cost ~4e-7 relative accuracy (docs/theory.md s.3).
 #include <span>
 #include <string>
 #include <vector>

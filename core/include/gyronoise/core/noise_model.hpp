@@ -1,6 +1,6 @@
 #pragma once
 // The closed-form five-term Allan variance model (IEEE Std 952-1997 Annex C;
-// El-Sheimy, Hou & Niu 2008, Table 1; domain-notes section 1). Independent terms
+// El-Sheimy, Hou & Niu 2008, Table 1; docs/theory.md s.1). Independent terms
 // add in VARIANCE:
 //   sigma^2(tau) = 3 Q^2/tau^2 + N^2/tau + (2 ln2/pi) B^2 + K^2 tau/3 + R^2 tau^2/2
 // The seed paper's Eqs. (3), (5), (8) carry typos (sqrt(3)Q/tau, 0.6648, K tau^2/3);

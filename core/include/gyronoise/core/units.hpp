@@ -2,7 +2,7 @@
 // Units: SI inside (rad, s); conventional units at the edges. Every conversion of
 // the project goes through this table, so a unit has exactly one definition.
 //
-// Conventional gyro units (IEEE Std 952, domain-notes section 1):
+// Conventional gyro units (IEEE Std 952, docs/theory.md s.1):
 //   1 deg/sqrt(h)     = (pi/180) / 60     rad/sqrt(s)    (ARW, N)
 //   1 deg/h           = (pi/180) / 3600   rad/s          (bias instability, B)
 //   1 deg/h/sqrt(h)   = (pi/180) / 216000 rad/s^1.5      (rate random walk, K)

@@ -16,7 +16,7 @@
 //      AVAR(m) = Qd/(2 m^2) [ (8/pi) sum_{k=1}^{2m-2} (A(0) - A(k))/(4k^2 - 1) + (4/pi) A(0)/(4m - 3) ],
 //    a sum of positive terms (evaluated in closed form with the digamma function, O(1)
 //    in m: see expected.cpp), equal to the spectral form
-//    (2 Qd / m^2) int_0^{1/2} sin^4(pi m v) / sin^3(pi v) dv (domain-notes s.2) and tending
+//    (2 Qd / m^2) int_0^{1/2} sin^4(pi m v) / sin^3(pi v) dv (docs/theory.md s.2) and tending
 //    to the plateau (2 ln 2 / pi) B^2 = (0.66428 B)^2. Qd = B^2 at any fs: the filter's
 //    two-sided PSD Qd tau0 / |2 sin(pi f tau0)| -> Qd / (2 pi f) = IEEE's (B^2 / 2 pi) / f.
 //  * RRW K, exact interval-average generator: K^2 tau / 3 exactly.
