@@ -13,6 +13,7 @@ endif()
 option(GYRONOISE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GYRONOISE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GYRONOISE_BUILD_CLI "Build the gyronoise command-line tool" ON)
+option(GYRONOISE_BUILD_EXAMPLES "Build the programs of examples/" ON)
 option(GYRONOISE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GYRONOISE_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; instruments the libraries)" OFF)
 
@@ -51,6 +52,10 @@ add_subdirectory(io)
 add_subdirectory(plots)
 if(GYRONOISE_BUILD_CLI)
   add_subdirectory(cli)
+endif()
+
+if(GYRONOISE_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 if(GYRONOISE_BUILD_TESTS)

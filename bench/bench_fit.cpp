@@ -117,9 +117,9 @@ void BM_StaticScenarioTrial(benchmark::State& state) {
     simulator::SimulateOptions so;
     so.seed = seed++;
     const auto sim = simulator::simulate(scenario, so);
-    const auto x = phase_from_rate(sim.axes[0].values, sim.axes[0].sample_interval_s);
-    const AllanCurve c = allan(Estimator::oadev, x, sim.axes[0].sample_interval_s, AllanOptions{});
-    const FitInput in{c.points, Estimator::oadev, static_cast<long>(x.size()), sim.axes[0].sample_interval_s};
+    const TimeSeries& axis = sim.axes[0];
+    const auto x = phase_from_rate(axis.values, axis.sample_interval_s);
+    const FitInput in = fit_input(allan(Estimator::oadev, x, axis.sample_interval_s, axis.rate_unit(), AllanOptions{}));
     benchmark::DoNotOptimize(fit(in, FitOptions{}));
   }
 }

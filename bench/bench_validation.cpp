@@ -73,10 +73,8 @@ void BM_StageFit(benchmark::State& state) {
   const auto sim = simulator::simulate(paper_static());
   const double tau0 = sim.axes[0].sample_interval_s;
   const auto x = analysis::phase_from_rate(sim.axes[0].values, tau0);
-  analysis::FitInput input;
-  input.points = analysis::allan(analysis::Estimator::oadev, x, tau0, {}).points;
-  input.n_phase_points = static_cast<long>(x.size());
-  input.tau0 = tau0;
+  const analysis::FitInput input =
+      analysis::fit_input(analysis::allan(analysis::Estimator::oadev, x, tau0, sim.axes[0].rate_unit(), {}));
   analysis::FitOptions options;
   options.method = static_cast<analysis::FitMethod>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(analysis::fit(input, options));

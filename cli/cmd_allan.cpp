@@ -1,8 +1,8 @@
 // gyronoise allan: Allan-family deviations of a record, with confidence intervals.
 //
-// Reads the record (record_options.hpp), turns it into phase (analysis/phase.hpp), runs
-// every estimator asked for over the tau grid (analysis/allan.hpp), converts the
-// results to the output units, and writes them as a table, CSV or JSON to standard
+// Loads the record with its phase (record_options.hpp, LoadedRecord), runs every
+// estimator asked for over the tau grid (analysis/allan.hpp), converts the results to
+// the output units (analysis::in_unit), and writes them as a table, CSV or JSON to standard
 // output or to -o FILE, and optionally a log-log plot. The outputs are checked first
 // (io/output_target.hpp: kinds, the same file twice); everything is computed before
 // anything is written, and -o FILE and the plot are committed only once both are
@@ -16,7 +16,6 @@
 
 #include "command.hpp"
 #include "gyronoise/analysis/allan.hpp"
-#include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/allan_output.hpp"
 #include "gyronoise/io/atomic_file.hpp"
@@ -55,62 +54,49 @@ analysis::AllanOptions allan_options(const AllanArgs& a) {
 }
 
 
-// A rule broken inside the analysis (e.g. too few samples for a listed tau) is about
-// the record: name the file when the analysis did not.
-analysis::AllanCurve run_estimator(analysis::Estimator e, const std::vector<double>& x,
-                                   const io::Record& record, const analysis::AllanOptions& o) {
-  analysis::check_record_length(e, record.series, record.info.source);
-  try {
-    return analysis::allan(e, x, record.series.sample_interval_s, o);
-  } catch (const InputError& error) {
-    if (!error.context().source.empty()) throw;
-    ErrorContext context = error.context();
-    context.source = record.info.source;
-    throw InputError(error.rule() + " [" + std::string(analysis::name(e)) + ", " +
-                         std::to_string(record.series.values.size()) + " samples]",
-                     context);
-  }
+io::ReportedCurve in_output_units(const analysis::AllanCurve& curve, const ResultUnits& units) {
+  if (!analysis::is_time_deviation(curve.estimator))
+    return {analysis::in_unit(curve, units.rate), std::string(units.rate.symbol)};
+  // TDEV is in (rate unit) * s: the rate unit whose "* s" is the wanted angle unit.
+  return {analysis::in_unit(curve, units::rate_unit_of_angle(units.angle)), std::string(units.angle.symbol)};
 }
 
-io::ReportedCurve in_output_units(analysis::AllanCurve curve, const ResultUnits& units) {
-  const bool angle_like = analysis::is_time_deviation(curve.estimator);
-  const double factor = angle_like ? units.angle_factor : units.rate_factor;
-  for (auto& p : curve.points) {
-    p.deviation *= factor;
-    p.ci_low *= factor;
-    p.ci_high *= factor;
-  }
-  return {std::move(curve), std::string(angle_like ? units.angle.symbol : units.rate.symbol)};
+/// Every estimator asked for, in the record's own unit (LoadedRecord::curve).
+std::vector<analysis::AllanCurve> run_estimators(const AllanArgs& a, const LoadedRecord& record,
+                                                 const analysis::AllanOptions& o) {
+  std::vector<analysis::AllanCurve> curves;
+  for (const auto e : analysis::parse_estimators(a.estimators)) curves.push_back(record.curve(e, o));
+  return curves;
 }
 
-io::AllanReport build_report(const AllanArgs& a, const io::Record& record,
-                             const analysis::AllanOptions& o) {
-  const ResultUnits units = result_units(record.series, a.record.output_units);
-  const std::vector<double> x = analysis::record_phase(record.series, record.info.source);
+io::AllanReport build_report(const AllanArgs& a, const LoadedRecord& record, const analysis::AllanOptions& o,
+                             const std::vector<analysis::AllanCurve>& curves) {
+  const TimeSeries& s = record.series();
+  const ResultUnits units = result_units(s, a.record.output_units);
   io::AllanReport report;
-  report.source = record.info.source;
-  report.data_column = record.info.data_column;
-  report.input_kind = record.series.kind;
-  report.input_unit = std::string(record.series.unit.symbol);
-  report.samples = static_cast<long>(record.series.values.size());
-  report.sample_interval_s = record.series.sample_interval_s;
+  report.source = record.source();
+  report.data_column = record.record.info.data_column;
+  report.input_kind = s.kind;
+  report.input_unit = std::string(s.unit.symbol);
+  report.samples = static_cast<long>(s.values.size());
+  report.sample_interval_s = s.sample_interval_s;
   report.confidence = o.confidence;
   report.noise_id_automatic = o.noise.mode == analysis::NoiseIdPolicy::Mode::automatic;
   report.fixed_alpha = o.noise.alpha;
-  for (const auto e : analysis::parse_estimators(a.estimators))
-    report.curves.push_back(in_output_units(run_estimator(e, x, record, o), units));
+  for (const auto& curve : curves) report.curves.push_back(in_output_units(curve, units));
   return report;
 }
 
-void draw_plot(const std::string& file, const io::AllanReport& report) {
-  std::vector<plots::AllanPlotCurve> curves;
-  for (const auto& c : report.curves) curves.push_back({c.curve, c.unit});
+/// The picture is in --output-units when given, else in the fit picture's unit
+/// (plots::default_deviation_unit), so that the two pictures of one record agree.
+void draw_plot(const AllanArgs& a, const LoadedRecord& record, const std::vector<analysis::AllanCurve>& curves) {
   plots::AllanPlotOptions options;
-  const std::string record_name = report.source == "-"
+  if (!a.record.output_units.empty()) options.rate_unit = result_units(record.series(), a.record.output_units).rate;
+  const std::string record_name = record.source() == "-"
                                       ? "standard input"
-                                      : std::filesystem::path(report.source).filename().string();
-  options.title = "gyronoise allan: " + record_name + ", " + report.data_column;
-  plots::plot_allan(file, curves, options);
+                                      : std::filesystem::path(record.source()).filename().string();
+  options.title = "gyronoise allan: " + record_name + ", " + record.record.info.data_column;
+  plots::plot_allan(a.plot_file, curves, options);
 }
 
 int run_allan(const AllanArgs& a) {
@@ -120,8 +106,9 @@ int run_allan(const AllanArgs& a) {
   if (!a.out_file.empty()) io::check_output_target(a.out_file);
   if (!a.plot_file.empty()) io::check_output_target(a.plot_file);
   const analysis::AllanOptions options = allan_options(a);
-  const io::Record record = load_record(a.record);
-  const io::AllanReport report = build_report(a, record, options);
+  const LoadedRecord record = load_record(a.record);
+  const std::vector<analysis::AllanCurve> curves = run_estimators(a, record, options);
+  const io::AllanReport report = build_report(a, record, options, curves);
   const std::string text = io::format_allan(report, io::parse_allan_output_format(a.output));
 
   std::unique_ptr<io::AtomicFile> out;
@@ -129,7 +116,7 @@ int run_allan(const AllanArgs& a) {
     out = std::make_unique<io::AtomicFile>(a.out_file);
     out->stream() << text;
   }
-  if (!a.plot_file.empty()) draw_plot(a.plot_file, report);
+  if (!a.plot_file.empty()) draw_plot(a, record, curves);
   if (out) {
     out->commit();
   } else {
@@ -182,8 +169,10 @@ void add_allan_options(CLI::App& sub, AllanArgs& a) {
                  "a directory is refused)")
       ->type_name("FILE");
   sub.add_option("--plot", a.plot_file,
-                 "also draw deviation against tau (log-log, s on x, the units on y, "
-                 "confidence bars, one curve per estimator) to FILE.png or FILE.svg with gnuplot")
+                 "also draw deviation against tau (log-log, s on x, confidence bars, one curve per "
+                 "estimator) to FILE.png or FILE.svg with gnuplot. The deviations are drawn in "
+                 "--output-units if given, else in deg/h (TDEV in deg) as fit --plot draws them; "
+                 "dimensionless data in its own units")
       ->check(picture_name());
 }
 

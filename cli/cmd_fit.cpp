@@ -104,8 +104,19 @@ struct Prepared {
   analysis::FitInput input;
   std::string kind;            // "record" or "curve"
   std::vector<long> lines;     // curve files: the file line of each point
-  units::Unit display{"rad/s", units::Dimension::rate, 1.0};
+  std::optional<units::Unit> picture_unit;  // --output-units; none: the picture's default
 };
+
+/// A rule the fit finds broken in the curve (source "curve", point j) is about the
+/// input: name the file, the estimator and the point.
+[[noreturn]] void rethrow_naming_input(const InputError& error, const std::string& source, analysis::Estimator e) {
+  ErrorContext c = error.context();
+  if (c.source != "curve") throw error;
+  c.source = source + " (" + std::string(analysis::name(e)) + " curve" +
+             (c.line > 0 ? ", point " + std::to_string(c.line) : std::string()) + ")";
+  c.line = 0;
+  throw InputError(error.rule(), c);
+}
 
 /// The grid's points on this record within the fit's limit (analysis::kMaxFitPoints),
 /// checked before the Allan engine runs: only 'all' on a record of some 10^8 samples
@@ -120,13 +131,7 @@ void check_fit_points(const std::string& text, const analysis::TauGrid& grid, co
                      {.key = "--taus", .value = text});
 }
 
-Prepared from_record(const FitArgs& a) {
-  const io::Record record = load_record(a.record);
-  const TimeSeries& s = record.series;
-  if (s.unit.dimension == units::Dimension::dimensionless || s.unit.dimension == units::Dimension::time)
-    throw InputError("the fit needs a gyro record in rate or angle units, not dimensionless data",
-                     {.source = record.info.source, .key = "units", .value = std::string(s.unit.symbol)});
-  const std::vector<double> x = analysis::record_phase(s, record.info.source);
+analysis::AllanOptions allan_options(const FitArgs& a) {
   analysis::AllanOptions o;
   o.taus = analysis::TauGrid::parse(a.taus);
   o.confidence = a.confidence;
@@ -135,34 +140,27 @@ Prepared from_record(const FitArgs& a) {
     o.noise.alpha = *alpha;
   }
   o.validate();
+  return o;
+}
+
+Prepared from_record(const FitArgs& a) {
   const analysis::Estimator e = analysis::parse_estimator(a.estimator.empty() ? "oadev" : a.estimator);
-  if (analysis::is_time_deviation(e))
-    throw UsageError("--estimator tdev gives a time deviation; the fit needs a rate deviation");
-  analysis::check_record_length(e, s, record.info.source);
-  analysis::AllanCurve curve;
-  try {
-    check_fit_points(a.taus, o.taus, s, e, static_cast<long>(x.size()));
-    curve = analysis::allan(e, x, s.sample_interval_s, o);
-  } catch (const InputError& error) {
-    if (!error.context().source.empty()) throw;
-    ErrorContext c = error.context();
-    c.source = record.info.source;
-    throw InputError(error.rule() + " [" + std::string(analysis::name(e)) + ", " +
-                         std::to_string(s.values.size()) + " samples]", c);
-  }
+  const analysis::AllanOptions o = allan_options(a);
+  const LoadedRecord record = load_record(a.record);
+  record.about(e, [&] {
+    check_fit_points(a.taus, o.taus, record.series(), e, static_cast<long>(record.phase.size()));
+  });
+  const analysis::AllanCurve curve = record.curve(e, o);
   Prepared p;
   p.kind = "record";
-  // Deviations come in the record's own rate unit; its SI factor takes them to rad/s.
-  for (auto& pt : curve.points) {
-    pt.deviation *= s.unit.to_si;
-    pt.ci_low *= s.unit.to_si;
-    pt.ci_high *= s.unit.to_si;
+  try {
+    p.input = analysis::fit_input(curve);  // to rad/s; refuses dimensionless data
+  } catch (const InputError& error) {      // about the record's unit: name the record
+    ErrorContext c = error.context();
+    c.source = record.source();
+    throw InputError(error.rule(), c);
   }
-  p.input.points = std::move(curve.points);
-  p.input.estimator = e;
-  p.input.n_phase_points = static_cast<long>(x.size());
-  p.input.tau0 = s.sample_interval_s;
-  p.display = result_units(s, a.record.output_units).rate;
+  if (!a.record.output_units.empty()) p.picture_unit = result_units(record.series(), a.record.output_units).rate;
   return p;
 }
 
@@ -176,7 +174,6 @@ Prepared from_curve(const FitArgs& a) {
   Prepared p;
   p.kind = "curve";
   p.input = std::move(file.input);
-  p.display = units::find_unit(file.unit, units::Dimension::rate);
   return p;
 }
 
@@ -194,17 +191,11 @@ analysis::FitOptions fit_options(const FitArgs& a) {
   return o;
 }
 
-/// A rule the fit finds broken at point j is about the input: name the file.
 analysis::FitResult run_fit(const Prepared& p, const analysis::FitOptions& o, const std::string& source) {
   try {
     return analysis::fit(p.input, o);
   } catch (const InputError& error) {
-    ErrorContext c = error.context();
-    if (c.source != "curve") throw;
-    c.source = source + " (" + std::string(analysis::name(p.input.estimator)) + " curve" +
-               (c.line > 0 ? ", point " + std::to_string(c.line) : std::string()) + ")";
-    c.line = 0;
-    throw InputError(error.rule(), c);
+    rethrow_naming_input(error, source, p.input.estimator);
   }
 }
 
@@ -245,8 +236,7 @@ int run_fit_command(const FitArgs& a) {
     const std::string name = a.record.path == "-" ? "standard input"
                                                    : std::filesystem::path(a.record.path).filename().string();
     po.title = "gyronoise fit: " + name + " (" + std::string(analysis::name(report.result.method)) + ")";
-    po.unit = std::string(prepared.display.symbol);
-    po.unit_to_si = prepared.display.to_si;
+    if (prepared.picture_unit) po.unit = *prepared.picture_unit;
     plots::plot_fit(a.plot_file, prepared.input.points, prepared.input.estimator, report.result, po);
   }
   if (kalibr) kalibr->commit();
@@ -345,7 +335,8 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
       ->type_name("FILE.yaml");
   sub.add_option("--plot", a.plot_file,
                  "also draw the ADEV with its intervals, the fitted total and each fitted term "
-                 "(dashed, labelled with its value) to FILE.png or FILE.svg with gnuplot")
+                 "(dashed, labelled with its value) to FILE.png or FILE.svg with gnuplot; deviations "
+                 "in --output-units if given, else in deg/h, as allan --plot draws them")
       ->check(picture_name());
   sub.footer(
       "For a curve file, --units is the unit of its deviation column (required unless the "

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/error.hpp"
 #include "option_checks.hpp"
 
@@ -156,33 +157,36 @@ void check_record_options(const RecordOptions& o) {
     throw UsageError("--end " + seconds(*o.end_s) + " s must be after --start " + seconds(*o.start_s) + " s");
 }
 
-io::Record load_record(const RecordOptions& options) {
+LoadedRecord load_record(const RecordOptions& options) {
   check_record_options(options);
+  LoadedRecord loaded;
   try {
-    io::Record record = io::read_record(options.path, options.read_options());
-    select_stretch(record, options);
-    return record;
+    loaded.record = io::read_record(options.path, options.read_options());
+    select_stretch(loaded.record, options);
   } catch (const InputError& e) {
     // The reader checks --units against --input-kind before it reads a byte: two
     // options that conflict, a usage error.
     if (e.context().source == "--units" && e.context().line == 0) throw UsageError(e.what());
     throw;
   }
+  loaded.phase = analysis::record_phase(loaded.record.series, loaded.source());
+  return loaded;
 }
 
-const units::Unit& rate_unit_of_angle(const units::Unit& angle) {
-  if (angle.dimension == units::Dimension::time) return units::find_unit("1");
-  GYRONOISE_EXPECTS(angle.dimension == units::Dimension::angle);
-  if (const auto* rate = try_unit(std::string(angle.symbol) + "/s", units::Dimension::rate)) return *rate;
-  return units::si_unit(units::Dimension::rate);
+analysis::AllanCurve LoadedRecord::curve(analysis::Estimator e, const analysis::AllanOptions& options) const {
+  analysis::check_record_length(e, series(), source());
+  return about(e, [&] {
+    return analysis::allan(e, phase, series().sample_interval_s, series().rate_unit(), options);
+  });
 }
 
-const units::Unit& angle_unit_of_rate(const units::Unit& rate) {
-  if (rate.dimension == units::Dimension::dimensionless) return units::find_unit("s");
-  GYRONOISE_EXPECTS(rate.dimension == units::Dimension::rate);
-  const std::string numerator(rate.symbol.substr(0, rate.symbol.find('/')));
-  if (const auto* angle = try_unit(numerator, units::Dimension::angle)) return *angle;
-  return units::si_unit(units::Dimension::angle);
+void LoadedRecord::rethrow_naming_record(const InputError& error, analysis::Estimator e) const {
+  if (!error.context().source.empty()) throw error;
+  ErrorContext context = error.context();
+  context.source = source();
+  throw InputError(error.rule() + " [" + std::string(analysis::name(e)) + ", " +
+                       std::to_string(series().values.size()) + " samples]",
+                   context);
 }
 
 ResultUnits result_units(const TimeSeries& record, const std::string& output_units) {
@@ -190,8 +194,7 @@ ResultUnits result_units(const TimeSeries& record, const std::string& output_uni
   // per second; for a rate record x = tau0 * y is in (rate unit) * s. Either way one SI
   // factor, the sample unit's, turns both kinds of result into SI (rad/s and rad, or 1 and s).
   const double to_si = record.unit.to_si;
-  const units::Unit native_rate =
-      record.kind == SampleKind::rate ? record.unit : rate_unit_of_angle(record.unit);
+  const units::Unit native_rate = record.rate_unit();
   ResultUnits r;
   r.rate = native_rate;
   if (!output_units.empty()) {
@@ -213,7 +216,7 @@ ResultUnits result_units(const TimeSeries& record, const std::string& output_uni
     r.rate = *wanted;
   }
   r.angle = record.kind == SampleKind::angle && output_units.empty() ? record.unit
-                                                                      : angle_unit_of_rate(r.rate);
+                                                                      : units::angle_unit_of_rate(r.rate);
   r.rate_factor = to_si / r.rate.to_si;
   r.angle_factor = to_si / r.angle.to_si;
   return r;

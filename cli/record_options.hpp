@@ -2,21 +2,25 @@
 // The record-input options shared by the sub-commands that analyse a record
 // (`gyronoise allan`, `gyronoise fit`): the positional FILE ("-" = standard input),
 // --format, --rate, --column, --time-column, --decimal-comma, --time-tolerance,
-// --input-kind, --units, and --output-units. Parsing rules live in io/record_reader.hpp; this file only
-// maps options to them and resolves the units results are reported in.
+// --input-kind, --units, and --output-units. Parsing rules live in io/record_reader.hpp; this file
+// maps options to them, loads the record with its phase (LoadedRecord) and resolves the
+// units results are reported in.
 //
 // Result units. Estimates come out in the record's own units: deviations in its rate
 // unit (the sample unit of a rate record, the angle unit per second of an angle
 // record) and TDEV in its angle unit (the integrated unit: rad for rad/s, deg for
 // deg/h, s for dimensionless data). --output-units names another rate unit of the
 // same dimension (deg/h for a rad/s record, say); TDEV then goes to the angle unit
-// that rate unit integrates to (the symbol before '/': deg/h -> deg, urad/s -> urad;
+// that rate unit integrates to (units::angle_unit_of_rate: deg/h -> deg, urad/s -> urad;
 // rad when there is none, e.g. mrad/s; s for 1).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/core/error.hpp"
 #include "gyronoise/core/time_series.hpp"
 #include "gyronoise/core/units.hpp"
 #include "gyronoise/io/record_reader.hpp"
@@ -55,9 +59,35 @@ void add_record_options(CLI::App& app, RecordOptions& options);
 /// after --start. Called by each action before it opens the record.
 void check_record_options(const RecordOptions& options);
 
-/// Reads the record the options describe (InputError on any bad input; UsageError when
-/// the reader finds --units unfit for --input-kind, which needs no file either).
-io::Record load_record(const RecordOptions& options);
+/// A record read for analysis, with everything an analysing command needs from it: the
+/// one record-loading path of allan and fit (and of every command that analyses a record).
+struct LoadedRecord {
+  io::Record record;          ///< the samples as read, cut to --start / --end
+  std::vector<double> phase;  ///< analysis::record_phase of them
+  /// Runs estimator e over the record's phase (analysis::allan with its rate unit); a rule
+  /// broken there (too short for the estimator or for a listed tau) names the file.
+  analysis::AllanCurve curve(analysis::Estimator e, const analysis::AllanOptions& options) const;
+  /// Runs `work` (about this record, e.g. a check of the grid); an InputError that names
+  /// no file gets this record's name and "[estimator, N samples]" added.
+  template <class Work>
+  auto about(analysis::Estimator e, Work&& work) const {
+    try {
+      return work();
+    } catch (const InputError& error) {
+      rethrow_naming_record(error, e);
+    }
+  }
+  const std::string& source() const { return record.info.source; }
+  const TimeSeries& series() const { return record.series; }
+
+ private:
+  [[noreturn]] void rethrow_naming_record(const InputError& error, analysis::Estimator e) const;
+};
+
+/// Reads the record the options describe and its phase (InputError on any bad input,
+/// a constant record included; UsageError when the reader finds --units unfit for
+/// --input-kind, which needs no file either).
+LoadedRecord load_record(const RecordOptions& options);
 
 /// Units results are reported in, and the factors from the record's own units.
 struct ResultUnits {
@@ -71,10 +101,5 @@ struct ResultUnits {
 /// given unit and kind. Throws InputError naming --output-units if the unit is unknown
 /// or of another dimension than the record's results.
 ResultUnits result_units(const TimeSeries& record, const std::string& output_units);
-
-/// The rate unit an angle unit per second is (rad -> rad/s, s -> 1), and the angle unit
-/// a rate unit integrates to (see the file comment).
-const units::Unit& rate_unit_of_angle(const units::Unit& angle);
-const units::Unit& angle_unit_of_rate(const units::Unit& rate);
 
 }  // namespace gyronoise::cli

@@ -84,7 +84,7 @@ AllanCurve allan(Estimator e, std::span<const double> x, double tau0, const Alla
 
   const std::vector<VarianceEstimate> estimates =
       variances(e, x, tau0, ms, BatchOptions{options.threads});
-  AllanCurve curve{e, {}};
+  AllanCurve curve{.estimator = e, .tau0_s = tau0, .n_phase_points = n};
   curve.points.reserve(ms.size());
   int previous_alpha = 0;  // white FM until a point is identified (Stable32 carries forward)
   for (std::size_t k = 0; k < ms.size(); ++k) {

@@ -6,4 +6,8 @@ double TimeSeries::duration_s() const {
   if (kind == SampleKind::rate) return n * sample_interval_s;
   return n > 0 ? (n - 1) * sample_interval_s : 0.0;
 }
+
+const units::Unit& TimeSeries::rate_unit() const {
+  return kind == SampleKind::rate ? unit : units::rate_unit_of_angle(unit);
+}
 }  // namespace gyronoise

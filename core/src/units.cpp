@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
 
 #include "gyronoise/core/error.hpp"
 
@@ -114,6 +115,22 @@ const Unit& si_unit(Dimension dimension) {
     if (e.unit.dimension == dimension && e.unit.to_si == 1.0) return e.unit;
   GYRONOISE_EXPECTS(false && "every dimension has an SI unit");
   return kTable.front().unit;
+}
+
+const Unit& rate_unit_of_angle(const Unit& angle) {
+  if (angle.dimension == Dimension::time) return find_unit("1");
+  GYRONOISE_EXPECTS(angle.dimension == Dimension::angle);
+  const Dimension rate = Dimension::rate;
+  if (const Unit* u = lookup(std::string(angle.symbol) + "/s", &rate)) return *u;
+  return si_unit(Dimension::rate);
+}
+
+const Unit& angle_unit_of_rate(const Unit& rate) {
+  if (rate.dimension == Dimension::dimensionless) return find_unit("s");
+  GYRONOISE_EXPECTS(rate.dimension == Dimension::rate);
+  const Dimension angle = Dimension::angle;
+  if (const Unit* u = lookup(rate.symbol.substr(0, rate.symbol.find('/')), &angle)) return *u;
+  return si_unit(Dimension::angle);
 }
 
 double convert(double value, const Unit& from, const Unit& to) {

@@ -6,6 +6,7 @@
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/units.hpp"
 
 namespace gyronoise::plots {
 namespace {
@@ -26,8 +27,24 @@ std::vector<std::vector<double>> drawable_rows(const analysis::AllanCurve& curve
   return rows;
 }
 
+/// A curve in the picture's units, and the symbol of that unit.
+struct DrawnCurve {
+  analysis::AllanCurve curve;
+  std::string unit;
+};
+
+/// A curve of another dimension than `wanted` (dimensionless data) keeps its own unit.
+DrawnCurve in_picture_units(const analysis::AllanCurve& curve, const units::Unit& wanted) {
+  const bool convertible = curve.rate_unit && curve.rate_unit->dimension == wanted.dimension;
+  const units::Unit rate = convertible ? wanted : curve.rate_unit.value_or(wanted);
+  if (!analysis::is_time_deviation(curve.estimator)) return {analysis::in_unit(curve, rate), std::string(rate.symbol)};
+  // TDEV is in rate unit * s: shown in the angle unit it integrates to (deg/h -> deg).
+  const units::Unit& angle = units::angle_unit_of_rate(rate);
+  return {analysis::in_unit(curve, units::rate_unit_of_angle(angle)), std::string(angle.symbol)};
+}
+
 // "deviation [rad/s]", or "deviation [rad/s; TDEV: rad]" when the units differ.
-std::string y_label(std::span<const AllanPlotCurve> curves) {
+std::string y_label(std::span<const DrawnCurve> curves) {
   std::string main_unit;
   std::string others;
   for (const auto& c : curves) {
@@ -43,8 +60,10 @@ std::string y_label(std::span<const AllanPlotCurve> curves) {
 
 }  // namespace
 
-void plot_allan(const std::filesystem::path& output, std::span<const AllanPlotCurve> curves,
+void plot_allan(const std::filesystem::path& output, std::span<const analysis::AllanCurve> given,
                 const AllanPlotOptions& options) {
+  std::vector<DrawnCurve> curves;
+  for (const auto& c : given) curves.push_back(in_picture_units(c, options.rate_unit));
   std::vector<std::vector<std::vector<double>>> blocks;
   std::vector<std::string> titles;
   std::vector<bool> angle_unit;  // TDEV is in an angle unit: square markers tell it apart

@@ -49,10 +49,12 @@ std::vector<double> dense_taus(double lo, double hi) {
 void plot_fit(const std::filesystem::path& output, std::span<const analysis::AllanPoint> points,
               analysis::Estimator estimator, const analysis::FitResult& result,
               const FitPlotOptions& options) {
-  GYRONOISE_EXPECTS(options.unit_to_si > 0.0);
   if (points.empty())
     throw InputError("nothing to draw: the curve has no points", {.source = output.string()});
-  const double to_unit = 1.0 / options.unit_to_si;
+  if (options.unit.dimension != units::Dimension::rate)
+    throw InputError("the fit picture's deviations are angular rates: not a rate unit",
+                     {.source = output.string(), .key = "unit", .value = std::string(options.unit.symbol)});
+  const double to_unit = 1.0 / options.unit.to_si;
   std::vector<std::vector<double>> data;
   double y_low = INFINITY, y_high = 0.0;
   for (std::size_t j = 0; j < points.size(); ++j) {
@@ -86,7 +88,7 @@ void plot_fit(const std::filesystem::path& output, std::span<const analysis::All
 
   GnuplotImage image(output, options.gnuplot);
   std::ostream& gp = image.script();
-  write_tau_axes(gp, uppercase(analysis::name(estimator)) + " [" + options.unit + "]");
+  write_tau_axes(gp, uppercase(analysis::name(estimator)) + " [" + std::string(options.unit.symbol) + "]");
   gp << "set key bottom left box opaque noenhanced\n"
         "set bars small\n"
         "set yrange ["

@@ -13,6 +13,7 @@
 
 #include <gnuplot-iostream.h>
 
+#include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/atomic_file.hpp"
 #include "gyronoise/io/output_cleanup.hpp"
@@ -102,6 +103,10 @@ void write_tau_axes(std::ostream& gp, std::string_view y_label) {
         "set ylabel "
      << quote(y_label) << " noenhanced\n"
      << "set grid xtics ytics mxtics mytics lt 1 lw 1 lc rgb '#c8c8c8', lt 1 lw 1 lc rgb '#ececec'\n";
+}
+
+const units::Unit& default_deviation_unit() {
+  return units::find_unit(conventional_unit_symbol(NoiseTerm::B), units::Dimension::rate);
 }
 
 std::string quote(std::string_view text) {

@@ -295,7 +295,8 @@ TEST_F(AllanCli, PlotPngAndSvg) {
   r = run(rec("sim_single_axis.csv") + " --plot " + shell_quote(svg.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string text = slurp(svg);
-  EXPECT_THAT(text, AllOf(HasSubstr("<svg"), HasSubstr("OADEV [rad/s]"), HasSubstr("deviation [rad/s]")));
+  // A rad/s record is drawn in deg/h, the unit of the fit picture (plots::default_deviation_unit).
+  EXPECT_THAT(text, AllOf(HasSubstr("<svg"), HasSubstr("OADEV [deg/h]"), HasSubstr("deviation [deg/h]")));
   EXPECT_EQ(listing(dir_).size(), 2u);
 }
 

@@ -9,9 +9,14 @@ endfunction()
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${WORK_DIR}/build
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release
+    -DGYRONOISE_EXAMPLES_DIR=${EXAMPLES_DIR}
     "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
 if(NOT LAST_OUTPUT MATCHES "consumer ok")
   message(FATAL_ERROR "consumer printed: ${LAST_OUTPUT}")
+endif()
+run(${WORK_DIR}/build/fit_a_record)
+if(NOT LAST_OUTPUT MATCHES "95 % interval")
+  message(FATAL_ERROR "fit_a_record printed: ${LAST_OUTPUT}")
 endif()

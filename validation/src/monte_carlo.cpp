@@ -90,17 +90,15 @@ TrialRecord run_trial(const StudyPlan& plan, long t, std::vector<double>* taus_o
   const simulator::SimulationResult simulated = simulator::simulate(plan.scenario, simulate_options);
   const TimeSeries& series = simulated.axes.at(plan.axis_index);
   const double tau0 = series.sample_interval_s;
+  // The phase of the rate in SI (as every trial of the baselines was computed), so the
+  // curve is in rad/s.
   const std::vector<double> phase = analysis::phase_from_rate(rate_in_si(series), tau0);
-
-  const analysis::AllanCurve curve = analysis::allan(options.estimator, phase, tau0, options.allan);
+  const analysis::AllanCurve curve =
+      analysis::allan(options.estimator, phase, tau0, units::si_unit(units::Dimension::rate), options.allan);
   if (taus_out != nullptr)
     for (const auto& p : curve.points) taus_out->push_back(p.tau_s);
 
-  analysis::FitInput input;
-  input.points = curve.points;
-  input.estimator = options.estimator;
-  input.n_phase_points = static_cast<long>(phase.size());
-  input.tau0 = tau0;
+  const analysis::FitInput input = analysis::fit_input(curve);
   for (analysis::FitMethod method : options.methods) {
     analysis::FitOptions fit_options = options.fit;
     fit_options.method = method;

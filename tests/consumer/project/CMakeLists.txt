@@ -3,3 +3,8 @@ project(gyronoise_consumer LANGUAGES CXX)
 find_package(gyronoise REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE gyronoise::analysis gyronoise::simulator)
+# The program of examples/ builds the same way against the installed package.
+if(GYRONOISE_EXAMPLES_DIR)
+  add_executable(fit_a_record ${GYRONOISE_EXAMPLES_DIR}/fit_a_record.cpp)
+  target_link_libraries(fit_a_record PRIVATE gyronoise::analysis gyronoise::simulator)
+endif()

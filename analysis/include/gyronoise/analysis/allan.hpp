@@ -1,12 +1,14 @@
 #pragma once
 // The Allan engine: one estimator over a tau grid, with noise identification,
 // equivalent degrees of freedom and a confidence interval at every point.
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "gyronoise/analysis/edf.hpp"
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/tau_grid.hpp"
+#include "gyronoise/core/units.hpp"
 
 namespace gyronoise::analysis {
 
@@ -40,8 +42,8 @@ struct AllanOptions {
   void validate() const;
 };
 
-/// One point of a curve. deviation, ci_low, ci_high in the record's rate unit
-/// (TDEV: its angle unit); all finite.
+/// One point of a curve. deviation, ci_low, ci_high in the curve's rate_unit (TDEV: in
+/// rate_unit * s); all finite.
 struct AllanPoint {
   double tau_s = 0.0;
   long m = 0;          ///< averaging factor
@@ -53,9 +55,17 @@ struct AllanPoint {
   int alpha = 0;       ///< the noise type used for the EDF
 };
 
+/// One estimator's curve and the facts of the record it came from, so that it can be
+/// converted (in_unit) and fitted (fit_input in fit.hpp) without the caller restating them.
 struct AllanCurve {
   Estimator estimator = Estimator::oadev;
   std::vector<AllanPoint> points;
+  /// Unit of the deviations: the rate unit of the phase x per second (the record's
+  /// TimeSeries::rate_unit()); TDEV is in rate_unit * s, which its SI factor takes to
+  /// rad (or s). Empty when allan() was not told it: such a curve cannot be converted.
+  std::optional<units::Unit> rate_unit;
+  double tau0_s = 0.0;       ///< sample interval of the record, s
+  long n_phase_points = 0;   ///< N, the phase points the estimates came from
 };
 
 /// Runs estimator e over phase data x (see phase.hpp) with sample interval tau0 (s):
@@ -68,5 +78,15 @@ struct AllanCurve {
 /// maximum), per_tau alphas do not match the grid in number, or an alpha is outside the
 /// estimator's range.
 AllanCurve allan(Estimator e, std::span<const double> x, double tau0, const AllanOptions& options);
+
+/// As above, for phase x in rate_unit * s (analysis::record_phase of a record whose
+/// TimeSeries::rate_unit() this is): the curve carries the unit.
+AllanCurve allan(Estimator e, std::span<const double> x, double tau0, const units::Unit& rate_unit,
+                 const AllanOptions& options);
+
+/// The curve with deviation, ci_low and ci_high expressed in `rate_unit` (TDEV in
+/// rate_unit * s), by the ratio of the two units' SI factors. Throws InputError (source
+/// "curve", key "unit") when the curve's unit is unknown or of another dimension.
+AllanCurve in_unit(AllanCurve curve, const units::Unit& rate_unit);
 
 }  // namespace gyronoise::analysis

@@ -19,6 +19,10 @@ struct TimeSeries {
   std::string name;                  ///< e.g. the column or axis name
 
   double sample_rate_hz() const { return 1.0 / sample_interval_s; }
+  /// The rate unit of the record's phase per second, in which its Allan deviations come
+  /// out: `unit` for rate samples, the angle unit per second for angle samples (deg ->
+  /// deg/s; s -> 1). units::rate_unit_of_angle.
+  const units::Unit& rate_unit() const;
   double duration_s() const;  ///< span covered: N * tau0 for rate, (N - 1) * tau0 for angle
 };
 

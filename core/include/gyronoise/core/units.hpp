@@ -55,6 +55,13 @@ Dimension integrated(Dimension rate_like);
 /// Canonical SI unit of each dimension.
 const Unit& si_unit(Dimension dimension);
 
+/// The rate unit an angle-like unit per second is: rad -> rad/s, deg -> deg/s, s -> 1
+/// (phase of fractional frequency). Its SI factor is the angle unit's.
+const Unit& rate_unit_of_angle(const Unit& angle);
+/// The angle-like unit a rate-like unit integrates to: the symbol before '/' (deg/h ->
+/// deg, urad/s -> urad), rad when there is none (mrad/s), s for 1.
+const Unit& angle_unit_of_rate(const Unit& rate);
+
 inline double to_si(double value, const Unit& unit) { return value * unit.to_si; }
 inline double from_si(double value_si, const Unit& unit) { return value_si / unit.to_si; }
 /// Converts between two units of the same dimension (checked).

@@ -15,15 +15,18 @@ namespace gyronoise::plots {
 
 struct FitPlotOptions {
   std::string title;         ///< drawn as given (no enhanced-text markup); empty: none
-  std::string unit = "rad/s";  ///< rate unit of the y axis
-  double unit_to_si = 1.0;   ///< SI value = value in `unit` * unit_to_si (> 0)
+  /// Rate unit of the y axis; default the Allan picture's (default_deviation_unit():
+  /// deg/h, the conventional unit the coefficients are labelled in).
+  units::Unit unit = default_deviation_unit();
   GnuplotOptions gnuplot{};
 };
 
-/// Draws `points` (SI: tau in s, deviation in rad/s) and the fit `result` into `output`
+/// Draws `points` (SI: tau in s, deviation in rad/s, as analysis::fit_input gives them)
+/// in options.unit and the fit `result` into `output`
 /// (.png or .svg). Each point's bar is the chi-square interval at result.confidence for
 /// the EDF the fit used (result.edf), so that curve files without intervals get them
-/// too. Throws InputError if gnuplot fails or nothing can be drawn.
+/// too. Throws InputError if options.unit is not an angular rate, gnuplot fails or nothing
+/// can be drawn.
 void plot_fit(const std::filesystem::path& output, std::span<const analysis::AllanPoint> points,
               analysis::Estimator estimator, const analysis::FitResult& result,
               const FitPlotOptions& options = {});

@@ -31,6 +31,8 @@
 #include <string_view>
 #include <vector>
 
+#include "gyronoise/core/units.hpp"
+
 namespace gyronoise::plots {
 
 enum class ImageFormat { png, svg };
@@ -84,5 +86,10 @@ std::string quote(std::string_view text);
 /// The axes every deviation-against-tau picture shares: log-log with decade labels,
 /// tau in s on x, `y_label` (quoted here) on y, major and minor grid.
 void write_tau_axes(std::ostream& gp, std::string_view y_label);
+
+/// The rate unit the deviation axis of every picture (Allan and fit) is in unless the
+/// caller chooses another: the coefficients' conventional deg/h (B's unit,
+/// core/coefficients.hpp), what gyro data sheets are read in.
+const units::Unit& default_deviation_unit();
 
 }  // namespace gyronoise::plots
