@@ -112,7 +112,7 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
   app.add_option("--output-units", o.output_units,
                  "rate unit to report results in (e.g. deg/h, deg/s, rad/s; 1 for "
                  "dimensionless data); TDEV goes to the angle unit it integrates to (deg/h -> "
-                 "deg). Default: the input's unit")
+                 "deg). Default: the input's unit (the --plot picture: deg/h)")
       ->check(rate_unit_name())
       ->type_name("UNIT");
 }
