@@ -1,6 +1,7 @@
 #include "gyronoise/core/text.hpp"
 
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cstdio>
 
@@ -57,6 +58,57 @@ std::string bytes(std::uint64_t count) {
   }
   std::snprintf(buf, sizeof buf, "%.3g bytes (%.1f %s)", static_cast<double>(count), v, units[u]);
   return buf;
+}
+
+namespace {
+
+// printf's conversion `spec` ('g', 'f' or 'e') of `value` at `precision`.
+std::string printed(double value, int precision, char spec, Sign sign) {
+  const std::string format = std::string(sign == Sign::always ? "%+" : "%") + ".*" + spec;
+  const int n = std::snprintf(nullptr, 0, format.c_str(), precision, value);
+  std::string out(static_cast<std::size_t>(n > 0 ? n : 0), '\0');
+  std::snprintf(out.data(), out.size() + 1, format.c_str(), precision, value);
+  return out;
+}
+
+template <class F>
+std::string mapped(std::string_view s, F&& f) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(f(static_cast<unsigned char>(c)));
+  return out;
+}
+
+}  // namespace
+
+std::string number(double value, int digits, Sign sign) { return printed(value, digits, 'g', sign); }
+std::string fixed(double value, int decimals, Sign sign) { return printed(value, decimals, 'f', sign); }
+std::string scientific(double value, int decimals) { return printed(value, decimals, 'e', Sign::when_negative); }
+
+// The C locale's tables: the project never sets another locale, and bytes >= 0x80 stay.
+std::string lower(std::string_view s) { return mapped(s, [](unsigned char c) { return std::tolower(c); }); }
+std::string upper(std::string_view s) { return mapped(s, [](unsigned char c) { return std::toupper(c); }); }
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+std::vector<std::string> comma_list(std::string_view list, ErrorContext context, std::string_view choices) {
+  std::vector<std::string> items;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = list.find(',', start);
+    const std::string_view item = trim(list.substr(start, comma == std::string_view::npos ? comma : comma - start));
+    if (item.empty()) {
+      context.value = std::string(list);
+      throw InputError(std::string(trim(list).empty() ? "an empty list" : "an empty item in the comma-separated list") +
+                           (choices.empty() ? "" : "; give one or more of " + std::string(choices)),
+                       std::move(context));
+    }
+    items.emplace_back(item);
+    if (comma == std::string_view::npos) return items;
+    start = comma + 1;
+  }
 }
 
 }  // namespace gyronoise::text

@@ -1,9 +1,14 @@
 #pragma once
-// Text helpers shared by every layer that quotes user input in a message.
+// The text helpers every layer shares: quoting user input in a message, numbers as
+// messages and output files print them, ASCII case, and comma-separated option lists.
+// One home for each (ARCHITECTURE.md, "Inputs are bounded and named").
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include "gyronoise/core/error.hpp"
 
 namespace gyronoise::text {
 
@@ -24,5 +29,30 @@ std::string number(double value);
 
 /// A byte count as messages print it: "2.15e+09 bytes (2.0 GiB)".
 std::string bytes(std::uint64_t count);
+
+/// Whether a positive number is written with its '+' ("+1.5", as for a bias).
+enum class Sign { when_negative, always };
+
+/// Numbers at a stated precision, exactly as printf's conversions write them (so that
+/// an output file keeps its format to the byte): `digits` significant digits (%.<d>g:
+/// "0.001235", "1.235e+07"), `decimals` after the point (%.<d>f: "12.5"), or the
+/// exponent form with `decimals` after the point (%.<d>e: "1.2346e-04").
+std::string number(double value, int digits, Sign sign = Sign::when_negative);
+std::string fixed(double value, int decimals, Sign sign = Sign::when_negative);
+std::string scientific(double value, int decimals);
+
+/// ASCII lower or upper case; other bytes (UTF-8 sequences) unchanged.
+std::string lower(std::string_view s);
+std::string upper(std::string_view s);
+
+/// `s` without leading and trailing spaces and tabs.
+std::string_view trim(std::string_view s);
+
+/// The items of a comma-separated option list ("N, B,K"), each trimmed of spaces and
+/// tabs. The one rule of every such list: an empty item ("N,,B", "N,", "", " ") is
+/// refused with InputError, `context` naming the option, the whole list as its value,
+/// and `choices` (when given, "adev, oadev, ...") saying what the items may be.
+std::vector<std::string> comma_list(std::string_view list, ErrorContext context,
+                                    std::string_view choices = {});
 
 }  // namespace gyronoise::text
