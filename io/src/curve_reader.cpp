@@ -2,20 +2,17 @@
 #include "gyronoise/io/curve_reader.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <iostream>
-#include <iterator>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 #include "gyronoise/core/units.hpp"
+
+#include "delimited_text.hpp"
 #include "input_text.hpp"
 
 namespace gyronoise::io {
@@ -28,66 +25,27 @@ constexpr double kMaxRecordSamples = 1e15;
 
 enum class Role { tau, deviation, n, edf, m, alpha, estimator, unit, other };
 
+/// A content line of the curve, split into its cells.
 struct Line {
-  long number = 0;  // 1-based line in the file
+  long number = 0;        // 1-based line in the file
+  std::string_view text;  // as written, for messages
   std::vector<std::string> fields;
 };
 
-std::string trim(std::string_view s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return std::string(s.substr(b, e - b));
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::vector<std::string> split(std::string_view line, bool csv) {
-  std::vector<std::string> out;
-  if (csv) {
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = line.find(',', start);
-      out.push_back(trim(line.substr(start, comma == std::string_view::npos ? line.npos : comma - start)));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
-    return out;
-  }
-  std::istringstream in{std::string(line)};
-  for (std::string field; in >> field;) out.push_back(field);
+/// The content lines (the delimited-text rules, delimited_text.hpp), split by the
+/// separator the first one shows: ';', else ',', else blanks.
+std::vector<Line> curve_lines(std::string_view text) {
+  const char sep = detail::choose_separator(detail::first_content_line(text), true, false);
+  std::vector<Line> out;
+  detail::LineCursor cursor(text);
+  for (detail::Line line; cursor.next(line);) out.push_back({line.number, line.text, detail::split_cells(line.text, sep)});
   return out;
 }
 
-/// Content lines (not blank, not '#'), with their numbers; BOM and '\r' removed.
-std::vector<std::pair<long, std::string>> content_lines(std::string_view text) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  std::vector<std::pair<long, std::string>> out;
-  long number = 0;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t end = text.find('\n', start);
-    std::string_view line = text.substr(start, end == std::string_view::npos ? text.npos : end - start);
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const std::string t = trim(line);
-    if (!t.empty() && t[0] != '#') out.emplace_back(number, std::string(line));
-    if (end == std::string_view::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
-
-/// "deviation [deg/h]" -> {"deviation", "deg/h"}.
-std::pair<std::string, std::string> name_and_unit(const std::string& header) {
-  const std::size_t open = header.find('[');
-  const std::size_t close = header.rfind(']');
-  if (open != std::string::npos && close != std::string::npos && close > open)
-    return {lower(trim(header.substr(0, open))), trim(header.substr(open + 1, close - open - 1))};
-  return {lower(trim(header)), ""};
+/// A header cell's name, lower case, and its unit ("deviation [deg/h]", "oadev_deg_h").
+std::pair<std::string, std::string> name_and_unit(std::string_view header) {
+  const detail::HeaderName split = detail::header_name(header);
+  return {text::lower(split.base), split.unit_text};
 }
 
 Role role_of(const std::string& name) {
@@ -104,7 +62,6 @@ Role role_of(const std::string& name) {
 }
 
 struct Header {
-  bool csv = false;
   long line = 0;
   std::vector<Role> roles;
   std::string deviation_unit;  // from "deviation [unit]"
@@ -115,34 +72,32 @@ struct Header {
   }
 };
 
-Header parse_header(const std::pair<long, std::string>& line, const std::string& source) {
+Header parse_header(const Line& line, const std::string& source) {
   Header h;
-  h.csv = line.second.find(',') != std::string::npos;
-  h.line = line.first;
-  for (const auto& field : split(line.second, h.csv)) {
+  h.line = line.number;
+  for (const auto& field : line.fields) {
     const auto [name, unit] = name_and_unit(field);
     const Role r = role_of(name);
     if (r != Role::other && std::find(h.roles.begin(), h.roles.end(), r) != h.roles.end())
-      throw InputError("the column appears twice in the header", {source, line.first, text::shown(field), ""});
+      throw InputError("the column appears twice in the header", {source, line.number, text::shown(field), ""});
     if (r == Role::deviation) h.deviation_unit = unit;
     h.roles.push_back(r);
   }
   return h;
 }
 
-double parse_number(const std::string& text, const std::string& source, long line, const char* key) {
+// A number cell by the delimited-text rule (delimited_text.hpp, parse_number).
+double parse_number(const std::string& cell, const std::string& source, long line, const char* key) {
   double v = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (ec == std::errc::result_out_of_range && ptr == end)
-    throw InputError("not a finite number (out of range)", {source, line, key, text::shown(text)});
-  if (detail::is_decimal_comma_number(text))
-    throw InputError("not a number: a decimal comma; a curve file needs '.' as the decimal separator",
-                     {source, line, key, text::shown(text)});
-  if (ec != std::errc{} || ptr != end || text.empty())
-    throw InputError("not a number", {source, line, key, text::shown(text)});
-  if (!std::isfinite(v)) throw InputError("not a finite number", {source, line, key, text::shown(text)});
-  return v;
+  const detail::NumberStatus status = detail::parse_number(cell, v);
+  if (status == detail::NumberStatus::ok) return v;
+  const ErrorContext context{source, line, key, text::shown(cell)};
+  if (status == detail::NumberStatus::not_finite)
+    throw InputError("not a finite number (NaN, infinite and out-of-range values such as 1e999 are not allowed)",
+                     context);
+  if (detail::is_decimal_comma_number(cell))
+    throw InputError("not a number: a decimal comma; a curve file needs '.' as the decimal separator", context);
+  throw InputError("not a number", context);
 }
 
 long parse_integer(const std::string& text, const std::string& source, long line, const char* key) {
@@ -202,7 +157,7 @@ Row parse_row(const Line& l, const Header& h, const std::string& source) {
     if (a < -4 || a > 2) throw InputError("alpha must be an integer in -4..2", {source, l.number, "alpha", *f});
     r.alpha = static_cast<int>(a);
   }
-  if (const auto* f = field(Role::estimator)) r.estimator = lower(*f);
+  if (const auto* f = field(Role::estimator)) r.estimator = text::lower(*f);
   if (const auto* f = field(Role::unit)) r.unit = *f;
   return r;
 }
@@ -214,7 +169,7 @@ analysis::Estimator choose_estimator(std::vector<Row>& rows, const CurveReadOpti
   for (const auto& r : rows)
     if (!r.estimator.empty() && std::find(present.begin(), present.end(), r.estimator) == present.end())
       present.push_back(r.estimator);
-  std::string chosen = lower(o.estimator);
+  std::string chosen = text::lower(o.estimator);
   if (chosen.empty()) {
     if (present.size() > 1) {
       std::string list;
@@ -352,11 +307,10 @@ void CurveReadOptions::validate() const {
 }
 
 bool looks_like_curve(std::string_view text) {
-  const auto lines = content_lines(text.substr(0, std::min<std::size_t>(text.size(), 1 << 16)));
-  if (lines.empty()) return false;
-  const bool csv = lines.front().second.find(',') != std::string::npos;
+  const std::string_view header = detail::first_content_line(text.substr(0, std::min<std::size_t>(text.size(), 1 << 16)));
+  if (header.empty()) return false;
   bool tau = false, deviation = false, curve_only = false;
-  for (const auto& f : split(lines.front().second, csv)) {
+  for (const auto& f : detail::split_cells(header, detail::choose_separator(header, true, false))) {
     const Role r = role_of(name_and_unit(f).first);
     tau |= r == Role::tau;
     deviation |= r == Role::deviation;
@@ -370,13 +324,9 @@ bool looks_like_curve(std::string_view text) {
 
 CurveFile parse_curve_text(std::string_view text, const std::string& source, const CurveReadOptions& options) {
   options.validate();
-  detail::check_text_bytes(text, source);
   std::string converted;
-  if (detail::has_cr_only_line_ends(text)) {
-    converted = detail::with_lf_line_ends(text);
-    text = converted;
-  }
-  const auto lines = content_lines(text);
+  text = detail::prepared_text(text, source, converted);
+  const auto lines = curve_lines(text);
   if (lines.empty()) throw InputError("the curve file is empty", {source, 0, "", ""});
   const Header header = parse_header(lines.front(), source);
   for (const auto& [role, name] : {std::pair{Role::tau, "tau_s"}, std::pair{Role::deviation, "deviation"}})
@@ -384,14 +334,14 @@ CurveFile parse_curve_text(std::string_view text, const std::string& source, con
       throw InputError(std::string("missing column '") + name +
                            "': a curve file's header names a tau_s (or tau) and a deviation (or adev, "
                            "oadev, dev, sigma) column",
-                       {source, header.line, "", text::shown(lines.front().second)});
+                       {source, header.line, "", text::shown(lines.front().text)});
   CurveFile out;
   out.source = source;
   out.has_n = header.column(Role::n) >= 0;
   out.has_edf = header.column(Role::edf) >= 0;
   std::vector<Row> rows;
   for (std::size_t i = 1; i < lines.size(); ++i)
-    rows.push_back(parse_row({lines[i].first, split(lines[i].second, header.csv)}, header, source));
+    rows.push_back(parse_row(lines[i], header, source));
   if (rows.empty()) throw InputError("the curve has a header but no rows", {source, header.line, "", ""});
   out.input.estimator = choose_estimator(rows, options, source);
   for (std::size_t i = 1; i < rows.size(); ++i)

@@ -145,7 +145,7 @@ TEST(CurveReader, HostileCurvesAreNamed) {
       {"UTF-16", std::string("\xFF\xFEt\0a\0u\0", 8), "UTF-16 text: convert it to UTF-8"},
       {"gzip", std::string("\x1f\x8b\x08\0\0\0", 6), "gzip-compressed"},
       {"binary", std::string("tau_s,deviation,edf\n1,\0\x01,2\n", 26), "binary data"},
-      {"out of range number", "tau_s,deviation,edf\n1,1e999,2\n", "not a finite number (out of range)"},
+      {"out of range number", "tau_s,deviation,edf\n1,1e999,2\n", "not a finite number (NaN, infinite and out-of-range values"},
       {"hex float", "tau_s,deviation,edf\n1,0x1p3,2\n", "value '0x1p3': not a number"},
       {"decimal comma", "tau_s deviation edf\n1 0,01 2\n", "a decimal comma"},
       {"long junk cell", "tau_s,deviation,edf\n1," + std::string(5000, 'z') + ",2\n", "zzz..."},
