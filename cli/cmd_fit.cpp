@@ -32,6 +32,7 @@
 #include "gyronoise/io/curve_reader.hpp"
 #include "gyronoise/io/fit_output.hpp"
 #include "gyronoise/plots/fit_plot.hpp"
+#include "gyronoise/core/text.hpp"
 #include "option_checks.hpp"
 #include "record_options.hpp"
 
@@ -64,14 +65,12 @@ struct FitArgs {
 std::optional<std::vector<NoiseTerm>> parse_terms(const std::string& text) {
   if (text == "auto") return std::nullopt;
   std::vector<NoiseTerm> terms;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
+  for (const std::string& item : text::comma_list(text, {.key = "terms"}, "Q, N, B, K, R")) {
     const NoiseTerm t = parse_noise_term(item);
     if (std::find(terms.begin(), terms.end(), t) != terms.end())
       throw InputError("a term is listed twice", {.key = "terms", .value = item});
     terms.push_back(t);
   }
-  if (terms.empty()) throw InputError("expected auto or a list such as N,B,K", {.key = "terms", .value = text});
   return terms;
 }
 

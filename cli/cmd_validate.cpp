@@ -17,6 +17,7 @@
 #include "gyronoise/io/scenario_yaml.hpp"
 #include "gyronoise/io/validation_report.hpp"
 #include "gyronoise/validation/monte_carlo.hpp"
+#include "gyronoise/core/text.hpp"
 #include "option_checks.hpp"
 
 namespace gyronoise::cli {
@@ -73,17 +74,13 @@ class ProgressBar {
 std::vector<analysis::FitMethod> parse_methods(const std::string& text) {
   if (text == "all") return {validation::kAllFitMethods.begin(), validation::kAllFitMethods.end()};
   std::vector<analysis::FitMethod> methods;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
+  for (const std::string& item : text::comma_list(text, {.source = "--methods"}, "ceres, nlopt, slopes, paper, unweighted")) {
     try {
       methods.push_back(analysis::parse_fit_method(item));
     } catch (const InputError& e) {
       throw InputError(e.rule(), {.source = "--methods", .value = item});
     }
   }
-  if (methods.empty())
-    throw InputError("expected all or a comma-separated list of ceres, nlopt, slopes, paper, unweighted",
-                     {.source = "--methods", .value = text});
   return methods;
 }
 

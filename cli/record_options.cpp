@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 #include "option_checks.hpp"
 
 namespace gyronoise::cli {
@@ -117,11 +118,6 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
 }
 
 namespace {
-std::string seconds(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
 
 /// Keeps the samples of [start_s, end_s) (times counted from the first sample, n * tau0).
 /// The options' own rules were checked before (check_record_options); what is left is
@@ -134,18 +130,18 @@ void select_stretch(io::Record& record, const RecordOptions& o) {
   const double start_s = o.start_s.value_or(0.0);
   const double end_s = o.end_s.value_or(length_s);
   if (start_s >= length_s)
-    throw InputError("must lie in [0, " + seconds(length_s) + ") s, the record's length",
-                     {.source = o.path, .key = "--start", .value = seconds(start_s)});
+    throw InputError("must lie in [0, " + text::number(length_s, 10) + ") s, the record's length",
+                     {.source = o.path, .key = "--start", .value = text::number(start_s, 10)});
   if (end_s > length_s * (1 + 1e-12))
-    throw InputError("must lie in (--start, " + seconds(length_s) + "] s, the record's length",
-                     {.source = o.path, .key = "--end", .value = seconds(end_s)});
+    throw InputError("must lie in (--start, " + text::number(length_s, 10) + "] s, the record's length",
+                     {.source = o.path, .key = "--end", .value = text::number(end_s, 10)});
   const auto first = static_cast<std::size_t>(std::ceil(start_s / tau0 - 1e-9));
   const auto last = std::min(values.size(), static_cast<std::size_t>(std::floor(end_s / tau0 + 1e-9)));
   if (last <= first)
-    throw InputError("the stretch [" + seconds(start_s) + ", " + seconds(end_s) + ") s holds no sample (tau0 = " +
-                         seconds(tau0) + " s)",
-                     o.end_s ? ErrorContext{.source = o.path, .key = "--end", .value = seconds(end_s)}
-                             : ErrorContext{.source = o.path, .key = "--start", .value = seconds(start_s)});
+    throw InputError("the stretch [" + text::number(start_s, 10) + ", " + text::number(end_s, 10) + ") s holds no sample (tau0 = " +
+                         text::number(tau0, 10) + " s)",
+                     o.end_s ? ErrorContext{.source = o.path, .key = "--end", .value = text::number(end_s, 10)}
+                             : ErrorContext{.source = o.path, .key = "--start", .value = text::number(start_s, 10)});
   values = std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(first),
                                values.begin() + static_cast<std::ptrdiff_t>(last));
 }
@@ -153,7 +149,7 @@ void select_stretch(io::Record& record, const RecordOptions& o) {
 
 void check_record_options(const RecordOptions& o) {
   if (o.start_s && o.end_s && !(*o.end_s > *o.start_s))
-    throw UsageError("--end " + seconds(*o.end_s) + " s must be after --start " + seconds(*o.start_s) + " s");
+    throw UsageError("--end " + text::number(*o.end_s, 10) + " s must be after --start " + text::number(*o.start_s, 10) + " s");
 }
 
 io::Record load_record(const RecordOptions& options) {

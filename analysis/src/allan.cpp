@@ -6,6 +6,7 @@
 
 #include "gyronoise/analysis/noise_id.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::analysis {
 namespace {
@@ -15,12 +16,6 @@ constexpr int kMinAlphaAny = -4;
 constexpr int kMaxAlpha = 2;
 
 int min_alpha(Estimator e) { return (e == Estimator::hdev || e == Estimator::ohdev) ? -4 : -2; }
-
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
 
 void check_alpha_in(int alpha, int lo, const std::string& key, const std::string& what) {
   if (alpha < lo || alpha > kMaxAlpha)
@@ -63,7 +58,7 @@ std::vector<long> grid_or_throw(Estimator e, long n, double tau0, const TauGrid&
 void AllanOptions::validate() const {
   if (!(confidence > 0.0 && confidence < 1.0))
     throw InputError("the confidence level must lie strictly between 0 and 1 (e.g. 0.683)",
-                     {.key = "confidence", .value = format_number(confidence)});
+                     {.key = "confidence", .value = text::number(confidence, 10)});
   if (noise.mode == NoiseIdPolicy::Mode::fixed)
     check_alpha_in(noise.alpha, kMinAlphaAny, "noise.alpha", "");
   if (noise.mode == NoiseIdPolicy::Mode::per_tau)
@@ -75,7 +70,7 @@ AllanCurve allan(Estimator e, std::span<const double> x, double tau0, const Alla
   options.validate();
   if (!(tau0 > 0.0 && std::isfinite(tau0)))
     throw InputError("the sample interval must be a positive, finite number of seconds",
-                     {.key = "tau0", .value = format_number(tau0)});
+                     {.key = "tau0", .value = text::number(tau0, 10)});
   const long n = static_cast<long>(x.size());
   const std::vector<long> ms = grid_or_throw(e, n, tau0, options.taus);
   const bool automatic = options.noise.mode == NoiseIdPolicy::Mode::automatic;

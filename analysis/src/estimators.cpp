@@ -10,6 +10,7 @@
 #include "chunked_sum.hpp"
 #include "est_simd.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::analysis {
 
@@ -44,15 +45,6 @@ const EstimatorInfo& info(Estimator e) {
 std::string choices() {
   std::string out;
   for (const auto& i : kInfo) out += (out.empty() ? "" : ", ") + std::string(i.name);
-  return out;
-}
-
-std::string lower_trimmed(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t");
-  std::string out(text.substr(first, last - first + 1));
-  for (auto& ch : out) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   return out;
 }
 
@@ -373,7 +365,7 @@ std::string_view title(Estimator e) { return info(e).title; }
 bool is_time_deviation(Estimator e) { return e == Estimator::tdev; }
 
 Estimator parse_estimator(std::string_view text) {
-  const std::string wanted = lower_trimmed(text);
+  const std::string wanted = text::lower(text::trim(text));
   for (const auto& i : kInfo)
     if (i.name == wanted) return i.estimator;
   throw InputError("unknown estimator; choose one of " + choices(),
@@ -382,18 +374,9 @@ Estimator parse_estimator(std::string_view text) {
 
 std::vector<Estimator> parse_estimators(std::string_view comma_separated) {
   std::vector<Estimator> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = comma_separated.find(',', start);
-    const std::string_view item = comma_separated.substr(start, comma - start);
-    if (lower_trimmed(item).empty())
-      throw InputError("empty estimator name in the list; give a comma-separated list of " +
-                           choices(),
-                       {.key = "estimator", .value = std::string(comma_separated)});
+  for (const std::string& item : text::comma_list(comma_separated, {.key = "estimator"}, choices())) {
     const Estimator e = parse_estimator(item);
     if (std::find(out.begin(), out.end(), e) == out.end()) out.push_back(e);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
   }
   return out;
 }

@@ -8,6 +8,7 @@
 #include "fit_correlation.hpp"
 #include "fit_internal.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::analysis {
 namespace {
@@ -18,14 +19,8 @@ constexpr std::array kMethodNames{std::pair{FitMethod::ceres, "ceres"},
                                   std::pair{FitMethod::paper, "paper"},
                                   std::pair{FitMethod::unweighted, "unweighted"}};
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
 ErrorContext point_context(std::size_t index, const char* key, double value) {
-  return {.source = "curve", .line = static_cast<long>(index) + 1, .key = key, .value = number(value)};
+  return {.source = "curve", .line = static_cast<long>(index) + 1, .key = key, .value = text::number(value, 10)};
 }
 
 }  // namespace
@@ -53,14 +48,14 @@ RampModel parse_ramp_model(std::string_view text) {
 
 void FitOptions::validate() const {
   if (!(confidence > 0.0 && confidence < 1.0))
-    throw InputError("must lie strictly between 0 and 1", {.key = "confidence", .value = number(confidence)});
+    throw InputError("must lie strictly between 0 and 1", {.key = "confidence", .value = text::number(confidence, 10)});
   if (max_reweight_iterations < 1 || max_reweight_iterations > 100)
     throw InputError("must be in [1, 100]", {.key = "max_reweight_iterations",
                                              .value = std::to_string(max_reweight_iterations)});
   if (!(selection_z > 0.0 && std::isfinite(selection_z)))
-    throw InputError("must be a positive number", {.key = "selection_z", .value = number(selection_z)});
+    throw InputError("must be a positive number", {.key = "selection_z", .value = text::number(selection_z, 10)});
   if (!(misfit_p_value >= 0.0 && misfit_p_value < 1.0))
-    throw InputError("must be in [0, 1)", {.key = "misfit_p_value", .value = number(misfit_p_value)});
+    throw InputError("must be in [0, 1)", {.key = "misfit_p_value", .value = text::number(misfit_p_value, 10)});
   if (terms) {
     if (terms->empty()) throw InputError("at least one term must be fitted", {.key = "terms"});
     for (std::size_t i = 0; i < terms->size(); ++i)
@@ -104,7 +99,7 @@ long averaging_factor(const AllanPoint& p, std::size_t i, double tau0) {
   long m = p.m;
   if (m <= 0) m = std::lround(p.tau_s / tau0);
   if (m < 1 || std::fabs(static_cast<double>(m) * tau0 - p.tau_s) > 1e-6 * p.tau_s)
-    throw InputError("tau is not a multiple m * tau0 of the sample interval tau0 = " + number(tau0) + " s",
+    throw InputError("tau is not a multiple m * tau0 of the sample interval tau0 = " + text::number(tau0, 10) + " s",
                      point_context(i, "tau_s", p.tau_s));
   return m;
 }
@@ -130,7 +125,7 @@ Curve validated_curve(const FitInput& input) {
       ((input.n_phase_points > 0) != (input.tau0 > 0.0)))
     throw InputError("record facts must be both known (N > 0 and tau0 > 0) or both unknown (0)",
                      {.source = "curve", .key = "n_phase_points/tau0",
-                      .value = std::to_string(input.n_phase_points) + "/" + number(input.tau0)});
+                      .value = std::to_string(input.n_phase_points) + "/" + text::number(input.tau0, 10)});
   if (input.estimator != Estimator::adev && input.estimator != Estimator::oadev)
     throw InputError("the five-term model is that of the Allan variance: fit an adev or oadev curve "
                      "(the other estimators have other expectations for the same noise)",
@@ -183,7 +178,7 @@ PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoeffici
   fit_detail::SquaredCoefficients a{};
   for (auto t : kAllTerms) {
     if (!(std::isfinite(c[t]) && c[t] >= 0.0))
-      throw InputError("coefficients must be finite and >= 0", {.key = std::string(symbol(t)), .value = number(c[t])});
+      throw InputError("coefficients must be finite and >= 0", {.key = std::string(symbol(t)), .value = text::number(c[t], 10)});
     a[static_cast<std::size_t>(t)] = c[t] * c[t];
   }
   if (std::all_of(a.begin(), a.end(), [](double v) { return v == 0.0; }))

@@ -52,16 +52,11 @@
 
 #include "fit_internal.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 #include "gyronoise/core/noise_model.hpp"
 
 namespace gyronoise::analysis::fit_detail {
 namespace {
-
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 /// One term set fitted with re-weighting.
 struct TermFit {
@@ -220,10 +215,10 @@ Uncertainty uncertainty(const Curve& curve, const TermFit& f, const FitOptions& 
     const double factor = u.chi2 / u.expected;
     u.cov *= factor;
     u.inflation = std::sqrt(factor);
-    notes.push_back("the model does not fit the curve (chi2 = " + fmt("%.4g", u.chi2) +
-                    " against an expected " + fmt("%.4g", u.expected) + ", p = " +
-                    fmt("%.2g", u.p_value) + "): intervals widened by a factor " +
-                    fmt("%.3g", u.inflation));
+    notes.push_back("the model does not fit the curve (chi2 = " + text::number(u.chi2, 4) +
+                    " against an expected " + text::number(u.expected, 4) + ", p = " +
+                    text::number(u.p_value, 2) + "): intervals widened by a factor " +
+                    text::number(u.inflation, 3));
   }
   return u;
 }
@@ -264,7 +259,7 @@ void weak_term_notes(const FitResult& result, std::vector<std::string>& notes) {
   for (auto term : kAllTerms) {
     const TermEstimate& t = result[term];
     if (!t.fitted || !t.has_interval || t.z_score >= 2.0) continue;
-    notes.push_back("term " + std::string(symbol(term)) + " is weakly supported (z = " + fmt("%.2g", t.z_score) +
+    notes.push_back("term " + std::string(symbol(term)) + " is weakly supported (z = " + text::number(t.z_score, 2) +
                     " < 2: its coefficient is fixed to no better than +-25 %); a neighbouring term left "
                     "out may be in it, so read its interval as the selected model's, not the record's");
   }
@@ -356,8 +351,8 @@ std::vector<NoiseTerm> prune(const Curve& curve, Candidate& current, NoiseTerm k
     if (!best) break;
     const NoiseTerm term = current.fit.terms[static_cast<std::size_t>(drop)];
     notes.push_back("term " + std::string(symbol(term)) + " dropped: " +
-                    (current.u.ok ? "z = " + fmt("%.3g", z_score(current.fit, current.u, drop)) + " < " +
-                                        fmt("%.3g", options.selection_z)
+                    (current.u.ok ? "z = " + text::number(z_score(current.fit, current.u, drop), 3) + " < " +
+                                        text::number(options.selection_z, 3)
                                   : std::string("singular covariance")) +
                     " once " + std::string(symbol(keep)) + " was added");
     dropped.push_back(term);
@@ -420,7 +415,7 @@ Candidate select_terms(const Curve& curve, const FitOptions& options, std::vecto
       left += std::string(left.empty() ? "" : ",") + std::string(symbol(t));
   if (!left.empty())
     notes.push_back("automatic terms: " + kept + " (" + left + " not supported by the curve: z < " +
-                    fmt("%.3g", options.selection_z) + ")");
+                    text::number(options.selection_z, 3) + ")");
   return current;
 }
 
@@ -442,14 +437,14 @@ void cross_check(const Curve& curve, const TermFit& primary, const Uncertainty& 
     const bool disagree = u.ok ? std::fabs(a - b) > z * se : std::fabs(a - b) > 1e-3 * std::max(a, b);
     if (disagree)
       notes.push_back(std::string(mine) + " and " + theirs + " disagree on " +
-                      std::string(symbol(primary.terms[i])) + ": " + fmt("%.6g", std::sqrt(a)) +
-                      " vs " + fmt("%.6g", std::sqrt(b)) + " (SI), beyond the " + mine +
-                      " interval; objective " + fmt("%.8g", primary.solution.cost) + " vs " +
-                      fmt("%.8g", other.cost));
+                      std::string(symbol(primary.terms[i])) + ": " + text::number(std::sqrt(a), 6) +
+                      " vs " + text::number(std::sqrt(b), 6) + " (SI), beyond the " + mine +
+                      " interval; objective " + text::number(primary.solution.cost, 8) + " vs " +
+                      text::number(other.cost, 8));
   }
   if (other.cost < primary.solution.cost * (1.0 - 1e-9) - 1e-12)
-    notes.push_back(std::string(theirs) + " found a lower objective (" + fmt("%.8g", other.cost) +
-                    " < " + fmt("%.8g", primary.solution.cost) + ") on the same terms");
+    notes.push_back(std::string(theirs) + " found a lower objective (" + text::number(other.cost, 8) +
+                    " < " + text::number(primary.solution.cost, 8) + ") on the same terms");
 }
 
 }  // namespace

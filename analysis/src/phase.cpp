@@ -8,6 +8,7 @@
 
 #include "chunked_sum.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -79,12 +80,6 @@ Spread spread_of(std::span<const double> v, int k) {
   return s;
 }
 
-std::string brief(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
 constexpr double kRelativeVariation = 1e-13;
 constexpr double kSmallestVariation = 1e-150;
 
@@ -97,10 +92,10 @@ void check_record_varies(const TimeSeries& record, const std::string& source) {
   const std::string what = rate ? "rate" : "angle";
   const std::string difference = rate ? "first difference" : "second difference";
   const bool all_equal = spread_of(record.values, 1).difference == 0.0;
-  const std::string first = brief(record.values.empty() ? 0.0 : record.values.front());
+  const std::string first = text::number(record.values.empty() ? 0.0 : record.values.front(), 3);
   throw InputError(
-      variation > 0.0 ? "the " + what + " varies by at most " + brief(variation) + " (largest " + difference +
-                            ") against samples up to " + brief(magnitude) +
+      variation > 0.0 ? "the " + what + " varies by at most " + text::number(variation, 3) + " (largest " + difference +
+                            ") against samples up to " + text::number(magnitude, 3) +
                             ": below 1e-13 of their magnitude or 1e-150, the variation is lost in rounding "
                             "(denormal or constant data; rescale the values, e.g. with --units)"
       : all_equal ? "a constant " + what + " signal (every sample " + first + "): there is no noise to analyse"

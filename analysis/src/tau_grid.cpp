@@ -10,6 +10,7 @@
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::analysis {
 
@@ -28,18 +29,6 @@ constexpr std::string_view kGridRule =
 /// (max_averaging_factor), never through this rule.
 constexpr long kAllTauStepDivisor = 71;
 
-std::string trimmed(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t");
-  return std::string(text.substr(first, last - first + 1));
-}
-
-std::string lower(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 [[noreturn]] void bad_grid(std::string_view text, const std::string& why) {
   throw InputError(why + "; " + std::string(kGridRule),
                    {.key = "taus", .value = std::string(text)});
@@ -54,27 +43,20 @@ bool parse_number(const std::string& item, T& value) {
 }
 
 std::vector<double> parse_tau_list(std::string_view text) {
+  std::vector<std::string> items;
+  try {
+    items = text::comma_list(text, {.key = "taus"});
+  } catch (const InputError& e) {
+    bad_grid(text, e.rule());
+  }
   std::vector<double> taus;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item = trimmed(text.substr(start, comma - start));
+  for (const std::string& item : items) {
     double tau = 0.0;
-    if (item.empty() || !parse_number(item, tau))
-      bad_grid(text, "'" + item + "' is not a number");
+    if (!parse_number(item, tau)) bad_grid(text, "'" + item + "' is not a number");
     if (!std::isfinite(tau) || tau <= 0.0) bad_grid(text, "tau " + item + " s is not > 0");
     taus.push_back(tau);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
   }
   return taus;
-}
-
-/// Shortest round-trip text of a double, for messages.
-std::string format_number(double v) {
-  char buffer[32];
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return ec == std::errc() ? std::string(buffer, ptr) : std::to_string(v);
 }
 
 std::vector<long> octave_factors(long max_m) {
@@ -125,11 +107,11 @@ long factor_of(double tau, double tau0) {
   const double m = std::round(ratio);
   if (m < 1.0 || std::fabs(m - ratio) > 1e-9 * ratio)
     throw InputError("tau must be a positive integer multiple of the sample interval tau0 = " +
-                         format_number(tau0) + " s (to 1e-9 relative)",
-                     {.key = "taus", .value = format_number(tau)});
+                         text::number(tau0) + " s (to 1e-9 relative)",
+                     {.key = "taus", .value = text::number(tau)});
   if (m > static_cast<double>(std::numeric_limits<long>::max() / 16))
     throw InputError("tau is absurdly large for the sample interval",
-                     {.key = "taus", .value = format_number(tau)});
+                     {.key = "taus", .value = text::number(tau)});
   return static_cast<long>(m);
 }
 
@@ -166,7 +148,7 @@ std::vector<long> factors(const TauGrid& grid, double tau0, long max_m, const To
 }  // namespace
 
 TauGrid TauGrid::parse(std::string_view text) {
-  const std::string t = lower(trimmed(text));
+  const std::string t = text::lower(text::trim(text));
   TauGrid grid;
   if (t == "octave") {
     grid.kind = Kind::octave;
@@ -176,7 +158,7 @@ TauGrid TauGrid::parse(std::string_view text) {
     grid.kind = Kind::all;
   } else if (t.starts_with("log:")) {
     int k = 0;
-    if (!parse_number(trimmed(t.substr(4)), k) || k < 1 || k > 1000)
+    if (!parse_number(std::string(text::trim(std::string_view(t).substr(4))), k) || k < 1 || k > 1000)
       bad_grid(text, "the number of points per decade is not an integer in 1..1000");
     grid.kind = Kind::per_decade;
     grid.points_per_decade = k;
@@ -191,10 +173,10 @@ TauGrid TauGrid::parse(std::string_view text) {
 
 std::vector<long> averaging_factors(const TauGrid& grid, double tau0, long max_m) {
   return factors(grid, tau0, max_m, [max_m](double tau, long m) {
-    throw InputError("too few samples for tau = " + format_number(tau) + " s (needs m = " +
+    throw InputError("too few samples for tau = " + text::number(tau) + " s (needs m = " +
                          std::to_string(m) + ", at most m = " + std::to_string(max_m) +
                          " fits the record)",
-                     {.key = "taus", .value = format_number(tau)});
+                     {.key = "taus", .value = text::number(tau)});
   });
 }
 
@@ -209,11 +191,11 @@ std::vector<long> averaging_factors(const TauGrid& grid, double tau0, Estimator 
       const long mid = lo + (hi - lo) / 2;
       if (max_averaging_factor(e, mid) >= m) hi = mid; else lo = mid + 1;
     }
-    throw InputError("too few samples for tau = " + format_number(tau) + " s (needs " +
+    throw InputError("too few samples for tau = " + text::number(tau) + " s (needs " +
                          std::to_string(lo) + " phase points = " + std::to_string(lo - 1) +
                          " rate samples for " + std::string(name(e)) + "; the record has " +
                          std::to_string(n_phase_points) + " phase points)",
-                     {.key = "taus", .value = format_number(tau)});
+                     {.key = "taus", .value = text::number(tau)});
   });
 }
 

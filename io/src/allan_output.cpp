@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -21,18 +22,6 @@ using analysis::AllanPoint;
 void expect_finite(const AllanPoint& p) {
   GYRONOISE_EXPECTS(std::isfinite(p.tau_s) && std::isfinite(p.deviation) &&
                     std::isfinite(p.ci_low) && std::isfinite(p.ci_high) && std::isfinite(p.edf));
-}
-
-std::string shortest(double v) {
-  std::array<char, 32> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
-}
-
-std::string printf_string(const char* format, double v) {
-  std::array<char, 64> buf{};
-  const int n = std::snprintf(buf.data(), buf.size(), format, v);
-  return std::string(buf.data(), static_cast<std::size_t>(n));
 }
 
 std::string kind_name(SampleKind kind) { return kind == SampleKind::rate ? "rate" : "angle"; }
@@ -55,9 +44,9 @@ std::string table_preamble(const AllanReport& r) {
   out += "# gyronoise allan: " + r.source + ", " + (numbered ? "" : "column ") + r.data_column + "\n";
   out += "# " + std::string(r.input_kind == SampleKind::rate ? "rate" : "angle (phase)") +
          " record in " + r.input_unit + ", " +
-         std::to_string(r.samples) + " samples, tau0 = " + printf_string("%.6g", r.sample_interval_s) +
+         std::to_string(r.samples) + " samples, tau0 = " + text::number(r.sample_interval_s, 6) +
          " s\n";
-  out += "# confidence " + printf_string("%.4g", r.confidence) + " (two-sided), noise id " +
+  out += "# confidence " + text::number(r.confidence, 4) + " (two-sided), noise id " +
          noise_id_text(r) + "\n";
   return out;
 }
@@ -89,10 +78,10 @@ std::string table_block(const ReportedCurve& c) {
   for (const AllanPoint& p : c.curve.points) {
     expect_finite(p);
     append_row(out, ' ',
-               {{printf_string("%.4e", p.tau_s), 13}, {std::to_string(p.m), 10},
+               {{text::scientific(p.tau_s, 4), 13}, {std::to_string(p.m), 10},
                 {std::to_string(p.n_terms), 10}, {std::to_string(p.alpha), 7},
-                {printf_string("%.4g", p.edf), 11}, {printf_string("%.4e", p.ci_low), w_low},
-                {printf_string("%.4e", p.deviation), w_dev}, {printf_string("%.4e", p.ci_high), w_high}});
+                {text::number(p.edf, 4), 11}, {text::scientific(p.ci_low, 4), w_low},
+                {text::scientific(p.deviation, 4), w_dev}, {text::scientific(p.ci_high, 4), w_high}});
   }
   return out;
 }
@@ -143,9 +132,9 @@ std::string format_allan_csv(const AllanReport& report) {
     const std::string prefix = std::string(analysis::name(c.curve.estimator)) + "," + c.unit + ",";
     for (const AllanPoint& p : c.curve.points) {
       expect_finite(p);
-      out += prefix + shortest(p.tau_s) + "," + std::to_string(p.m) + "," +
-             std::to_string(p.n_terms) + "," + shortest(p.deviation) + "," + shortest(p.ci_low) +
-             "," + shortest(p.ci_high) + "," + shortest(p.edf) + "," + std::to_string(p.alpha) + "\n";
+      out += prefix + text::number(p.tau_s) + "," + std::to_string(p.m) + "," +
+             std::to_string(p.n_terms) + "," + text::number(p.deviation) + "," + text::number(p.ci_low) +
+             "," + text::number(p.ci_high) + "," + text::number(p.edf) + "," + std::to_string(p.alpha) + "\n";
     }
   }
   return out;

@@ -12,6 +12,7 @@
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -19,12 +20,6 @@ namespace {
 double finite(double v, const char* what) {
   if (!std::isfinite(v)) throw std::logic_error(std::string("fit output: non-finite ") + what);
   return v;
-}
-
-std::string g5(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.5g", v);
-  return buf;
 }
 
 std::string pad(std::string s, std::size_t width) {
@@ -123,7 +118,7 @@ std::string format_fit_table(const FitReport& report) {
   std::ostringstream out;
   out << "# gyronoise fit: " << report.source << " (" << report.input << ", "
       << analysis::name(report.estimator) << ", " << report.points << " taus)\n"
-      << "# method " << analysis::name(r.method) << "; intervals at " << g5(100.0 * r.confidence)
+      << "# method " << analysis::name(r.method) << "; intervals at " << text::number(100.0 * r.confidence, 5)
       << " %\n";
   out << pad("term", 6) << pad("value", 13) << pad("unit", 15) << pad("ci_low", 13) << pad("ci_high", 13)
       << pad("si_value", 13) << "si_unit\n";
@@ -134,19 +129,19 @@ std::string format_fit_table(const FitReport& report) {
       out << "not fitted\n";
       continue;
     }
-    out << pad(g5(finite(to_conventional(t, e.value), "value")), 13)
+    out << pad(text::number(finite(to_conventional(t, e.value), "value"), 5), 13)
         << pad(std::string(conventional_unit_symbol(t)), 15)
-        << pad(e.has_interval ? g5(to_conventional(t, e.ci_low)) : "-", 13)
-        << pad(e.has_interval ? g5(to_conventional(t, e.ci_high)) : "-", 13)
-        << pad(g5(e.value), 13) << si_unit_symbol(t) << "\n";
+        << pad(e.has_interval ? text::number(to_conventional(t, e.ci_low), 5) : "-", 13)
+        << pad(e.has_interval ? text::number(to_conventional(t, e.ci_high), 5) : "-", 13)
+        << pad(text::number(e.value, 5), 13) << si_unit_symbol(t) << "\n";
   }
-  out << "# fit quality: chi2 = " << g5(r.chi2) << " with " << r.degrees_of_freedom
-      << " degrees of freedom (chi2/dof = " << g5(r.chi2_per_dof) << "; expected chi2 "
-      << g5(r.chi2_expected) << (r.correlation_modelled ? " with the taus' correlation" : "")
+  out << "# fit quality: chi2 = " << text::number(r.chi2, 5) << " with " << r.degrees_of_freedom
+      << " degrees of freedom (chi2/dof = " << text::number(r.chi2_per_dof, 5) << "; expected chi2 "
+      << text::number(r.chi2_expected, 5) << (r.correlation_modelled ? " with the taus' correlation" : "")
       << "), p = "
-      << (r.degrees_of_freedom > 0 ? g5(r.p_value) : "none (no degrees of freedom left to test the fit)") << "\n";
+      << (r.degrees_of_freedom > 0 ? text::number(r.p_value, 5) : "none (no degrees of freedom left to test the fit)") << "\n";
   if (r.interval_inflation != 1.0)
-    out << "# intervals widened by " << g5(r.interval_inflation) << " (model misfit)\n";
+    out << "# intervals widened by " << text::number(r.interval_inflation, 5) << " (model misfit)\n";
   for (const auto& w : r.warnings) out << "# warning: " << w << "\n";
   return out.str();
 }

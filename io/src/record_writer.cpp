@@ -13,6 +13,7 @@
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/atomic_file.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -78,11 +79,11 @@ void check_record_writable(std::span<const TimeSeries> axes, RecordWriteFormat f
     for (std::size_t n = 0; n < a.values.size(); ++n) {
       const double v = a.values[n] * factor;
       if (std::isfinite(v)) continue;
-      std::array<char, 64> value{};  // %g: never a 300-digit number in the message
-      std::snprintf(value.data(), value.size(), "%.6g %s", a.values[n], std::string(a.unit.symbol).c_str());
+      // %g: never a 300-digit number in the message
+      const std::string value = text::number(a.values[n], 6) + " " + std::string(a.unit.symbol);
       throw InputError("the simulated sample is not a finite number in " + std::string(written.symbol) +
                            ": the scenario's coefficients are too large to be represented; nothing was written",
-                       {.key = "axis " + a.name + ", sample " + std::to_string(first_sample + n), .value = value.data()});
+                       {.key = "axis " + a.name + ", sample " + std::to_string(first_sample + n), .value = value});
     }
   }
 }

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +10,7 @@
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/atomic_file.hpp"
 #include "gyronoise/io/output_target.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -32,9 +32,12 @@ std::string tau_grid_text(const analysis::TauGrid& grid) {
     case analysis::TauGrid::Kind::all: return "all";
     case analysis::TauGrid::Kind::per_decade: return "log:" + std::to_string(grid.points_per_decade);
     case analysis::TauGrid::Kind::list: {
-      std::ostringstream out;
-      for (std::size_t i = 0; i < grid.taus_s.size(); ++i) out << (i ? "," : "") << grid.taus_s[i];
-      return out.str();
+      std::string out;
+      for (const double tau : grid.taus_s) {
+        if (!out.empty()) out += ',';
+        out += text::number(tau, 6);
+      }
+      return out;
     }
   }
   return "octave";
@@ -156,14 +159,8 @@ ordered_json trials_json(const ValidationResult& r) {
 
 // ---- report.md -------------------------------------------------------------------
 
-std::string fmt(const char* format, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
-std::string number(double v) { return fmt("%.4g", v); }
-std::string percent(double fraction) { return fmt("%.1f %%", 100.0 * fraction); }
-std::string signed_percent(double fraction) { return fmt("%+.1f %%", 100.0 * fraction); }
+std::string percent(double fraction) { return text::fixed(100.0 * fraction, 1) + " %"; }
+std::string signed_percent(double fraction) { return text::fixed(100.0 * fraction, 1, text::Sign::always) + " %"; }
 double conventional(NoiseTerm t, double si) { return to_conventional(t, si); }
 
 std::string column_header(NoiseTerm t) {
@@ -190,7 +187,7 @@ std::string table_header(const std::string& first, const std::vector<NoiseTerm>&
 /// A mean estimate as quoted in the tables: marked when the method does not resolve it.
 std::string quoted_mean(const CoefficientScore& s) {
   if (!s.mean) return "no estimate";
-  const std::string value = number(conventional(s.term, *s.mean));
+  const std::string value = text::number(conventional(s.term, *s.mean), 4);
   return s.resolved ? value : "unresolved (" + value + ")";
 }
 
@@ -208,20 +205,20 @@ std::string row(const std::string& label, const MethodScore& m, const std::vecto
 
 std::string truth_row(const ValidationResult& r) {
   std::string line = "| Truth |";
-  for (NoiseTerm t : r.truth_terms) add_cell(line, number(conventional(t, r.truth[t])));
+  for (NoiseTerm t : r.truth_terms) add_cell(line, text::number(conventional(t, r.truth[t]), 4));
   return line + "\n";
 }
 
 std::string cell_bias(const CoefficientScore& s) {
   if (!s.bias) return "-";
-  std::string text = fmt("%+.3g", conventional(s.term, *s.bias)) + " (" + signed_percent(*s.relative_bias) + ")";
-  if (s.mean_standard_error) text += " ± " + number(conventional(s.term, *s.mean_standard_error));
+  std::string text = text::number(conventional(s.term, *s.bias), 3, text::Sign::always) + " (" + signed_percent(*s.relative_bias) + ")";
+  if (s.mean_standard_error) text += " ± " + text::number(conventional(s.term, *s.mean_standard_error), 4);
   return text;
 }
 std::string cell_rmse(const CoefficientScore& s) {
   if (!s.rmse) return "-";
-  std::string text = number(conventional(s.term, *s.rmse));
-  if (s.rmse_standard_error) text += " ± " + number(conventional(s.term, *s.rmse_standard_error));
+  std::string text = text::number(conventional(s.term, *s.rmse), 4);
+  if (s.rmse_standard_error) text += " ± " + text::number(conventional(s.term, *s.rmse_standard_error), 4);
   return text + " (" + percent(*s.relative_rmse) + ")";
 }
 std::string cell_median_error(const CoefficientScore& s) {
@@ -230,7 +227,7 @@ std::string cell_median_error(const CoefficientScore& s) {
 std::string cell_coverage(const CoefficientScore& s) {
   if (!s.coverage) return "no interval";
   return percent(*s.coverage) + " (" + std::to_string(s.covered) + "/" + std::to_string(s.intervals) + "; " +
-         fmt("%.1f", 100.0 * *s.coverage_ci_low) + "-" + fmt("%.1f", 100.0 * *s.coverage_ci_high) + " %)";
+         text::fixed(100.0 * *s.coverage_ci_low, 1) + "-" + text::fixed(100.0 * *s.coverage_ci_high, 1) + " %)";
 }
 std::string cell_width(const CoefficientScore& s) {
   return s.median_relative_interval_width ? percent(*s.median_relative_interval_width) : "-";
@@ -244,7 +241,7 @@ std::string cell_relative_rmse(const CoefficientScore& s) {
   return percent(*s.relative_rmse) + (s.resolved ? "" : " (unresolved)");
 }
 
-std::string confidence_label(const ValidationResult& r) { return fmt("%g %%", 100.0 * r.options.fit.confidence); }
+std::string confidence_label(const ValidationResult& r) { return text::number(100.0 * r.options.fit.confidence, 6) + " %"; }
 
 std::string method_table(const ValidationResult& r, const MethodScore& m) {
   std::string out = "### " + std::string(analysis::name(m.method)) + "\n\n";
@@ -286,10 +283,10 @@ std::string targets_table(const ValidationResult& r) {
   for (const auto& k : validation::rank_methods(r)) {
     const CoefficientScore* s = ceres ? ceres->find(k.term) : nullptr;
     out += "| " + column_header(k.term) + " | " + (k.resolved_by_any ? "yes" : "no") + " | ";
-    out += k.lowest_rmse ? number(conventional(k.term, *k.lowest_rmse)) + " (" +
+    out += k.lowest_rmse ? text::number(conventional(k.term, *k.lowest_rmse), 4) + " (" +
                                std::string(analysis::name(*k.lowest_rmse_method)) + ")"
                          : std::string("-");
-    out += " | " + (k.reference_rmse_ratio ? fmt("%.3f", *k.reference_rmse_ratio) : std::string("-"));
+    out += " | " + (k.reference_rmse_ratio ? text::fixed(*k.reference_rmse_ratio, 3) : std::string("-"));
     // The RMSE target applies only to coefficients that the record resolves.
     out += " | " + std::string(!k.resolved_by_any ? "n/a (unresolved)" : k.reference_within_tolerance ? "yes" : "**no**");
     out += " | " + (s && s->coverage ? percent(*s->coverage) : std::string("-"));
@@ -306,17 +303,17 @@ std::string study_description(const ValidationResult& r, const ValidationProvena
   std::string out;
   out += "- Scenario: `" + r.scenario_name + "`" + (p.scenario_file.empty() ? "" : " (" + p.scenario_file + ")") +
          (r.scenario_description.empty() ? "" : ": " + r.scenario_description) + "\n";
-  out += "- Axis `" + r.axis_name + "`, " + number(r.sample_rate_hz) + " Hz, " + number(r.duration_s) + " s (" +
+  out += "- Axis `" + r.axis_name + "`, " + text::number(r.sample_rate_hz, 4) + " Hz, " + text::number(r.duration_s, 4) + " s (" +
          std::to_string(r.samples_per_trial) + " samples per trial), flicker generator " + r.flicker_method +
          ", simulator " + r.generator_version + "\n";
   out += "- " + std::to_string(o.trials) + " trials, master seed " + std::to_string(o.seed) +
          " (trial t simulates with seed splitmix64(seed, t))\n";
   out += "- Curve: " + std::string(analysis::name(o.estimator)) + ", " + tau_grid_text(o.allan.taus) + " taus (" +
-         std::to_string(r.taus_s.size()) + " points, " + (r.taus_s.empty() ? "-" : number(r.taus_s.front())) +
-         " s to " + (r.taus_s.empty() ? "-" : number(r.taus_s.back())) + " s)\n";
+         std::to_string(r.taus_s.size()) + " points, " + (r.taus_s.empty() ? "-" : text::number(r.taus_s.front(), 4)) +
+         " s to " + (r.taus_s.empty() ? "-" : text::number(r.taus_s.back(), 4)) + " s)\n";
   out += "- Fit: methods " + methods + "; model terms " + o.terms.to_string() + "; intervals at " +
          confidence_label(r) + "; up to " + std::to_string(o.fit.max_reweight_iterations) +
-         " EDF re-weighting passes; automatic terms kept at z >= " + number(o.fit.selection_z) +
+         " EDF re-weighting passes; automatic terms kept at z >= " + text::number(o.fit.selection_z, 4) +
          "; taus' correlation " + (o.fit.tau_correlation == analysis::TauCorrelation::modelled ? "modelled" : "ignored") + "\n";
   if (!p.command.empty()) out += "- Command: `" + p.command + "`\n";
   for (const auto& note : r.notes) out += "- Note: " + note + "\n";

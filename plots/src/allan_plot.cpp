@@ -6,15 +6,10 @@
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::plots {
 namespace {
-
-std::string uppercase(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return out;
-}
 
 // Rows "tau deviation ci_low ci_high" for gnuplot's yerrorlines; only the points that a
 // log axis can show.
@@ -36,7 +31,7 @@ std::string y_label(std::span<const AllanPlotCurve> curves) {
   for (const auto& c : curves) {
     if (main_unit.empty()) main_unit = c.unit;
     if (c.unit != main_unit)
-      others += "; " + uppercase(analysis::name(c.curve.estimator)) + ": " + c.unit;
+      others += "; " + text::upper(analysis::name(c.curve.estimator)) + ": " + c.unit;
   }
   return "deviation [" + main_unit + others + "]";
 }
@@ -53,7 +48,7 @@ void plot_allan(const std::filesystem::path& output, std::span<const AllanPlotCu
     if (rows.empty()) continue;
     blocks.push_back(std::move(rows));
     angle_unit.push_back(analysis::is_time_deviation(c.curve.estimator));
-    titles.push_back(uppercase(analysis::name(c.curve.estimator)) + " [" + c.unit + "]");
+    titles.push_back(text::upper(analysis::name(c.curve.estimator)) + " [" + c.unit + "]");
   }
   if (blocks.empty())
     throw InputError("nothing to draw on log-log axes: no curve has a positive deviation "

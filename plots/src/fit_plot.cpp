@@ -11,28 +11,17 @@
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/noise_model.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::plots {
 namespace {
 
-std::string g4(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
-std::string uppercase(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return out;
-}
-
 /// "N = 1.721 deg/sqrt(h) [1.702, 1.740]" in conventional units.
 std::string term_label(const analysis::TermEstimate& e) {
-  std::string s = std::string(symbol(e.term)) + " = " + g4(to_conventional(e.term, e.value)) + " " +
+  std::string s = std::string(symbol(e.term)) + " = " + text::number(to_conventional(e.term, e.value), 4) + " " +
                   std::string(conventional_unit_symbol(e.term));
   if (e.has_interval)
-    s += " [" + g4(to_conventional(e.term, e.ci_low)) + ", " + g4(to_conventional(e.term, e.ci_high)) + "]";
+    s += " [" + text::number(to_conventional(e.term, e.ci_low), 4) + ", " + text::number(to_conventional(e.term, e.ci_high), 4) + "]";
   return s;
 }
 
@@ -86,15 +75,15 @@ void plot_fit(const std::filesystem::path& output, std::span<const analysis::All
 
   GnuplotImage image(output, options.gnuplot);
   std::ostream& gp = image.script();
-  write_tau_axes(gp, uppercase(analysis::name(estimator)) + " [" + options.unit + "]");
+  write_tau_axes(gp, text::upper(analysis::name(estimator)) + " [" + options.unit + "]");
   gp << "set key bottom left box opaque noenhanced\n"
         "set bars small\n"
         "set yrange ["
      << y_low / 5.0 << ":" << y_high * 2.0 << "]\n";
   if (!options.title.empty()) gp << "set title " << quote(options.title) << " noenhanced\n";
-  const std::string level = g4(100.0 * result.confidence);
+  const std::string level = text::number(100.0 * result.confidence, 4);
   gp << "plot '-' using 1:2:3:4 with yerrorbars pt 7 ps 0.8 lc rgb '#000000' title "
-     << quote(uppercase(analysis::name(estimator)) + " with " + level + " % intervals")
+     << quote(text::upper(analysis::name(estimator)) + " with " + level + " % intervals")
      << ", '-' using 1:2 with lines lw 2 lc rgb '#c00000' title " << quote("fitted total (" +
                                                                           std::string(analysis::name(result.method)) + ")");
   for (std::size_t i = 0; i < term_lines.size(); ++i)

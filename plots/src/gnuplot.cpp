@@ -16,14 +16,10 @@
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/atomic_file.hpp"
 #include "gyronoise/io/output_cleanup.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::plots {
 namespace {
-
-std::string lowercase(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // POSIX shell single-quoting: 'it'\''s'.
 std::string shell_quote(const std::string& text) {
@@ -78,7 +74,7 @@ std::string terminal_command(ImageFormat format, const GnuplotOptions& o) {
 }  // namespace
 
 ImageFormat image_format(const std::filesystem::path& path) {
-  const std::string ext = lowercase(path.extension().string());
+  const std::string ext = text::lower(path.extension().string());
   if (ext == ".png") return ImageFormat::png;
   if (ext == ".svg") return ImageFormat::svg;
   throw InputError("unsupported picture type: the name must end in .png or .svg",

@@ -12,6 +12,7 @@
 #include <unordered_set>
 
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
 #include "gyronoise/core/units.hpp"
 #include "gyronoise/simulator/limits.hpp"
 #include "schedule.hpp"
@@ -43,17 +44,9 @@ std::size_t Scenario::sample_count() const {
 
 namespace {
 
-std::string text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 /// A bound for a message: two significant digits, "1e6" rather than "1e+06".
 std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2g", v);
-  std::string s = buf;
+  std::string s = text::number(v, 2);
   for (const char* from : {"e+0", "e+", "e-0"}) {
     if (const auto at = s.find(from); at != std::string::npos) {
       s.replace(at, std::strlen(from), std::string(from) == "e-0" ? "e-" : "e");
@@ -64,7 +57,7 @@ std::string short_number(double v) {
 }
 
 [[noreturn]] void fail(const std::string& key, double value, const std::string& rule) {
-  throw InputError(rule, {.key = key, .value = text(value)});
+  throw InputError(rule, {.key = key, .value = text::number(value)});
 }
 [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& rule) {
   throw InputError(rule, {.key = key, .value = value});
@@ -189,10 +182,10 @@ void validate_record_size(const Scenario& s) {
   if (samples > limits::kMaxSamples)
     fail("duration_s", s.duration_s,
          "the record would hold " + short_number(samples) + " samples per axis (duration_s x sample_rate_hz = " +
-             text(s.sample_rate_hz) + " Hz), more than the " + short_number(limits::kMaxSamples) +
+             text::number(s.sample_rate_hz) + " Hz), more than the " + short_number(limits::kMaxSamples) +
              " the simulator allows");
   if (s.sample_count() < 1)
-    fail("duration_s", s.duration_s, "holds no sample at sample_rate_hz = " + text(s.sample_rate_hz));
+    fail("duration_s", s.duration_s, "holds no sample at sample_rate_hz = " + text::number(s.sample_rate_hz));
 }
 
 /// Events acting on each axis, summed over the axes (an event without `axes` acts on all).
@@ -257,7 +250,7 @@ void check_overlaps(std::vector<Span> spans, const char* list, const char* key, 
     if (spans[j].begin < spans[j - 1].end)
       fail(index_key(list, spans[j].event) + "." + key, spans[j].begin,
            std::string(what) + " overlaps " + index_key(list, spans[j - 1].event) + " (which lasts until " +
-               text(spans[j - 1].end) + " s) on axis '" + axis + "'");
+               text::number(spans[j - 1].end) + " s) on axis '" + axis + "'");
 }
 
 /// Factors compose: a level reached through the steps (and the bursts on top) must stay
@@ -344,11 +337,11 @@ void Scenario::validate() const {
     require_bounded(at + ".start_s", b.start_s, seconds);
     require_positive(at + ".duration_s", b.duration_s);
     if (b.start_s >= duration_s)
-      fail(at + ".start_s", b.start_s, "the burst starts at or after the end of the record (duration_s = " + text(duration_s) + ")");
+      fail(at + ".start_s", b.start_s, "the burst starts at or after the end of the record (duration_s = " + text::number(duration_s) + ")");
     if (b.start_s + b.duration_s > duration_s)
       fail(at + ".duration_s", b.duration_s,
-           "the burst ends at " + text(b.start_s + b.duration_s) + " s, after the end of the record (duration_s = " +
-               text(duration_s) + ")");
+           "the burst ends at " + text::number(b.start_s + b.duration_s) + " s, after the end of the record (duration_s = " +
+               text::number(duration_s) + ")");
     require_non_negative(at + ".ramp_s", b.ramp_s);
     if (2.0 * b.ramp_s > b.duration_s)
       fail(at + ".ramp_s", b.ramp_s, "the ramps in and out must fit in the burst: 2 ramp_s <= duration_s");
@@ -361,10 +354,10 @@ void Scenario::validate() const {
     const std::string at = index_key("steps", i);
     require_bounded(at + ".time_s", s.time_s, seconds);
     if (s.time_s >= duration_s)
-      fail(at + ".time_s", s.time_s, "the step is at or after the end of the record (duration_s = " + text(duration_s) + ")");
+      fail(at + ".time_s", s.time_s, "the step is at or after the end of the record (duration_s = " + text::number(duration_s) + ")");
     require_non_negative(at + ".ramp_s", s.ramp_s);
     if (s.time_s + s.ramp_s > duration_s)
-      fail(at + ".ramp_s", s.ramp_s, "the ramp ends after the end of the record (duration_s = " + text(duration_s) + ")");
+      fail(at + ".ramp_s", s.ramp_s, "the ramp ends after the end of the record (duration_s = " + text::number(duration_s) + ")");
     validate_change(at + ".change", s.change);
     check_axis_list(at, s.axes, index);
   }

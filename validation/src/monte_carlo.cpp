@@ -5,13 +5,13 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
 #include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/validation/seeds.hpp"
+#include "gyronoise/core/text.hpp"
 
 namespace gyronoise::validation {
 namespace {
@@ -35,12 +35,6 @@ std::string join_terms(const std::vector<NoiseTerm>& terms) {
     text += symbol(t);
   }
   return text;
-}
-
-std::string format_number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
 }
 
 // ---- the trial -------------------------------------------------------------------
@@ -240,17 +234,13 @@ ModelTerms ModelTerms::parse(std::string_view text) {
     return terms;
   }
   terms.mode = Mode::list;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string_view item = text.substr(start, comma - start);
+  for (const std::string& item : text::comma_list(text, {.source = kOptionsSource, .key = "terms"}, "Q, N, B, K, R")) {
     try {
       terms.list.push_back(parse_noise_term(item));
     } catch (const InputError&) {
       throw InputError("expected 'auto', 'truth' or a comma-separated list of Q, N, B, K, R",
                        {.source = kOptionsSource, .key = "terms", .value = std::string(text)});
     }
-    start = comma + 1;
   }
   if (has_duplicates(terms.list))
     throw InputError("a term is listed twice", {.source = kOptionsSource, .key = "terms", .value = std::string(text)});
@@ -275,7 +265,7 @@ void ValidationOptions::validate() const {
   if (terms.mode == ModelTerms::Mode::list && (terms.list.empty() || has_duplicates(terms.list)))
     throw option_error("terms", terms.to_string(), "the term list must be non-empty without duplicates");
   if (duration_s && !(std::isfinite(*duration_s) && *duration_s > 0.0))
-    throw option_error("duration_s", format_number(*duration_s), "must be a finite number of seconds > 0");
+    throw option_error("duration_s", text::number(*duration_s, 6), "must be a finite number of seconds > 0");
   allan.validate();
   fit.validate();
   resolvability.validate();

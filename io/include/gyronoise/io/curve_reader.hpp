@@ -1,12 +1,14 @@
 #pragma once
 // Reader of ready Allan curves (tau and deviation columns) for `gyronoise fit`.
 //
-// Format: CSV (commas) or whitespace-separated text with a header line naming the
-// columns (case-insensitive, any order); blank lines and lines whose first non-blank
-// character is '#' are skipped; '\r\n' and old-Mac '\r' line ends and a UTF-8
-// byte-order mark are accepted; UTF-16, compressed or binary data is refused, named
-// (see the record reader). Standard input or a device is read to at most half the
-// memory available. The CSV that `gyronoise allan --output csv` writes is such a file.
+// Format: delimited text with a header line naming the columns (case-insensitive, any
+// order), by the record reader's rules (one delimited-text layer, io/src/delimited_text.hpp):
+// cells separated by ';' when the header holds one, else ',', else blanks or tabs; a
+// cell wholly in double quotes read without them; blank lines and lines whose first
+// non-blank character is '#' skipped; '\r\n' and old-Mac '\r' line ends and a UTF-8
+// byte-order mark accepted; UTF-16, compressed or binary data refused, named. Standard
+// input or a device is read to at most half the memory available. The CSV that
+// `gyronoise allan --output csv` writes is such a file.
 //   tau_s      (required; alias "tau") averaging time, s, > 0, strictly increasing
 //   deviation  (required; aliases "adev", "oadev", "dev", "sigma") the Allan-family
 //              deviation of a RATE record, > 0, in the unit stated (see below)
@@ -19,8 +21,10 @@
 //   unit       (optional) the deviation's unit, the same on every row
 // Other columns (ci_low, ci_high, ...) are ignored.
 //
-// The unit must be stated: CurveReadOptions::unit, a "unit" column, or a unit in the
-// deviation header ("deviation [deg/h]"); several that disagree are an error. It must
+// The unit must be stated: CurveReadOptions::unit, a "unit" column, or a unit at the
+// end of the deviation header, written as a record's column names write it
+// ("deviation [deg/h]", "oadev (deg/h)", "deviation_deg_h"; io::unit_from_column_name);
+// several that disagree are an error. It must
 // be a rate unit (rad/s, deg/s, deg/h, ...): TDEV (an angle) cannot be fitted.
 //
 // Record facts the fit needs for each point's EDF (and for the correlation of the taus):
