@@ -93,6 +93,15 @@ const std::vector<Rule> kRules{
     {{"validate"}, "--methods ''", 2, "--methods: value ''"},
     {{"validate"}, "--terms X", 2, "--terms: value 'X'"},
     {{"fit"}, "--terms N,N", 2, "--terms: value 'N,N': a term is listed twice"},
+    // Every comma-separated list: one rule (core/text.hpp comma_list), no empty item.
+    {{"fit"}, "--terms N,,B", 2, "--terms: value 'N,,B': an empty item in the comma-separated list"},
+    {{"fit"}, "--terms N,", 2, "--terms: value 'N,': an empty item"},
+    {{"fit"}, "--terms ' , '", 2, "an empty item"},
+    {{"validate"}, "--terms N,,K", 2, "--terms: value 'N,,K': an empty item"},
+    {{"validate"}, "--methods ceres,", 2, "--methods: value 'ceres,': an empty item"},
+    {{"allan"}, "--estimator oadev,,mdev", 2, "--estimator: value 'oadev,,mdev': an empty item"},
+    {kRecords, "--taus 0.01,,0.02", 2, "--taus: value '0.01,,0.02': an empty item"},
+    {kRecords, "--taus 0.01,", 2, "--taus: value '0.01,': an empty item"},
     {{"allan"}, "--taus log:0", 2, "--taus: value 'log:0'"},
     // The fit's limit on the grid (its cost grows as the number of taus squared).
     {kFitGrids, "--taus log:1000", 2, "--taus: value 'log:1000': a fit takes at most log:100"},

@@ -1,7 +1,7 @@
 // The shared text rules as the command line meets them (ARCHITECTURE.md, "Inputs are
 // bounded and named"): every comma-separated option follows core/text.hpp's
-// comma_list (items trimmed, an empty item a usage error naming the option and the
-// list), and an Allan curve is read by the record reader's delimited-text rules.
+// comma_list (items trimmed; an empty item is a usage error, in test_cli_rules.cpp),
+// and an Allan curve is read by the record reader's delimited-text rules.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cli/cli_support.hpp"
@@ -18,12 +19,9 @@ namespace {
 using gyronoise::test::CliRun;
 using gyronoise::test::shell_quote;
 using ::testing::HasSubstr;
-using ::testing::Not;
 
 namespace fs = std::filesystem;
 
-const std::string kScenario =
-    shell_quote((fs::path(GYRONOISE_SOURCE_DIR) / "scenarios" / "pid_davar_paper_static.yaml").string());
 // 20 samples at 100 Hz, with a t_s time column.
 const std::string kRecord = shell_quote(std::string(GYRONOISE_TEST_DATA_DIR) + "/records/sim_single_axis.csv");
 
@@ -50,28 +48,6 @@ class CliTextRules : public gyronoise::test::ScratchDirTest {
     return shell_quote(file.string());
   }
 };
-
-TEST_F(CliTextRules, AnEmptyListItemIsAUsageErrorEverywhere) {
-  struct Case {
-    std::string command, input, args, message;
-  };
-  const std::vector<Case> cases{
-      {"fit", kRecord, "--terms N,,B", "--terms: value 'N,,B': an empty item in the comma-separated list"},
-      {"fit", kRecord, "--terms N,", "--terms: value 'N,': an empty item"},
-      {"fit", kRecord, "--terms ' , '", "an empty item"},
-      {"validate", kScenario, "--terms N,,K", "--terms: value 'N,,K': an empty item"},
-      {"validate", kScenario, "--methods ceres,", "--methods: value 'ceres,': an empty item"},
-      {"allan", kRecord, "--estimator oadev,,mdev", "--estimator: value 'oadev,,mdev': an empty item"},
-      {"allan", kRecord, "--taus 0.01,,0.02", "--taus: value '0.01,,0.02': an empty item"},
-      {"fit", kRecord, "--taus 0.01,", "--taus: value '0.01,': an empty item"},
-  };
-  for (const Case& c : cases) {
-    const CliRun r = run(c.command, c.input, c.args);
-    EXPECT_EQ(r.exit_code, 2) << c.command << " " << c.args << "\n" << r.err;
-    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.command << " " << c.args;
-    EXPECT_THAT(r.err, Not(HasSubstr("internal error")));
-  }
-}
 
 TEST_F(CliTextRules, ListItemsAreTrimmed) {
   // The same list with blanks around its items gives the same output, byte for byte.
