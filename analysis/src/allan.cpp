@@ -14,8 +14,6 @@ namespace {
 constexpr int kMinAlphaAny = -4;
 constexpr int kMaxAlpha = 2;
 
-int min_alpha(Estimator e) { return (e == Estimator::hdev || e == Estimator::ohdev) ? -4 : -2; }
-
 std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -32,7 +30,7 @@ void check_alpha_in(int alpha, int lo, const std::string& key, const std::string
 std::vector<int> given_alphas(const NoiseIdPolicy& policy, Estimator e, std::size_t n_taus) {
   const std::string range = " (the range " + std::string(name(e)) + " can measure)";
   if (policy.mode == NoiseIdPolicy::Mode::fixed) {
-    check_alpha_in(policy.alpha, min_alpha(e), "noise.alpha", range);
+    check_alpha_in(policy.alpha, traits(e).min_alpha, "noise.alpha", range);
     return std::vector<int>(n_taus, policy.alpha);
   }
   if (policy.alphas.size() != n_taus)
@@ -40,7 +38,7 @@ std::vector<int> given_alphas(const NoiseIdPolicy& policy, Estimator e, std::siz
         "per-tau noise types need one alpha per averaging factor: the grid has " +
             std::to_string(n_taus),
         {.key = "noise.alphas", .value = std::to_string(policy.alphas.size()) + " alphas"});
-  for (int a : policy.alphas) check_alpha_in(a, min_alpha(e), "noise.alphas", range);
+  for (int a : policy.alphas) check_alpha_in(a, traits(e).min_alpha, "noise.alphas", range);
   return policy.alphas;
 }
 

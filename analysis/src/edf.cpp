@@ -243,8 +243,10 @@ double edf_white_pm_unmodified(int d, double M, double r) {
 
 }  // namespace
 
-double greenhall_edf(int alpha, int d, long m, long n_phase_points, bool modified, bool overlapping,
+double greenhall_edf(int alpha, FiniteDifference difference, long m, long n_phase_points,
                      EdfModel model) {
+  const int d = difference.order;
+  const bool modified = difference.modified;
   GYRONOISE_EXPECTS(d >= 1 && d <= 3);
   GYRONOISE_EXPECTS(m >= 1);
   if (alpha > 2 || alpha + 2 * d <= 1)
@@ -252,7 +254,7 @@ double greenhall_edf(int alpha, int d, long m, long n_phase_points, bool modifie
                            " not measurable with a difference of order " + std::to_string(d));
   const double md = static_cast<double>(m);
   const double F = modified ? 1.0 : md;
-  const double S = overlapping ? md : 1.0;
+  const double S = difference.overlapping ? md : 1.0;
   const double L = md / F + md * d;  // filter length in phase samples
   const double N = static_cast<double>(n_phase_points);
   GYRONOISE_EXPECTS(N >= L);
@@ -308,7 +310,8 @@ double edf_totdev(int alpha, long m, long n_phase_points) {
     // Table 11 lists only the FM noises. For white and flicker PM the total variance
     // behaves like the overlapping Allan variance it extends (its reflected tail adds
     // little for PM noise), so their Greenhall EDF is used.
-    return greenhall_edf(alpha, 2, m, n_phase_points, false, true, EdfModel::stable32);
+    return greenhall_edf(alpha, traits(Estimator::oadev).difference, m, n_phase_points,
+                         EdfModel::stable32);
   }
   struct BC {
     double b, c;
@@ -330,32 +333,14 @@ double edf(Estimator e, int alpha, long m, long n_phase_points) {
 
 double edf(Estimator e, int alpha, long m, long n_phase_points, EdfModel model) {
   GYRONOISE_EXPECTS(m >= 1);
-  const int min_alpha = (e == Estimator::hdev || e == Estimator::ohdev) ? -4 : -2;
-  if (alpha > 2 || alpha < min_alpha)
+  const EstimatorTraits& t = traits(e);
+  if (alpha > t.max_alpha || alpha < t.min_alpha)
     throw std::logic_error("edf: alpha " + std::to_string(alpha) + " outside [" +
-                           std::to_string(min_alpha) + ", 2] for " + std::string(name(e)));
-  double nu = 0.0;
-  switch (e) {
-    case Estimator::adev:
-      nu = greenhall_edf(alpha, 2, m, n_phase_points, false, false, model);
-      break;
-    case Estimator::oadev:
-      nu = greenhall_edf(alpha, 2, m, n_phase_points, false, true, model);
-      break;
-    case Estimator::mdev:
-    case Estimator::tdev:
-      nu = greenhall_edf(alpha, 2, m, n_phase_points, true, true, model);
-      break;
-    case Estimator::hdev:
-      nu = greenhall_edf(alpha, 3, m, n_phase_points, false, false, model);
-      break;
-    case Estimator::ohdev:
-      nu = greenhall_edf(alpha, 3, m, n_phase_points, false, true, model);
-      break;
-    case Estimator::totdev:
-      nu = edf_totdev(alpha, m, n_phase_points);
-      break;
-  }
+                           std::to_string(t.min_alpha) + ", " + std::to_string(t.max_alpha) +
+                           "] for " + std::string(t.name));
+  const double nu = t.edf_family == EdfFamily::total
+                        ? edf_totdev(alpha, m, n_phase_points)
+                        : greenhall_edf(alpha, t.difference, m, n_phase_points, model);
   // Every branch is a positive ratio (BasicSum > 0; a0 > a1 / r whenever r > d + 1).
   GYRONOISE_EXPECTS(std::isfinite(nu) && nu > 0.0);
   return nu;

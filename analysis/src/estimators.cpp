@@ -17,28 +17,43 @@ namespace {
 
 using detail::kSumChunk;
 
-struct EstimatorInfo {
-  Estimator estimator;
-  std::string_view name;
-  std::string_view title;
-  long stop_divisor;  ///< Stable32's N/k stop (see max_averaging_factor)
-};
+// Orders, modification and overlap: NIST SP 1065 section 5 (formulas in estimators.hpp);
+// stop divisors: Stable32's tables (max_averaging_factor); alpha ranges: AVAR converges
+// for alpha > -3, HVAR for alpha > -5 (NIST SP 1065 section 5.2.6).
+constexpr FiniteDifference kAllanSampled{.order = 2, .modified = false, .overlapping = false};
+constexpr FiniteDifference kAllanOverlapped{.order = 2, .modified = false, .overlapping = true};
+constexpr FiniteDifference kAllanModified{.order = 2, .modified = true, .overlapping = true};
+constexpr FiniteDifference kHadamardSampled{.order = 3, .modified = false, .overlapping = false};
+constexpr FiniteDifference kHadamardOverlapped{.order = 3, .modified = false, .overlapping = true};
 
-constexpr std::array<EstimatorInfo, 7> kInfo{{
-    {Estimator::adev, "adev", "Allan deviation (non-overlapping)", 5},
-    {Estimator::oadev, "oadev", "overlapping Allan deviation", 4},
-    {Estimator::mdev, "mdev", "modified Allan deviation", 4},
-    {Estimator::tdev, "tdev", "time deviation", 4},
-    {Estimator::hdev, "hdev", "Hadamard deviation (non-overlapping)", 5},
-    {Estimator::ohdev, "ohdev", "overlapping Hadamard deviation", 4},
-    {Estimator::totdev, "totdev", "total deviation", 2},
+constexpr std::array<EstimatorTraits, 7> kInfo{{
+    {Estimator::adev, "adev", "Allan deviation (non-overlapping)", kAllanSampled, 5, -2, 2,
+     EdfFamily::greenhall, false},
+    {Estimator::oadev, "oadev", "overlapping Allan deviation", kAllanOverlapped, 4, -2, 2,
+     EdfFamily::greenhall, false},
+    {Estimator::mdev, "mdev", "modified Allan deviation", kAllanModified, 4, -2, 2,
+     EdfFamily::greenhall, false},
+    {Estimator::tdev, "tdev", "time deviation", kAllanModified, 4, -2, 2, EdfFamily::greenhall,
+     true},
+    {Estimator::hdev, "hdev", "Hadamard deviation (non-overlapping)", kHadamardSampled, 5, -4, 2,
+     EdfFamily::greenhall, false},
+    {Estimator::ohdev, "ohdev", "overlapping Hadamard deviation", kHadamardOverlapped, 4, -4, 2,
+     EdfFamily::greenhall, false},
+    {Estimator::totdev, "totdev", "total deviation", kAllanOverlapped, 2, -2, 2, EdfFamily::total,
+     false},
 }};
 
-const EstimatorInfo& info(Estimator e) {
-  for (const auto& i : kInfo)
-    if (i.estimator == e) return i;
-  GYRONOISE_EXPECTS(false && "unknown Estimator value");
-  return kInfo[0];
+constexpr bool indexed_by_estimator() {
+  for (std::size_t i = 0; i < kInfo.size(); ++i)
+    if (static_cast<std::size_t>(kInfo[i].estimator) != i) return false;
+  return true;
+}
+static_assert(indexed_by_estimator(), "kInfo lists the estimators in the enum's order");
+
+const EstimatorTraits& info(Estimator e) {
+  const auto i = static_cast<std::size_t>(e);
+  GYRONOISE_EXPECTS(i < kInfo.size() && "unknown Estimator value");
+  return kInfo[i];
 }
 
 std::string choices() {
@@ -288,7 +303,7 @@ double total_chunk(const ReflectedSecondDifference& reflected, long begin, long 
 VarianceEstimate overlapping(Estimator e, std::span<const double> x, double tau0, long m,
                              int threads) {
   const long n_terms = term_count(e, static_cast<long>(x.size()), m);
-  const int order = e == Estimator::ohdev ? 3 : 2;
+  const int order = info(e).difference.order;
   const double sum = overlapping_sum(x.data(), m, order, n_terms, threads);
   return finish(sum, order == 2 ? 2.0 : 6.0, static_cast<double>(m) * tau0, n_terms);
 }
@@ -298,13 +313,14 @@ VarianceEstimate non_overlapping(Estimator e, std::span<const double> x, double 
   const long n_terms = term_count(e, static_cast<long>(x.size()), m);
   const double* p = x.data();
   double sum = 0.0;
-  if (e == Estimator::adev)
+  const int order = info(e).difference.order;
+  if (order == 2)
     sum = detail::chunked_sum_squares(
         n_terms, threads, [p, m](long i) { return second_difference(p, m, i * m); });
   else
     sum = detail::chunked_sum_squares(
         n_terms, threads, [p, m](long i) { return third_difference(p, m, i * m); });
-  return finish(sum, e == Estimator::adev ? 2.0 : 6.0, static_cast<double>(m) * tau0, n_terms);
+  return finish(sum, order == 2 ? 2.0 : 6.0, static_cast<double>(m) * tau0, n_terms);
 }
 
 VarianceEstimate modified(Estimator e, std::span<const double> x, double tau0, long m,
@@ -314,7 +330,7 @@ VarianceEstimate modified(Estimator e, std::span<const double> x, double tau0, l
   const double md = static_cast<double>(m);
   VarianceEstimate v = finish(modified_sum(x.data(), m, n_terms, threads), 2.0 * md * md, tau,
                               n_terms);
-  if (e == Estimator::tdev) v.variance *= tau * tau / 3.0;  // NIST SP 1065 eq. 5.11
+  if (info(e).time_deviation) v.variance *= tau * tau / 3.0;  // NIST SP 1065 eq. 5.11
   return v;
 }
 
@@ -352,7 +368,7 @@ VarianceEstimate dispatch(Estimator e, std::span<const double> x, double tau0, l
 std::vector<VarianceEstimate> overlapping_batch(Estimator e, std::span<const double> x,
                                                 double tau0, std::span<const long> ms,
                                                 int threads) {
-  const int order = e == Estimator::ohdev ? 3 : 2;
+  const int order = info(e).difference.order;
   std::vector<long> n_terms(ms.size());
   for (std::size_t k = 0; k < ms.size(); ++k) {
     check_arguments(e, x, tau0, ms[k]);
@@ -368,9 +384,10 @@ std::vector<VarianceEstimate> overlapping_batch(Estimator e, std::span<const dou
 
 }  // namespace
 
+const EstimatorTraits& traits(Estimator e) { return info(e); }
 std::string_view name(Estimator e) { return info(e).name; }
 std::string_view title(Estimator e) { return info(e).title; }
-bool is_time_deviation(Estimator e) { return e == Estimator::tdev; }
+bool is_time_deviation(Estimator e) { return info(e).time_deviation; }
 
 Estimator parse_estimator(std::string_view text) {
   const std::string wanted = lower_trimmed(text);

@@ -79,11 +79,6 @@ NoiseCoefficients FitResult::coefficients() const {
 namespace fit_detail {
 namespace {
 
-/// Difference order of the estimator family (2 Allan, 3 Hadamard).
-long difference_order(Estimator e) {
-  return (e == Estimator::hdev || e == Estimator::ohdev) ? 3 : 2;
-}
-
 void check_point(const AllanPoint& p, std::size_t i, bool knows_record) {
   if (!std::isfinite(p.tau_s) || p.tau_s <= 0.0)
     throw InputError("tau must be a positive finite number of seconds", point_context(i, "tau_s", p.tau_s));
@@ -148,7 +143,7 @@ Curve validated_curve(const FitInput& input) {
     long m = p.m;
     if (record) {
       m = averaging_factor(p, i, c.tau0);
-      if (difference_order(c.estimator) * m + 1 > c.n_phase_points)
+      if (traits(c.estimator).difference.order * m + 1 > c.n_phase_points)
         throw InputError("tau is too long for the record of " + std::to_string(c.n_phase_points) +
                              " phase points", point_context(i, "tau_s", p.tau_s));
     }

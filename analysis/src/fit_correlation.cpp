@@ -40,10 +40,6 @@ std::array<double, kMaxOrder + 1> difference_taps(int d) {
   return taps;
 }
 
-int difference_order(Estimator e) {
-  return (e == Estimator::hdev || e == Estimator::ohdev) ? 3 : 2;
-}
-bool overlapping(Estimator e) { return e != Estimator::adev && e != Estimator::hdev; }
 /// C_t(L) of the three continuous kernels (white FM, flicker FM, RW FM), per unit weight.
 struct ContinuousC {
   double white_fm = 0.0;
@@ -284,7 +280,7 @@ CorrelationTable::CorrelationTable(Estimator e, long n_phase_points, std::span<c
       n_phase_points_(n_phase_points),
       m_(m.begin(), m.end()),
       n_terms_(n_terms.begin(), n_terms.end()),
-      order_(difference_order(e)) {
+      order_(traits(e).difference.order) {
   GYRONOISE_EXPECTS(m.size() == n_terms.size() && !m.empty());
   for (std::size_t j = 0; j < m.size(); ++j) {
     GYRONOISE_EXPECTS(m[j] >= 1 && n_terms[j] >= 1);
@@ -296,7 +292,7 @@ CorrelationTable::CorrelationTable(Estimator e, long n_phase_points, std::span<c
   for (std::size_t j = 0; j < M; ++j) {
     for (std::size_t k = j; k < M; ++k) {
       const PairGeometry geometry(order_, m_[j], m_[k]);
-      const PairCount count = overlapping(e)
+      const PairCount count = traits(e).difference.overlapping
                                   ? PairCount::overlapping_pairs(n_terms_[j], n_terms_[k])
                                   : PairCount::lattice(n_terms_[j], n_terms_[k], m_[j], m_[k]);
       PairSummer summer(geometry, count);

@@ -142,18 +142,8 @@ std::vector<long> terms_averaged(const Curve& curve) {
       n[j] = curve.n_terms[j];
       continue;
     }
-    const long m = curve.m[j];
     // The estimators' term counts (estimators.hpp, NIST SP 1065 section 5).
-    switch (curve.estimator) {
-      case Estimator::oadev: n[j] = N - 2 * m; break;
-      case Estimator::mdev:
-      case Estimator::tdev: n[j] = N - 3 * m + 1; break;
-      case Estimator::ohdev: n[j] = N - 3 * m; break;
-      case Estimator::adev: n[j] = (N - 1) / m - 1; break;
-      case Estimator::hdev: n[j] = (N - 1) / m - 2; break;
-      case Estimator::totdev: n[j] = N - 2; break;
-    }
-    n[j] = std::max(n[j], 1L);
+    n[j] = std::max(term_count(curve.estimator, N, curve.m[j]), 1L);
   }
   return n;
 }

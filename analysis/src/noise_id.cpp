@@ -18,10 +18,6 @@ constexpr long kMinLag1Averages = 30;
 /// delta = r1/(1+r1) < 0.25 marks a stationary series (Riley & Greenhall 2004).
 constexpr double kStationaryDelta = 0.25;
 
-bool is_hadamard(Estimator e) { return e == Estimator::hdev || e == Estimator::ohdev; }
-int min_alpha(Estimator e) { return is_hadamard(e) ? -4 : -2; }
-int max_differences(Estimator e) { return is_hadamard(e) ? 3 : 2; }
-
 /// The phase decimated by m, z_k = x[km] (k = 0 .. n-1), less its least-squares
 /// quadratic (frequency offset and drift, which are not noise), evaluated in place:
 /// the record is never copied.
@@ -120,7 +116,8 @@ std::array<Lag1Sums, kMaxOrder + 1> lag1_sums(const DetrendedDecimation& z) {
 }
 
 NoiseIdResult lag1_method(std::span<const double> x, long m, Estimator e, int fallback_alpha) {
-  const int dmax = max_differences(e);
+  const EstimatorTraits& family = traits(e);
+  const int dmax = family.difference.order;  // 2 Allan type and totdev, 3 Hadamard type
   const DetrendedDecimation z(x, m);
   const auto sums = lag1_sums(z);
   const double floor = 1e-12 * z.scale();
@@ -130,7 +127,7 @@ NoiseIdResult lag1_method(std::span<const double> x, long m, Estimator e, int fa
     if (delta < kStationaryDelta || d >= dmax) {
       // p = -round(2 delta) - 2d is the phase-PSD exponent; alpha = p + 2.
       const int p = -static_cast<int>(std::lround(2.0 * delta)) - 2 * d;
-      const int alpha = std::clamp(p + 2, min_alpha(e), 2);
+      const int alpha = std::clamp(p + 2, family.min_alpha, family.max_alpha);
       return {alpha, NoiseIdMethod::lag1_autocorrelation, delta, d};
     }
   }

@@ -8,31 +8,20 @@
 
 #include "chunked_sum.hpp"
 #include "gyronoise/core/error.hpp"
-
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
+#include "gyronoise/core/system_memory.hpp"
 
 namespace gyronoise::analysis {
 
 namespace {
 
 /// A zero-filled vector of n doubles. Records of millions of samples are backed by
-/// transparent huge pages where the OS offers them (Linux madvise, a hint only): one
-/// page fault per 2 MB instead of per 4 KB. On virtual machines a 4 KB fault can cost
-/// ~10 us, i.e. ~0.2 s for the 80 MB phase of 1e7 samples, more than the analysis.
+/// transparent huge pages where the OS offers them (core/system_memory.hpp): one page
+/// fault per 2 MB instead of per 4 KB, which on virtual machines is faster than the
+/// analysis of the 80 MB phase of 1e7 samples.
 std::vector<double> large_vector(std::size_t n) {
   std::vector<double> v;
   v.reserve(n);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  if (n * sizeof(double) >= 2 * kHuge) {
-    const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
-    const std::uintptr_t lo = (begin + kHuge - 1) / kHuge * kHuge;
-    const std::uintptr_t hi = (begin + n * sizeof(double)) / kHuge * kHuge;
-    if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-  }
-#endif
+  system::advise_huge_pages(v.data(), n * sizeof(double));
   v.resize(n);
   return v;
 }

@@ -1,5 +1,6 @@
 #include "gyronoise/core/system_memory.hpp"
 
+#include <sys/mman.h>
 #include <sys/resource.h>
 
 #include <fstream>
@@ -87,6 +88,21 @@ AvailableMemory available_memory() {
   rlimit_room(out, RLIMIT_DATA, "VmData", "RLIMIT_DATA (ulimit -d)");
   cgroup_room(out);
   return out;
+}
+
+void advise_huge_pages(const void* data, std::size_t bytes) noexcept {
+#if defined(MADV_HUGEPAGE)
+  const auto begin = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t first = (begin + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+  const std::uintptr_t last = (begin + bytes) / kHugePageBytes * kHugePageBytes;
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+#else
+  (void)data, (void)bytes;
+#endif
+}
+
+void advise_sequential(const void* data, std::size_t bytes) noexcept {
+  if (bytes > 0) ::madvise(const_cast<void*>(data), bytes, MADV_SEQUENTIAL);
 }
 
 }  // namespace gyronoise::system

@@ -164,7 +164,7 @@ InputBuffer::InputBuffer(const std::string& path, StreamContent content) {
     view_ = owned_.view();
     return;
   }
-  ::madvise(map, static_cast<std::size_t>(size), MADV_SEQUENTIAL);
+  system::advise_sequential(map, static_cast<std::size_t>(size));
   map_ = map;
   view_ = std::string_view(static_cast<const char*>(map), static_cast<std::size_t>(size));
 }

@@ -25,6 +25,7 @@
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "gyronoise/core/text.hpp"
 #include "input_text.hpp"
 
@@ -86,14 +87,7 @@ std::vector<double> sample_vector(std::size_t capacity, const std::string& sourc
                            "the " + std::to_string(capacity) + " samples", source);
   std::vector<double> v;
   v.reserve(capacity);
-  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
-  const std::size_t bytes = capacity * sizeof(double);
-  if (bytes >= 4 * kHuge) {
-    const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
-    const std::uintptr_t aligned = (begin + kHuge - 1) & ~(kHuge - 1);
-    if (begin + bytes > aligned)  // advice only: ignoring a failure is correct
-      ::madvise(reinterpret_cast<void*>(aligned), begin + bytes - aligned, MADV_HUGEPAGE);
-  }
+  system::advise_huge_pages(v.data(), capacity * sizeof(double));
   return v;
 }
 

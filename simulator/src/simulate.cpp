@@ -7,10 +7,9 @@
 #include <unordered_map>
 #include <utility>
 
-#include <sys/mman.h>
-
 #include "axis_generator.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "gyronoise/simulator/expected.hpp"
 #include "gyronoise/simulator/memory.hpp"
 #include "gyronoise/simulator/record_stream.hpp"
@@ -129,14 +128,11 @@ Truth truth_of(const Scenario& s) {
 }
 
 /// Sizes a record's sample vector. Its pages are advised as transparent huge pages
-/// before they are first touched (see large_buffer.hpp: with 4 KiB pages, the page
+/// before they are first touched (core/system_memory.hpp: with 4 KiB pages, the page
 /// faults of a 10^7-sample record cost as much as generating it on this machine).
 void allocate_record(std::vector<double>& values, std::size_t n) {
   values.reserve(n);
-  const auto begin = reinterpret_cast<std::uintptr_t>(values.data());
-  const std::uintptr_t huge = std::uintptr_t{2} << 20;
-  const std::uintptr_t first = (begin + huge - 1) / huge * huge, last = (begin + n * sizeof(double)) / huge * huge;
-  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // advisory only
+  system::advise_huge_pages(values.data(), n * sizeof(double));
   values.resize(n);
 }
 

@@ -219,11 +219,12 @@ TEST(Edf, GreenhallTablesMatchTheDirectSum) {
           const Coefficients c = modified ? kTable1[2 - alpha][d - 1] : kTable2[2 - alpha][d - 1];
           const double table = r / (c.a0 - c.a1 / r);
           // Unmodified: the continuous limit F = infinity is the sampled model's kernel.
-          const double direct =
-              greenhall_edf(alpha, d, m, n, modified, true, EdfModel::sampled_phase);
+          const FiniteDifference difference{
+              .order = d, .modified = modified == 1, .overlapping = true};
+          const double direct = greenhall_edf(alpha, difference, m, n, EdfModel::sampled_phase);
           EXPECT_NEAR(direct / table, 1.0, 5e-3);
           if (modified) {
-            EXPECT_NEAR(greenhall_edf(alpha, d, m, n, true, true) / table, 1.0, 5e-3);
+            EXPECT_NEAR(greenhall_edf(alpha, difference, m, n) / table, 1.0, 5e-3);
           }
         }
       }
@@ -238,7 +239,8 @@ TEST(Edf, FlickerPmTablesMatchTheDirectSum) {
     const double norm = kTable3[d - 1].a0 + kTable3[d - 1].a1 * std::log(static_cast<double>(m));
     const Coefficients c = kTable2[1][d - 1];
     const double table = norm * norm * r / (c.a0 - c.a1 / r);
-    EXPECT_NEAR(greenhall_edf(1, d, m, n, false, true) / table, 1.0, 0.04) << "d = " << d;
+    const FiniteDifference unmodified{.order = d, .modified = false, .overlapping = true};
+    EXPECT_NEAR(greenhall_edf(1, unmodified, m, n) / table, 1.0, 0.04) << "d = " << d;
   }
 }
 

@@ -6,9 +6,9 @@
 // Interval (NIST SP 1065 eq. 5.46):
 //   nu s^2 / chi2_{1-p/2}(nu) <= sigma^2 <= nu s^2 / chi2_{p/2}(nu),  p = 1 - confidence,
 // with chi-square quantiles from Boost.Math.
-namespace gyronoise::analysis {
+#include "gyronoise/analysis/estimators.hpp"
 
-enum class Estimator;
+namespace gyronoise::analysis {
 
 /// The phase model behind the EDF of the FM noises (alpha <= 0) at small m.
 ///  stable32:      [GR03] exactly: the unmodified variances take phase averaged over
@@ -34,14 +34,17 @@ double edf(Estimator e, int alpha, long m, long n_phase_points);
 /// As above under the given phase model (the overload above is EdfModel::stable32).
 double edf(Estimator e, int alpha, long m, long n_phase_points, EdfModel model);
 
-/// The Greenhall-Riley algorithm for a general finite-difference variance: difference
-/// order d (1 first difference, 2 Allan, 3 Hadamard), `modified` (phase averaged over
-/// tau, F = 1) or not (F = m), `overlapping` (stride tau0, S = m) or not (stride tau,
-/// S = 1). Requires 2 >= alpha > 1 - 2d and N >= m (d + 1/F) phase points.
+/// The Greenhall-Riley algorithm for a general finite-difference variance, described
+/// by `difference` (estimators.hpp): its order d (1 first difference, 2 Allan,
+/// 3 Hadamard), `modified` (phase averaged over tau, F = 1) or not (F = m),
+/// `overlapping` (stride tau0, S = m) or not (stride tau, S = 1); e.g.
+/// greenhall_edf(alpha, {.order = 2, .modified = false, .overlapping = true}, m, n) for
+/// OADEV, or traits(e).difference for estimator e. Requires 2 >= alpha > 1 - 2d and
+/// N >= m (d + 1/F) phase points.
 /// Follows the paper's case split (J_max = 100, Tables 1-3) so that it reproduces
 /// Stable32 (model stable32); the white-PM unmodified case is exact in closed form for
 /// every r.
-double greenhall_edf(int alpha, int d, long m, long n_phase_points, bool modified, bool overlapping,
+double greenhall_edf(int alpha, FiniteDifference difference, long m, long n_phase_points,
                      EdfModel model = EdfModel::stable32);
 
 struct Interval {

@@ -35,6 +35,37 @@ inline constexpr Estimator kAllEstimators[] = {Estimator::adev,  Estimator::oade
                                                Estimator::hdev,  Estimator::ohdev,
                                                Estimator::totdev};
 
+/// A variance of finite differences of phase as Greenhall & Riley (PTTI 2003) describe
+/// it, which is what its EDF depends on (edf.hpp, greenhall_edf).
+struct FiniteDifference {
+  int order = 2;             ///< d: 1 first difference, 2 Allan type, 3 Hadamard type
+  bool modified = false;     ///< phase averaged over tau (F = 1) rather than sampled (F = m)
+  bool overlapping = true;   ///< terms at stride tau0 (S = m) rather than tau (S = 1)
+};
+
+/// Which EDF formula an estimator takes (edf.hpp).
+enum class EdfFamily {
+  greenhall,  ///< Greenhall & Riley 2003 from the estimator's FiniteDifference
+  total,      ///< TOTDEV: NIST SP 1065 Table 11 (b N/m - c) for the FM noises
+};
+
+/// Everything the layers ask about an estimator, answered by one table
+/// (estimators.cpp): ask traits(e) rather than comparing estimators by hand.
+struct EstimatorTraits {
+  Estimator estimator;
+  std::string_view name;        ///< "oadev"
+  std::string_view title;       ///< "overlapping Allan deviation"
+  FiniteDifference difference;  ///< order 2 (Allan type) or 3 (Hadamard type), modified, overlap
+  long stop_divisor;            ///< k of Stable32's stop rule m <= (N-2)/k (max_averaging_factor)
+  int min_alpha;                ///< lowest power-law alpha it measures (noise id, EDF)
+  int max_alpha;                ///< highest (white PM, +2, for all)
+  EdfFamily edf_family;
+  bool time_deviation;          ///< its result is a phase (angle) deviation: TDEV
+};
+
+/// The traits of e (a reference into a static table).
+const EstimatorTraits& traits(Estimator e);
+
 /// "adev", "oadev", ...; parse throws InputError naming the value and the choices.
 std::string_view name(Estimator e);
 Estimator parse_estimator(std::string_view text);

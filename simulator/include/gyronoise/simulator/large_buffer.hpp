@@ -10,14 +10,14 @@
 #include <new>
 #include <vector>
 
-#include <sys/mman.h>
+#include "gyronoise/core/system_memory.hpp"
 
 namespace gyronoise::simulator {
 
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
-  static constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  static constexpr std::size_t kHugePage = system::kHugePageBytes;
   static constexpr std::size_t kThreshold = std::size_t{4} << 20;
 
   HugePageAllocator() = default;
@@ -33,7 +33,7 @@ struct HugePageAllocator {
     const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     void* p = std::aligned_alloc(kHugePage, rounded);
     if (!p) throw std::bad_alloc();
-    ::madvise(p, rounded, MADV_HUGEPAGE);  // advisory: failure only costs speed
+    system::advise_huge_pages(p, rounded);
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t n) noexcept {
