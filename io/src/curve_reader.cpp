@@ -275,7 +275,7 @@ std::pair<long, long> record_length_from_terms(analysis::Estimator e, long n, lo
   // n and m are at most 1e15 each, so their product can overflow a long: the products
   // are bounded in double first (a record of more than 1e15 samples is refused).
   const double product = (static_cast<double>(n) + 3.0) * static_cast<double>(m);
-  if ((e == analysis::Estimator::adev || e == analysis::Estimator::hdev) && !(product <= kMaxRecordSamples))
+  if (!analysis::traits(e).difference.overlapping && !(product <= kMaxRecordSamples))
     throw InputError("n and m describe a record of more than 1e15 samples", {source, line, "n", std::to_string(n)});
   switch (e) {
     case analysis::Estimator::oadev: return {n + 2 * m, n + 2 * m};

@@ -33,7 +33,7 @@ using namespace gyronoise::analysis;
 
 namespace {
 
-int min_alpha(Estimator e) { return (e == Estimator::hdev || e == Estimator::ohdev) ? -4 : -2; }
+int min_alpha(Estimator e) { return traits(e).min_alpha; }  // test_estimator_traits.cpp
 
 // ---- brute-force exact EDF of a quadratic form ---------------------------------------
 

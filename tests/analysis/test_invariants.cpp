@@ -33,10 +33,9 @@ std::vector<double> rate_samples(std::size_t n, std::uint32_t seed) {
   return y;
 }
 
-/// Order of the differences behind estimator e (2 Allan family, 3 Hadamard).
-int difference_order(Estimator e) {
-  return e == Estimator::hdev || e == Estimator::ohdev ? 3 : 2;
-}
+/// Order of the differences behind estimator e (2 Allan family, 3 Hadamard; checked
+/// against the estimators themselves in test_estimator_traits.cpp).
+int difference_order(Estimator e) { return traits(e).difference.order; }
 
 /// RMS of the differences whose squares the estimator averages, recovered from its
 /// variance: sigma^2 = <d^2> / (c tau^2) with c = 2 (Allan) or 6 (Hadamard). For MVAR
