@@ -11,6 +11,7 @@
 
 #include "delimited_text.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "gyronoise/core/text.hpp"
 #include "input_text.hpp"
 #include "parallel_parse.hpp"

@@ -1,13 +1,12 @@
 // The sample vector, the minimum count and the assembled Record (record_samples.hpp).
 #include "record_samples.hpp"
 
-#include <sys/mman.h>
-
 #include <cstdint>
 #include <utility>
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "input_text.hpp"
 
 namespace gyronoise::io::detail {
@@ -16,9 +15,7 @@ namespace {
 // The estimators' minimums in samples of this kind ("adev 6, oadev 5, ...").
 std::string estimator_minimums(SampleKind kind) {
   std::string out;
-  for (const auto e : {analysis::Estimator::adev, analysis::Estimator::oadev, analysis::Estimator::mdev,
-                       analysis::Estimator::tdev, analysis::Estimator::hdev, analysis::Estimator::ohdev,
-                       analysis::Estimator::totdev})
+  for (const auto e : analysis::kAllEstimators)
     out += (out.empty() ? "" : ", ") + std::string(analysis::name(e)) + " " +
            std::to_string(analysis::minimum_phase_points(e) - (kind == SampleKind::rate ? 1 : 0));
   return out;
@@ -33,14 +30,7 @@ std::vector<double> sample_vector(std::size_t capacity, const std::string& sourc
   check_memory_for(capacity * sizeof(double), "the " + std::to_string(capacity) + " samples", source);
   std::vector<double> v;
   v.reserve(capacity);
-  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
-  const std::size_t bytes = capacity * sizeof(double);
-  if (bytes >= 4 * kHuge) {
-    const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
-    const std::uintptr_t aligned = (begin + kHuge - 1) & ~(kHuge - 1);
-    if (begin + bytes > aligned)  // advice only: ignoring a failure is correct
-      ::madvise(reinterpret_cast<void*>(aligned), begin + bytes - aligned, MADV_HUGEPAGE);
-  }
+  system::advise_huge_pages(v.data(), capacity * sizeof(double));  // advice only
   return v;
 }
 
