@@ -44,6 +44,26 @@ std::vector<int> given_alphas(const NoiseIdPolicy& policy, Estimator e, std::siz
   return policy.alphas;
 }
 
+/// Stable32's Alpha column: each tau identified alone, the previous alpha as fallback.
+std::vector<int> stable32_alphas(std::span<const double> x, std::span<const long> ms, Estimator e) {
+  std::vector<int> out;
+  int previous_alpha = 0;  // white FM until a point is identified (Stable32 carries forward)
+  for (const long m : ms) out.push_back(previous_alpha = identify_alpha(x, m, e, previous_alpha));
+  return out;
+}
+
+/// The alpha behind each factor's EDF under the policy.
+std::vector<int> noise_types(const NoiseIdPolicy& policy, Estimator e, std::span<const double> x,
+                             std::span<const long> ms) {
+  switch (policy.mode) {
+    case NoiseIdPolicy::Mode::automatic: return identify_alphas_carried(x, ms, e);
+    case NoiseIdPolicy::Mode::stable32: return stable32_alphas(x, ms, e);
+    case NoiseIdPolicy::Mode::fixed:
+    case NoiseIdPolicy::Mode::per_tau: break;
+  }
+  return given_alphas(policy, e, ms.size());
+}
+
 std::string too_few_phase_points(Estimator e, long n) {
   const long needed = minimum_phase_points(e);
   return "too few samples: " + std::string(name(e)) + " needs at least " + std::to_string(needed) +
@@ -78,19 +98,15 @@ AllanCurve allan(Estimator e, std::span<const double> x, double tau0, const Alla
                      {.key = "tau0", .value = format_number(tau0)});
   const long n = static_cast<long>(x.size());
   const std::vector<long> ms = grid_or_throw(e, n, tau0, options.taus);
-  const bool automatic = options.noise.mode == NoiseIdPolicy::Mode::automatic;
-  const std::vector<int> alphas =
-      automatic ? std::vector<int>{} : given_alphas(options.noise, e, ms.size());
+  const std::vector<int> alphas = noise_types(options.noise, e, x, ms);
 
   const std::vector<VarianceEstimate> estimates =
       variances(e, x, tau0, ms, BatchOptions{options.threads});
   AllanCurve curve{e, {}};
   curve.points.reserve(ms.size());
-  int previous_alpha = 0;  // white FM until a point is identified (Stable32 carries forward)
   for (std::size_t k = 0; k < ms.size(); ++k) {
     const long m = ms[k];
-    const int alpha = automatic ? identify_alpha(x, m, e, previous_alpha) : alphas[k];
-    previous_alpha = alpha;
+    const int alpha = alphas[k];
     AllanPoint p;
     p.tau_s = static_cast<double>(m) * tau0;
     p.m = m;

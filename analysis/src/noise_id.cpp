@@ -215,4 +215,51 @@ int identify_alpha(std::span<const double> x, long m, Estimator e, int fallback_
   return identify_noise(x, m, e, fallback_alpha).alpha;
 }
 
+namespace {
+
+bool trusted(std::span<const double> x, long m) {
+  return static_cast<long>(x.size() - 1) / m >= kTrustedAverages;
+}
+
+/// Largest power of two below m (m >= 2).
+long octave_below(long m) {
+  long p = 1;
+  while (p <= (m - 1) / 2) p *= 2;
+  return p;
+}
+
+/// alpha(m) of identify_alphas_carried, with the octave ladder's alphas memoised.
+class CarriedAlphas {
+ public:
+  CarriedAlphas(std::span<const double> x, Estimator e) : x_(x), e_(e) {}
+
+  int at(long m) {
+    if (m == 1 || trusted(x_, m)) return identify_alpha(x_, m, e_, 0);
+    const int carried = octave(octave_below(m));
+    return std::min(identify_alpha(x_, m, e_, carried), carried);
+  }
+
+ private:
+  int octave(long p) {  // p a power of two
+    std::size_t k = 0;
+    while ((1L << k) < p) ++k;
+    while (ladder_.size() <= k) ladder_.push_back(at(1L << ladder_.size()));
+    return ladder_[k];
+  }
+  std::span<const double> x_;
+  Estimator e_;
+  std::vector<int> ladder_;  ///< alpha at m = 1, 2, 4, ...
+};
+
+}  // namespace
+
+std::vector<int> identify_alphas_carried(std::span<const double> x, std::span<const long> ms,
+                                         Estimator e) {
+  CarriedAlphas alphas(x, e);
+  std::vector<int> out;
+  out.reserve(ms.size());
+  for (const long m : ms) out.push_back(alphas.at(m));
+  return out;
+}
+
 }  // namespace gyronoise::analysis

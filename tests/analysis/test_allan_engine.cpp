@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/analysis/noise_id.hpp"
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/error.hpp"
@@ -123,14 +124,15 @@ TEST(AllanEngineStable32, OctaveBoundsWithTableAlphas) {
   }
 }
 
-// Automatic identification reproduces Stable32's Alpha column at every row of every
-// octave table (so the bounds follow too) ...
+// Stable32's identification (NoiseIdPolicy::Mode::stable32) reproduces its Alpha column
+// at every row of every octave table (so the bounds follow too) ...
 TEST(AllanEngineStable32, OctaveAlphasIdentified) {
   for (const auto& c : kOctaveCases) {
     SCOPED_TRACE(c.table);
     const auto rows = read_table(kDataDir + c.table);
     AllanOptions o;
     o.edf_model = EdfModel::stable32;
+    o.noise.mode = NoiseIdPolicy::Mode::stable32;
     const AllanCurve curve = run(c, o);
     ASSERT_EQ(factors(curve), factors(rows));
     for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -153,6 +155,7 @@ TEST(AllanEngineStable32, AllTauAlphasIdentified) {
     const auto rows = read_table(kDataDir + c.table);
     AllanOptions o;
     o.taus.kind = TauGrid::Kind::all;
+    o.noise.mode = NoiseIdPolicy::Mode::stable32;
     const AllanCurve curve = run(c, o);
     ASSERT_EQ(factors(curve), factors(rows));
     int differing = 0;
@@ -171,6 +174,54 @@ TEST(AllanEngineStable32, AllTauAlphasIdentified) {
       EXPECT_EQ(differing, 19);
     }
   }
+}
+
+// The default identification (identify_alphas_carried) differs from Stable32's only
+// where a tau with fewer than kTrustedAverages averages reads a higher alpha than the
+// shorter taus: on these octave tables (each alpha non-increasing past the trusted
+// taus) it gives Stable32's column unchanged.
+TEST(AllanEngineStable32, DefaultIdentificationKeepsTheOctaveAlphas) {
+  for (const auto& c : kOctaveCases) {
+    SCOPED_TRACE(c.table);
+    const auto rows = read_table(kDataDir + c.table);
+    const AllanCurve curve = run(c, {});
+    ASSERT_EQ(factors(curve), factors(rows));
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      EXPECT_EQ(curve.points[k].alpha, rows[k].alpha) << "m = " << rows[k].m;
+  }
+}
+
+// Past the trusted taus the default never reads a higher alpha than the largest power
+// of two below (the octave grid's alpha there); on PHASE.DAT's all-tau TOTDEV run
+// Stable32 reads 1 (flicker PM) at m = 485..499 after 0 below, the default keeps 0.
+// Where enough averages remain the two agree.
+TEST(AllanEngine, DefaultIdentificationCarriesAlphaToLongTaus) {
+  AllanOptions carried;
+  carried.taus.kind = TauGrid::Kind::all;
+  AllanOptions stable32 = carried;
+  stable32.noise.mode = NoiseIdPolicy::Mode::stable32;
+  int raised_by_stable32 = 0;
+  for (const Estimator e : kAllEstimators) {
+    SCOPED_TRACE(std::string(name(e)));
+    const AllanCurve a = allan(e, phase_dat(), 1.0, carried);
+    const AllanCurve b = allan(e, phase_dat(), 1.0, stable32);
+    std::map<long, int> octave;
+    for (const auto& p : allan(e, phase_dat(), 1.0, {}).points) octave[p.m] = p.alpha;
+    ASSERT_EQ(a.points.size(), b.points.size());
+    for (std::size_t k = 0; k < a.points.size(); ++k) {
+      const long m = a.points[k].m;
+      if (1000 / m >= kTrustedAverages) {
+        EXPECT_EQ(a.points[k].alpha, b.points[k].alpha) << "m = " << m;
+        continue;
+      }
+      long below = 1;
+      while (below * 2 < m) below *= 2;
+      ASSERT_EQ(octave.count(below), 1u) << "m = " << m;
+      EXPECT_LE(a.points[k].alpha, octave[below]) << "m = " << m;
+      raised_by_stable32 += b.points[k].alpha > a.points[k].alpha;
+    }
+  }
+  EXPECT_GT(raised_by_stable32, 0);  // the two rules do differ on this record
 }
 
 TEST(AllanEngine, FixedPolicyUsesOneAlpha) {

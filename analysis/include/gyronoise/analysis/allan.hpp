@@ -14,8 +14,13 @@ namespace gyronoise::analysis {
 /// EDF is chosen.
 struct NoiseIdPolicy {
   enum class Mode {
-    automatic,  ///< identify_noise at each tau, as Stable32 does for its Alpha column:
-                ///< lag-1 autocorrelation, B1/R(n) for short data, else the previous alpha
+    automatic,  ///< identify_alphas_carried (noise_id.hpp): identify_noise where enough
+                ///< tau-averages remain, carried over from shorter taus beyond (at most
+                ///< the shorter taus' alpha); its intervals cover at every tau of the
+                ///< grids (docs/validation.md, "Allan intervals at every tau")
+    stable32,   ///< identify_noise at each tau alone, as Stable32 does for its Alpha
+                ///< column: lag-1 autocorrelation, B1/R(n) for short data, else the
+                ///< previous point's alpha (reproduces Stable32's tables)
     fixed,      ///< one alpha for every tau
     per_tau,    ///< a caller-supplied alpha for each tau (the fit iterates on this)
   };

@@ -45,6 +45,7 @@
 // gyro: bias instability can be reported as rate random walk; a fit should iterate on
 // its model's own alpha (NoiseIdPolicy::per_tau) rather than trust these.
 #include <span>
+#include <vector>
 
 #include "gyronoise/analysis/estimators.hpp"
 
@@ -77,5 +78,27 @@ int identify_alpha(std::span<const double> x, long m, Estimator e, int fallback_
 /// As identify_alpha, also reporting the method and its statistic.
 NoiseIdResult identify_noise(std::span<const double> x, long m, Estimator e,
                              int fallback_alpha = 0);
+
+/// Fewest tau-averages (floor((N-1)/m)) at which identify_noise's reading is trusted on
+/// its own by identify_alphas_carried. At 128 averages simulated white FM is misread in
+/// 3 % of 8192-sample records, at 64 in 10 %, at 32 in 24 % (docs/validation.md,
+/// "Allan intervals at every tau").
+inline constexpr long kTrustedAverages = 128;
+
+/// The engine's default noise types (NoiseIdPolicy::Mode::automatic), one per factor of
+/// ms (ascending): where at least kTrustedAverages tau-averages remain, identify_noise's
+/// own reading; at longer taus the reading carried over from shorter ones, as
+///   alpha(m) = min(identify_noise(x, m, e, a), a),  a = alpha(the largest power of two < m),
+/// computed along the octave ladder whatever the grid (so a listed tau gets the alpha it
+/// has on the octave grid). Why a minimum: in a sum of power-law noises the dominant
+/// term's alpha can only fall as tau grows (a term in f^alpha contributes ~ tau^(-1-alpha)
+/// to the Allan variance, or tau^-2 for the PM noises), so a higher reading at a tau with
+/// few averages is the identifier's noise; such misreadings of white FM as PM, and of
+/// random-walk FM as flicker or white FM by B1, raised the EDF exactly in the records
+/// whose estimate was off, and the 68.3 % intervals covered in only 59-66 % of them at
+/// m >= N/32. Band-limited noise (Gauss-Markov) whose alpha does rise with tau gets the
+/// lower alpha, i.e. a smaller EDF: a wider interval, never a narrower one.
+std::vector<int> identify_alphas_carried(std::span<const double> x, std::span<const long> ms,
+                                         Estimator e);
 
 }  // namespace gyronoise::analysis
