@@ -419,6 +419,17 @@ long max_averaging_factor(Estimator e, long n) {
   return n >= 2 ? (n - 2) / info(e).stop_divisor : 0;
 }
 
+long largest_defined_factor(Estimator e, long n) {
+  const long needed_terms = (e == Estimator::adev || e == Estimator::hdev) ? 2 : 1;
+  // term_count falls as m grows: bisect for the last m that keeps enough terms.
+  long lo = 0, hi = std::max<long>(n, 0);
+  while (lo < hi) {
+    const long mid = lo + (hi - lo + 1) / 2;
+    if (term_count(e, n, mid) >= needed_terms) lo = mid; else hi = mid - 1;
+  }
+  return lo;
+}
+
 long minimum_phase_points(Estimator e) { return info(e).stop_divisor + 2; }
 
 void BatchOptions::validate() const {

@@ -149,15 +149,17 @@ std::vector<long> list_factors(const std::vector<double>& taus, double tau0, lon
   return out;
 }
 
+/// Generated grids stop at max_generated; listed taus may go up to max_listed.
 template <class TooFew>
-std::vector<long> factors(const TauGrid& grid, double tau0, long max_m, const TooFew& too_few) {
+std::vector<long> factors(const TauGrid& grid, double tau0, long max_generated, long max_listed,
+                          const TooFew& too_few) {
   GYRONOISE_EXPECTS(tau0 > 0.0 && std::isfinite(tau0));
   switch (grid.kind) {
-    case TauGrid::Kind::octave: return octave_factors(max_m);
-    case TauGrid::Kind::decade: return decade_factors(max_m);
-    case TauGrid::Kind::all: return all_factors(max_m);
-    case TauGrid::Kind::per_decade: return per_decade_factors(grid.points_per_decade, max_m);
-    case TauGrid::Kind::list: return list_factors(grid.taus_s, tau0, max_m, too_few);
+    case TauGrid::Kind::octave: return octave_factors(max_generated);
+    case TauGrid::Kind::decade: return decade_factors(max_generated);
+    case TauGrid::Kind::all: return all_factors(max_generated);
+    case TauGrid::Kind::per_decade: return per_decade_factors(grid.points_per_decade, max_generated);
+    case TauGrid::Kind::list: return list_factors(grid.taus_s, tau0, max_listed, too_few);
   }
   GYRONOISE_EXPECTS(false && "unknown TauGrid::Kind");
   return {};
@@ -190,7 +192,7 @@ TauGrid TauGrid::parse(std::string_view text) {
 }
 
 std::vector<long> averaging_factors(const TauGrid& grid, double tau0, long max_m) {
-  return factors(grid, tau0, max_m, [max_m](double tau, long m) {
+  return factors(grid, tau0, max_m, max_m, [max_m](double tau, long m) {
     throw InputError("too few samples for tau = " + format_number(tau) + " s (needs m = " +
                          std::to_string(m) + ", at most m = " + std::to_string(max_m) +
                          " fits the record)",
@@ -198,21 +200,38 @@ std::vector<long> averaging_factors(const TauGrid& grid, double tau0, long max_m
   });
 }
 
+namespace {
+
+/// Smallest record on which estimator e is defined at factor m (largest_defined_factor
+/// is monotone in the record length).
+long phase_points_for(Estimator e, long m, long n_phase_points) {
+  long lo = std::max<long>(n_phase_points, 1), hi = lo;
+  while (largest_defined_factor(e, hi) < m) hi = hi * 2 + 8;
+  while (lo < hi) {
+    const long mid = lo + (hi - lo) / 2;
+    if (largest_defined_factor(e, mid) >= m) hi = mid; else lo = mid + 1;
+  }
+  return lo;
+}
+
+}  // namespace
+
 std::vector<long> averaging_factors(const TauGrid& grid, double tau0, Estimator e,
                                     long n_phase_points) {
-  const long max_m = max_averaging_factor(e, n_phase_points);
-  return factors(grid, tau0, max_m, [e, n_phase_points](double tau, long m) {
-    // Smallest record whose Stable32 stop reaches m (max_averaging_factor is monotone).
-    long lo = std::max<long>(n_phase_points, 1), hi = lo;
-    while (max_averaging_factor(e, hi) < m) hi = hi * 2 + 8;
-    while (lo < hi) {
-      const long mid = lo + (hi - lo) / 2;
-      if (max_averaging_factor(e, mid) >= m) hi = mid; else lo = mid + 1;
-    }
-    throw InputError("too few samples for tau = " + format_number(tau) + " s (needs " +
-                         std::to_string(lo) + " phase points = " + std::to_string(lo - 1) +
-                         " rate samples for " + std::string(name(e)) + "; the record has " +
-                         std::to_string(n_phase_points) + " phase points)",
+  const long max_listed = largest_defined_factor(e, n_phase_points);
+  return factors(grid, tau0, max_averaging_factor(e, n_phase_points), max_listed,
+                 [&](double tau, long m) {
+    const long needed = phase_points_for(e, m, n_phase_points);
+    const std::string largest =
+        max_listed >= 1 ? "the largest tau " + std::string(name(e)) + " computes on this record is " +
+                              format_number(static_cast<double>(max_listed) * tau0) + " s (m = " +
+                              std::to_string(max_listed) + ")"
+                        : "no tau fits this record";
+    throw InputError("too few samples for tau = " + format_number(tau) + " s (m = " +
+                         std::to_string(m) + "): " + std::string(name(e)) + " needs " +
+                         std::to_string(needed) + " phase points = " + std::to_string(needed - 1) +
+                         " rate samples there, the record has " + std::to_string(n_phase_points) +
+                         " phase points; " + largest,
                      {.key = "taus", .value = format_number(tau)});
   });
 }

@@ -359,10 +359,10 @@ TEST(AllanEngine, TooFewSamples) {
   }
   // A listed tau beyond the estimator's maximum.
   AllanOptions o;
-  o.taus = TauGrid::parse("1,500");
+  o.taus = TauGrid::parse("1,501");  // oadev's last term on 1001 points is at m = 500
   try {
     allan(Estimator::oadev, phase_dat(), 1.0, o);
-    ADD_FAILURE() << "no InputError for tau = 500 s on 1001 points";
+    ADD_FAILURE() << "no InputError for tau = 501 s on 1001 points";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("too few samples"), std::string::npos) << e.what();
   }

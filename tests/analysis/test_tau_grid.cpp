@@ -139,13 +139,19 @@ TEST(TauGridFactors, ListedTauBeyondTheRecord) {
       input_error_of([] { averaging_factors(TauGrid::parse("1,100"), 0.01, 1000); });
   EXPECT_NE(what.find("too few samples for tau = 100 s"), std::string::npos) << what;
   EXPECT_NE(what.find("m = 10000"), std::string::npos) << what;
-  // With the estimator: oadev stops at floor((N-2)/4), so m = 300 needs N = 1202.
+  // With the estimator: a listed tau goes past Stable32's stop (oadev: floor((N-2)/4) =
+  // 249 on 1001 points) up to the last term (N - 2m >= 1: m = 500); m = 600 needs
+  // N = 1201.
   const std::string needs = input_error_of([] {
-    averaging_factors(TauGrid::parse("300"), 1.0, Estimator::oadev, 1001);
+    averaging_factors(TauGrid::parse("600"), 1.0, Estimator::oadev, 1001);
   });
-  EXPECT_NE(needs.find("too few samples for tau = 300 s (needs 1202 phase points"),
+  EXPECT_NE(needs.find("too few samples for tau = 600 s (m = 600): oadev needs 1201 phase "
+                       "points = 1200 rate samples there, the record has 1001 phase points; "
+                       "the largest tau oadev computes on this record is 500 s (m = 500)"),
             std::string::npos)
       << needs;
-  EXPECT_EQ(averaging_factors(TauGrid::parse("249"), 1.0, Estimator::oadev, 1001),
-            (Factors{249}));
+  EXPECT_EQ(averaging_factors(TauGrid::parse("249,300,500"), 1.0, Estimator::oadev, 1001),
+            (Factors{249, 300, 500}));
+  // The generated grids keep the stop.
+  EXPECT_EQ(averaging_factors(TauGrid::parse("octave"), 1.0, Estimator::oadev, 1001).back(), 128);
 }

@@ -242,9 +242,41 @@ TEST_F(AllanCli, ErrorNamesFileLineAndValue) {
 }
 
 TEST_F(AllanCli, TooFewSamplesForTheTausAskedFor) {
-  const CliRun r = run(kPhaseDat + " --taus 1,10,400");
+  // oadev on 1001 points: m = 500 leaves one term, 600 none.
+  EXPECT_EQ(run(kPhaseDat + " --taus 1,10,500").exit_code, 0);
+  const CliRun r = run(kPhaseDat + " --taus 1,10,600");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.err, AllOf(HasSubstr("PHASE.DAT"), HasSubstr("too few samples")));
+  EXPECT_THAT(r.err, AllOf(HasSubstr("PHASE.DAT"), HasSubstr("too few samples"),
+                           HasSubstr("the largest tau oadev computes on this record is 500 s")));
+}
+
+// NBS14's 10-point phase set (NIST SP 1065 section 12; tests/data/reference/nbs14/):
+// tau = 2 s, listed, is computed for every estimator although Stable32's stop ends adev
+// and hdev at tau = 1 s on 10 points; the published deviations to 1e-6 relative.
+TEST_F(AllanCli, ListedTauBeyondStable32sStopMatchesNbs14) {
+  const std::string nbs14 = ref("nbs14/nbs14_10_phase.txt") + " --input-kind angle --units 1 --rate 1";
+  const std::vector<std::pair<std::string, double>> published{
+      {"adev", 115.8082}, {"oadev", 85.95287}, {"mdev", 74.78849}, {"tdev", 86.35831},
+      {"hdev", 116.7980}, {"ohdev", 85.61487}, {"totdev", 93.90379}};
+  for (const auto& [estimator, at_two] : published) {
+    const CliRun r = run(nbs14 + " --taus 1,2 --estimator " + estimator + " --output json");
+    ASSERT_EQ(r.exit_code, 0) << estimator << ": " << r.err;
+    const auto points = nlohmann::json::parse(r.out).at("estimators").at(estimator).at("points");
+    ASSERT_EQ(points.size(), 2u) << estimator;
+    EXPECT_NEAR(points[1].at("deviation").get<double>(), at_two, 1e-6 * at_two) << estimator;
+    EXPECT_GT(points[1].at("ci_high").get<double>(), at_two) << estimator;
+    EXPECT_LT(points[1].at("ci_low").get<double>(), at_two) << estimator;
+  }
+  // The default octave grid keeps Stable32's stop: adev gives tau = 1 s only.
+  const CliRun octave = run(nbs14 + " --estimator adev --output json");
+  ASSERT_EQ(octave.exit_code, 0) << octave.err;
+  EXPECT_EQ(nlohmann::json::parse(octave.out).at("estimators").at("adev").at("points").size(), 1u);
+  // Past the last term: exit 1, naming the file, the tau and the largest tau possible.
+  const CliRun beyond = run(nbs14 + " --taus 1,4 --estimator adev");
+  EXPECT_EQ(beyond.exit_code, 1);
+  EXPECT_THAT(beyond.err, AllOf(HasSubstr("nbs14_10_phase.txt"), HasSubstr("tau = 4 s"),
+                                HasSubstr("the largest tau adev computes on this record is 3 s")));
+  EXPECT_TRUE(beyond.out.empty());
 }
 
 TEST_F(AllanCli, NoPartialOutputAfterAnError) {

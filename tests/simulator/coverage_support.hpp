@@ -25,6 +25,9 @@ struct NoiseCase {
 inline const NoiseCase kWhite{"white FM (N)", 1e-4, 0, 0, 0};
 inline const NoiseCase kFlicker{"flicker FM (B)", 0, 1e-4, 0, -1};
 inline const NoiseCase kRandomWalk{"random-walk FM (K)", 0, 0, 1e-5, -2};
+/// White FM crossing over to random-walk FM at tau = 0.64 s (m = 64 at 100 Hz), as a
+/// gyro's ARW gives way to its rate random walk; no single alpha (alpha unused).
+inline const NoiseCase kWhiteThenRandomWalk{"white FM then random-walk FM (N, K)", 1e-4, 0, 2.7e-4, 0};
 
 /// Per averaging factor: how many of `trials` intervals covered the truth, and how
 /// often each alpha (index alpha + 4, -4 .. 2) was used for the EDF.

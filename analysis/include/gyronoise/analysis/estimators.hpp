@@ -80,6 +80,15 @@ long term_count(Estimator e, long n_phase_points, long m);
 /// (term_count >= 1). 0 when no factor fits (N < k + 2, e.g. adev on 3 points).
 long max_averaging_factor(Estimator e, long n_phase_points);
 
+/// The largest averaging factor at which estimator e is defined on N phase points: the
+/// largest m leaving at least two terms for the non-overlapping estimators (adev, hdev,
+/// whose single term would be one difference of the decimated record) and at least one
+/// for the others (term_count). Generated grids stop at max_averaging_factor (Stable32's
+/// rule); an explicitly listed tau is computed up to this factor (tau_grid.hpp). 0 when
+/// none fits. E.g. N = 10 (NBS14): adev 3, oadev 4, mdev 3, tdev 3, hdev 2, ohdev 3,
+/// totdev 4.
+long largest_defined_factor(Estimator e, long n_phase_points);
+
 /// The fewest phase points estimator e can analyse: k + 2 (max_averaging_factor >= 1),
 /// i.e. 7 for adev and hdev, 6 for oadev, mdev, tdev and ohdev, 4 for totdev. A record
 /// of M rate samples gives M + 1 phase points, one of M angle samples M.

@@ -42,9 +42,13 @@ std::vector<long> averaging_factors(const TauGrid& grid, double tau0, long max_m
 
 enum class Estimator;
 
-/// As above with max_m = max_averaging_factor(e, n_phase_points); a listed tau beyond
-/// it throws InputError "too few samples for tau = ... s (needs ... phase points =
-/// ... rate samples; the record has ...)".
+/// For estimator e on N phase points: the generated grids (octave, decade, all,
+/// per_decade) stop at max_averaging_factor(e, N), Stable32's rule; a listed tau is
+/// computed whenever the estimator is defined there (m <= largest_defined_factor(e, N),
+/// estimators.hpp: e.g. tau = 2 s for every estimator on NBS14's 10 points), and beyond
+/// throws InputError "too few samples for tau = ... s (m = ...): adev needs ... phase
+/// points = ... rate samples there, the record has ... phase points; the largest tau
+/// adev computes on this record is ... s (m = ...)".
 std::vector<long> averaging_factors(const TauGrid& grid, double tau0, Estimator e,
                                     long n_phase_points);
 
