@@ -164,8 +164,9 @@ void add_allan_options(CLI::App& sub, AllanArgs& a) {
       ->check(CLI::IsMember({"sampled", "stable32"}))
       ->capture_default_str();
   sub.add_option("--noise-id", a.noise_id,
-                 "power-law noise type alpha behind each EDF: auto (lag-1 autocorrelation at "
-                 "each tau), or a fixed integer alpha (2 white PM / quantization, 1 flicker PM, "
+                 "power-law noise type alpha behind each EDF: auto (lag-1 autocorrelation or B1 at "
+                 "each tau with >= 128 tau-averages, carried over from the shorter taus beyond, "
+                 "never higher), or a fixed integer alpha (2 white PM / quantization, 1 flicker PM, "
                  "0 white FM / angle random walk, -1 flicker FM / bias instability, -2 random "
                  "walk FM / rate random walk)")
       ->check(parsed_by([](const std::string& t) { parse_noise_id(t); }, "auto|ALPHA"))
