@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 
 #include "gyronoise/core/error.hpp"
@@ -228,27 +229,29 @@ long octave_below(long m) {
   return p;
 }
 
-/// alpha(m) of identify_alphas_carried, with the octave ladder's alphas memoised.
+/// alpha(m) of identify_alphas_carried, memoised: each factor is identified once, whether
+/// the grid or the octave ladder below a longer tau asks for it first.
 class CarriedAlphas {
  public:
   CarriedAlphas(std::span<const double> x, Estimator e) : x_(x), e_(e) {}
 
   int at(long m) {
-    if (m == 1 || trusted(x_, m)) return identify_alpha(x_, m, e_, 0);
-    const int carried = octave(octave_below(m));
-    return std::min(identify_alpha(x_, m, e_, carried), carried);
+    if (const auto found = known_.find(m); found != known_.end()) return found->second;
+    int alpha = 0;
+    if (m == 1 || trusted(x_, m)) {
+      alpha = identify_alpha(x_, m, e_, 0);
+    } else {
+      const int carried = at(octave_below(m));
+      alpha = std::min(identify_alpha(x_, m, e_, carried), carried);
+    }
+    known_.emplace(m, alpha);
+    return alpha;
   }
 
  private:
-  int octave(long p) {  // p a power of two
-    std::size_t k = 0;
-    while ((1L << k) < p) ++k;
-    while (ladder_.size() <= k) ladder_.push_back(at(1L << ladder_.size()));
-    return ladder_[k];
-  }
   std::span<const double> x_;
   Estimator e_;
-  std::vector<int> ladder_;  ///< alpha at m = 1, 2, 4, ...
+  std::map<long, int> known_;
 };
 
 }  // namespace
