@@ -171,6 +171,26 @@ TEST(Edf, SampledPhaseModelIsExactForWhiteNoise) {
   }
 }
 
+// Beyond Stable32's stop, up to the last factor a listed tau may take
+// (largest_defined_factor), the EDF of a few terms is still [GR03]'s direct sum and
+// still exact: white FM and white PM against the brute force, on NBS14's 10 points
+// and on 31 and 64.
+TEST(Edf, ExactForWhiteNoiseUpToTheLastListedFactor) {
+  for (const long n : {10L, 31L, 64L})
+    for (Estimator e :
+         {Estimator::adev, Estimator::oadev, Estimator::mdev, Estimator::hdev, Estimator::ohdev})
+      for (long m = max_averaging_factor(e, n) + 1; m <= largest_defined_factor(e, n); ++m) {
+        SCOPED_TRACE(std::string(name(e)) + " N = " + std::to_string(n) + " m = " + std::to_string(m));
+        const auto z = terms(e, n, m);
+        ASSERT_EQ(static_cast<long>(z.size()), term_count(e, n, m));
+        EXPECT_NEAR(edf(e, 0, m, n, EdfModel::sampled_phase) / exact_edf(z, white_fm_cov), 1.0,
+                    1e-10);
+        if (e != Estimator::mdev) {
+          EXPECT_NEAR(edf(e, 2, m, n) / exact_edf(z, white_pm_cov), 1.0, 1e-10);
+        }
+      }
+}
+
 // Stable32's model ([GR03] with F = m for the unmodified variances at small m) is not
 // exact for point-sampled white FM: at m = 1 it assumes a phase averaged over tau0,
 // whose second differences correlate at -1/3 and -1/6 instead of -1/2 and 0.

@@ -60,9 +60,9 @@ VarianceEstimate ohvar(std::span<const double> x, double tau0, long m);
 VarianceEstimate totvar(std::span<const double> x, double tau0, long m);
 
 /// Dispatch by estimator. Preconditions (GYRONOISE_EXPECTS): tau0 > 0 and finite,
-/// m >= 1 and term_count(e, x.size(), m) >= 1. Analyses normally also keep
-/// m <= max_averaging_factor(e, x.size()), but the estimator itself is defined up to
-/// the last m that leaves one term (NIST's NBS14 10-point set is published at m = 2).
+/// m >= 1 and term_count(e, x.size(), m) >= 1. Generated grids keep m <=
+/// max_averaging_factor(e, x.size()); listed taus go up to largest_defined_factor (NIST's
+/// NBS14 10-point set is published at m = 2, beyond Stable32's stop for adev and hdev).
 /// The per-estimator functions above have the same preconditions.
 VarianceEstimate variance(Estimator e, std::span<const double> x, double tau0, long m);
 

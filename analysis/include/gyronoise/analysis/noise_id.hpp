@@ -38,6 +38,9 @@
 //     table and every all-tau table but one stretch of the TOTDEV all-tau table
 //     (m = 149..239 of 1001 points, where Stable32 still used B1 although its octave
 //     TOTDEV run did not at m = 128: no rule of m and N alone reproduces both).
+// The engine's default (identify_alphas_carried below) uses this procedure only where
+// at least kTrustedAverages tau-averages remain and carries the shorter taus' alpha
+// beyond; Stable32's per-tau use of it is NoiseIdPolicy::Mode::stable32 (allan.hpp).
 // Caveat (shared with Stable32): on tau-averaged flicker noise the lag-1 rule is biased,
 // because decimated continuous flicker is not the discrete fractionally integrated noise
 // it assumes -- Stable32's pink-FM table reads alpha = -2 at m = 2..32, and simulated
