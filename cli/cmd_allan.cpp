@@ -46,7 +46,9 @@ analysis::AllanOptions allan_options(const AllanArgs& a) {
   o.confidence = a.confidence;
   o.edf_model = a.edf_model == "stable32" ? analysis::EdfModel::stable32
                                            : analysis::EdfModel::sampled_phase;
-  if (const auto alpha = parse_noise_id(a.noise_id)) {
+  if (a.noise_id == "stable32") {
+    o.noise.mode = analysis::NoiseIdPolicy::Mode::stable32;
+  } else if (const auto alpha = parse_noise_id(a.noise_id)) {
     o.noise.mode = analysis::NoiseIdPolicy::Mode::fixed;
     o.noise.alpha = *alpha;
   }
@@ -95,7 +97,7 @@ io::AllanReport build_report(const AllanArgs& a, const io::Record& record,
   report.samples = static_cast<long>(record.series.values.size());
   report.sample_interval_s = record.series.sample_interval_s;
   report.confidence = o.confidence;
-  report.noise_id_automatic = o.noise.mode == analysis::NoiseIdPolicy::Mode::automatic;
+  report.noise_id_automatic = o.noise.mode != analysis::NoiseIdPolicy::Mode::fixed;
   report.fixed_alpha = o.noise.alpha;
   for (const auto e : analysis::parse_estimators(a.estimators))
     report.curves.push_back(in_output_units(run_estimator(e, x, record, o), units));
@@ -166,10 +168,12 @@ void add_allan_options(CLI::App& sub, AllanArgs& a) {
   sub.add_option("--noise-id", a.noise_id,
                  "power-law noise type alpha behind each EDF: auto (lag-1 autocorrelation or B1 at "
                  "each tau with >= 128 tau-averages, carried over from the shorter taus beyond, "
-                 "never higher), or a fixed integer alpha (2 white PM / quantization, 1 flicker PM, "
+                 "never higher), stable32 (each tau identified alone, as Stable32 does; with "
+                 "--edf-model stable32 it reproduces Stable32's bounds), or a fixed integer alpha (2 white PM / quantization, 1 flicker PM, "
                  "0 white FM / angle random walk, -1 flicker FM / bias instability, -2 random "
                  "walk FM / rate random walk)")
-      ->check(parsed_by([](const std::string& t) { parse_noise_id(t); }, "auto|ALPHA"))
+      ->check(parsed_by([](const std::string& t) { if (t != "stable32") parse_noise_id(t); },
+                        "auto|stable32|ALPHA"))
       ->capture_default_str();
   sub.add_option("--output", a.output,
                  "result format: table (text, units in the headers), csv (estimator,unit,tau_s,"

@@ -279,6 +279,30 @@ TEST_F(AllanCli, ListedTauBeyondStable32sStopMatchesNbs14) {
   EXPECT_TRUE(beyond.out.empty());
 }
 
+// --noise-id stable32 identifies each tau alone, as Stable32 does: on PHASE.DAT's
+// all-tau TOTDEV run it reads flicker PM (alpha 1) at m = 485..499 as Stable32's table
+// does, where the default, with fewer than 128 averages there, keeps the shorter taus' 0.
+TEST_F(AllanCli, NoiseIdStable32KeepsStable32sPerTauReading) {
+  const std::string args = kPhaseDat + " --estimator totdev --taus all --output json";
+  const CliRun s = run(args + " --noise-id stable32 --edf-model stable32");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const CliRun d = run(args);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const auto stable32 = nlohmann::json::parse(s.out).at("estimators").at("totdev").at("points");
+  const auto carried = nlohmann::json::parse(d.out).at("estimators").at("totdev").at("points");
+  ASSERT_EQ(stable32.size(), carried.size());
+  int checked = 0;
+  for (std::size_t i = 0; i < stable32.size(); ++i) {
+    const long m = stable32[i].at("m").get<long>();
+    if (m < 478 || m > 499) continue;
+    EXPECT_EQ(stable32[i].at("alpha").get<int>(), 1) << "m = " << m;
+    EXPECT_EQ(carried[i].at("alpha").get<int>(), 0) << "m = " << m;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+  EXPECT_EQ(run(kPhaseDat + " --noise-id stable31").exit_code, 2);
+}
+
 TEST_F(AllanCli, NoPartialOutputAfterAnError) {
   const fs::path out = dir_ / "result.json";
   const fs::path png = dir_ / "plot.png";
