@@ -255,9 +255,18 @@ TEST_F(AllanCli, TooFewSamplesForTheTausAskedFor) {
 // and hdev at tau = 1 s on 10 points; the published deviations to 1e-6 relative.
 TEST_F(AllanCli, ListedTauBeyondStable32sStopMatchesNbs14) {
   const std::string nbs14 = ref("nbs14/nbs14_10_phase.txt") + " --input-kind angle --units 1 --rate 1";
-  const std::vector<std::pair<std::string, double>> published{
-      {"adev", 115.8082}, {"oadev", 85.95287}, {"mdev", 74.78849}, {"tdev", 86.35831},
-      {"hdev", 116.7980}, {"ohdev", 85.61487}, {"totdev", 93.90379}};
+  // Published rows "estimator tau1 tau2" (tests/data/reference/nbs14/nbs14_10_deviations.txt).
+  std::vector<std::pair<std::string, double>> published;
+  std::ifstream table(std::string(GYRONOISE_TEST_DATA_DIR) + "/reference/nbs14/nbs14_10_deviations.txt");
+  for (std::string line; std::getline(table, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    std::string estimator;
+    double at_one = 0, at_two = 0;
+    row >> estimator >> at_one >> at_two;
+    published.emplace_back(estimator, at_two);
+  }
+  ASSERT_EQ(published.size(), 7u);
   for (const auto& [estimator, at_two] : published) {
     const CliRun r = run(nbs14 + " --taus 1,2 --estimator " + estimator + " --output json");
     ASSERT_EQ(r.exit_code, 0) << estimator << ": " << r.err;
