@@ -98,7 +98,7 @@ inline constexpr long kTrustedAverages = 128;
 /// to the Allan variance, or tau^-2 for the PM noises), so a higher reading at a tau with
 /// few averages is the identifier's noise; such misreadings of white FM as PM, and of
 /// random-walk FM as flicker or white FM by B1, raised the EDF exactly in the records
-/// whose estimate was off, and the 68.3 % intervals covered in only 59-66 % of them at
+/// whose estimate was off, and the 68.3 % intervals covered in only 59-67 % of them at
 /// m >= N/32. Band-limited noise (Gauss-Markov) whose alpha does rise with tau gets the
 /// lower alpha, i.e. a smaller EDF: a wider interval, never a narrower one.
 std::vector<int> identify_alphas_carried(std::span<const double> x, std::span<const long> ms,
