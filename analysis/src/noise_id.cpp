@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 
 #include "gyronoise/core/error.hpp"
@@ -210,6 +211,55 @@ NoiseIdResult identify_noise(std::span<const double> x, long m, Estimator e, int
 
 int identify_alpha(std::span<const double> x, long m, Estimator e, int fallback_alpha) {
   return identify_noise(x, m, e, fallback_alpha).alpha;
+}
+
+namespace {
+
+bool trusted(std::span<const double> x, long m) {
+  return static_cast<long>(x.size() - 1) / m >= kTrustedAverages;
+}
+
+/// Largest power of two below m (m >= 2).
+long octave_below(long m) {
+  long p = 1;
+  while (p <= (m - 1) / 2) p *= 2;
+  return p;
+}
+
+/// alpha(m) of identify_alphas_carried, memoised: each factor is identified once, whether
+/// the grid or the octave ladder below a longer tau asks for it first.
+class CarriedAlphas {
+ public:
+  CarriedAlphas(std::span<const double> x, Estimator e) : x_(x), e_(e) {}
+
+  int at(long m) {
+    if (const auto found = known_.find(m); found != known_.end()) return found->second;
+    int alpha = 0;
+    if (m == 1 || trusted(x_, m)) {
+      alpha = identify_alpha(x_, m, e_, 0);
+    } else {
+      const int carried = at(octave_below(m));
+      alpha = std::min(identify_alpha(x_, m, e_, carried), carried);
+    }
+    known_.emplace(m, alpha);
+    return alpha;
+  }
+
+ private:
+  std::span<const double> x_;
+  Estimator e_;
+  std::map<long, int> known_;
+};
+
+}  // namespace
+
+std::vector<int> identify_alphas_carried(std::span<const double> x, std::span<const long> ms,
+                                         Estimator e) {
+  CarriedAlphas alphas(x, e);
+  std::vector<int> out;
+  out.reserve(ms.size());
+  for (const long m : ms) out.push_back(alphas.at(m));
+  return out;
 }
 
 }  // namespace gyronoise::analysis

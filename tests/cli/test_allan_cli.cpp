@@ -242,9 +242,74 @@ TEST_F(AllanCli, ErrorNamesFileLineAndValue) {
 }
 
 TEST_F(AllanCli, TooFewSamplesForTheTausAskedFor) {
-  const CliRun r = run(kPhaseDat + " --taus 1,10,400");
+  // oadev on 1001 points: m = 500 leaves one term, 600 none.
+  EXPECT_EQ(run(kPhaseDat + " --taus 1,10,500").exit_code, 0);
+  const CliRun r = run(kPhaseDat + " --taus 1,10,600");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.err, AllOf(HasSubstr("PHASE.DAT"), HasSubstr("too few samples")));
+  EXPECT_THAT(r.err, AllOf(HasSubstr("PHASE.DAT"), HasSubstr("too few samples"),
+                           HasSubstr("the largest tau oadev computes on this record is 500 s")));
+}
+
+// NBS14's 10-point phase set (NIST SP 1065 section 12; tests/data/reference/nbs14/):
+// tau = 2 s, listed, is computed for every estimator although Stable32's stop ends adev
+// and hdev at tau = 1 s on 10 points; the published deviations to 1e-6 relative.
+TEST_F(AllanCli, ListedTauBeyondStable32sStopMatchesNbs14) {
+  const std::string nbs14 = ref("nbs14/nbs14_10_phase.txt") + " --input-kind angle --units 1 --rate 1";
+  // Published rows "estimator tau1 tau2" (tests/data/reference/nbs14/nbs14_10_deviations.txt).
+  std::vector<std::pair<std::string, double>> published;
+  std::ifstream table(std::string(GYRONOISE_TEST_DATA_DIR) + "/reference/nbs14/nbs14_10_deviations.txt");
+  for (std::string line; std::getline(table, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    std::string estimator;
+    double at_one = 0, at_two = 0;
+    row >> estimator >> at_one >> at_two;
+    published.emplace_back(estimator, at_two);
+  }
+  ASSERT_EQ(published.size(), 7u);
+  for (const auto& [estimator, at_two] : published) {
+    const CliRun r = run(nbs14 + " --taus 1,2 --estimator " + estimator + " --output json");
+    ASSERT_EQ(r.exit_code, 0) << estimator << ": " << r.err;
+    const auto points = nlohmann::json::parse(r.out).at("estimators").at(estimator).at("points");
+    ASSERT_EQ(points.size(), 2u) << estimator;
+    EXPECT_NEAR(points[1].at("deviation").get<double>(), at_two, 1e-6 * at_two) << estimator;
+    EXPECT_GT(points[1].at("ci_high").get<double>(), at_two) << estimator;
+    EXPECT_LT(points[1].at("ci_low").get<double>(), at_two) << estimator;
+  }
+  // The default octave grid keeps Stable32's stop: adev gives tau = 1 s only.
+  const CliRun octave = run(nbs14 + " --estimator adev --output json");
+  ASSERT_EQ(octave.exit_code, 0) << octave.err;
+  EXPECT_EQ(nlohmann::json::parse(octave.out).at("estimators").at("adev").at("points").size(), 1u);
+  // Past the last term: exit 1, naming the file, the tau and the largest tau possible.
+  const CliRun beyond = run(nbs14 + " --taus 1,4 --estimator adev");
+  EXPECT_EQ(beyond.exit_code, 1);
+  EXPECT_THAT(beyond.err, AllOf(HasSubstr("nbs14_10_phase.txt"), HasSubstr("tau = 4 s"),
+                                HasSubstr("the largest tau adev computes on this record is 3 s")));
+  EXPECT_TRUE(beyond.out.empty());
+}
+
+// --noise-id stable32 identifies each tau alone, as Stable32 does: on PHASE.DAT's
+// all-tau TOTDEV run it reads flicker PM (alpha 1) at m = 485..499 as Stable32's table
+// does, where the default, with fewer than 128 averages there, keeps the shorter taus' 0.
+TEST_F(AllanCli, NoiseIdStable32KeepsStable32sPerTauReading) {
+  const std::string args = kPhaseDat + " --estimator totdev --taus all --output json";
+  const CliRun s = run(args + " --noise-id stable32 --edf-model stable32");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const CliRun d = run(args);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const auto stable32 = nlohmann::json::parse(s.out).at("estimators").at("totdev").at("points");
+  const auto carried = nlohmann::json::parse(d.out).at("estimators").at("totdev").at("points");
+  ASSERT_EQ(stable32.size(), carried.size());
+  int checked = 0;
+  for (std::size_t i = 0; i < stable32.size(); ++i) {
+    const long m = stable32[i].at("m").get<long>();
+    if (m < 478 || m > 499) continue;
+    EXPECT_EQ(stable32[i].at("alpha").get<int>(), 1) << "m = " << m;
+    EXPECT_EQ(carried[i].at("alpha").get<int>(), 0) << "m = " << m;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+  EXPECT_EQ(run(kPhaseDat + " --noise-id stable31").exit_code, 2);
 }
 
 TEST_F(AllanCli, NoPartialOutputAfterAnError) {
