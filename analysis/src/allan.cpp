@@ -2,10 +2,12 @@
 #include "gyronoise/analysis/allan.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "gyronoise/analysis/noise_id.hpp"
 #include "gyronoise/core/error.hpp"
+#include "noise_identifier.hpp"
 
 namespace gyronoise::analysis {
 namespace {
@@ -86,10 +88,12 @@ AllanCurve allan(Estimator e, std::span<const double> x, double tau0, const Alla
       variances(e, x, tau0, ms, BatchOptions{options.threads});
   AllanCurve curve{e, {}};
   curve.points.reserve(ms.size());
+  const std::optional<NoiseIdentifier> noise_id =
+      automatic ? std::optional<NoiseIdentifier>(std::in_place, x, ms, e) : std::nullopt;
   int previous_alpha = 0;  // white FM until a point is identified (Stable32 carries forward)
   for (std::size_t k = 0; k < ms.size(); ++k) {
     const long m = ms[k];
-    const int alpha = automatic ? identify_alpha(x, m, e, previous_alpha) : alphas[k];
+    const int alpha = automatic ? noise_id->identify(k, previous_alpha).alpha : alphas[k];
     previous_alpha = alpha;
     AllanPoint p;
     p.tau_s = static_cast<double>(m) * tau0;

@@ -1,13 +1,19 @@
 // Power-law noise identification (see noise_id.hpp for the procedure and its sources).
 #include "gyronoise/analysis/noise_id.hpp"
+#include "noise_identifier.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
 #include <numbers>
 
+#include "chunked_sum.hpp"
+#include "est_simd.hpp"
 #include "gyronoise/core/error.hpp"
 
 namespace gyronoise::analysis {
@@ -22,80 +28,26 @@ bool is_hadamard(Estimator e) { return e == Estimator::hdev || e == Estimator::o
 int min_alpha(Estimator e) { return is_hadamard(e) ? -4 : -2; }
 int max_differences(Estimator e) { return is_hadamard(e) ? 3 : 2; }
 
-/// The phase decimated by m, z_k = x[km] (k = 0 .. n-1), less its least-squares
-/// quadratic (frequency offset and drift, which are not noise), evaluated in place:
-/// the record is never copied.
-class DetrendedDecimation {
- public:
-  DetrendedDecimation(std::span<const double> x, long m)
-      : x_(x),
-        m_(m),
-        n_(static_cast<long>((x.size() - 1) / static_cast<std::size_t>(m)) + 1),
-        centre_(0.5 * static_cast<double>(n_ - 1)),
-        inverse_n_(1.0 / static_cast<double>(n_)) {
-    // Normal equations of the fit c0 + c1 u + c2 u^2 in the centred, scaled abscissa
-    // u = (k - (n-1)/2) / n, from the power sums of u and the moments of z.
-    std::array<double, 5> u_sums{};
-    std::array<double, 3> z_sums{};
-    for (long k = 0; k < n_; ++k) {
-      const double u = abscissa(k), z = x_[k * m_];
-      double power = 1.0;
-      for (int j = 0; j < 5; ++j, power *= u) {
-        u_sums[j] += power;
-        if (j < 3) z_sums[j] += z * power;
-      }
-      scale_ = std::max(scale_, std::fabs(z));
-    }
-    Eigen::Matrix3d a;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) a(i, j) = u_sums[i + j];
-    const Eigen::Vector3d c = a.ldlt().solve(Eigen::Vector3d(z_sums[0], z_sums[1], z_sums[2]));
-    c0_ = c(0);
-    c1_ = c(1);
-    c2_ = c(2);
-  }
-  long size() const { return n_; }
-  /// Largest |z_k| before detrending: residuals below ~1e-12 of it are rounding, not noise.
-  double scale() const { return scale_; }
-  double operator[](long k) const {
-    const double u = abscissa(k);
-    return x_[k * m_] - (c0_ + u * (c1_ + u * c2_));
-  }
-
- private:
-  double abscissa(long k) const { return (static_cast<double>(k) - centre_) * inverse_n_; }
-  std::span<const double> x_;
-  long m_;
-  long n_;
-  double centre_;
-  double inverse_n_;
-  double c0_ = 0.0, c1_ = 0.0, c2_ = 0.0;
-  double scale_ = 0.0;
-};
-
 constexpr int kMaxOrder = 3;
 
-/// Running sums of one series v_0 .. v_{n-1} for its lag-1 autocorrelation.
+/// Running sums of one series v_0 .. v_{n-1} for its lag-1 autocorrelation, each
+/// accumulated in kLanes lanes by the index of its term (term k in lane k % kLanes,
+/// lanes combined in a fixed order: chunked_sum.hpp), so that the loops vectorise.
 struct Lag1Sums {
   long n = 0;
-  double sum = 0.0, sum_squares = 0.0, sum_lag = 0.0, first = 0.0, last = 0.0;
+  detail::Lanes sum{}, sum_squares{}, sum_lag{};
+  double first = 0.0, last = 0.0;
 
-  void add(double v) {
-    if (n == 0) first = v;
-    if (n > 0) sum_lag += last * v;
-    sum += v;
-    sum_squares += v * v;
-    last = v;
-    ++n;
-  }
   /// delta = r1 / (1 + r1), r1 the lag-1 autocorrelation about the mean
   /// (Riley & Greenhall 2004); NaN if the series is constant to rounding (below
   /// `floor` in rms): such a series carries no noise type.
   double delta(double floor) const {
     const double nd = static_cast<double>(n);
-    const double mean = sum / nd;
-    const double lag0 = sum_squares - nd * mean * mean;
-    const double lag1 = sum_lag - mean * ((sum - last) + (sum - first)) + (nd - 1.0) * mean * mean;
+    const double total = detail::combine(sum);
+    const double mean = total / nd;
+    const double lag0 = detail::combine(sum_squares) - nd * mean * mean;
+    const double lag1 = detail::combine(sum_lag) - mean * ((total - last) + (total - first)) +
+                        (nd - 1.0) * mean * mean;
     if (!(lag0 > 0.0) || !(std::sqrt(lag0 / nd) > floor))
       return std::numeric_limits<double>::quiet_NaN();
     const double r1 = lag1 / lag0;
@@ -103,30 +55,162 @@ struct Lag1Sums {
   }
 };
 
-/// The lag-1 sums of the detrended decimated phase and of its differences of order
-/// 1 .. kMaxOrder, all in one pass over the record. The series are nearly centred (the
-/// quadratic fit removes the mean of order 0; a difference's mean is (last - first)/n,
-/// at most ~n^-1/2 of its spread), so the one-pass centring costs ~1/n relative.
-std::array<Lag1Sums, kMaxOrder + 1> lag1_sums(const DetrendedDecimation& z) {
-  std::array<Lag1Sums, kMaxOrder + 1> sums{};
-  std::array<double, kMaxOrder + 1> previous{}, current{};
-  for (long k = 0; k < z.size(); ++k) {
-    current[0] = z[k];
-    for (int d = 1; d <= kMaxOrder && d <= k; ++d) current[d] = current[d - 1] - previous[d - 1];
-    for (int d = 0; d <= kMaxOrder && d <= k; ++d) sums[d].add(current[d]);
-    previous = current;
-  }
-  return sums;
+/// Adds term(k) to lanes[k % kLanes] for k in [begin, end): the scalar head up to the
+/// next lane-0 term, whole groups of kLanes (vectorised), the scalar tail.
+template <class Term>
+[[gnu::always_inline]] inline void accumulate(detail::Lanes& lanes, long begin, long end, const Term& term) {
+  long k = begin;
+  for (; k < end && k % detail::kLanes != 0; ++k) lanes[static_cast<std::size_t>(k % detail::kLanes)] += term(k);
+  for (; k + detail::kLanes <= end; k += detail::kLanes)
+    for (int l = 0; l < detail::kLanes; ++l) lanes[static_cast<std::size_t>(l)] += term(k + l);
+  for (; k < end; ++k) lanes[static_cast<std::size_t>(k % detail::kLanes)] += term(k);
 }
 
-NoiseIdResult lag1_method(std::span<const double> x, long m, Estimator e, int fallback_alpha) {
+/// Terms of one series gathered per step: the working arrays stay in L1.
+constexpr long kChunk = 1024;
+/// Pass 2's working arrays: s_0 .. s_kMaxOrder of one piece, each after its predecessor.
+using Work = std::array<std::array<double, kChunk + 1>, kMaxOrder + 1>;
+
+/// One decimated phase series z_k = x[km] (k = 0 .. n-1), less its least-squares
+/// quadratic (frequency offset and drift, which are not noise), and the lag-1 sums of
+/// it and of its differences of order 1 .. kMaxOrder. Filled in two passes (the
+/// quadratic's moments, then the detrended sums), each fed the series in consecutive
+/// pieces: the record is never copied, and one sweep over it serves every m
+/// (Lag1Survey). The series are nearly centred (the quadratic fit removes the mean of
+/// order 0; a difference's mean is (last - first)/n, at most ~n^-1/2 of its spread), so
+/// the one-pass centring costs ~1/n relative.
+class DecimatedSeries {
+ public:
+  DecimatedSeries(long n_points, long m)
+      : m_(m),
+        n_((n_points - 1) / m + 1),
+        centre_(0.5 * static_cast<double>(n_ - 1)),
+        inverse_n_(1.0 / static_cast<double>(n_)) {}
+  long m() const { return m_; }
+  long size() const { return n_; }
+  /// Terms of the current pass already taken.
+  long taken() const { return next_; }
+
+  /// Pass 1, terms k in [taken(), taken() + count): the power sums of the centred,
+  /// scaled abscissa u = (k - (n-1)/2) / n and the moments of z, for the normal
+  /// equations of the fit c0 + c1 u + c2 u^2.
+  GYRONOISE_SIMD_CLONES void add_moments(const double* z, long count) {
+    const long k0 = next_;
+    auto u = [&](long k) { return (static_cast<double>(k) - centre_) * inverse_n_; };
+    auto at = [&](long k) { return z[k - k0]; };
+    const long end = k0 + count;
+    accumulate(u_sums_[0], k0, end, [&](long) { return 1.0; });
+    accumulate(u_sums_[1], k0, end, [&](long k) { return u(k); });
+    accumulate(u_sums_[2], k0, end, [&](long k) { return u(k) * u(k); });
+    accumulate(u_sums_[3], k0, end, [&](long k) { return u(k) * u(k) * u(k); });
+    accumulate(u_sums_[4], k0, end, [&](long k) { return u(k) * u(k) * u(k) * u(k); });
+    accumulate(z_sums_[0], k0, end, [&](long k) { return at(k); });
+    accumulate(z_sums_[1], k0, end, [&](long k) { return at(k) * u(k); });
+    accumulate(z_sums_[2], k0, end, [&](long k) { return at(k) * (u(k) * u(k)); });
+    for (long i = 0; i < count; ++i) scale_ = std::max(scale_, std::fabs(z[i]));
+    next_ = end;
+  }
+
+  /// Ends pass 1: solves the normal equations for the quadratic.
+  void solve_trend() {
+    GYRONOISE_EXPECTS(next_ == n_);
+    Eigen::Matrix3d a;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) a(i, j) = detail::combine(u_sums_[static_cast<std::size_t>(i + j)]);
+    const Eigen::Vector3d c = a.ldlt().solve(Eigen::Vector3d(
+        detail::combine(z_sums_[0]), detail::combine(z_sums_[1]), detail::combine(z_sums_[2])));
+    c0_ = c(0);
+    c1_ = c(1);
+    c2_ = c(2);
+    next_ = 0;
+  }
+
+  /// Pass 2, terms k in [taken(), taken() + count): the detrended series s0 and its
+  /// differences s_d (d = 1 .. kMaxOrder), s_d[k] defined for k >= d and taken as 0
+  /// before, which adds nothing to any sum; each array holds the previous piece's last
+  /// value in front, for the differences and the lag products.
+  GYRONOISE_SIMD_CLONES void add_lag_sums(const double* z, long count, Work& work) {
+    const long k0 = next_;
+    for (int d = 0; d <= kMaxOrder; ++d) work[d][0] = previous_[d];
+    double* s0 = work[0].data() + 1;
+    for (long i = 0; i < count; ++i) {
+      const double u = (static_cast<double>(k0 + i) - centre_) * inverse_n_;
+      s0[i] = z[i] - (c0_ + u * (c1_ + u * c2_));
+    }
+    for (int d = 1; d <= kMaxOrder; ++d) {
+      const double* lower = work[d - 1].data() + 1;
+      double* s = work[d].data() + 1;
+      for (long i = 0; i < count; ++i) s[i] = lower[i] - lower[i - 1];
+      for (long k = k0; k < std::min<long>(d, k0 + count); ++k) s[k - k0] = 0.0;
+    }
+    const long end = k0 + count;
+    for (int d = 0; d <= kMaxOrder; ++d) {
+      const double* s = work[d].data() + 1 - k0;  // s[k] for k in [k0 - 1, end)
+      Lag1Sums& sums = sums_[static_cast<std::size_t>(d)];
+      accumulate(sums.sum, k0, end, [&](long k) { return s[k]; });
+      accumulate(sums.sum_squares, k0, end, [&](long k) { return s[k] * s[k]; });
+      accumulate(sums.sum_lag, k0, end, [&](long k) { return s[k - 1] * s[k]; });
+      if (k0 <= d && d < end) sums.first = s[d];
+      sums.last = s[end - 1];
+      previous_[d] = s[end - 1];
+    }
+    next_ = end;
+  }
+
+  /// After pass 2: the lag-1 sums of order d (a series of n - d terms).
+  Lag1Sums lag_sums(int d) const {
+    GYRONOISE_EXPECTS(next_ == n_);
+    Lag1Sums sums = sums_[static_cast<std::size_t>(d)];
+    sums.n = n_ - d;
+    return sums;
+  }
+  /// Largest |z_k| before detrending: residuals below ~1e-12 of it are rounding, not noise.
+  double scale() const { return scale_; }
+
+ private:
+  long m_;
+  long n_;
+  double centre_;
+  double inverse_n_;
+  long next_ = 0;
+  std::array<detail::Lanes, 5> u_sums_{};
+  std::array<detail::Lanes, 3> z_sums_{};
+  double scale_ = 0.0;
+  double c0_ = 0.0, c1_ = 0.0, c2_ = 0.0;
+  std::array<double, kMaxOrder + 1> previous_{};
+  std::array<Lag1Sums, kMaxOrder + 1> sums_{};
+};
+
+/// x indices swept per round: every series takes its terms below the round's end, so
+/// the record is read from memory once per pass while a round's stretch is in cache.
+constexpr long kRoundPoints = 1L << 15;
+
+/// Feeds every series its terms in rounds over x, gathered into a buffer of kChunk.
+template <class Add>
+void sweep(std::span<const double> x, std::vector<DecimatedSeries>& series, const Add& add) {
+  std::array<double, kChunk> z{};
+  const auto n_points = static_cast<long>(x.size());
+  for (long round_end = 0; round_end < n_points;) {
+    round_end = std::min(n_points, round_end + kRoundPoints);
+    for (DecimatedSeries& s : series) {
+      const long m = s.m();
+      const long end = std::min(s.size(), (round_end - 1) / m + 1);  // terms with km < round_end
+      for (long k = s.taken(); k < end;) {
+        const long count = std::min(kChunk, end - k);
+        for (long i = 0; i < count; ++i) z[static_cast<std::size_t>(i)] = x[static_cast<std::size_t>((k + i) * m)];
+        add(s, z.data(), count);
+        k += count;
+      }
+    }
+  }
+}
+
+NoiseIdResult lag1_decision(const DecimatedSeries& z, Estimator e) {
   const int dmax = max_differences(e);
-  const DetrendedDecimation z(x, m);
-  const auto sums = lag1_sums(z);
   const double floor = 1e-12 * z.scale();
   for (int d = 0;; ++d) {
-    const double delta = sums[d].delta(floor);
-    if (std::isnan(delta)) return {fallback_alpha, NoiseIdMethod::fallback, 0.0, d};
+    const double delta = z.lag_sums(d).delta(floor);
+    if (std::isnan(delta)) return {0, NoiseIdMethod::fallback, 0.0, d};
     if (delta < kStationaryDelta || d >= dmax) {
       // p = -round(2 delta) - 2d is the phase-PSD exponent; alpha = p + 2.
       const int p = -static_cast<int>(std::lround(2.0 * delta)) - 2 * d;
@@ -134,6 +218,28 @@ NoiseIdResult lag1_method(std::span<const double> x, long m, Estimator e, int fa
       return {alpha, NoiseIdMethod::lag1_autocorrelation, delta, d};
     }
   }
+}
+
+/// The lag-1 statistics of every averaging factor in ms, from two sweeps over x.
+std::vector<DecimatedSeries> lag1_survey(std::span<const double> x, std::span<const long> ms) {
+  std::vector<DecimatedSeries> series;
+  series.reserve(ms.size());
+  for (long m : ms) series.emplace_back(static_cast<long>(x.size()), m);
+  sweep(x, series, [](DecimatedSeries& s, const double* z, long count) { s.add_moments(z, count); });
+  for (DecimatedSeries& s : series) s.solve_trend();
+  auto work = std::make_unique<Work>();
+  sweep(x, series, [&](DecimatedSeries& s, const double* z, long count) { s.add_lag_sums(z, count, *work); });
+  return series;
+}
+
+NoiseIdResult with_fallback(NoiseIdResult r, int fallback_alpha) {
+  if (r.method == NoiseIdMethod::fallback) r.alpha = fallback_alpha;
+  return r;
+}
+
+NoiseIdResult lag1_method(std::span<const double> x, long m, Estimator e, int fallback_alpha) {
+  const long one[] = {m};
+  return with_fallback(lag1_decision(lag1_survey(x, one).front(), e), fallback_alpha);
 }
 
 /// Barnes' B1 bias function (as given in NIST SP 1065): the expected ratio of the
@@ -195,15 +301,20 @@ NoiseIdResult b1_method(std::span<const double> x, long m, Estimator e, int fall
   return {rn < boundary ? 2 : 1, NoiseIdMethod::b1_ratio_rn, rn, 0};
 }
 
+bool too_short(std::span<const double> x, long m) {
+  return x.size() < 3 || static_cast<std::size_t>(m) > (x.size() - 1) / 2;
+}
+bool lag1_applies(std::span<const double> x, long m) {
+  return !too_short(x, m) && (static_cast<long>(x.size()) - 1) / m >= kMinLag1Averages;
+}
+
 }  // namespace
 
 NoiseIdResult identify_noise(std::span<const double> x, long m, Estimator e, int fallback_alpha) {
   GYRONOISE_EXPECTS(m >= 1);
-  if (x.size() < 3 || static_cast<std::size_t>(m) > (x.size() - 1) / 2)
-    return {fallback_alpha, NoiseIdMethod::fallback, 0.0, 0};
+  if (too_short(x, m)) return {fallback_alpha, NoiseIdMethod::fallback, 0.0, 0};
   const long n_points = static_cast<long>(x.size());
-  const long averages = (n_points - 1) / m;
-  if (averages >= kMinLag1Averages) return lag1_method(x, m, e, fallback_alpha);
+  if (lag1_applies(x, m)) return lag1_method(x, m, e, fallback_alpha);
   // Stable32's TOTDEV shares OADEV's noise identification, limit included.
   const Estimator limit_family = e == Estimator::totdev ? Estimator::oadev : e;
   if (2 * m <= max_averaging_factor(limit_family, n_points) && term_count(e, n_points, m) >= 2)
@@ -213,6 +324,25 @@ NoiseIdResult identify_noise(std::span<const double> x, long m, Estimator e, int
 
 int identify_alpha(std::span<const double> x, long m, Estimator e, int fallback_alpha) {
   return identify_noise(x, m, e, fallback_alpha).alpha;
+}
+
+NoiseIdentifier::NoiseIdentifier(std::span<const double> x, std::span<const long> ms, Estimator e)
+    : x_(x), ms_(ms.begin(), ms.end()), e_(e), lag1_(ms.size()) {
+  std::vector<long> surveyed;
+  for (long m : ms_) {
+    GYRONOISE_EXPECTS(m >= 1);
+    if (lag1_applies(x, m)) surveyed.push_back(m);
+  }
+  const std::vector<DecimatedSeries> series = lag1_survey(x, surveyed);
+  auto next = series.begin();
+  for (std::size_t k = 0; k < ms_.size(); ++k)
+    if (lag1_applies(x, ms_[k])) lag1_[k] = lag1_decision(*next++, e);
+}
+
+NoiseIdResult NoiseIdentifier::identify(std::size_t k, int fallback_alpha) const {
+  GYRONOISE_EXPECTS(k < ms_.size());
+  if (lag1_[k]) return with_fallback(*lag1_[k], fallback_alpha);
+  return identify_noise(x_, ms_[k], e_, fallback_alpha);
 }
 
 }  // namespace gyronoise::analysis

@@ -1,0 +1,32 @@
+#pragma once
+// Noise identification over a whole tau grid (internal to the Allan engine): the lag-1
+// statistics of every averaging factor come from two sweeps over the record together
+// (each m's decimated series x[km] gathered piecewise while a stretch of the record is
+// in cache) instead of two passes over the record per m. The results are those of
+// identify_noise() at each m (noise_id.hpp), computed by the same code.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "gyronoise/analysis/noise_id.hpp"
+
+namespace gyronoise::analysis {
+
+class NoiseIdentifier {
+ public:
+  /// Surveys x for every factor of ms that the lag-1 method serves (at least 30
+  /// tau-averages); x must outlive the object. Precondition: every m >= 1.
+  NoiseIdentifier(std::span<const double> x, std::span<const long> ms, Estimator e);
+
+  /// identify_noise(x, ms[k], e, fallback_alpha).
+  NoiseIdResult identify(std::size_t k, int fallback_alpha) const;
+
+ private:
+  std::span<const double> x_;
+  std::vector<long> ms_;
+  Estimator e_;
+  std::vector<std::optional<NoiseIdResult>> lag1_;  ///< per k: the lag-1 decision, if it applies
+};
+
+}  // namespace gyronoise::analysis
