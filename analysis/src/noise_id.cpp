@@ -55,20 +55,11 @@ struct Lag1Sums {
   }
 };
 
-/// Adds term(k) to lanes[k % kLanes] for k in [begin, end): the scalar head up to the
-/// next lane-0 term, whole groups of kLanes (vectorised), the scalar tail.
-template <class Term>
-[[gnu::always_inline]] inline void accumulate(detail::Lanes& lanes, long begin, long end, const Term& term) {
-  long k = begin;
-  for (; k < end && k % detail::kLanes != 0; ++k) lanes[static_cast<std::size_t>(k % detail::kLanes)] += term(k);
-  for (; k + detail::kLanes <= end; k += detail::kLanes)
-    for (int l = 0; l < detail::kLanes; ++l) lanes[static_cast<std::size_t>(l)] += term(k + l);
-  for (; k < end; ++k) lanes[static_cast<std::size_t>(k % detail::kLanes)] += term(k);
-}
-
 /// Terms of one series gathered per step: the working arrays stay in L1.
 constexpr long kChunk = 1024;
-/// Pass 2's working arrays: s_0 .. s_kMaxOrder of one piece, each after its predecessor.
+static_assert(kChunk % detail::kLanes == 0);
+/// Working arrays of one piece: pass 1's powers of u; pass 2's s_0 .. s_kMaxOrder, each
+/// with its predecessor's last value in front.
 using Work = std::array<std::array<double, kChunk + 1>, kMaxOrder + 1>;
 
 /// One decimated phase series z_k = x[km] (k = 0 .. n-1), less its least-squares
@@ -91,32 +82,47 @@ class DecimatedSeries {
   /// Terms of the current pass already taken.
   long taken() const { return next_; }
 
-  /// Pass 1, terms k in [taken(), taken() + count): the power sums of the centred,
-  /// scaled abscissa u = (k - (n-1)/2) / n and the moments of z, for the normal
-  /// equations of the fit c0 + c1 u + c2 u^2.
-  GYRONOISE_SIMD_CLONES void add_moments(const double* z, long count) {
-    const long k0 = next_;
-    auto u = [&](long k) { return (static_cast<double>(k) - centre_) * inverse_n_; };
-    auto at = [&](long k) { return z[k - k0]; };
-    const long end = k0 + count;
-    accumulate(u_sums_[0], k0, end, [&](long) { return 1.0; });
-    accumulate(u_sums_[1], k0, end, [&](long k) { return u(k); });
-    accumulate(u_sums_[2], k0, end, [&](long k) { return u(k) * u(k); });
-    accumulate(u_sums_[3], k0, end, [&](long k) { return u(k) * u(k) * u(k); });
-    accumulate(u_sums_[4], k0, end, [&](long k) { return u(k) * u(k) * u(k) * u(k); });
-    accumulate(z_sums_[0], k0, end, [&](long k) { return at(k); });
-    accumulate(z_sums_[1], k0, end, [&](long k) { return at(k) * u(k); });
-    accumulate(z_sums_[2], k0, end, [&](long k) { return at(k) * (u(k) * u(k)); });
-    for (long i = 0; i < count; ++i) scale_ = std::max(scale_, std::fabs(z[i]));
-    next_ = end;
+  /// Pass 1, terms k in [taken(), taken() + count): the moments of z against the
+  /// centred, scaled abscissa u = (k - (n-1)/2) / n, for the normal equations of the fit
+  /// c0 + c1 u + c2 u^2. Pieces start at a lane-0 term (sweep()).
+  GYRONOISE_SIMD_CLONES void add_moments(const double* z, long count, Work& work) {
+    const double first = static_cast<double>(next_), centre = centre_, inverse_n = inverse_n_;
+    double *zu = work[0].data(), *zu2 = work[1].data();
+    for (int i = 0; i < static_cast<int>(count); ++i) {  // int: converts in vectors
+      // k = first + i exactly (integers below 2^53), so u is the same double as from k.
+      const double u = ((first + static_cast<double>(i)) - centre) * inverse_n;
+      zu[i] = z[i] * u;
+      zu2[i] = z[i] * (u * u);
+    }
+    std::array<detail::Lanes, 3> z_sums = z_sums_;
+    detail::Lanes scale{};
+    constexpr int L = detail::kLanes;
+    auto group = [&](long i, int lanes) {  // terms i .. i + lanes - 1, lane l = term i + l
+      for (int l = 0; l < lanes; ++l) z_sums[0][l] += z[i + l];
+      for (int l = 0; l < lanes; ++l) z_sums[1][l] += zu[i + l];
+      for (int l = 0; l < lanes; ++l) z_sums[2][l] += zu2[i + l];
+      for (int l = 0; l < lanes; ++l) scale[l] = std::max(scale[l], std::fabs(z[i + l]));
+    };
+    long i = 0;
+    for (; i + L <= count; i += L) group(i, L);  // each line vectorises
+    if (i < count) group(i, static_cast<int>(count - i));
+    z_sums_ = z_sums;
+    for (double v : scale) scale_ = std::max(scale_, v);
+    next_ += count;
   }
 
-  /// Ends pass 1: solves the normal equations for the quadratic.
+  /// Ends pass 1: solves the normal equations for the quadratic. The power sums of u
+  /// are those of a centred discrete uniform variable, in closed form: sum u^0 = n,
+  /// sum u = sum u^3 = 0, sum u^2 = (n^2 - 1) / (12 n), sum u^4 = (n^2 - 1)(3 n^2 - 7) /
+  /// (240 n^3).
   void solve_trend() {
     GYRONOISE_EXPECTS(next_ == n_);
+    const double n = static_cast<double>(n_), n2 = n * n;
+    const double s2 = (n2 - 1.0) / (12.0 * n), s4 = (n2 - 1.0) * (3.0 * n2 - 7.0) / (240.0 * n2 * n);
+    const std::array<double, 5> u_sums = {n, 0.0, s2, 0.0, s4};
     Eigen::Matrix3d a;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) a(i, j) = detail::combine(u_sums_[static_cast<std::size_t>(i + j)]);
+      for (int j = 0; j < 3; ++j) a(i, j) = u_sums[static_cast<std::size_t>(i + j)];
     const Eigen::Vector3d c = a.ldlt().solve(Eigen::Vector3d(
         detail::combine(z_sums_[0]), detail::combine(z_sums_[1]), detail::combine(z_sums_[2])));
     c0_ = c(0);
@@ -128,14 +134,17 @@ class DecimatedSeries {
   /// Pass 2, terms k in [taken(), taken() + count): the detrended series s0 and its
   /// differences s_d (d = 1 .. kMaxOrder), s_d[k] defined for k >= d and taken as 0
   /// before, which adds nothing to any sum; each array holds the previous piece's last
-  /// value in front, for the differences and the lag products.
+  /// value in front, for the differences and the lag products. Pieces start at a
+  /// lane-0 term (sweep()).
   GYRONOISE_SIMD_CLONES void add_lag_sums(const double* z, long count, Work& work) {
     const long k0 = next_;
+    const double first = static_cast<double>(k0), centre = centre_, inverse_n = inverse_n_;
+    const double c0 = c0_, c1 = c1_, c2 = c2_;
     for (int d = 0; d <= kMaxOrder; ++d) work[d][0] = previous_[d];
     double* s0 = work[0].data() + 1;
-    for (long i = 0; i < count; ++i) {
-      const double u = (static_cast<double>(k0 + i) - centre_) * inverse_n_;
-      s0[i] = z[i] - (c0_ + u * (c1_ + u * c2_));
+    for (int i = 0; i < static_cast<int>(count); ++i) {  // int: converts in vectors
+      const double u = ((first + static_cast<double>(i)) - centre) * inverse_n;
+      s0[i] = z[i] - (c0 + u * (c1 + u * c2));
     }
     for (int d = 1; d <= kMaxOrder; ++d) {
       const double* lower = work[d - 1].data() + 1;
@@ -143,13 +152,31 @@ class DecimatedSeries {
       for (long i = 0; i < count; ++i) s[i] = lower[i] - lower[i - 1];
       for (long k = k0; k < std::min<long>(d, k0 + count); ++k) s[k - k0] = 0.0;
     }
+    std::array<detail::Lanes, kMaxOrder + 1> sum, squares, lag;
+    for (int d = 0; d <= kMaxOrder; ++d) {
+      sum[d] = sums_[d].sum;
+      squares[d] = sums_[d].sum_squares;
+      lag[d] = sums_[d].sum_lag;
+    }
+    constexpr int L = detail::kLanes;
+    auto group = [&](long i, int lanes) {  // terms i .. i + lanes - 1, lane l = term i + l
+      for (int d = 0; d <= kMaxOrder; ++d) {
+        const double* v = work[d].data() + 1 + i;
+        for (int l = 0; l < lanes; ++l) sum[d][l] += v[l];
+        for (int l = 0; l < lanes; ++l) squares[d][l] += v[l] * v[l];
+        for (int l = 0; l < lanes; ++l) lag[d][l] += v[l - 1] * v[l];
+      }
+    };
+    long i = 0;
+    for (; i + L <= count; i += L) group(i, L);  // each line vectorises
+    if (i < count) group(i, static_cast<int>(count - i));
     const long end = k0 + count;
     for (int d = 0; d <= kMaxOrder; ++d) {
-      const double* s = work[d].data() + 1 - k0;  // s[k] for k in [k0 - 1, end)
       Lag1Sums& sums = sums_[static_cast<std::size_t>(d)];
-      accumulate(sums.sum, k0, end, [&](long k) { return s[k]; });
-      accumulate(sums.sum_squares, k0, end, [&](long k) { return s[k] * s[k]; });
-      accumulate(sums.sum_lag, k0, end, [&](long k) { return s[k - 1] * s[k]; });
+      sums.sum = sum[d];
+      sums.sum_squares = squares[d];
+      sums.sum_lag = lag[d];
+      const double* s = work[d].data() + 1 - k0;  // s[k] for k in [k0 - 1, end)
       if (k0 <= d && d < end) sums.first = s[d];
       sums.last = s[end - 1];
       previous_[d] = s[end - 1];
@@ -173,7 +200,6 @@ class DecimatedSeries {
   double centre_;
   double inverse_n_;
   long next_ = 0;
-  std::array<detail::Lanes, 5> u_sums_{};
   std::array<detail::Lanes, 3> z_sums_{};
   double scale_ = 0.0;
   double c0_ = 0.0, c1_ = 0.0, c2_ = 0.0;
@@ -194,7 +220,10 @@ void sweep(std::span<const double> x, std::vector<DecimatedSeries>& series, cons
     round_end = std::min(n_points, round_end + kRoundPoints);
     for (DecimatedSeries& s : series) {
       const long m = s.m();
-      const long end = std::min(s.size(), (round_end - 1) / m + 1);  // terms with km < round_end
+      // Terms with km < round_end, cut to whole lane groups but at the series' end: every
+      // piece then starts at a lane-0 term (kChunk is a multiple of kLanes).
+      long end = std::min(s.size(), (round_end - 1) / m + 1);
+      if (end < s.size()) end -= end % detail::kLanes;
       for (long k = s.taken(); k < end;) {
         const long count = std::min(kChunk, end - k);
         for (long i = 0; i < count; ++i) z[static_cast<std::size_t>(i)] = x[static_cast<std::size_t>((k + i) * m)];
@@ -225,9 +254,9 @@ std::vector<DecimatedSeries> lag1_survey(std::span<const double> x, std::span<co
   std::vector<DecimatedSeries> series;
   series.reserve(ms.size());
   for (long m : ms) series.emplace_back(static_cast<long>(x.size()), m);
-  sweep(x, series, [](DecimatedSeries& s, const double* z, long count) { s.add_moments(z, count); });
-  for (DecimatedSeries& s : series) s.solve_trend();
   auto work = std::make_unique<Work>();
+  sweep(x, series, [&](DecimatedSeries& s, const double* z, long count) { s.add_moments(z, count, *work); });
+  for (DecimatedSeries& s : series) s.solve_trend();
   sweep(x, series, [&](DecimatedSeries& s, const double* z, long count) { s.add_lag_sums(z, count, *work); });
   return series;
 }

@@ -3,10 +3,12 @@
 // (1) identify_noise() called per tau, and (2) an independent, plain implementation of
 // the lag-1 rule written here (Riley & Greenhall 2004, as noise_id.hpp states it:
 // decimate, remove the least-squares quadratic, difference while delta >= 0.25, two-pass
-// sample moments). The library sums in lanes (a different order of additions), so delta
-// agrees to rounding (1e-9 absolute: the sums are of ~10^4 terms of one sign at worst,
-// relative error ~1e-12) and alpha exactly, except at a tie of 2 delta within 1e-9 of a
-// half-integer or delta of 0.25, which is checked not to occur on these records.
+// sample moments). The library sums in lanes and takes the abscissa's power sums in
+// closed form (other roundings), so delta agrees to rounding only: a detrended value
+// carries ~eps max|z| of rounding, which the differences amplify against their own
+// spread (random-run phase: |z| ~ 1e8 against third differences ~ 1, so ~1e-8 in the
+// differences, ~1e-9 measured in delta); tolerance 1e-6. Alpha agrees exactly, except at
+// a tie (2 delta within 1e-6 of a half-integer), checked not to occur on these records.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -154,9 +156,9 @@ TEST(NoiseIdSurvey, Lag1AgreesWithPlainImplementation) {
         ASSERT_EQ(got.method, NoiseIdMethod::lag1_autocorrelation) << r.name << " m=" << m;
         const PlainLag1 want = plain_lag1(r.phase, m, dmax);
         EXPECT_EQ(got.differences, want.differences) << r.name << " m=" << m;
-        EXPECT_NEAR(got.statistic, want.delta, 1e-9) << r.name << " m=" << m;
+        EXPECT_NEAR(got.statistic, want.delta, 1e-6) << r.name << " m=" << m;
         const double twice = 2.0 * want.delta;
-        if (std::fabs(twice - std::floor(twice) - 0.5) < 1e-9) {
+        if (std::fabs(twice - std::floor(twice) - 0.5) < 2e-6) {
           ++ties;
           continue;
         }
