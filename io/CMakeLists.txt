@@ -7,5 +7,5 @@ endif()
 gyronoise_library(io
   SOURCES ${GYRONOISE_IO_SOURCES}
   PUBLIC_DEPS ${_io_deps}
-  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_include_directories(gyronoise_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

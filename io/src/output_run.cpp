@@ -5,7 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <boost/crc.hpp>
+#include <zlib.h>
 
 #include <algorithm>
 #include <array>
@@ -101,17 +101,17 @@ class DirectoryLock {
 std::uint32_t file_crc32(const std::filesystem::path& path, std::uint64_t& size) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open the data file listed in truth.json", {.source = path.string()});
-  boost::crc_32_type crc;
+  uLong crc = crc32_z(0L, Z_NULL, 0);  // the CRC-32 FdStreamBuf computes (output_stream.cpp)
   std::vector<char> block(1 << 16);
   size = 0;
   while (in) {
     in.read(block.data(), static_cast<std::streamsize>(block.size()));
     const auto got = static_cast<std::size_t>(in.gcount());
-    crc.process_bytes(block.data(), got);
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(block.data()), got);
     size += got;
   }
   if (in.bad()) throw InputError("cannot read the data file", {.source = path.string()});
-  return crc.checksum();
+  return static_cast<std::uint32_t>(crc);
 }
 
 }  // namespace

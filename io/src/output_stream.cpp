@@ -2,7 +2,7 @@
 
 #include <unistd.h>
 
-#include <boost/crc.hpp>
+#include <zlib.h>
 
 #include <cerrno>
 #include <cstring>
@@ -13,8 +13,10 @@ namespace gyronoise::io {
 OutputError::OutputError(const std::string& output, int errno_value)
     : InputError(std::strerror(errno_value), {.source = output}), errno_(errno_value) {}
 
+// zlib's crc32 (the CRC-32 of IEEE 802.3, as Boost's crc_32_type): it folds 8 bytes a
+// step where Boost's table takes one, and runs over every byte of a record.
 struct FdStreamBuf::Crc {
-  boost::crc_32_type value;
+  uLong value = crc32_z(0L, Z_NULL, 0);
 };
 
 FdStreamBuf::FdStreamBuf(int fd, std::size_t buffer_bytes)
@@ -24,11 +26,11 @@ FdStreamBuf::FdStreamBuf(int fd, std::size_t buffer_bytes)
 
 FdStreamBuf::~FdStreamBuf() = default;
 
-std::uint32_t FdStreamBuf::crc32() const noexcept { return crc_->value.checksum(); }
+std::uint32_t FdStreamBuf::crc32() const noexcept { return static_cast<std::uint32_t>(crc_->value); }
 
 bool FdStreamBuf::write_all(const char* data, std::size_t count) {
   if (error_ != 0) return false;
-  crc_->value.process_bytes(data, count);
+  crc_->value = crc32_z(crc_->value, reinterpret_cast<const Bytef*>(data), count);
   while (count > 0) {
     const ssize_t n = ::write(fd_, data, count);
     if (n < 0) {

@@ -267,12 +267,15 @@ void CausalConvolver::run(const Fill& fill_x, const Fill& fill_h) {
   const double scale = 0.5 / static_cast<double>(m);
   const Complex half_bin = roots_2l_(1);  // exp(-i pi / L)
 
-  // Even bins: the cyclic convolution, left in result_.
+  // x is drawn once and kept for the odd bins (work_a): a second fill_x would repeat
+  // its generation (for flicker: n normal draws), and the peak stays three buffers.
   LargeBuffer<Complex> work_a, work_b;
   load(result_, fill_x);
+  work_a = result_;
+  // Even bins: the cyclic convolution, left in result_.
   fft_.forward(result_.data());
-  load(work_a, fill_h);
-  fft_.forward(work_a.data());
+  load(work_b, fill_h);
+  fft_.forward(work_b.data());
   // Bin k = r + n2 c sits at r * n1 + c; its partner M - k at row (n2 - r) % n2 and
   // column (n1 - c) % n1 for r = 0, n1 - 1 - c otherwise. Each pair is visited once.
   detail::parallel_ranges(n2 / 2 + 1, threads_, [&](std::size_t begin, std::size_t end, std::size_t) {
@@ -281,7 +284,7 @@ void CausalConvolver::run(const Fill& fill_x, const Fill& fill_h) {
       for (std::size_t c = 0; c < n1; ++c) {
         const std::size_t cp = r == 0 ? (n1 - c) % n1 : n1 - 1 - c;
         if (r == rp && c > cp) continue;
-        multiply_pair(result_.data(), work_a.data(), r * n1 + c, rp * n1 + cp, roots_l_(r + n2 * c), scale);
+        multiply_pair(result_.data(), work_b.data(), r * n1 + c, rp * n1 + cp, roots_l_(r + n2 * c), scale);
       }
     }
   });
@@ -289,7 +292,6 @@ void CausalConvolver::run(const Fill& fill_x, const Fill& fill_h) {
 
   // Odd bins: the negacyclic convolution. Partner of k is M - 1 - k: row n2 - 1 - r,
   // column n1 - 1 - c.
-  load(work_a, fill_x);
   fft_.forward(work_a.data(), true);
   load(work_b, fill_h);
   fft_.forward(work_b.data(), true);

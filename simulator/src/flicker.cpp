@@ -23,17 +23,8 @@ void kasdin_taps(std::span<double> out) {
 }
 
 ExactFlicker::ExactFlicker(std::size_t n, NormalSource& white, int threads) : conv_(n, threads) {
-  // The white input is needed twice (cyclic and negacyclic halves): the first pass
-  // draws from a copy of the source, the second from the source itself, which thus
-  // advances by exactly n draws.
-  NormalSource first_pass = white;
-  bool first = true;
-  conv_.run(
-      [&](std::span<double> x) {
-        (first ? first_pass : white).fill(x);
-        first = false;
-      },
-      [](std::span<double> h) { kasdin_taps(h); });
+  // The source advances by exactly n draws (the convolver draws its input once).
+  conv_.run([&](std::span<double> x) { white.fill(x); }, [](std::span<double> h) { kasdin_taps(h); });
 }
 
 void StreamingFlickerOptions::validate() const {

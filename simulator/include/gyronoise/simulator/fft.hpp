@@ -84,8 +84,8 @@ class FourStepFft {
 
 /// The first n samples of the linear convolution of two real n-sample sequences,
 /// c[t] = sum_{k<=t} h[k] x[t-k], by cyclic + negacyclic FFT convolution (see above).
-/// The inputs are produced by callbacks so that they need not be stored: each is
-/// called twice and must write the same n values into its argument both times.
+/// The inputs are produced by callbacks: fill_x is called once, fill_h (cheap to
+/// recompute) twice and must write the same n values into its argument both times.
 class CausalConvolver {
  public:
   using Fill = std::function<void(std::span<double>)>;
