@@ -226,8 +226,12 @@ void sweep(std::span<const double> x, std::vector<DecimatedSeries>& series, cons
       if (end < s.size()) end -= end % detail::kLanes;
       for (long k = s.taken(); k < end;) {
         const long count = std::min(kChunk, end - k);
-        for (long i = 0; i < count; ++i) z[static_cast<std::size_t>(i)] = x[static_cast<std::size_t>((k + i) * m)];
-        add(s, z.data(), count);
+        if (m == 1) {  // the record itself, read in place
+          add(s, x.data() + k, count);
+        } else {
+          for (long i = 0; i < count; ++i) z[static_cast<std::size_t>(i)] = x[static_cast<std::size_t>((k + i) * m)];
+          add(s, z.data(), count);
+        }
         k += count;
       }
     }
