@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "gyronoise/analysis/allan.hpp"
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/analysis/tau_grid.hpp"
@@ -93,6 +94,22 @@ void BM_OadevBatchOnPhase(benchmark::State& state) {
                          benchmark::Counter::kIs1024);
 }
 
+/// The Allan engine on the phase (estimates, alpha, EDF and interval at every octave
+/// tau): range(0) = 1 identifies the noise at every tau (the default), 0 fixes alpha = 0.
+/// The difference of the two is the cost of the automatic noise identification.
+void BM_AllanEngine(benchmark::State& state) {
+  const auto x = ga::phase_from_rate(rate(), kTau0);
+  ga::AllanOptions options;
+  if (state.range(0) == 0) {
+    options.noise.mode = ga::NoiseIdPolicy::Mode::fixed;
+    options.noise.alpha = 0;
+  }
+  for (auto _ : state) {
+    auto curve = ga::allan(ga::Estimator::oadev, x, kTau0, options);
+    benchmark::DoNotOptimize(curve.points.data());
+  }
+}
+
 // ---- reference: allantools' algorithm in plain C++ ----------------------------------
 
 /// phase = [0, cumsum(y) tau0] (no mean removal), then per tau one full pass
@@ -160,6 +177,7 @@ BENCHMARK(BM_OadevOctave_Gyronoise)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_OadevOctave_Reference)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AllanEngine)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 /// Console output plus the median real and CPU time (s) of every benchmark.
 class SummaryReporter : public benchmark::ConsoleReporter {
