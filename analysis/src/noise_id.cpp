@@ -58,7 +58,7 @@ struct Lag1Sums {
 /// Terms of one series gathered per step: the working arrays stay in L1.
 constexpr long kChunk = 1024;
 static_assert(kChunk % detail::kLanes == 0);
-/// Working arrays of one piece: pass 1's powers of u; pass 2's s_0 .. s_kMaxOrder, each
+/// Working arrays of one piece: pass 1's products z u and z u^2; pass 2's s_0 .. s_kMaxOrder, each
 /// with its predecessor's last value in front.
 using Work = std::array<std::array<double, kChunk + 1>, kMaxOrder + 1>;
 
@@ -67,7 +67,7 @@ using Work = std::array<std::array<double, kChunk + 1>, kMaxOrder + 1>;
 /// it and of its differences of order 1 .. kMaxOrder. Filled in two passes (the
 /// quadratic's moments, then the detrended sums), each fed the series in consecutive
 /// pieces: the record is never copied, and one sweep over it serves every m
-/// (Lag1Survey). The series are nearly centred (the quadratic fit removes the mean of
+/// (lag1_survey). The series are nearly centred (the quadratic fit removes the mean of
 /// order 0; a difference's mean is (last - first)/n, at most ~n^-1/2 of its spread), so
 /// the one-pass centring costs ~1/n relative.
 class DecimatedSeries {
