@@ -4,8 +4,8 @@
 // Callers make every index's result independent of which piece or worker runs it, so
 // the output does not depend on the thread count. Pieces rather than one range per
 // worker: on a shared machine a worker whose core is busy elsewhere takes fewer
-// pieces instead of holding the whole pass up (with two equal halves a pass took as
-// long as on one thread whenever one core was taken). Exceptions from any piece are
+// pieces instead of holding the whole pass up (with one range per worker a pass lasts
+// as long as its slowest worker). Exceptions from any piece are
 // rethrown (the first one); the other workers stop taking pieces.
 #include <algorithm>
 #include <atomic>
