@@ -2,11 +2,13 @@
 #include "gyronoise/analysis/allan.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "gyronoise/analysis/noise_id.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
+#include "noise_identifier.hpp"
 
 namespace gyronoise::analysis {
 namespace {
@@ -40,9 +42,11 @@ std::vector<int> given_alphas(const NoiseIdPolicy& policy, Estimator e, std::siz
 
 /// Stable32's Alpha column: each tau identified alone, the previous alpha as fallback.
 std::vector<int> stable32_alphas(std::span<const double> x, std::span<const long> ms, Estimator e) {
+  const NoiseIdentifier identifier(x, ms, e);  // one survey of the record for every factor
   std::vector<int> out;
   int previous_alpha = 0;  // white FM until a point is identified (Stable32 carries forward)
-  for (const long m : ms) out.push_back(previous_alpha = identify_alpha(x, m, e, previous_alpha));
+  for (std::size_t k = 0; k < ms.size(); ++k)
+    out.push_back(previous_alpha = identifier.identify(k, previous_alpha).alpha);
   return out;
 }
 
