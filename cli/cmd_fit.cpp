@@ -298,7 +298,7 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
   sub.add_option("--selection-z", a.selection_z,
                  "automatic terms (ceres, nlopt): the z = a / se(a) of its squared coefficient a "
                  "that a term needs to be kept; 1 keeps a term whose coefficient the curve fixes "
-                 "to +-50 %")
+                 "to +-50 % (why 1, and what it costs: docs/validation.md, \"Why z >= 1\")")
       ->check(real_in(0.0, std::numeric_limits<double>::infinity(), End::open))
       ->capture_default_str();
   sub.add_option("--ramp-model", a.ramp_model,

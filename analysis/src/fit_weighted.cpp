@@ -30,14 +30,11 @@
 //
 // Term selection ("auto"): stepwise forward (select_terms below). A term is kept only
 // if its squared coefficient is significant, z_i = a_i / se(a_i) >= selection_z
-// (se from the interval covariance, so including the taus' correlation). The default
-// 1 keeps a term whose coefficient c the curve fixes to +-50 % (se(c) / c = 1 / (2 z)),
-// a one-sided Wald test of a_i = 0 at about 16 %: a missing term biases its
-// neighbours and breaks their intervals' coverage, a spurious one only widens them
-// (docs/validation.md: with z = 2 the paper's 2 h gyro lost K in 61 % of the trials
-// and B's coverage fell to 66 %). Start from the best single term;
-// add, of the terms that would be significant, the one that lowers chi2 most; drop any
-// term that loses its significance; stop when none qualifies. (Backward elimination
+// (se from the interval covariance, so including the taus' correlation); the default
+// and why (a missing term biases its neighbours, a spurious one only widens them):
+// FitOptions::selection_z and docs/validation.md, "Why z >= 1". Start from the best
+// single term; add, of the terms that would be significant, the one that lowers chi2
+// most; drop any term that loses its significance; stop when none qualifies. (Backward elimination
 // from all five fails on collinear sets: over a short range B + R mimics K, and the
 // combination the data do not follow can survive.)
 #include <algorithm>

@@ -1,6 +1,6 @@
 #pragma once
-// Noise-coefficient estimation from an Allan curve: one interface, several methods.
-// (Contract shared by the fit implementation, the CLI and validation: extend, don't break.)
+// Noise-coefficient estimation from an Allan curve: one interface, several methods,
+// used by the CLI (`gyronoise fit`) and by validation's Monte Carlo alike.
 //
 // The model is the five-term Allan variance (core/noise_model.hpp), so the curve must be
 // an ADEV or OADEV one (other estimators have other expectations: InputError).
@@ -75,17 +75,14 @@ struct FitOptions {
   double confidence = 0.95;          ///< of the coefficient intervals, in (0, 1)
   int max_reweight_iterations = 5;   ///< EDF re-weighting passes (ceres, nlopt), in [1, 100]
 
-  // Additions beyond the first contract (defaults keep its behaviour):
   /// Automatic selection (ceres, nlopt), stepwise forward: from the best single term,
   /// add the term that lowers chi2 most among those whose z = a / se(a) (a its squared
   /// coefficient, se from the interval covariance) would reach this; drop a term whose
-  /// z falls below it. Must be > 0. The default 1.0 keeps a term when the curve
-  /// determines its coefficient c = sqrt(a) to within +-50 % (one standard error,
-  /// se(c) / c = 1 / (2 z)), the threshold at which validation calls a coefficient
-  /// resolved (RMSE <= 50 %). Leaving out a term the noise has biases its neighbours
-  /// and their intervals stop covering; keeping a spurious one only widens them, so
-  /// the default leans to keeping (an absent term enters at about 16 %, a one-sided
-  /// test of a = 0 at z = 1; 2.0 would be 2.3 %: docs/validation.md compares both).
+  /// z falls below it. Must be > 0. The default 1.0 keeps a term when the curve fixes
+  /// its coefficient c = sqrt(a) to +-50 % (se(c) / c = 1 / (2 z)), the threshold at
+  /// which validation calls a coefficient resolved; it leans to keeping a term, because
+  /// a term left out biases its neighbours while a spurious one only widens their
+  /// intervals. Why 1 and what it costs, measured: docs/validation.md, "Why z >= 1".
   /// (slopes, paper, unweighted: a term is dropped when it has no slope region or
   /// comes out negative / at zero.)
   double selection_z = 1.0;
@@ -120,9 +117,7 @@ struct FitResult {
   int degrees_of_freedom = 0;
   std::vector<double> residuals;        ///< per point, ln(measured/model AVAR)
   std::vector<std::string> warnings;    ///< e.g. ceres and nlopt disagree, term dropped
-
-  // Additions beyond the first contract:
-  double confidence = 0.95;      ///< level of the intervals
+  double confidence = 0.95;             ///< two-sided level of the intervals
   /// sum of squared weighted residuals of ln AVAR (EDF weights 1/trigamma(nu/2), less
   /// the log-chi-square bias), the same for every method so that they compare.
   double chi2 = 0.0;
