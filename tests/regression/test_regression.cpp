@@ -1,7 +1,9 @@
 // Regression guard on the estimators: a small fixed-seed Monte Carlo on two shipped
-// scenarios must keep every method's RMSE and every interval's coverage within the
-// Monte Carlo error of a recorded baseline, so that a change that worsens an
-// estimator fails here.
+// scenarios must keep every method's RMSE, every interval's coverage and every
+// interval's width within the Monte Carlo error of a recorded baseline, in both
+// directions where both are defects: a change that worsens an estimator, makes its
+// intervals too narrow (coverage lost, or narrower without better estimates) or too
+// wide (coverage gained, or wider) fails here.
 //
 // Baseline: tests/data/validation_baseline/<scenario>/results.json, each the
 // results.json (with per-trial estimates) of the `gyronoise validate` command listed in
@@ -14,31 +16,48 @@
 // simulator's streams are unchanged every trial sees the very record the baseline saw,
 // which makes the comparison far more sensitive than two independent Monte Carlo runs;
 // if the streams changed, the pairs are independent and the tests below stay valid
-// (only less powerful). Per method and coefficient, over the
-// trials where both have an estimate, d_t = (new_t - truth)^2 - (base_t - truth)^2.
-// A regression is mean(d) > 3 sd(d) / sqrt(n) (a one-sided paired z-test of the MSE,
-// 0.13 % false alarms) AND the MSE grew by more than 2 % (so that harmless rounding-level
-// changes cannot trip it). Coverage: with b = trials covered by the baseline's interval
-// but not by the new one and c the reverse, a regression is b - c > 3 sqrt(b + c)
-// (McNemar's statistic, its normal approximation) AND (b - c) / n > 1 %.
+// (only less powerful). Per method and coefficient, over the trials where both have an
+// estimate:
+//   MSE:      d_t = (new_t - truth)^2 - (base_t - truth)^2; a regression is
+//             mean(d) > 3 sd(d) / sqrt(n) (a one-sided paired z-test of the MSE, 0.13 %
+//             false alarms) AND the MSE grew by more than 2 % (so that harmless
+//             rounding-level changes cannot trip it).
+//   coverage: with b = trials covered by the baseline's interval but not by the new one
+//             and c the reverse, |b - c| > 3 sqrt(b + c) (McNemar's statistic, its normal
+//             approximation, two-sided: 0.27 % false alarms) AND |b - c| / n > 1 %. b > c
+//             is coverage lost (intervals too short), c > b coverage gained (too wide).
+//   width:    w_t = ln(width_new_t / width_base_t) over the trials where both have an
+//             interval of positive width; wider is mean(w) > 3 sd(w) / sqrt(n) AND the
+//             geometric mean ratio above 1.02; narrower is mean(w) < -3 sd(w) / sqrt(n)
+//             AND the ratio below 1 / 1.02 while the MSE did not fall significantly
+//             (mean(d) > -3 sd(d) / sqrt(n)): shorter intervals around estimates that are
+//             no better are over-confident. Width is what a coverage count of 100
+//             trials cannot see: intervals 10 % too wide move a 95 % coverage to 96.9 %,
+//             two trials in a hundred, while their paired widths differ in every trial.
 //
-// Unpaired (a baseline without per-trial estimates, or other seeds): the two Monte Carlo
-// estimates are independent; a check fails when the new value is worse by more than 3
-// standard errors of the difference:
+// Unpaired (other seeds): the two Monte Carlo estimates are independent; a check fails
+// when the new value is off by more than 3 standard errors of the difference:
 //   RMSE:     rmse_new - rmse_base > 3 sqrt(se_base^2 + se_new^2), se the delta-method MC
 //             standard error of each RMSE (scoring.hpp);
-//   coverage: cov_base - cov_new > 3 sqrt(p_b (1 - p_b) / n_b + p_n (1 - p_n) / n_n),
-//             p = (covered + 1) / (intervals + 2) (Laplace, so 0 and 1 keep an error).
+//   coverage: |cov_base - cov_new| > 3 sqrt(p_b (1 - p_b) / n_b + p_n (1 - p_n) / n_n),
+//             p = (covered + 1) / (intervals + 2) (Laplace, so 0 and 1 keep an error);
+//   width:    the mean of ln(width / truth) over each run's trials, wider when the
+//             difference exceeds 3 sqrt(se_b^2 + se_n^2) and ln 1.02 (narrower only
+//             shows through coverage here, the MSE having no paired error).
 // In both modes a method may not lose estimates in more trials than the baseline by
 // more than 3 binomial sigmas of the difference.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include <boost/math/distributions/normal.hpp>
 
 #include "gyronoise/io/scenario_yaml.hpp"
 #include "gyronoise/io/validation_report.hpp"
@@ -63,6 +82,23 @@ bool same_records(const io::RecordedValidation& baseline, const ValidationResult
     if (baseline.trial_records[t].seed != result.trials[t].seed) return false;
   return true;
 }
+
+/// Mean of a sample and its Monte Carlo standard error sd / sqrt(n) (n >= 2).
+struct MeanSe {
+  double mean = 0.0;
+  double se = 0.0;
+};
+MeanSe mean_se(const std::vector<double>& v) {
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return {mean, std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()))};
+}
+
+/// A width ratio beyond this (either way) is more than rounding-level drift.
+constexpr double kWidthFloor = 1.02;
 
 struct Comparison {
   std::vector<std::string> regressions;  ///< empty: no regression
@@ -93,14 +129,56 @@ void check_unpaired(const io::RecordedCoefficient& base, const CoefficientScore&
     if (*base.coverage - *now.coverage > 3.0 * sigma)
       out.regressions.push_back(what + "coverage " + std::to_string(*now.coverage) + " < " +
                                 std::to_string(*base.coverage) + " - " + std::to_string(3.0 * sigma));
+    if (*now.coverage - *base.coverage > 3.0 * sigma)
+      out.regressions.push_back(what + "coverage " + std::to_string(*now.coverage) + " > " +
+                                std::to_string(*base.coverage) + " + " + std::to_string(3.0 * sigma) +
+                                " (intervals too wide)");
   }
+}
+
+/// ln(width / truth) of every interval of positive width in the baseline's trials
+/// (base_method) or the new run's (method_index).
+std::vector<double> baseline_log_widths(const io::RecordedValidation& baseline, const std::string& base_method,
+                                        std::size_t k, double truth) {
+  std::vector<double> w;
+  for (const io::RecordedTrial& trial : baseline.trial_records)
+    if (const auto* e = trial.find(base_method); e != nullptr && (*e)[k].estimated && (*e)[k].has_interval &&
+                                                 (*e)[k].ci_high > (*e)[k].ci_low)
+      w.push_back(std::log(((*e)[k].ci_high - (*e)[k].ci_low) / truth));
+  return w;
+}
+std::vector<double> log_widths(const ValidationResult& result, std::size_t method_index, std::size_t k,
+                               double truth) {
+  std::vector<double> w;
+  for (const TrialRecord& trial : result.trials) {
+    const MethodTrial& m = trial.methods[method_index];
+    const analysis::TermEstimate& e = m.terms[k];
+    if (m.fit_ok && e.fitted && e.has_interval && e.ci_high > e.ci_low)
+      w.push_back(std::log((e.ci_high - e.ci_low) / truth));
+  }
+  return w;
+}
+
+void check_unpaired_width(const io::RecordedValidation& baseline, const ValidationResult& result,
+                          std::size_t method_index, const std::string& as_method, NoiseTerm term,
+                          const std::string& what, Comparison& out) {
+  const double truth = result.truth[term];
+  const auto k = static_cast<std::size_t>(term);
+  const std::vector<double> wb = baseline_log_widths(baseline, as_method, k, truth);
+  const std::vector<double> wn = log_widths(result, method_index, k, truth);
+  if (wb.size() < 2 || wn.size() < 2) return;
+  const MeanSe b = mean_se(wb), n = mean_se(wn);
+  const double diff = n.mean - b.mean;
+  if (diff > 3.0 * std::hypot(b.se, n.se) && diff > std::log(kWidthFloor))
+    out.regressions.push_back(what + "intervals wider by " + std::to_string(100.0 * (std::exp(diff) - 1.0)) +
+                              " % (geometric mean, unpaired)");
 }
 
 void check_paired(const io::RecordedValidation& baseline, const ValidationResult& result, std::size_t method_index,
                   const std::string& as_method, NoiseTerm term, const std::string& what, Comparison& out) {
   const double truth = result.truth[term];
   const auto k = static_cast<std::size_t>(term);
-  std::vector<double> d;
+  std::vector<double> d, w;
   double base_mse = 0.0, now_mse = 0.0;
   long only_base = 0, only_now = 0, both_intervals = 0;
   for (std::size_t t = 0; t < result.trials.size(); ++t) {
@@ -120,24 +198,39 @@ void check_paired(const io::RecordedValidation& baseline, const ValidationResult
       const bool covered_now = e.ci_low <= truth && truth <= e.ci_high;
       only_base += covered_base && !covered_now;
       only_now += covered_now && !covered_base;
+      if (b.ci_high > b.ci_low && e.ci_high > e.ci_low)
+        w.push_back(std::log((e.ci_high - e.ci_low) / (b.ci_high - b.ci_low)));
     }
   }
+  bool mse_fell = false;
   if (d.size() >= 2) {
-    double mean = 0.0;
-    for (double v : d) mean += v;
-    mean /= static_cast<double>(d.size());
-    double ss = 0.0;
-    for (double v : d) ss += (v - mean) * (v - mean);
-    const double se = std::sqrt(ss / static_cast<double>(d.size() - 1) / static_cast<double>(d.size()));
-    if (mean > 3.0 * se && now_mse > 1.02 * base_mse)
+    const MeanSe m = mean_se(d);
+    mse_fell = m.mean < -3.0 * m.se;
+    if (m.mean > 3.0 * m.se && now_mse > 1.02 * base_mse)
       out.regressions.push_back(what + "paired MSE up by " + std::to_string(100.0 * (now_mse / base_mse - 1.0)) +
-                                " % (" + std::to_string(mean / se) + " sigma)");
+                                " % (" + std::to_string(m.mean / m.se) + " sigma)");
   }
   const long excess = only_base - only_now;
-  if (both_intervals > 0 && static_cast<double>(excess) > 3.0 * std::sqrt(static_cast<double>(only_base + only_now)) &&
-      static_cast<double>(excess) > 0.01 * static_cast<double>(both_intervals))
-    out.regressions.push_back(what + "paired coverage lost in " + std::to_string(only_base) + " trials, gained in " +
+  const bool coverage_changed =
+      both_intervals > 0 &&
+      static_cast<double>(std::labs(excess)) > 3.0 * std::sqrt(static_cast<double>(only_base + only_now)) &&
+      static_cast<double>(std::labs(excess)) > 0.01 * static_cast<double>(both_intervals);
+  if (coverage_changed)
+    out.regressions.push_back(what + "paired coverage " + (excess > 0 ? "lost" : "gained (intervals too wide)") +
+                              ": lost in " + std::to_string(only_base) + " trials, gained in " +
                               std::to_string(only_now) + " of " + std::to_string(both_intervals));
+  if (w.size() >= 2) {
+    const MeanSe m = mean_se(w);
+    const double ratio = std::exp(m.mean);
+    // A zero se (every width scaled alike) makes any shift beyond the floor significant.
+    if (m.mean > 3.0 * m.se && ratio > kWidthFloor)
+      out.regressions.push_back(what + "paired intervals wider by " + std::to_string(100.0 * (ratio - 1.0)) +
+                                " % (geometric mean of " + std::to_string(w.size()) + " trials)");
+    if (m.mean < -3.0 * m.se && ratio < 1.0 / kWidthFloor && !mse_fell)
+      out.regressions.push_back(what + "paired intervals narrower by " + std::to_string(100.0 * (1.0 - ratio)) +
+                                " % with estimates no better (geometric mean of " + std::to_string(w.size()) +
+                                " trials)");
+  }
 }
 
 /// Compares method `method` of `result` with method `as_method` of the baseline.
@@ -156,10 +249,12 @@ Comparison compare(const io::RecordedValidation& baseline, const ValidationResul
       continue;
     }
     check_failures(*base, now, what, out);
-    if (out.paired)
+    if (out.paired) {
       check_paired(baseline, result, method_index, as_method, now.term, what, out);
-    else
+    } else {
       check_unpaired(*base, now, what, out);
+      check_unpaired_width(baseline, result, method_index, as_method, now.term, what, out);
+    }
   }
   return out;
 }
@@ -198,11 +293,30 @@ class Regression : public ::testing::TestWithParam<Case> {
                                                        : analysis::TauCorrelation::ignored;
     return o;
   }
-  void expect_tripped(const io::RecordedValidation& b, const ValidationResult& r, analysis::FitMethod method) {
+  /// The guard must trip; with `by` given, one of its findings must say it.
+  void expect_tripped(const io::RecordedValidation& b, const ValidationResult& r, analysis::FitMethod method,
+                      const std::string& by = "") {
     const Comparison c = compare(b, r, method, "ceres");
     EXPECT_FALSE(c.regressions.empty());
+    if (!by.empty())
+      EXPECT_TRUE(std::any_of(c.regressions.begin(), c.regressions.end(),
+                              [&](const std::string& f) { return f.find(by) != std::string::npos; }))
+          << "no finding says '" << by << "': " << ::testing::PrintToString(c.regressions);
     std::cout << "guard (" << (c.paired ? "paired" : "unpaired")
               << ") tripped as expected by: " << ::testing::PrintToString(c.regressions) << "\n";
+  }
+  /// ceres with its intervals `factor` times as wide as the baseline's: the level whose
+  /// Wald half-width is `factor` times the baseline's, 2 Phi(factor z) - 1 with
+  /// z = Phi^-1((1 + confidence) / 2). The estimates are unchanged (the selection's z
+  /// and the misfit test do not depend on the level); a term at zero, whose bound
+  /// goes as sqrt(z), widens by sqrt(factor).
+  ValidationResult run_with_scaled_intervals(const io::RecordedValidation& b, double factor) const {
+    ValidationOptions o = options(b);
+    o.methods = {analysis::FitMethod::ceres};
+    const boost::math::normal normal;
+    const double z = boost::math::quantile(normal, 0.5 + 0.5 * b.confidence);
+    o.fit.confidence = 2.0 * boost::math::cdf(normal, factor * z) - 1.0;
+    return run_validation(scenario(), o);
   }
 };
 
@@ -244,6 +358,19 @@ TEST_P(Regression, OverConfidentIntervalsTripTheGuard) {
   o.fit.misfit_p_value = 0.0;
   o.fit.selection_z = 2.0;
   expect_tripped(b, run_validation(scenario(), o), analysis::FitMethod::ceres);
+}
+
+// (3) and (4): intervals 10 % too wide or too narrow around the same estimates. At 100
+// trials a coverage count cannot see either (95 % becomes 96.9 % or 92.2 %, two or
+// three trials); the paired widths see every trial.
+TEST_P(Regression, TooWideIntervalsTripTheGuard) {
+  const io::RecordedValidation b = baseline();
+  expect_tripped(b, run_with_scaled_intervals(b, 1.1), analysis::FitMethod::ceres, "intervals wider");
+}
+
+TEST_P(Regression, TooNarrowIntervalsTripTheGuard) {
+  const io::RecordedValidation b = baseline();
+  expect_tripped(b, run_with_scaled_intervals(b, 0.9), analysis::FitMethod::ceres, "intervals narrower");
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedScenarios, Regression,
