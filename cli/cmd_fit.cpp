@@ -56,6 +56,7 @@ struct FitArgs {
   std::string output = "table";
   std::string out_file;
   std::string kalibr_file;
+  bool kalibr_allow_unresolved = false;
   std::string plot_file;
   CLI::App* app = nullptr;
 };
@@ -232,7 +233,9 @@ int run_fit_command(const FitArgs& a) {
   const std::string text = io::format_fit(report, io::parse_fit_output_format(a.output));
   std::unique_ptr<io::AtomicFile> out, kalibr;
   if (!a.kalibr_file.empty()) {
-    const std::string yaml = io::kalibr_yaml(report);  // throws when N or K is missing
+    // Throws when N or K is missing, or unresolved and not allowed (nothing written then).
+    const std::string yaml = io::kalibr_yaml(report, a.kalibr_allow_unresolved ? io::UnresolvedKalibr::upper_bound
+                                                                                : io::UnresolvedKalibr::refuse);
     kalibr = std::make_unique<io::AtomicFile>(a.kalibr_file);
     kalibr->stream() << yaml;
   }
@@ -338,11 +341,19 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
   sub.add_option("-o,--out", a.out_file, "write the result to FILE instead of standard output (a regular file is replaced "
                  "atomically; a FIFO or device is written as a stream; a directory is refused)")
       ->type_name("FILE");
-  sub.add_option("--kalibr", a.kalibr_file,
-                 "also write Kalibr / OpenVINS / VINS-Mono gyroscope noise YAML: "
-                 "gyroscope_noise_density = N [rad/s/sqrt(Hz)] and gyroscope_random_walk = K "
-                 "[rad/s^2/sqrt(Hz)] (the RATE random walk, never B); both must be fitted")
-      ->type_name("FILE.yaml");
+  CLI::Option* kalibr =
+      sub.add_option("--kalibr", a.kalibr_file,
+                     "also write Kalibr / OpenVINS / VINS-Mono gyroscope noise YAML: "
+                     "gyroscope_noise_density = N [rad/s/sqrt(Hz)] and gyroscope_random_walk = K "
+                     "[rad/s^2/sqrt(Hz)] (the RATE random walk, never B); both must be fitted and "
+                     "resolved: a weighted fit's coefficient with z < 2 (the table's \"weakly "
+                     "supported\" term, or one at zero) is refused (exit 1, nothing written)")
+          ->type_name("FILE.yaml");
+  sub.add_flag("--kalibr-allow-unresolved", a.kalibr_allow_unresolved,
+               "--kalibr: write an unresolved N or K as the upper end of its interval (at "
+               "--confidence), with a YAML comment saying it is a bound, not an estimate; too much "
+               "noise keeps a filter consistent, too little does not")
+      ->needs(kalibr);
   sub.add_option("--plot", a.plot_file,
                  "also draw the ADEV with its intervals, the fitted total and each fitted term "
                  "(dashed, labelled with its value) to FILE.png or FILE.svg with gnuplot")

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -155,15 +156,59 @@ std::string format_fit(const FitReport& report, FitOutputFormat format) {
   return format == FitOutputFormat::json ? format_fit_json(report) : format_fit_table(report);
 }
 
-std::string kalibr_yaml(const FitReport& report) {
+namespace {
+
+/// The fit's own signal that a coefficient is not resolved by the record: a weighted
+/// fit's term whose z = a / se(a) is below 2, the "weakly supported" rule of
+/// analysis/src/fit_weighted.cpp (weak_term_notes), which covers a term at zero too.
+/// Methods without intervals (slopes, paper, unweighted) give no such signal.
+/// The one place that decides it for the Kalibr export.
+bool resolved(const analysis::TermEstimate& e) {
+  constexpr double kWeakSupportZ = 2.0;  // fit_weighted.cpp, weak_term_notes
+  return !e.has_interval || e.z_score >= kWeakSupportZ;
+}
+
+/// The value a Kalibr field gets: the estimate when resolved; otherwise the upper end of
+/// its interval when asked (a filter told too much noise stays consistent, one told too
+/// little trusts a wrong bias model), else InputError naming the coefficient.
+double kalibr_value(const FitReport& report, NoiseTerm t, const char* field, UnresolvedKalibr unresolved) {
+  const analysis::TermEstimate& e = report.result[t];
+  if (!e.fitted)
+    throw InputError(std::string("Kalibr needs both N (gyroscope_noise_density) and K "
+                                 "(gyroscope_random_walk), but ") +
+                         std::string(symbol(t)) + " (" + std::string(long_name(t)) +
+                         ") was not fitted; fit it explicitly, e.g. --terms N,K",
+                     {.key = "kalibr", .value = std::string(symbol(t))});
+  if (resolved(e)) return finite(e.value, field);
+  if (unresolved == UnresolvedKalibr::upper_bound) return finite(e.ci_high, field);
+  const std::string unit(conventional_unit_symbol(t));
+  throw InputError("the " + report.input + " does not resolve " + std::string(symbol(t)) + " (" +
+                       std::string(long_name(t)) + "): z = " + g5(e.z_score) +
+                       " < 2, one standard error is over 25 % of it; the tools that read " + field +
+                       " take it as measured, so nothing was written. --kalibr-allow-unresolved writes the "
+                       "upper end of its " + g5(100.0 * report.result.confidence) + " % interval (" +
+                       g5(to_conventional(t, e.ci_high)) + " " + unit + ") instead, marked as a bound",
+                   {.source = report.source,
+                    .key = std::string(symbol(t)) + " (" + field + ")",
+                    .value = g5(to_conventional(t, e.value)) + " " + unit});
+}
+
+std::string upper_bound_comment(const FitReport& report, NoiseTerm t, const char* field) {
+  const analysis::TermEstimate& e = report.result[t];
+  const std::string unit(conventional_unit_symbol(t));
+  return std::string(field) + " is NOT an estimate: " + std::string(symbol(t)) +
+         " is not resolved by this " + report.input + " (z = " + g5(e.z_score) + " < 2; estimate " +
+         g5(to_conventional(t, e.value)) + " " + unit + "), and this is the upper end of its " +
+         g5(100.0 * report.result.confidence) + " % interval (" + g5(to_conventional(t, e.ci_high)) + " " + unit +
+         "), written because --kalibr-allow-unresolved was given.";
+}
+
+}  // namespace
+
+std::string kalibr_yaml(const FitReport& report, UnresolvedKalibr unresolved) {
   const analysis::FitResult& r = report.result;
-  for (auto t : {NoiseTerm::N, NoiseTerm::K})
-    if (!r[t].fitted)
-      throw InputError(std::string("Kalibr needs both N (gyroscope_noise_density) and K "
-                                   "(gyroscope_random_walk), but ") +
-                           std::string(symbol(t)) + " (" + std::string(long_name(t)) +
-                           ") was not fitted; fit it explicitly, e.g. --terms N,K",
-                       {.key = "kalibr", .value = std::string(symbol(t))});
+  const double n = kalibr_value(report, NoiseTerm::N, "gyroscope_noise_density", unresolved);
+  const double k = kalibr_value(report, NoiseTerm::K, "gyroscope_random_walk", unresolved);
   YAML::Emitter y;
   y.SetDoublePrecision(10);
   y << YAML::Comment(
@@ -178,9 +223,12 @@ std::string kalibr_yaml(const FitReport& report) {
   y << YAML::Newline
     << YAML::Comment("These tools call K the random walk; the bias instability B is not one of "
                      "their parameters and is not written here.");
+  for (const auto& [t, field] : {std::pair{NoiseTerm::N, "gyroscope_noise_density"},
+                                 std::pair{NoiseTerm::K, "gyroscope_random_walk"}})
+    if (!resolved(r[t])) y << YAML::Newline << YAML::Comment(upper_bound_comment(report, t, field));
   y << YAML::Newline << YAML::BeginMap;
-  y << YAML::Key << "gyroscope_noise_density" << YAML::Value << finite(r[NoiseTerm::N].value, "N");
-  y << YAML::Key << "gyroscope_random_walk" << YAML::Value << finite(r[NoiseTerm::K].value, "K");
+  y << YAML::Key << "gyroscope_noise_density" << YAML::Value << n;
+  y << YAML::Key << "gyroscope_random_walk" << YAML::Value << k;
   y << YAML::EndMap;
   if (!y.good()) throw std::logic_error("kalibr yaml: " + y.GetLastError());
   return std::string(y.c_str()) + "\n";

@@ -111,6 +111,51 @@ TEST(FitOutput, KalibrGetsNAndKNeverB) {
   EXPECT_THROW(io::kalibr_yaml(no_k), InputError);
 }
 
+TEST(FitOutput, KalibrRefusesAnUnresolvedCoefficientUnlessAskedForItsUpperBound) {
+  // A weighted fit's coefficient with z = a / se(a) < 2 (the fit's "weakly supported"
+  // term, fit_weighted.cpp) is not handed to the filter as a value; asked, its upper
+  // bound is written with a comment. A term at zero (z = 0) counts as unresolved too.
+  struct Case {
+    NoiseTerm term;
+    double z;
+    const char* field;
+  };
+  for (const Case& c : {Case{NoiseTerm::K, 1.3, "gyroscope_random_walk"}, Case{NoiseTerm::N, 1.99, "gyroscope_noise_density"},
+                        Case{NoiseTerm::K, 0.0, "gyroscope_random_walk"}}) {
+    io::FitReport r = report();
+    auto& e = r.result.terms[static_cast<std::size_t>(c.term)];
+    e.z_score = c.z;
+    try {
+      io::kalibr_yaml(r);
+      ADD_FAILURE() << c.field << " z " << c.z << ": not refused";
+    } catch (const InputError& error) {
+      const std::string what = error.what();
+      EXPECT_NE(what.find(std::string(symbol(c.term)) + " (" + c.field + ")"), std::string::npos) << what;
+      EXPECT_NE(what.find("gyro.csv"), std::string::npos) << what;
+      EXPECT_NE(what.find("--kalibr-allow-unresolved"), std::string::npos) << what;
+    }
+    const std::string text = io::kalibr_yaml(r, io::UnresolvedKalibr::upper_bound);
+    const YAML::Node y = YAML::Load(text);
+    EXPECT_DOUBLE_EQ(y[c.field].as<double>(), e.ci_high) << c.field;
+    EXPECT_NE(text.find(std::string("# ") + c.field + " is NOT an estimate"), std::string::npos) << text;
+    EXPECT_NE(text.find("90 % interval"), std::string::npos) << text;  // the report's confidence
+  }
+  // z = 2 is resolved: the estimate, no comment, whatever is asked. A method without
+  // intervals gives no such signal and is written as it is.
+  io::FitReport r = report();
+  r.result.terms[static_cast<std::size_t>(NoiseTerm::K)].z_score = 2.0;
+  for (auto mode : {io::UnresolvedKalibr::refuse, io::UnresolvedKalibr::upper_bound}) {
+    const std::string text = io::kalibr_yaml(r, mode);
+    EXPECT_DOUBLE_EQ(YAML::Load(text)["gyroscope_random_walk"].as<double>(), 2e-5);
+    EXPECT_EQ(text.find("NOT an estimate"), std::string::npos);
+  }
+  auto& k = r.result.terms[static_cast<std::size_t>(NoiseTerm::K)];
+  k.has_interval = false;
+  k.z_score = 0.0;
+  k.ci_low = k.ci_high = k.value;
+  EXPECT_DOUBLE_EQ(YAML::Load(io::kalibr_yaml(r))["gyroscope_random_walk"].as<double>(), 2e-5);
+}
+
 TEST(FitOutput, FormatNames) {
   EXPECT_EQ(io::parse_fit_output_format("json"), io::FitOutputFormat::json);
   EXPECT_EQ(io::name(io::parse_fit_output_format("table")), "table");

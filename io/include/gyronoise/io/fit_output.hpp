@@ -32,6 +32,11 @@
 //     K^2 tau / 3, so K in rad/s^2/sqrt(Hz) is numerically K in rad/s^1.5.
 // Those tools call K the "random walk"; the bias instability B is not theirs and is
 // never written there. Both N and K must have been fitted (InputError otherwise).
+// Those tools take the two numbers as measured, so a coefficient the record does not
+// resolve (a weighted fit's term with z = a / se(a) < 2, the fit's "weakly supported"
+// term, or a term at zero) is refused (InputError naming it, its value and z) unless
+// UnresolvedKalibr::upper_bound asks for the upper end of its interval, which is then
+// written with a comment saying it is a bound, not an estimate.
 #include <string>
 #include <string_view>
 #include <vector>
@@ -64,7 +69,13 @@ std::string format_fit_table(const FitReport& report);
 std::string format_fit_json(const FitReport& report);
 std::string format_fit(const FitReport& report, FitOutputFormat format);
 
+/// What the Kalibr YAML gets for a coefficient the record does not resolve.
+enum class UnresolvedKalibr {
+  refuse,       ///< InputError naming the coefficient (default)
+  upper_bound,  ///< the upper end of its interval, with a comment saying so
+};
+
 /// The Kalibr / OpenVINS / VINS-Mono gyroscope YAML (see the file comment).
-std::string kalibr_yaml(const FitReport& report);
+std::string kalibr_yaml(const FitReport& report, UnresolvedKalibr unresolved = UnresolvedKalibr::refuse);
 
 }  // namespace gyronoise::io
