@@ -184,7 +184,8 @@ double kalibr_value(const FitReport& report, NoiseTerm t, const char* field, Unr
   const std::string unit(conventional_unit_symbol(t));
   throw InputError("the " + report.input + " does not resolve " + std::string(symbol(t)) + " (" +
                        std::string(long_name(t)) + "): z = " + g5(e.z_score) +
-                       " < 2, one standard error is over 25 % of it; the tools that read " + field +
+                       (e.value > 0.0 ? " < 2, one standard error is over 25 % of it" : ", it came out at zero") +
+                       "; the tools that read " + field +
                        " take it as measured, so nothing was written. --kalibr-allow-unresolved writes the "
                        "upper end of its " + g5(100.0 * report.result.confidence) + " % interval (" +
                        g5(to_conventional(t, e.ci_high)) + " " + unit + ") instead, marked as a bound",

@@ -156,7 +156,7 @@ const std::vector<OutputOption> kOutputs{
     {"allan --out", "--out {}", ".txt"},
     {"allan --plot", "--plot {}", ".png"},
     {"fit --out", "--out {}", ".txt"},
-    {"fit --kalibr", "--terms N,K --kalibr {}", ".yaml"},
+    {"fit --kalibr", "--terms N,K --kalibr-allow-unresolved --kalibr {}", ".yaml"},  // K unresolved here
     {"fit --plot", "--plot {}", ".svg"},
 };
 
@@ -288,7 +288,7 @@ TEST_F(OutputSafetyCli, FullStandardOutputOrFileIsAnErrorNamingIt) {
       {"--version > /dev/full", "gyronoise: error: standard output" + full},
       {"allan " + rec + " >&-", std::string("gyronoise: error: standard output: ") + std::strerror(EBADF)},
       {"allan " + rec + " --out /dev/full", "gyronoise: error: /dev/full" + full},
-      {"fit " + rec + " --terms N,K --kalibr /dev/full", "gyronoise: error: /dev/full" + full},
+      {"fit " + rec + " --terms N,K --kalibr-allow-unresolved --kalibr /dev/full", "gyronoise: error: /dev/full" + full},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
@@ -307,7 +307,7 @@ TEST_F(OutputSafetyCli, BrokenPipeIsAQuietStop) {
       {"allan", data},
       {"allan", data, "--output", "csv", "--taus", "all"},
       {"fit", data, "--output", "json"},
-      {"fit", data, "--terms", "N,K", "--kalibr", (dir_ / "k.yaml").string()},
+      {"fit", data, "--terms", "N,K", "--kalibr-allow-unresolved", "--kalibr", (dir_ / "k.yaml").string()},
   };
   for (auto sigpipe : {SIG_DFL, SIG_IGN}) {
     for (const auto& args : commands) {
