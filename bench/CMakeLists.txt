@@ -10,3 +10,5 @@ foreach(_src ${_benches})
     endif()
   endforeach()
 endforeach()
+# bench_simulator times the internal FFT and flicker generators (not installed).
+target_include_directories(bench_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulator/src)

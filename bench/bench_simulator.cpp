@@ -23,8 +23,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "gyronoise/simulator/fft.hpp"
-#include "gyronoise/simulator/flicker.hpp"
+#include "fft.hpp"
+#include "flicker.hpp"
 #include "gyronoise/simulator/record_stream.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 

@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "gyronoise/simulator/generators.hpp"
+#include "generators.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 #include "schedule.hpp"
 

@@ -1,4 +1,4 @@
-#include "gyronoise/simulator/fft.hpp"
+#include "fft.hpp"
 
 #include <algorithm>
 #include <bit>

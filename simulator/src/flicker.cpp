@@ -1,4 +1,4 @@
-#include "gyronoise/simulator/flicker.hpp"
+#include "flicker.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "gyronoise/simulator/generators.hpp"
+#include "generators.hpp"
 
 #include <algorithm>
 #include <cmath>

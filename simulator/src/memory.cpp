@@ -10,7 +10,7 @@
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
-#include "gyronoise/simulator/fft.hpp"
+#include "fft.hpp"
 
 namespace gyronoise::simulator {
 namespace {

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <vector>
 
-#include "gyronoise/simulator/fft.hpp"
+#include "fft.hpp"
 #include "gyronoise/simulator/random.hpp"
 
 using namespace gyronoise::simulator;

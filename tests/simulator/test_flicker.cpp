@@ -8,7 +8,7 @@
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/simulator/expected.hpp"
-#include "gyronoise/simulator/flicker.hpp"
+#include "flicker.hpp"
 
 using namespace gyronoise::simulator;
 

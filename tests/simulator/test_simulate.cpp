@@ -10,7 +10,7 @@
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/simulator/expected.hpp"
-#include "gyronoise/simulator/generators.hpp"
+#include "generators.hpp"
 #include "gyronoise/simulator/record_stream.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/simulator/version.hpp"

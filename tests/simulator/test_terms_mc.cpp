@@ -12,7 +12,7 @@
 
 #include "gyronoise/core/noise_model.hpp"
 #include "gyronoise/simulator/expected.hpp"
-#include "gyronoise/simulator/generators.hpp"
+#include "generators.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 #include "mc.hpp"
 

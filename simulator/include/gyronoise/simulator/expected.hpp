@@ -38,7 +38,7 @@
 #include <vector>
 
 #include "gyronoise/core/coefficients.hpp"
-#include "gyronoise/simulator/flicker.hpp"
+#include "gyronoise/simulator/flicker_design.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 #include "gyronoise/simulator/truth.hpp"
 

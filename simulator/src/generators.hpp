@@ -21,7 +21,7 @@
 #include <optional>
 #include <span>
 
-#include "gyronoise/simulator/flicker.hpp"
+#include "flicker.hpp"
 #include "gyronoise/simulator/random.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 

@@ -1,15 +1,7 @@
 #pragma once
-// Flicker (1/f) rate noise, the bias-instability term B. Both generators produce UNIT
-// flicker: white input of variance Qd = 1; the caller scales by B (Qd = B^2 gives the
-// (0.66428 B)^2 plateau at any sample rate, see expected.hpp).
-//
-// Exact: Kasdin & Walter, "Discrete simulation of power law noise", IEEE FCS 1992:
-// y = h * w with h[0] = 1, h[k] = h[k-1] (k - 1 + alpha/2) / k, alpha = 1, i.e. the taps
-// of (1 - z^-1)^(-1/2), applied as a linear convolution over the whole record (all n
-// taps, no truncation) by CausalConvolver. The filter starts from rest, which lowers
-// E[OAVAR] below the stationary-increment form by at most 0.77 % (0.38 % in ADEV) at
-// m <= N/8 and 1.9 % (0.93 %) at m = N/4, computed exactly for N = 2^14 and 2^16 (the
-// departure scales with m/N); see tests/simulator/test_flicker.cpp.
+// The streaming flicker generator's design and its exact Allan variance: what the
+// expected AVAR of a streaming-flicker record (expected.hpp) is computed from. The
+// generator itself is internal to the simulator (src/flicker.hpp).
 //
 // Streaming: constant memory, one normal per sample. The fractional integrator has the
 // exact Stieltjes representation (|z| = 1, z != 1)
@@ -35,29 +27,9 @@
 // Beyond max_m the slowest sections show: for max_m = 2^10 the ADEV ratio is 1.0009 at
 // 2^16, 1.012 at 2^20, 1.046 at 2^22, then falls (0.94 at 2^24, 0.57 at 2^26). The
 // simulator designs for max_m = the record length, so every tau of a record is served.
-#include <cstddef>
-#include <span>
 #include <vector>
 
-#include "gyronoise/simulator/fft.hpp"
-#include "gyronoise/simulator/random.hpp"
-
 namespace gyronoise::simulator {
-
-/// h[k] of (1 - z^-1)^(-1/2) for k = 0 .. out.size() - 1.
-void kasdin_taps(std::span<double> out);
-
-/// n samples of exact unit flicker; consumes n normals from `white` (the same ones, in
-/// order, whatever `threads`). Holds ~n doubles; ~3n at the peak of construction.
-class ExactFlicker {
- public:
-  ExactFlicker(std::size_t n, NormalSource& white, int threads = 1);
-  std::span<const double> samples() const { return conv_.result(); }
-  std::size_t size() const { return conv_.size(); }
-
- private:
-  CausalConvolver conv_;
-};
 
 struct StreamingFlickerOptions {
   long max_m = 1L << 20;     ///< largest averaging factor served, samples (>= 1)
@@ -94,24 +66,5 @@ double streaming_flicker_avar_unit(const StreamingFlickerDesign& design, long m)
 
 /// max over octave m in [1, design.max_m] of |ADEV_design(m) / ADEV_Kasdin(m) - 1|.
 double streaming_flicker_departure(const StreamingFlickerDesign& design);
-
-/// The streaming generator: any number of samples, chunk by chunk, O(sections) memory.
-/// The same white stream and the same total count give the same samples however the
-/// record is chunked.
-class StreamingFlicker {
- public:
-  /// Draws the initial state from its stationary distribution (sections() normals).
-  StreamingFlicker(const StreamingFlickerDesign& design, NormalSource white);
-  /// The next out.size() samples of unit flicker.
-  void generate(std::span<double> out);
-  std::size_t sections() const { return design_.poles.size(); }
-
- private:
-  StreamingFlickerDesign design_;
-  NormalSource white_;
-  // Sections padded to a multiple of 4 (padding: pole 0, gain 0) and summed in four
-  // fixed lanes, so that the compiler can vectorise and the order is still fixed.
-  std::vector<double> pole_, gain_, state_;
-};
 
 }  // namespace gyronoise::simulator

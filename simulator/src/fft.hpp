@@ -23,7 +23,7 @@
 #include <span>
 #include <vector>
 
-#include "gyronoise/simulator/large_buffer.hpp"
+#include "large_buffer.hpp"
 
 namespace gyronoise::simulator {
 
