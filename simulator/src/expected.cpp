@@ -1,9 +1,13 @@
 #include "gyronoise/simulator/expected.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
+#include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/special_functions/digamma.hpp>
+#include <boost/math/special_functions/gamma.hpp>
 
 #include "gyronoise/core/error.hpp"
 
@@ -96,6 +100,103 @@ double kasdin_flicker_avar_unit(long m) {
 
 double flicker_avar(double b, long m) { return b * b * kasdin_flicker_avar_unit(m); }
 
+namespace {
+
+/// H(s) = sum_{k=0}^{s} h[k] = Gamma(s + 3/2) / (Gamma(3/2) Gamma(s + 1)), the prefix sums
+/// of the Kasdin taps (the coefficients of (1 - z)^(-3/2)), for real s > -1: analytic
+/// there, with its nearest singularity at s = -3/2. Small integers from a table (the
+/// recurrence H(s) = H(s - 1) (s + 1/2) / s in long double); from x = s + 1 >= 64 the
+/// asymptotic series Gamma(x + 1/2) / Gamma(x) = sqrt(x) sum_k c_k x^-k (from the
+/// Bernoulli-polynomial expansion of ln Gamma), whose first omitted term is below 1e-18
+/// there; Boost's tgamma_delta_ratio in between (not reached by the sums below).
+double kasdin_prefix(double s) {
+  constexpr double kGammaThreeHalves = 0.886226925452758013649;  // sqrt(pi) / 2
+  constexpr int kTable = 64;
+  static const std::array<double, kTable> table = [] {
+    std::array<double, kTable> h{};
+    long double v = 1.0L;
+    for (int k = 0; k < kTable; ++k) {
+      if (k > 0) v = v * (k + 0.5L) / k;
+      h[static_cast<std::size_t>(k)] = static_cast<double>(v);
+    }
+    return h;
+  }();
+  const double x = s + 1.0;
+  if (x >= kTable) {
+    static constexpr double c[] = {1.0, -1.0 / 8, 1.0 / 128, 5.0 / 1024, -21.0 / 32768, -399.0 / 262144,
+                                   869.0 / 4194304, 39325.0 / 33554432};
+    const double u = 1.0 / x;
+    double series = 0.0;
+    for (int k = 7; k >= 0; --k) series = series * u + c[k];
+    return std::sqrt(x) * series / kGammaThreeHalves;
+  }
+  if (s >= 0.0 && s == std::floor(s)) return table[static_cast<std::size_t>(s)];
+  return 1.0 / (kGammaThreeHalves * boost::math::tgamma_delta_ratio(x, 0.5));
+}
+
+/// sum_{t=lo}^{hi} f(t) for an f analytic on [lo - 1, inf) whose nearest singularity is
+/// at `singular` < lo (the only place where it varies fast). The points within kDirect
+/// of the singularity are summed directly; the rest by the midpoint Euler-Maclaurin
+/// formula, sum_{t=a}^{b} f(t) = int_{a-1/2}^{b+1/2} f - (f'(b+1/2) - f'(a-1/2)) / 24 +
+/// O(f'''), whose first omitted term is ~1e-3 / kDirect^4 of the sum. The integral is
+/// Gauss-Legendre over panels that double their distance from the singularity (each
+/// panel's Bernstein ellipse then has rho = 3 + sqrt(8): 12 nodes leave ~1e-18).
+template <class F>
+double smooth_sum(const F& f, long lo, long hi, double singular) {
+  constexpr long kDirect = 512;
+  CompensatedSum sum;
+  const long direct_end = std::min(hi, std::max(lo, static_cast<long>(std::ceil(singular)) + kDirect));
+  for (long t = lo; t <= direct_end; ++t) sum.add(f(static_cast<double>(t)));
+  if (direct_end >= hi) return sum.value();
+  const double from = static_cast<double>(direct_end) + 0.5, to = static_cast<double>(hi) + 0.5;
+  using Rule = boost::math::quadrature::gauss<double, 12>;
+  for (double a = from; a < to;) {
+    const double b = std::min(to, singular + 2.0 * (a - singular));
+    sum.add(Rule::integrate(f, a, b));
+    a = b;
+  }
+  const auto slope = [&](double x) { return (f(x + 1.0) - f(x - 1.0)) / 2.0; };  // error f'''/6
+  sum.add(-(slope(to) - slope(from)) / 24.0);
+  return sum.value();
+}
+
+}  // namespace
+
+double kasdin_flicker_record_oavar_unit(long m, long start, long samples) {
+  GYRONOISE_EXPECTS(m >= 1 && start >= 0 && samples >= 2 * m);
+  // The window at sample i (i .. i + 2m - 1) has m (ybar_1 - ybar_0) = sum_j G(t) w[j] with
+  // t = i + 2m - 1 - j in [0, i + 2m - 1] and G(t) = H(t) - 2 H(t - m) + H(t - 2m) (H = 0
+  // below 0), so E = sum_{t < i + 2m} G(t)^2. Averaged over the W = samples - 2m + 1
+  // windows i in [start, end - 2m] (end = start + samples, L = start + 2m):
+  //   mean E = sum_{t < L} G(t)^2 + (1/W) sum_{t=L}^{end-1} G(t)^2 (end - t).
+  // Each piece between the points where a term of G begins (0, m, 2m) is analytic.
+  const double md = static_cast<double>(m);
+  const long end = start + samples, first_full = start + 2 * m;
+  const double windows = static_cast<double>(samples - 2 * m + 1), end_d = static_cast<double>(end);
+  const auto g = [md](double t, int terms) {
+    double v = kasdin_prefix(t);
+    if (terms > 1) v -= 2.0 * kasdin_prefix(t - md);
+    if (terms > 2) v += kasdin_prefix(t - 2.0 * md);
+    return v;
+  };
+  const auto squared = [&g](int terms) {
+    return [&g, terms](double t) {
+      const double v = g(t, terms);
+      return v * v;
+    };
+  };
+  const auto weighted = [&](double t) {
+    const double v = g(t, 3);
+    return v * v * (end_d - t) / windows;
+  };
+  CompensatedSum total;
+  total.add(smooth_sum(squared(1), 0, m - 1, -1.5));
+  total.add(smooth_sum(squared(2), m, 2 * m - 1, md - 1.5));
+  if (start > 0) total.add(smooth_sum(squared(3), 2 * m, first_full - 1, 2.0 * md - 1.5));
+  total.add(smooth_sum(weighted, first_full, end - 1, 2.0 * md - 1.5));
+  return total.value() / (2.0 * md * md);
+}
+
 double rate_random_walk_avar(double k, long m, double tau0) { return k * k * tau_of(m, tau0) / 3.0; }
 
 double point_sampled_rate_random_walk_avar(double k, long m, double tau0) {
@@ -151,6 +252,16 @@ double sinusoid_avar(double amplitude, double frequency_hz, long m, double tau0)
 
 double quantizer_avar(double step, long m, double tau0) { return white_angle_avar(step / std::sqrt(12.0), m, tau0); }
 
+namespace {
+
+double flicker_avar_unit(const ExpectedTerms& t, long m) {
+  if (t.streaming_flicker) return streaming_flicker_avar_unit(*t.streaming_flicker, m);
+  if (t.kasdin_record) return kasdin_flicker_record_oavar_unit(m, t.kasdin_record->start, t.kasdin_record->samples);
+  return kasdin_flicker_avar_unit(m);
+}
+
+}  // namespace
+
 double expected_avar(const ExpectedTerms& t, long m, double tau0) {
   GYRONOISE_EXPECTS(m >= 1 && tau0 > 0.0);
   const NoiseCoefficients& c = t.coefficients;
@@ -158,8 +269,7 @@ double expected_avar(const ExpectedTerms& t, long m, double tau0) {
   if (c.Q > 0.0) avar += white_angle_avar(c.Q, m, tau0);
   if (c.N > 0.0) avar += angle_random_walk_avar(c.N, m, tau0);
   if (c.B > 0.0) {
-    avar += c.B * c.B *
-            (t.streaming_flicker ? streaming_flicker_avar_unit(*t.streaming_flicker, m) : kasdin_flicker_avar_unit(m));
+    avar += c.B * c.B * flicker_avar_unit(t, m);
   }
   if (c.K > 0.0) avar += rate_random_walk_avar(c.K, m, tau0);
   if (c.R > 0.0) avar += rate_ramp_avar(c.R, m, tau0);

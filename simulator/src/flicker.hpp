@@ -8,8 +8,10 @@
 // of (1 - z^-1)^(-1/2), applied as a linear convolution over the whole record (all n
 // taps, no truncation) by CausalConvolver. The filter starts from rest, which lowers
 // E[OAVAR] below the stationary-increment form by at most 0.77 % (0.38 % in ADEV) at
-// m <= N/8 and 1.9 % (0.93 %) at m = N/4, computed exactly for N = 2^14 and 2^16 (the
-// departure scales with m/N); see tests/simulator/test_flicker.cpp.
+// m <= N/8 and 1.9 % (0.93 %) at m = N/4 (the departure scales with m/N; N = 2^12 ..
+// 2^24 in tests/simulator/test_flicker.cpp). The truth includes it: each segment's
+// expected ADEV is the exact E[OAVAR] of its stretch of the record
+// (kasdin_flicker_record_oavar_unit, expected.hpp).
 //
 // Streaming (StreamingFlicker): the bank of AR(1) sections of flicker_design.hpp.
 #include <cstddef>

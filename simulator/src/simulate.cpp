@@ -59,8 +59,9 @@ TruthSegment truth_segment(const Scenario& s, const AxisSpec& spec, const detail
   terms.quantizer_step = spec.quantizer_step;
   terms.sinusoids = spec.vibration;
   if (t.in_burst) terms.sinusoids.push_back({t.vibration_frequency_hz, t.vibration_amplitude, 0.0});
-  if (streaming && t.coefficients.B > 0.0) terms.streaming_flicker = *streaming;
   const auto samples = static_cast<long>(seg.end - seg.begin);
+  if (streaming && t.coefficients.B > 0.0) terms.streaming_flicker = *streaming;
+  if (!streaming) terms.kasdin_record = KasdinRecordSpan{static_cast<long>(seg.begin), samples};
   t.expected_adev = expected_adev_octaves(terms, 1.0 / s.sample_rate_hz, samples / 4);
   return t;
 }

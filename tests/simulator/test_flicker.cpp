@@ -2,6 +2,7 @@
 // exactly, the streaming filter's departure from 1/f, its stationarity and chunking.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -12,33 +13,62 @@
 
 using namespace gyronoise::simulator;
 
-// E[OAVAR(m)] of the Kasdin filter started from rest, over a record of N samples,
-// computed exactly (no Monte Carlo): with H the prefix sums of the taps and
-// G(t) = H(t) - 2 H(t - m) + H(t - 2m), the window starting at i has
-// E[(m (ybar_1 - ybar_0))^2] = sum_{t <= i + 2m - 1} G(t)^2. The documented bound of
-// flicker.hpp: E[OAVAR] is below the stationary-increment form by at most 0.77 % at
-// m <= N/8 and 1.9 % at N/4 (the departure scales with m / N).
-TEST(ExactFlicker, StartFromRestDepartureIsAsDocumented) {
-  for (std::size_t n : {std::size_t{1} << 12, std::size_t{1} << 14}) {
-    std::vector<double> h(n), prefix(n);
-    kasdin_taps(h);
-    double acc = 0.0;
-    for (std::size_t k = 0; k < n; ++k) prefix[k] = acc += h[k];
-    auto big_h = [&](long t) { return t < 0 ? 0.0 : prefix[static_cast<std::size_t>(t)]; };
-    for (long m = 1; m <= static_cast<long>(n) / 4; m *= 2) {
-      std::vector<double> cum(n + 1, 0.0);
-      for (long t = 0; t < static_cast<long>(n); ++t) {
-        const double g = big_h(t) - 2.0 * big_h(t - m) + big_h(t - 2 * m);
-        cum[static_cast<std::size_t>(t) + 1] = cum[static_cast<std::size_t>(t)] + g * g;
-      }
-      const long windows = static_cast<long>(n) - 2 * m + 1;
-      double total = 0.0;
-      for (long i = 0; i < windows; ++i) total += cum[static_cast<std::size_t>(i + 2 * m)];
-      const double expected_oavar = total / static_cast<double>(windows) / (2.0 * static_cast<double>(m * m));
-      const double departure = 1.0 - expected_oavar / kasdin_flicker_avar_unit(m);
-      EXPECT_GE(departure, 0.0) << "m=" << m;  // from rest lacks the past's low frequencies
-      EXPECT_LE(departure, m <= static_cast<long>(n) / 8 ? 0.0077 : 0.019) << "n=" << n << " m=" << m;
+// E[OAVAR(m)] of the Kasdin filter started from rest, over the samples [start, end) of
+// its record, by brute force (no Monte Carlo, O(n) per m): with H the prefix sums of the
+// taps and G(t) = H(t) - 2 H(t - m) + H(t - 2m), the window starting at i has
+// E[(m (ybar_1 - ybar_0))^2] = sum_{t <= i + 2m - 1} G(t)^2. An independent check of
+// kasdin_flicker_record_oavar_unit, which evaluates the same mean by quadrature.
+double brute_force_record_oavar(const std::vector<double>& prefix, long m, long start, long end) {
+  auto big_h = [&](long t) { return t < 0 ? 0.0 : prefix[static_cast<std::size_t>(t)]; };
+  std::vector<double> cum(static_cast<std::size_t>(end) + 1, 0.0);
+  for (long t = 0; t < end; ++t) {
+    const double g = big_h(t) - 2.0 * big_h(t - m) + big_h(t - 2 * m);
+    cum[static_cast<std::size_t>(t) + 1] = cum[static_cast<std::size_t>(t)] + g * g;
+  }
+  double total = 0.0;
+  for (long i = start; i <= end - 2 * m; ++i) total += cum[static_cast<std::size_t>(i + 2 * m)];
+  return total / static_cast<double>(end - 2 * m + 1 - start) / (2.0 * static_cast<double>(m * m));
+}
+
+std::vector<double> kasdin_prefix_sums(std::size_t n) {
+  std::vector<double> h(n), prefix(n);
+  kasdin_taps(h);
+  double acc = 0.0;
+  for (std::size_t k = 0; k < n; ++k) prefix[k] = acc += h[k];
+  return prefix;
+}
+
+// The quadrature of expected.cpp against the brute force, for whole records and for
+// segments that start later (bursts), at every octave m up to a quarter of the stretch.
+// 1e-11 relative: the brute force's own rounding over 10^4-term sums is ~1e-13.
+TEST(ExactFlicker, RecordExpectationMatchesTheBruteForceSum) {
+  struct Stretch { long start, samples; };
+  const Stretch cases[] = {{0, 1 << 12}, {0, 1 << 14}, {0, 3000}, {5000, 6000}, {700, 1 << 13}, {20000, 1200}};
+  const auto prefix = kasdin_prefix_sums(1 << 15);
+  for (const Stretch& c : cases) {
+    for (long m = 1; m <= c.samples / 4; m *= 2) {
+      const double brute = brute_force_record_oavar(prefix, m, c.start, c.start + c.samples);
+      EXPECT_NEAR(kasdin_flicker_record_oavar_unit(m, c.start, c.samples) / brute, 1.0, 1e-11)
+          << "start=" << c.start << " samples=" << c.samples << " m=" << m;
     }
+  }
+}
+
+// flicker.hpp's documented size of the start-from-rest effect (what the stationary form
+// would overstate): E[OAVAR] is below it by at most 0.77 % at m <= N/8 and 1.9 % at
+// N/4, for N = 2^12 .. 2^24 (the departure scales with m / N).
+TEST(ExactFlicker, StartFromRestDepartureIsAsDocumented) {
+  for (long n : {1L << 12, 1L << 16, 1L << 20, 1L << 24}) {
+    double worst_eighth = 0.0, at_quarter = 0.0;
+    for (long m = 1; m <= n / 4; m *= 2) {
+      const double departure = 1.0 - kasdin_flicker_record_oavar_unit(m, 0, n) / kasdin_flicker_avar_unit(m);
+      EXPECT_GE(departure, 0.0) << "m=" << m;  // from rest lacks the past's low frequencies
+      if (m <= n / 8) worst_eighth = std::max(worst_eighth, departure);
+      else at_quarter = departure;
+    }
+    EXPECT_LE(worst_eighth, 0.0077) << "n=" << n;
+    EXPECT_LE(at_quarter, 0.019) << "n=" << n;
+    EXPECT_GT(at_quarter, 0.018) << "n=" << n;  // the effect is real, and this size
   }
 }
 

@@ -252,6 +252,7 @@ TEST(MakeTruth, SegmentsBurstsAndExpectedCurves) {
   terms.coefficients = x[2].coefficients;
   terms.gauss_markov = x[2].gauss_markov;
   terms.sinusoids.push_back({65.0, 5e-3, 0.0});
+  terms.kasdin_record = KasdinRecordSpan{42 * 200, 26 * 200};  // exact flicker, from rest at t = 0
   const auto& curve = x[2].expected_adev;
   EXPECT_EQ(curve.back().m, 1024);  // 26 s * 200 Hz / 4 = 1300
   for (const auto& p : curve) EXPECT_DOUBLE_EQ(p.adev, std::sqrt(expected_avar(terms, p.m, 1.0 / 200)));
@@ -268,6 +269,7 @@ TEST(MakeTruth, SegmentsBurstsAndExpectedCurves) {
   y0.coefficients = y[0].coefficients;
   y0.gauss_markov = y[0].gauss_markov;
   y0.quantizer_step = 1e-6;
+  y0.kasdin_record = KasdinRecordSpan{0, 100 * 200};
   EXPECT_DOUBLE_EQ(y[0].expected_adev[0].adev, std::sqrt(expected_avar(y0, 1, 1.0 / 200)));
   EXPECT_EQ(t.axes[2].vibration.size(), 1u);
 }
@@ -277,10 +279,20 @@ TEST(MakeTruth, StreamingTruthIsTheFilterExactCurve) {
   EXPECT_EQ(t.flicker_method, "streaming");
   const auto& seg = t.axes[0].segments[0];
   const auto exact = make_truth(rich_scenario(FlickerMethod::exact)).axes[0].segments[0];
-  // Same coefficients; the curves differ only by the filter's documented departure.
+  // Same coefficients; the curves differ only by the streaming filter's documented
+  // departure from the stationary Kasdin form, and the exact generator's start from
+  // rest (it lowers the exact curve, by < 0.4 % in ADEV up to N/8: expected.hpp).
+  ExpectedTerms stationary;
+  stationary.coefficients = seg.coefficients;
+  stationary.gauss_markov = seg.gauss_markov;
   ASSERT_EQ(seg.expected_adev.size(), exact.expected_adev.size());
-  for (std::size_t i = 0; i < seg.expected_adev.size(); ++i)
-    EXPECT_NEAR(seg.expected_adev[i].adev / exact.expected_adev[i].adev, 1.0, 2e-4);
+  for (std::size_t i = 0; i < seg.expected_adev.size(); ++i) {
+    const auto& p = seg.expected_adev[i];
+    const double form = std::sqrt(expected_avar(stationary, p.m, 1.0 / 200));
+    EXPECT_NEAR(p.adev / form, 1.0, 2e-4) << "m=" << p.m;
+    EXPECT_LE(exact.expected_adev[i].adev, form) << "m=" << p.m;
+    EXPECT_GT(exact.expected_adev[i].adev / form, 0.996) << "m=" << p.m;
+  }
 }
 
 // The burst envelope: the white noise doubles inside the burst's flat part, ramps at the

@@ -12,6 +12,7 @@
 
 #include "gyronoise/core/noise_model.hpp"
 #include "gyronoise/simulator/expected.hpp"
+#include "flicker.hpp"
 #include "generators.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 #include "mc.hpp"
@@ -84,6 +85,31 @@ TEST(TermMonteCarlo, ExactFlicker) {
   Scenario s = one_axis();
   s.axes[0].coefficients.B = 1e-4;
   check_scenario(s, 3000, "B exact");
+}
+
+// The exact generator starts from rest, so over a record of N samples E[OAVAR] is below
+// the stationary Kasdin form by 0.77 % at m = N/8 and 1.85 % at N/4 (expected.hpp). The
+// truth's record expectation (kasdin_flicker_record_oavar_unit) must match the Monte
+// Carlo at every octave, and the MC must resolve the effect: its detectable bias
+// (critical_z SE, mc.hpp) is below the effect at N/8 and N/4, and the stationary form
+// fails there. Short records make the MC cheap: N = 64 (the relative effect depends on
+// m/N only), 250,000 trials of ExactFlicker itself (seeds 14000 + t); the expected
+// separation from the stationary form is ~7.6 SE at N/8 and ~11 SE at N/4.
+TEST(TermMonteCarlo, ExactFlickerRecordExpectationAtNOver8AndNOver4) {
+  constexpr long n = 64;
+  const auto stats = mc::monte_carlo_oavar(250000, 1.0, n / 4, [&](int t) {
+    NormalSource white(14000 + static_cast<std::uint64_t>(t), 0, StreamTerm::flicker);
+    const ExactFlicker flicker(n, white);
+    return std::vector<double>(flicker.samples().begin(), flicker.samples().end());
+  });
+  mc::expect_within(stats, [](long m) { return kasdin_flicker_record_oavar_unit(m, 0, n); }, "exact flicker, N = 64");
+  for (std::size_t i = stats.m.size() - 2; i < stats.m.size(); ++i) {  // m = N/8, N/4
+    const long m = stats.m[i];
+    const double record = kasdin_flicker_record_oavar_unit(m, 0, n), stationary = kasdin_flicker_avar_unit(m);
+    EXPECT_LT(mc::resolution(stats, i), 1.0 - record / stationary) << "the MC cannot resolve the effect at m=" << m;
+    EXPECT_GT(std::fabs(stats.mean[i] - stationary), mc::critical_z() * stats.se[i])
+        << "the stationary form should fail at m=" << m;
+  }
 }
 
 TEST(TermMonteCarlo, StreamingFlicker) {

@@ -11,7 +11,9 @@
 namespace gyronoise::simulator {
 
 /// Exact expected ADEV of a stationary segment at one octave tau, from the exact
-/// discrete forms of each generated term (not only the asymptotes).
+/// discrete forms of each generated term (not only the asymptotes): the square root of
+/// the expectation of the overlapping AVAR over the segment (for exact flicker, which
+/// starts from rest at the record's first sample, that of the segment's stretch).
 struct ExpectedAdev {
   double tau_s = 0.0;
   long m = 0;
