@@ -77,14 +77,18 @@ std::uint32_t parse_crc32(const std::string& text) {
   return static_cast<std::uint32_t>(std::stoul(text, nullptr, 16));
 }
 
-json expected_adev_json(const std::vector<ExpectedAdev>& points) {
+/// quantized: the axis has a real quantizer, whose dithered form each point bounds.
+json expected_adev_json(const std::vector<ExpectedAdev>& points, bool quantized) {
   json out = json::array();
-  for (const auto& p : points)
-    out.push_back({{"tau_s", p.tau_s}, {"m", p.m}, {"adev_rad_per_s", p.adev}});
+  for (const auto& p : points) {
+    json point{{"tau_s", p.tau_s}, {"m", p.m}, {"adev_rad_per_s", p.adev}};
+    if (quantized) point["quantizer_bound_rel"] = p.quantizer_bound;
+    out.push_back(point);
+  }
   return out;
 }
 
-json segment_json(const TruthSegment& seg) {
+json segment_json(const TruthSegment& seg, bool quantized) {
   json out{{"start_s", seg.start_s},
            {"end_s", seg.end_s},
            {"stationary", seg.stationary},
@@ -96,14 +100,21 @@ json segment_json(const TruthSegment& seg) {
   out["gauss_markov_correlation_time_s"] = seg.gauss_markov.correlation_time;
   out["vibration_amplitude_rad_per_s"] = seg.vibration_amplitude;
   out["vibration_frequency_hz"] = seg.vibration_frequency_hz;
-  out["expected_adev"] = expected_adev_json(seg.expected_adev);
+  out["expected_adev"] = expected_adev_json(seg.expected_adev, quantized);
   return out;
 }
 
 json axis_json(const AxisTruth& axis) {
   json segments = json::array();
-  for (const auto& seg : axis.segments) segments.push_back(segment_json(seg));
-  return {{"name", axis.name}, {"bias_rad_per_s", axis.bias}, {"segments", segments}};
+  const bool quantized = axis.quantizer_step > 0.0;
+  for (const auto& seg : axis.segments) segments.push_back(segment_json(seg, quantized));
+  json out{{"name", axis.name}, {"bias_rad_per_s", axis.bias}};
+  if (quantized) {
+    out["quantizer_step_rad"] = axis.quantizer_step;
+    out["quantizer_model"] = std::string(kQuantizerModel);
+  }
+  out["segments"] = segments;
+  return out;
 }
 
 json burst_json(const TruthBurst& b) {
@@ -216,7 +227,10 @@ TruthSegment read_segment(const JsonNode& node) {
   for (const auto& p : node.at("expected_adev").items())
     seg.expected_adev.push_back(ExpectedAdev{.tau_s = p.at("tau_s").number(),
                                              .m = p.at("m").integer(),
-                                             .adev = p.at("adev_rad_per_s").number()});
+                                             .adev = p.at("adev_rad_per_s").number(),
+                                             .quantizer_bound = p.has("quantizer_bound_rel")
+                                                                    ? p.at("quantizer_bound_rel").number()
+                                                                    : 0.0});
   return seg;
 }
 
@@ -224,6 +238,7 @@ AxisTruth read_axis(const JsonNode& node) {
   AxisTruth axis;
   axis.name = node.at("name").string();
   axis.bias = node.at("bias_rad_per_s").number();
+  if (node.has("quantizer_step_rad")) axis.quantizer_step = node.at("quantizer_step_rad").number();
   for (const auto& seg : node.at("segments").items()) axis.segments.push_back(read_segment(seg));
   return axis;
 }

@@ -279,10 +279,46 @@ double expected_avar(const ExpectedTerms& t, long m, double tau0) {
   return avar;
 }
 
+namespace {
+
+/// sum_{k>=1} exp(-x k^2) / k^2 for x >= 0. Small x: pi^2/6 - sqrt(pi x) + x/2, from
+/// integrating -sum_k exp(-x k^2) = (1 - sqrt(pi / x)) / 2 + O(exp(-pi^2 / x)) (Poisson
+/// summation); the omitted part is < 1e-40 at x < 0.1. Else the series (< 60 terms).
+double gaussian_zeta2(double x) {
+  if (x < 0.1) return kPi * kPi / 6.0 - std::sqrt(kPi * x) + x / 2.0;
+  double sum = 0.0;
+  for (int k = 1; k <= 60; ++k) {
+    const double term = std::exp(-x * k * k) / (static_cast<double>(k) * k);
+    sum += term;
+    if (term < 1e-18 * sum) break;
+  }
+  return sum;
+}
+
+}  // namespace
+
+double quantizer_departure_bound(const ExpectedTerms& terms, long m, double tau0) {
+  const double d = terms.quantizer_step;
+  if (d <= 0.0) return 0.0;
+  GYRONOISE_EXPECTS(m >= 1 && tau0 > 0.0);
+  const NoiseCoefficients& c = terms.coefficients;
+  const auto exponent = [&](long lag) {  // 2 pi^2 s_d^2 / D^2, s_d^2 = N^2 d tau0 + 2 Q^2
+    const double s2 = c.N * c.N * static_cast<double>(lag) * tau0 + 2.0 * c.Q * c.Q;
+    return 2.0 * kPi * kPi * s2 / (d * d);
+  };
+  const double tau = tau_of(m, tau0);
+  const double sum = 8.0 * gaussian_zeta2(exponent(m)) + 2.0 * gaussian_zeta2(exponent(2 * m));
+  return d * d / (4.0 * kPi * kPi * tau * tau) * sum;
+}
+
 std::vector<ExpectedAdev> expected_adev_octaves(const ExpectedTerms& terms, double tau0, long max_m) {
   std::vector<ExpectedAdev> curve;
   for (long m = 1; m <= max_m; m *= 2) {
-    curve.push_back({tau_of(m, tau0), m, std::sqrt(expected_avar(terms, m, tau0))});
+    const double avar = expected_avar(terms, m, tau0), bound = quantizer_departure_bound(terms, m, tau0);
+    curve.push_back({.tau_s = tau_of(m, tau0),
+                     .m = m,
+                     .adev = std::sqrt(avar),
+                     .quantizer_bound = bound > 0.0 ? bound / avar : 0.0});  // avar >= D^2/(4 tau^2) > 0
     if (m > max_m / 2) break;  // no overflow for max_m near LONG_MAX
   }
   return curve;

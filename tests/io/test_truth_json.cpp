@@ -1,5 +1,5 @@
-// truth.json: every key the issue lists is there, in SI and conventional units, and
-// write -> read gives back the same Truth bit for bit.
+// truth.json: every key docs/truth-format.md lists is there, in SI and conventional
+// units, and write -> read gives back the same Truth bit for bit.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -42,6 +42,7 @@ Truth sample_truth() {
   gyronoise::simulator::AxisTruth axis;
   axis.name = "x";
   axis.bias = -units::degree / 7.0;
+  axis.quantizer_step = units::arcsec / 10.0;
   for (int k = 0; k < 2; ++k) {
     gyronoise::simulator::TruthSegment seg;
     seg.start_s = k * 40.0;
@@ -56,7 +57,8 @@ Truth sample_truth() {
     seg.vibration_frequency_hz = k * 60.0;
     if (seg.stationary)
       for (long m = 1; m <= 1024; m *= 2)
-        seg.expected_adev.push_back({static_cast<double>(m) / 100.0, m, std::sqrt(2.0) / static_cast<double>(m)});
+        seg.expected_adev.push_back({static_cast<double>(m) / 100.0, m, std::sqrt(2.0) / static_cast<double>(m),
+                                     1e-151 / static_cast<double>(m) / 3.0});
     axis.segments.push_back(seg);
   }
   t.axes.push_back(axis);
@@ -76,6 +78,7 @@ void expect_equal(const Truth& a, const Truth& b) {
   for (std::size_t i = 0; i < a.axes.size(); ++i) {
     EXPECT_EQ(a.axes[i].name, b.axes[i].name);
     EXPECT_EQ(a.axes[i].bias, b.axes[i].bias);
+    EXPECT_EQ(a.axes[i].quantizer_step, b.axes[i].quantizer_step);
     ASSERT_EQ(a.axes[i].segments.size(), b.axes[i].segments.size());
     for (std::size_t k = 0; k < a.axes[i].segments.size(); ++k) {
       const auto& s = a.axes[i].segments[k];
@@ -93,6 +96,7 @@ void expect_equal(const Truth& a, const Truth& b) {
         EXPECT_EQ(s.expected_adev[j].tau_s, r.expected_adev[j].tau_s);
         EXPECT_EQ(s.expected_adev[j].m, r.expected_adev[j].m);
         EXPECT_EQ(s.expected_adev[j].adev, r.expected_adev[j].adev);
+        EXPECT_EQ(s.expected_adev[j].quantizer_bound, r.expected_adev[j].quantizer_bound);
       }
     }
   }
@@ -117,7 +121,7 @@ TEST(TruthJson, RoundTripsBitForBit) {
   EXPECT_FALSE(truth_from_json(truth_to_json(t), "mem").record.has_value());
 }
 
-TEST(TruthJson, HoldsEveryKeyTheIssueLists) {
+TEST(TruthJson, HoldsEveryDocumentedKey) {
   const auto j = nlohmann::json::parse(truth_to_json(sample_truth()));
   for (const char* key : {"sample_rate_hz", "duration_s", "seed", "scenario_name", "generator_version",
                           "axes", "bursts", "flicker_method", "axis_correlation"})
@@ -138,6 +142,34 @@ TEST(TruthJson, HoldsEveryKeyTheIssueLists) {
   for (const char* key : {"start_s", "end_s", "frequency_hz"}) EXPECT_TRUE(burst.contains(key)) << key;
   EXPECT_TRUE(j["seed"].is_number_unsigned());
   EXPECT_EQ(j["seed"].get<std::uint64_t>(), 18446744073709551615ULL);
+}
+
+// An axis with a real quantizer names the approximation its expected ADEV makes (the
+// dithered form) and each point its bound (docs/truth-format.md); an axis without one
+// has neither key. From the simulator: tactical_grade's self-dithered quantizer (4.2 D of
+// white angle noise per sample) is bounded below 1e-100 at every tau.
+TEST(TruthJson, QuantizerModelAndBoundOnlyWhereThereIsAQuantizer) {
+  const auto j = nlohmann::json::parse(truth_to_json(sample_truth()));
+  const auto& axis = j["axes"][0];
+  EXPECT_EQ(axis["quantizer_model"], "dithered");
+  EXPECT_EQ(axis["quantizer_step_rad"].get<double>(), units::arcsec / 10.0);
+  EXPECT_TRUE(axis["segments"][0]["expected_adev"][0].contains("quantizer_bound_rel"));
+
+  Truth plain = sample_truth();
+  plain.axes[0].quantizer_step = 0.0;
+  const auto p = nlohmann::json::parse(truth_to_json(plain));
+  EXPECT_FALSE(p["axes"][0].contains("quantizer_model"));
+  EXPECT_FALSE(p["axes"][0].contains("quantizer_step_rad"));
+  EXPECT_FALSE(p["axes"][0]["segments"][0]["expected_adev"][0].contains("quantizer_bound_rel"));
+
+  const auto scenario = gyronoise::io::read_scenario_file(fs::path(GYRONOISE_SOURCE_DIR) / "scenarios/tactical_grade.yaml");
+  const auto t = nlohmann::json::parse(truth_to_json(gyronoise::simulator::make_truth(scenario)));
+  const auto& points = t["axes"][0]["segments"][0]["expected_adev"];
+  ASSERT_FALSE(points.empty());
+  for (const auto& point : points) {
+    EXPECT_GE(point["quantizer_bound_rel"].get<double>(), 0.0);
+    EXPECT_LT(point["quantizer_bound_rel"].get<double>(), 1e-100) << point["m"];
+  }
 }
 
 TEST(TruthJson, OutputIsDeterministic) {

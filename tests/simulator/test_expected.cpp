@@ -154,3 +154,39 @@ TEST(ExpectedAvar, KasdinClosedFormMatchesDirectSum) {
   for (long m : {1L, 2L, 3L, 5L, 8L, 33L, 64L, 1000L, 4097L, 65536L, 1000003L})
     EXPECT_NEAR(kasdin_flicker_avar_unit(m) / direct(m), 1.0, 1e-12) << "m=" << m;
 }
+
+// The real quantizer's dithered-form bound (expected.hpp): with no white increment at all
+// (every rho = 1) it is (8 + 2) (pi^2 / 6) / pi^2 = 10/6 of the dithered AVAR D^2 / (4 tau^2)
+// (no guarantee); it is continuous where gaussian_zeta2 switches from its small-x form
+// to the series (x = 2 pi^2 s^2 / D^2 = 0.1); it is negligible for a self-dithered axis
+// (tactical_grade's 0.42 arcsec step per sample against D = 0.1 arcsec); and it agrees
+// with the direct series sum_k exp(-x k^2) / k^2 (10^5 terms) where the angle moves less
+// than D per sample.
+TEST(ExpectedAvar, QuantizerDepartureBound) {
+  const double pi = std::numbers::pi, d = 1e-6, tau0 = 0.01;
+  ExpectedTerms t;
+  t.quantizer_step = d;
+  EXPECT_NEAR(quantizer_departure_bound(t, 1, tau0) / quantizer_avar(d, 1, tau0), 10.0 / 6.0, 1e-14);
+  EXPECT_EQ(quantizer_departure_bound(ExpectedTerms{}, 1, tau0), 0.0);
+  // x(lag) = 2 pi^2 N^2 lag tau0 / D^2: put x(1) on either side of 0.1.
+  const auto with_x = [&](double x) {
+    ExpectedTerms u = t;
+    u.coefficients.N = std::sqrt(x * d * d / (2 * pi * pi * tau0));
+    return quantizer_departure_bound(u, 1, tau0);
+  };
+  EXPECT_NEAR(with_x(0.1 * (1 - 1e-12)) / with_x(0.1 * (1 + 1e-12)), 1.0, 1e-10);
+  const auto direct = [&](double x) {
+    double sum = 0.0;
+    for (int k = 100000; k >= 1; --k) sum += std::exp(-x * k * k) / (static_cast<double>(k) * k);
+    return sum;
+  };
+  for (double x : {0.01, 0.0999, 0.5, 3.0}) {
+    const double expected = d * d / (4 * pi * pi * tau0 * tau0) * (8 * direct(x) + 2 * direct(2 * x));
+    EXPECT_NEAR(with_x(x) / expected, 1.0, 1e-9) << "x=" << x;
+  }
+  ExpectedTerms tactical;
+  tactical.quantizer_step = 0.1 / 3600 * pi / 180;              // 0.1 arcsec
+  tactical.coefficients.N = 0.1 * pi / 180 / 60;                // 0.1 deg/sqrt(h)
+  EXPECT_LT(quantizer_departure_bound(tactical, 1, 1.0 / 200) / quantizer_avar(tactical.quantizer_step, 1, 1.0 / 200),
+            1e-100);
+}

@@ -150,6 +150,56 @@ TEST(TermMonteCarlo, RealQuantizerDitheredByWhiteNoise) {
   check_scenario(s, 8000, "quantizer + N");
 }
 
+// A real quantizer that the white noise does NOT dither: the angle moves by
+// N sqrt(tau0) = 0.3 D per sample. The truth keeps the dithered form and says so: its
+// quantizer_bound must cover the Monte Carlo's departure from it, and that departure is
+// real (the MC rejects the dithered value at m = 1). The departure is the one derived in
+// expected.hpp, computed here on its own: with only white rate noise the increment over
+// d samples is N(0, N^2 d tau0), rho_k(d) = exp(-2 pi^2 k^2 N^2 d tau0 / D^2), and
+//   E[AVAR] = N^2 / tau + (D^2 / (4 pi^2 tau^2)) sum_k (6 - 8 rho_k(m) + 2 rho_k(2m)) / k^2,
+// which the MC must match (3 SE simultaneous, mc.hpp). 2^16 samples, 100 trials, seeds
+// 15000 + t; the start before the angle spreads over D (~5 samples) weighs ~1e-4 SE.
+TEST(TermMonteCarlo, RealQuantizerBelowItsDitherIsBoundedAndMatchesTheExactForm) {
+  const double n_coef = 1e-4, step = n_coef * std::sqrt(kTau0) / 0.3;
+  Scenario s = one_axis(1 << 16);
+  s.axes[0].coefficients.N = n_coef;
+  s.axes[0].quantizer_step = step;
+  const auto& curve = make_truth(s).axes[0].segments[0].expected_adev;
+  const auto stats = mc::monte_carlo_oavar(100, kTau0, 8, [&](int t) {
+    SimulateOptions o;
+    o.seed = 15000 + static_cast<std::uint64_t>(t);
+    return simulate(s, o).axes[0].values;
+  });
+  const double pi = std::numbers::pi;
+  const auto exact = [&](long m) {
+    const auto rho = [&](int k, long lag) {
+      return std::exp(-2 * pi * pi * k * k * n_coef * n_coef * static_cast<double>(lag) * kTau0 / (step * step));
+    };
+    double sum = 0.0;
+    for (int k = 1; k <= 100000; ++k) sum += (6 - 8 * rho(k, m) + 2 * rho(k, 2 * m)) / (static_cast<double>(k) * k);
+    const double tau = static_cast<double>(m) * kTau0;
+    return n_coef * n_coef / tau + step * step / (4 * pi * pi * tau * tau) * sum;
+  };
+  mc::expect_within(stats, exact, "quantizer at 0.3 D per sample, exact form");
+  for (std::size_t i = 0; i < stats.m.size(); ++i) {
+    const double dithered = curve[i].adev * curve[i].adev;
+    EXPECT_LE(std::fabs(stats.mean[i] - dithered), curve[i].quantizer_bound * dithered + mc::critical_z() * stats.se[i])
+        << "the stated bound must cover the departure at m=" << stats.m[i];
+  }
+  const double dithered1 = curve[0].adev * curve[0].adev;
+  EXPECT_GT(std::fabs(stats.mean[0] - dithered1), mc::critical_z() * stats.se[0]) << "the dithered form should fail at m = 1";
+  EXPECT_GT(curve[0].quantizer_bound, std::fabs(exact(1) / dithered1 - 1)) << "the bound is a bound";
+}
+
+// The self-dithered quantizer above (5 D per sample) and tactical_grade's (4.2 D): the
+// stated bound is negligible, the dithered form exact to double precision.
+TEST(TermMonteCarlo, SelfDitheredQuantizerBoundIsNegligible) {
+  Scenario s = one_axis();
+  s.axes[0].coefficients.N = 1e-4;
+  s.axes[0].quantizer_step = 2e-6;
+  for (const auto& p : make_truth(s).axes[0].segments[0].expected_adev) EXPECT_LT(p.quantizer_bound, 1e-100) << p.m;
+}
+
 TEST(TermMonteCarlo, SinusoidWithRandomPhase) {
   Scenario s = one_axis();
   add_whole_record_sinusoid(s, 7.3, 1e-3);

@@ -19,6 +19,9 @@ namespace gyronoise::io {
 /// Name of the format and its version, written as "format" and "format_version".
 inline constexpr std::string_view kTruthFormat = "gyronoise-truth";
 inline constexpr int kTruthFormatVersion = 1;
+/// "quantizer_model" of an axis with a real quantizer: how its expected_adev includes it
+/// (the dithered form; each point's "quantizer_bound_rel" bounds that approximation).
+inline constexpr std::string_view kQuantizerModel = "dithered";
 
 /// The data files of the run (optional in truth.json, under "record"), so that a
 /// reader of the truth can find the samples it describes.

@@ -18,6 +18,9 @@ struct ExpectedAdev {
   double tau_s = 0.0;
   long m = 0;
   double adev = 0.0;  ///< rad/s
+  /// Bound on |E[OAVAR] / adev^2 - 1| of the real quantizer's dithered form
+  /// (quantizer_departure_bound, expected.hpp); 0 without a quantizer.
+  double quantizer_bound = 0.0;
 };
 
 /// A piece of the record over which the coefficients are constant (stationary) or
@@ -39,7 +42,8 @@ struct AxisTruth {
   double bias = 0.0;  ///< rad/s
   std::vector<TruthSegment> segments;
   /// Step D of the axis's real quantizer on the integrated angle, rad (0 = none). Its
-  /// white-angle equivalent D/sqrt(12) is included in every expected_adev.
+  /// white-angle equivalent D/sqrt(12) (the dithered form) is included in every
+  /// expected_adev, each point with the bound of that approximation.
   double quantizer_step = 0.0;
   /// The axis's always-on sinusoids (given phases), included in every expected_adev.
   std::vector<Sinusoid> vibration;
