@@ -1,4 +1,4 @@
-// Simulator benchmarks (issue requirements in brackets):
+// Simulator benchmarks (the requirements of docs/performance.md, "Simulator", in brackets):
 //  * white + RRW + ramp + quantization, one core           [>= 50 M samples/s]
 //  * exact (Kasdin) flicker, 10^7 samples                   [<= 1.5 s; allantools ~6.9 s]
 //    with, in the same process, the textbook 2N zero-padded method on Eigen's FFT
@@ -41,7 +41,7 @@ Scenario one_axis(std::size_t samples) {
   return s;
 }
 
-/// The issue's mix: white rate noise (N), RRW (K), ramp (R) and quantization: the
+/// The required mix: white rate noise (N), RRW (K), ramp (R) and quantization: the
 /// real quantizer on the angle, plus (with_white_angle) the white-angle Q model.
 Scenario white_rrw_ramp_quantization(std::size_t samples, bool with_white_angle) {
   Scenario s = one_axis(samples);

@@ -1,4 +1,4 @@
-// Speed of the Monte Carlo validation: the target is 1000 trials of the 600 s,
+// Speed of the Monte Carlo validation: the target (docs/validation.md, "Speed") is 1000 trials of the 600 s,
 // 100 Hz static scenario (simulate, OADEV octave, ceres fit) in at most 30 s on the
 // 2-core machine. Each benchmark reports trials/s; 1000 / (trials/s) is the figure to
 // compare with 30 s. The stage benchmarks show where a trial's time goes.

@@ -337,7 +337,7 @@ std::string criteria_text(const ValidationResult& r) {
          "the truth, over the trials that produced an interval; the range after it is the Clopper-Pearson 95 % "
          "interval of the true coverage. Failures count trials where the fit threw or left the term out.\n\n"
          "The comparison ranks only methods that fail in at most " + percent(c.max_failure_fraction) +
-         " of the trials. Targets (issue): ceres has the lowest RMSE, or within 5 % of it, on every coefficient "
+         " of the trials. Targets (docs/validation.md): ceres has the lowest RMSE, or within 5 % of it, on every coefficient "
          "some method resolves, and its 95 % intervals cover the truth in 93-97 % of 400 trials.\n";
 }
 

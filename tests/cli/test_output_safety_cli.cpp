@@ -1,5 +1,5 @@
-// End-to-end: outputs never destroy anything (issue 8, "Must never happen" 1-4 and the
-// two messages about outputs). One table over the sub-commands for each rule: output
+// End-to-end: outputs never destroy anything (docs/reliability.md, "Where each case is
+// tested": the output rules and the two messages about outputs). One table over the sub-commands for each rule: output
 // kinds (FIFO, device, symlink, directory, socket), checked writes to standard output
 // and files, the quiet stop on a broken pipe, two outputs naming one file, validate's
 // --out checked before the first trial, simulate's data and truth made visible
@@ -391,7 +391,7 @@ TEST_F(OutputSafetyCli, SimulateOfUnrepresentableValuesKeepsThePreviousRun) {
 }
 
 // A record long enough that a signal lands while it is being written: 2e6 samples
-// (about 60 MB of CSV); the issue's 10^7 behaves the same (see the report).
+// (about 60 MB of CSV): long enough for that, and short enough for a test.
 const std::vector<std::string> kBigRun(const fs::path& out) {
   return {"simulate", kStatic.string(), "--duration", "20000", "--out", out.string()};
 }

@@ -216,7 +216,7 @@ std::vector<Hostile> table() {
                  o.time_tolerance = 0.0;
                },
                Outcome::usage_error, "--time-tolerance"});
-  // Cases beyond the list.
+  // Cases beyond the table of docs/reliability.md, "Where each case is tested".
   {
     std::string epoch = "timestamp_ns,rate\n";
     for (int k = 0; k < 50; ++k)

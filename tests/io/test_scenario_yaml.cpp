@@ -37,7 +37,7 @@ std::vector<fs::path> shipped_scenarios() {
 
 TEST(ScenarioYaml, EveryShippedScenarioReadsAndValidates) {
   const auto files = shipped_scenarios();
-  ASSERT_GE(files.size(), 8u);  // the list: paper static (+2 h), vibration, five others
+  ASSERT_GE(files.size(), 8u);  // scenarios/README.md, "Shipped scenarios": paper static (+2 h), vibration, five others
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());
     Scenario s;

@@ -9,7 +9,7 @@
 // process with stationary increments: z = (mean - exact) / SE ~ N(0, 1). (Checked: over
 // 300 independent 200-trial ensembles of white and of streaming flicker noise, z had
 // mean 0.00 +- 0.06 and standard deviation 0.98 .. 1.07 at m = 1 .. 2048.)
-// The criterion is |z| <= 3 at every tau. The suite makes ~200 such comparisons
+// The criterion (docs/validation.md, "The simulator's truth") is |z| <= 3 at every tau. The suite makes ~200 such comparisons
 // (curves x octave taus), so at 3 per tau it would fail about once in four runs by
 // chance alone (1 - 0.9973^200 = 42 %); the first run of this file did show two chance
 // excursions, z = 3.66 and -3.91, that larger ensembles did not reproduce. The bound is

@@ -7,7 +7,7 @@
 //  * report.md: the tables for a reader, in conventional units (deg/sqrt(h), deg/h,
 //    deg/h/sqrt(h), arcsec, deg/h^2), one per method in the layout of the seed paper's
 //    Table 3 (truth in the first row, the coefficients as columns), plus the method
-//    comparison against the targets and the resolvability criterion.
+//    comparison against the targets of docs/validation.md and the resolvability criterion.
 #include <array>
 #include <cstdint>
 #include <filesystem>

@@ -99,8 +99,9 @@ struct MethodScore {
 };
 
 /// Which method has the lowest RMSE for one truth coefficient, and how a reference
-/// method (ceres) compares: the target is reference RMSE <= (1 + tolerance)
-/// times the lowest, on the coefficients some method resolves.
+/// method (ceres) compares: the target (docs/validation.md, "Targets: summary") is
+/// reference RMSE <= (1 + tolerance) times the lowest, on the coefficients some method
+/// resolves.
 struct CoefficientRanking {
   NoiseTerm term = NoiseTerm::N;
   bool resolved_by_any = false;
