@@ -31,7 +31,7 @@ endfunction()
 gyronoise_test_area(core gyronoise::core)
 gyronoise_test_area(analysis gyronoise::analysis)
 gyronoise_test_area(simulator gyronoise::simulator gyronoise::analysis)
-# The simulator's internal generators (fft, flicker, generators, large_buffer) are
+# The simulator's internals (fft, flicker, generators, large_buffer, random) are
 # tested directly; they are not installed, so their directory is this test's alone.
 target_include_directories(test_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulator/src)
 gyronoise_test_area(io gyronoise::io)

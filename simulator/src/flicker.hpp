@@ -20,7 +20,7 @@
 
 #include "fft.hpp"
 #include "gyronoise/simulator/flicker_design.hpp"
-#include "gyronoise/simulator/random.hpp"
+#include "random.hpp"
 
 namespace gyronoise::simulator {
 

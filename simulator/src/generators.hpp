@@ -22,7 +22,7 @@
 #include <span>
 
 #include "flicker.hpp"
-#include "gyronoise/simulator/random.hpp"
+#include "random.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 
 namespace gyronoise::simulator {

@@ -1,4 +1,4 @@
-#include "gyronoise/simulator/random.hpp"
+#include "random.hpp"
 
 #include <cmath>
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fft.hpp"
-#include "gyronoise/simulator/random.hpp"
+#include "random.hpp"
 
 using namespace gyronoise::simulator;
 using Complex = std::complex<double>;

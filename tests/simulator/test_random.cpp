@@ -6,7 +6,7 @@
 #include <set>
 #include <vector>
 
-#include "gyronoise/simulator/random.hpp"
+#include "random.hpp"
 
 using namespace gyronoise::simulator;
 
