@@ -178,24 +178,24 @@ double kalibr_value(const FitReport& report, NoiseTerm t, const char* field, Unr
   if (unresolved == UnresolvedKalibr::upper_bound) return finite(e.ci_high, field);
   const std::string unit(conventional_unit_symbol(t));
   throw InputError("the " + report.input + " does not resolve " + std::string(symbol(t)) + " (" +
-                       std::string(long_name(t)) + "): z = " + g5(e.z_score) +
+                       std::string(long_name(t)) + "): z = " + text::number(e.z_score, 5) +
                        (e.value > 0.0 ? " < 2, one standard error is over 25 % of it" : ", it came out at zero") +
                        "; the tools that read " + field +
                        " take it as measured, so nothing was written. --kalibr-allow-unresolved writes the "
-                       "upper end of its " + g5(100.0 * report.result.confidence) + " % interval (" +
-                       g5(to_conventional(t, e.ci_high)) + " " + unit + ") instead, marked as a bound",
+                       "upper end of its " + text::number(100.0 * report.result.confidence, 5) + " % interval (" +
+                       text::number(to_conventional(t, e.ci_high), 5) + " " + unit + ") instead, marked as a bound",
                    {.source = report.source,
                     .key = std::string(symbol(t)) + " (" + field + ")",
-                    .value = g5(to_conventional(t, e.value)) + " " + unit});
+                    .value = text::number(to_conventional(t, e.value), 5) + " " + unit});
 }
 
 std::string upper_bound_comment(const FitReport& report, NoiseTerm t, const char* field) {
   const analysis::TermEstimate& e = report.result[t];
   const std::string unit(conventional_unit_symbol(t));
   return std::string(field) + " is NOT an estimate: " + std::string(symbol(t)) +
-         " is not resolved by this " + report.input + " (z = " + g5(e.z_score) + " < 2; estimate " +
-         g5(to_conventional(t, e.value)) + " " + unit + "), and this is the upper end of its " +
-         g5(100.0 * report.result.confidence) + " % interval (" + g5(to_conventional(t, e.ci_high)) + " " + unit +
+         " is not resolved by this " + report.input + " (z = " + text::number(e.z_score, 5) + " < 2; estimate " +
+         text::number(to_conventional(t, e.value), 5) + " " + unit + "), and this is the upper end of its " +
+         text::number(100.0 * report.result.confidence, 5) + " % interval (" + text::number(to_conventional(t, e.ci_high), 5) + " " + unit +
          "), written because --kalibr-allow-unresolved was given.";
 }
 

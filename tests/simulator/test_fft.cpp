@@ -6,8 +6,8 @@
 #include <numbers>
 #include <vector>
 
-#include "gyronoise/simulator/fft.hpp"
-#include "gyronoise/simulator/random.hpp"
+#include "fft.hpp"
+#include "random.hpp"
 
 using namespace gyronoise::simulator;
 using Complex = std::complex<double>;

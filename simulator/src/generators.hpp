@@ -21,8 +21,8 @@
 #include <optional>
 #include <span>
 
-#include "gyronoise/simulator/flicker.hpp"
-#include "gyronoise/simulator/random.hpp"
+#include "flicker.hpp"
+#include "random.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 
 namespace gyronoise::simulator {
