@@ -104,6 +104,7 @@ struct Prepared {
   analysis::FitInput input;
   std::string kind;            // "record" or "curve"
   std::vector<long> lines;     // curve files: the file line of each point
+  std::vector<double> phase_si;  // records: the phase in rad, for analysis::fit_record's ramp
   units::Unit display{"rad/s", units::Dimension::rate, 1.0};
 };
 
@@ -126,7 +127,7 @@ Prepared from_record(const FitArgs& a) {
   if (s.unit.dimension == units::Dimension::dimensionless || s.unit.dimension == units::Dimension::time)
     throw InputError("the fit needs a gyro record in rate or angle units, not dimensionless data",
                      {.source = record.info.source, .key = "units", .value = std::string(s.unit.symbol)});
-  const std::vector<double> x = analysis::record_phase(s, record.info.source);
+  std::vector<double> x = analysis::record_phase(s, record.info.source);
   analysis::AllanOptions o;
   o.taus = analysis::TauGrid::parse(a.taus);
   o.confidence = a.confidence;
@@ -162,6 +163,8 @@ Prepared from_record(const FitArgs& a) {
   p.input.estimator = e;
   p.input.n_phase_points = static_cast<long>(x.size());
   p.input.tau0 = s.sample_interval_s;
+  for (double& v : x) v *= s.unit.to_si;
+  p.phase_si = std::move(x);
   p.display = result_units(s, a.record.output_units).rate;
   return p;
 }
@@ -197,7 +200,7 @@ analysis::FitOptions fit_options(const FitArgs& a) {
 /// A rule the fit finds broken at point j is about the input: name the file.
 analysis::FitResult run_fit(const Prepared& p, const analysis::FitOptions& o, const std::string& source) {
   try {
-    return analysis::fit(p.input, o);
+    return p.phase_si.empty() ? analysis::fit(p.input, o) : analysis::fit_record(p.input, p.phase_si, o);
   } catch (const InputError& error) {
     ErrorContext c = error.context();
     if (c.source != "curve") throw;

@@ -200,9 +200,14 @@ PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoeffici
 }
 
 FitResult fit(const FitInput& input, const FitOptions& options) {
+  return fit_detail::fit_curve(input, options, std::nullopt);
+}
+
+FitResult fit_detail::fit_curve(const FitInput& input, const FitOptions& options, std::optional<NoiseTerm> excluded) {
   options.validate();
   fit_detail::Curve curve = fit_detail::validated_curve(input);
   curve.deterministic_ramp = options.ramp_model == RampModel::deterministic;
+  if (excluded) curve.candidate[static_cast<std::size_t>(*excluded)] = false;
   FitResult result;
   switch (options.method) {
     case FitMethod::ceres:

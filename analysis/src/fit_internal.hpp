@@ -2,6 +2,7 @@
 // Internals shared by the fit methods (analysis/src/fit*.cpp). Not installed.
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct Curve {
   long n_phase_points = 0;        ///< 0: unknown
   double tau0 = 0.0;              ///< s, 0: unknown
   bool deterministic_ramp = false;  ///< FitOptions::ramp_model == deterministic
+  /// Terms the automatic selection may choose (fit_record takes R from the record's
+  /// trend, not from the curve).
+  std::array<bool, 5> candidate{true, true, true, true, true};
 
   std::size_t size() const { return tau.size(); }
   /// The record facts needed to recompute each point's EDF (N, tau0, every m).
@@ -127,6 +131,14 @@ bool ceres_bread(const LogProblem& problem, const Eigen::VectorXd& a, const Eige
 
 /// Expands squared coefficients of a term subset to all five (0 elsewhere).
 SquaredCoefficients expand(const std::vector<NoiseTerm>& terms, const Eigen::VectorXd& a);
+
+/// fit() with `excluded` (if any) left out of the automatic selection's candidates.
+FitResult fit_curve(const FitInput& input, const FitOptions& options, std::optional<NoiseTerm> excluded);
+
+/// Marks an automatic term that the record does not resolve (z_score < 2) and turns its
+/// interval into the one-sided upper bound [0, c + z_p se(c)] at `confidence`
+/// (z_p = Phi^-1(confidence)); the value stays the estimate.
+void bound_unresolved(TermEstimate& t, double confidence);
 
 /// Methods.
 FitResult fit_weighted(const Curve& curve, const FitOptions& options);   // ceres, nlopt

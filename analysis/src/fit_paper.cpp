@@ -61,8 +61,8 @@ FitResult fit_paper(const Curve& curve, const FitOptions& options) {
   for (Eigen::Index i = 0; i < n; ++i) {
     const NoiseTerm t = terms[static_cast<std::size_t>(i)];
     if (!(A[i] > 0.0) || !std::isfinite(A[i])) {
-      result.warnings.push_back("term " + std::string(symbol(t)) + " not fitted: its A_" +
-                                std::to_string(exponent(t)) + " of Eq. (9) is not positive");
+      result.notes.push_back({.code = FitNoteCode::paper_not_positive, .term = t,
+                              .values = {static_cast<double>(exponent(t))}});
       continue;
     }
     TermEstimate& e = result.terms[static_cast<std::size_t>(t)];

@@ -113,8 +113,7 @@ FitResult fit_slopes(const Curve& curve, const FitOptions& options) {
     const std::vector<Run> runs = runs_of(segments, t);
     if (runs.empty()) {
       if (options.terms)
-        result.warnings.push_back("term " + std::string(symbol(t)) +
-                                  " not fitted: no part of the curve has its slope");
+        result.notes.push_back({.code = FitNoteCode::no_slope_region, .term = t});
       continue;
     }
     const double x = std::log(model::readoff_tau(t));
@@ -124,16 +123,14 @@ FitResult fit_slopes(const Curve& curve, const FitOptions& options) {
     bool extrapolated = false;
     set(t, read_line(curve, best, t, extrapolated));
     if (extrapolated)
-      result.warnings.push_back("term " + std::string(symbol(t)) + ": the read-off tau " +
-                                std::to_string(model::readoff_tau(t)) +
-                                " s is outside its slope region; the line was extrapolated");
+      result.notes.push_back({.code = FitNoteCode::readoff_extrapolated, .term = t, .values = {model::readoff_tau(t)}});
   }
   if (wanted(options, NoiseTerm::B)) {
     const auto lowest = std::min_element(curve.avar.begin(), curve.avar.end());
     const auto index = static_cast<std::size_t>(lowest - curve.avar.begin());
     if (index > 0 && index + 1 < curve.size()) set(NoiseTerm::B, std::sqrt(*lowest) / model::bias_instability_factor());
     else if (options.terms)
-      result.warnings.push_back("term B not fitted: the curve has no minimum inside its tau range");
+      result.notes.push_back({.code = FitNoteCode::no_minimum, .term = NoiseTerm::B});
   }
   if (fitted == 0)
     throw InputError("the slopes method found no part of the curve with a term's slope",

@@ -34,14 +34,14 @@ FitResult fit_unweighted(const Curve& curve, const FitOptions& options) {
   const Solution s = solve_ceres(problem, nonnegative_start(curve, problem), scales);
 
   FitResult result;
-  if (!s.converged) result.warnings.push_back("ceres did not converge: " + s.message);
+  if (!s.converged) result.notes.push_back({.code = FitNoteCode::solver_not_converged, .detail = s.message});
   int fitted = 0;
   Eigen::VectorXd a = s.a;
   for (std::size_t i = 0; i < terms.size(); ++i) {
     const auto I = static_cast<Eigen::Index>(i);
     if (automatic && a[I] <= 1e-12 * scales[I]) {
       a[I] = 0.0;
-      result.warnings.push_back("term " + std::string(symbol(terms[i])) + " not fitted: it ends at zero");
+      result.notes.push_back({.code = FitNoteCode::term_at_zero, .term = terms[i]});
       continue;
     }
     TermEstimate& t = result.terms[static_cast<std::size_t>(terms[i])];

@@ -57,12 +57,6 @@
 namespace gyronoise::analysis::fit_detail {
 namespace {
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
 /// One term set fitted with re-weighting.
 struct TermFit {
   std::vector<NoiseTerm> terms;
@@ -76,14 +70,13 @@ struct TermFit {
 /// The solver of a method. ceres falls back to the NLopt global optimum as its start
 /// when it does not converge from its own (a hard curve), and keeps the better of the two.
 Solution solve(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales,
-               FitMethod method, std::vector<std::string>& notes) {
+               FitMethod method, std::vector<FitNote>& notes) {
   if (method == FitMethod::nlopt) return solve_nlopt(problem, scales);
   Solution s = solve_ceres(problem, start, scales);
   if (s.converged) return s;
   const Solution global = solve_nlopt(problem, scales);
   Solution polished = solve_ceres(problem, global.a, scales);
-  notes.push_back("ceres did not converge from its start (" + s.message +
-                  "); restarted from the NLopt global optimum");
+  notes.push_back({.code = FitNoteCode::solver_restarted, .detail = s.message});
   if (!(polished.cost <= s.cost)) return s;
   return polished;
 }
@@ -103,7 +96,7 @@ bool same_edf(const PointStatistics& a, const PointStatistics& b) {
 /// from the statistics `start_stats` (a neighbouring model's) or the input's.
 TermFit fit_terms(const Curve& curve, const std::vector<NoiseTerm>& terms, const FitOptions& options,
                   const Eigen::VectorXd* start_hint, const PointStatistics* start_stats,
-                  std::vector<std::string>& notes) {
+                  std::vector<FitNote>& notes) {
   TermFit f;
   f.terms = terms;
   f.stats = start_stats != nullptr ? *start_stats : input_statistics(curve);
@@ -128,8 +121,7 @@ TermFit fit_terms(const Curve& curve, const std::vector<NoiseTerm>& terms, const
   }
   f.iterations = std::min(f.iterations, options.max_reweight_iterations);
   if (!settled)
-    notes.push_back("EDF re-weighting had not settled after " + std::to_string(f.iterations) +
-                    " passes (a point's dominant noise type keeps changing)");
+    notes.push_back({.code = FitNoteCode::reweight_not_settled, .values = {static_cast<double>(f.iterations)}});
   return f;
 }
 
@@ -183,7 +175,7 @@ bool eigen_bread(const Eigen::MatrixXd& G, const Eigen::VectorXd& scales, Eigen:
 enum class Bread { ceres, eigen };
 
 Uncertainty uncertainty(const Curve& curve, const TermFit& f, const FitOptions& options,
-                        std::vector<std::string>& notes, Bread how = Bread::eigen) {
+                        std::vector<FitNote>& notes, Bread how = Bread::eigen) {
   Uncertainty u;
   const Eigen::MatrixXd G = whitened_jacobian(f);
   const Eigen::VectorXd r = whitened_residuals(f);
@@ -220,10 +212,7 @@ Uncertainty uncertainty(const Curve& curve, const TermFit& f, const FitOptions& 
     const double factor = u.chi2 / u.expected;
     u.cov *= factor;
     u.inflation = std::sqrt(factor);
-    notes.push_back("the model does not fit the curve (chi2 = " + fmt("%.4g", u.chi2) +
-                    " against an expected " + fmt("%.4g", u.expected) + ", p = " +
-                    fmt("%.2g", u.p_value) + "): intervals widened by a factor " +
-                    fmt("%.3g", u.inflation));
+    notes.push_back({.code = FitNoteCode::misfit_widened, .values = {u.chi2, u.expected, u.p_value, u.inflation}});
   }
   return u;
 }
@@ -259,14 +248,15 @@ void fill_terms(const TermFit& f, const Uncertainty& u, double confidence, FitRe
 
 /// Automatic terms kept between selection_z and 2: the curve supports them, but an
 /// interval resting on the selected model is only as good as that model (in the
-/// validation studies such terms were often absorbing a dropped neighbour's power).
-void weak_term_notes(const FitResult& result, std::vector<std::string>& notes) {
+/// validation studies such terms were often absorbing a dropped neighbour's power, and
+/// their two-sided intervals covered in 75-80 % of the trials). They are marked
+/// unresolved and get a one-sided upper bound instead (fit_detail::bound_unresolved).
+void unresolved_terms(FitResult& result, double confidence, std::vector<FitNote>& notes) {
   for (auto term : kAllTerms) {
-    const TermEstimate& t = result[term];
+    TermEstimate& t = result.terms[static_cast<std::size_t>(term)];
     if (!t.fitted || !t.has_interval || t.z_score >= 2.0) continue;
-    notes.push_back("term " + std::string(symbol(term)) + " is weakly supported (z = " + fmt("%.2g", t.z_score) +
-                    " < 2: its coefficient is fixed to no better than +-25 %); a neighbouring term left "
-                    "out may be in it, so read its interval as the selected model's, not the record's");
+    bound_unresolved(t, confidence);
+    notes.push_back({.code = FitNoteCode::weakly_supported, .term = term, .values = {t.z_score, confidence}});
   }
 }
 
@@ -274,7 +264,7 @@ void weak_term_notes(const FitResult& result, std::vector<std::string>& notes) {
 struct Candidate {
   TermFit fit;
   Uncertainty u;
-  std::vector<std::string> notes;
+  std::vector<FitNote> notes;
 };
 
 Candidate evaluate(const Curve& curve, const std::vector<NoiseTerm>& terms, const FitOptions& options,
@@ -336,7 +326,7 @@ Candidate with_term(const Curve& curve, const Candidate& current, NoiseTerm adde
 /// Backward step: while a term other than `keep` has z < selection_z, drop the one
 /// whose removal raises chi2 least. Returns the dropped terms.
 std::vector<NoiseTerm> prune(const Curve& curve, Candidate& current, NoiseTerm keep,
-                             const FitOptions& options, std::vector<std::string>& notes) {
+                             const FitOptions& options, std::vector<FitNote>& notes) {
   std::vector<NoiseTerm> dropped;
   while (current.fit.terms.size() > 1) {
     const auto n = static_cast<Eigen::Index>(current.fit.terms.size());
@@ -355,11 +345,9 @@ std::vector<NoiseTerm> prune(const Curve& curve, Candidate& current, NoiseTerm k
     }
     if (!best) break;
     const NoiseTerm term = current.fit.terms[static_cast<std::size_t>(drop)];
-    notes.push_back("term " + std::string(symbol(term)) + " dropped: " +
-                    (current.u.ok ? "z = " + fmt("%.3g", z_score(current.fit, current.u, drop)) + " < " +
-                                        fmt("%.3g", options.selection_z)
-                                  : std::string("singular covariance")) +
-                    " once " + std::string(symbol(keep)) + " was added");
+    FitNote note{.code = FitNoteCode::term_dropped, .term = term, .other_term = keep};
+    if (current.u.ok) note.values = {z_score(current.fit, current.u, drop), options.selection_z};
+    notes.push_back(std::move(note));
     dropped.push_back(term);
     current = std::move(*best);
   }
@@ -372,7 +360,7 @@ std::vector<NoiseTerm> prune(const Curve& curve, Candidate& current, NoiseTerm k
 /// covariance); after each addition, drop any other term that has become insignificant
 /// (prune). Stop when no term qualifies or M - 1 terms are in. Dropped terms are not
 /// tried again. (The candidates are ranked by the score test of `screen`.)
-Candidate select_terms(const Curve& curve, const FitOptions& options, std::vector<std::string>& notes) {
+Candidate select_terms(const Curve& curve, const FitOptions& options, std::vector<FitNote>& notes) {
   const std::size_t cap = std::min<std::size_t>(kAllTerms.size(), curve.size() - 1);
   // Candidates are ranked by their first-order chi2 (screen: no solve); the full fit
   // (re-weighting, covariance) is run for them in that order until one is significant.
@@ -380,6 +368,7 @@ Candidate select_terms(const Curve& curve, const FitOptions& options, std::vecto
   const PointStatistics input = input_statistics(curve);
   std::vector<std::pair<double, NoiseTerm>> singles;
   for (auto t : kAllTerms) {
+    if (!curve.candidate[static_cast<std::size_t>(t)]) continue;
     const LogProblem p = make_problem(curve, {t}, input);
     const Eigen::VectorXd w = p.sqrt_w.cwiseAbs2();
     const Eigen::VectorXd d = p.target - p.basis.col(0).array().log().matrix();
@@ -392,6 +381,7 @@ Candidate select_terms(const Curve& curve, const FitOptions& options, std::vecto
   while (current.fit.terms.size() < cap) {
     std::vector<std::pair<double, NoiseTerm>> ranked;
     for (auto t : kAllTerms) {
+      if (!curve.candidate[static_cast<std::size_t>(t)]) continue;
       const auto& in = current.fit.terms;
       if (std::find(in.begin(), in.end(), t) != in.end()) continue;
       if (std::find(excluded.begin(), excluded.end(), t) != excluded.end()) continue;
@@ -412,28 +402,20 @@ Candidate select_terms(const Curve& curve, const FitOptions& options, std::vecto
     current = std::move(*accepted);
     for (NoiseTerm d : prune(curve, current, added, options, notes)) excluded.push_back(d);
   }
-  std::string kept;
-  for (auto t : current.fit.terms) kept += std::string(kept.empty() ? "" : ",") + std::string(symbol(t));
-  std::string left;
-  for (auto t : kAllTerms)
-    if (std::find(current.fit.terms.begin(), current.fit.terms.end(), t) == current.fit.terms.end())
-      left += std::string(left.empty() ? "" : ",") + std::string(symbol(t));
-  if (!left.empty())
-    notes.push_back("automatic terms: " + kept + " (" + left + " not supported by the curve: z < " +
-                    fmt("%.3g", options.selection_z) + ")");
+  if (current.fit.terms.size() < kAllTerms.size())
+    notes.push_back({.code = FitNoteCode::terms_not_supported, .terms = current.fit.terms,
+                     .values = {options.selection_z}});
   return current;
 }
 
 /// Compares the primary fit with the other solver on the same terms and statistics.
 void cross_check(const Curve& curve, const TermFit& primary, const Uncertainty& u,
-                 const FitOptions& options, std::vector<std::string>& notes) {
+                 const FitOptions& options, std::vector<FitNote>& notes) {
   const bool primary_is_nlopt = options.method == FitMethod::nlopt;
   const Solution other =
       primary_is_nlopt
           ? solve_ceres(primary.problem, nonnegative_start(curve, primary.problem), primary.scales)
           : solve_nlopt(primary.problem, primary.scales);
-  const char* mine = primary_is_nlopt ? "nlopt" : "ceres";
-  const char* theirs = primary_is_nlopt ? "ceres" : "nlopt";
   const double z = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + options.confidence));
   for (std::size_t i = 0; i < primary.terms.size(); ++i) {
     const auto I = static_cast<Eigen::Index>(i);
@@ -441,22 +423,27 @@ void cross_check(const Curve& curve, const TermFit& primary, const Uncertainty& 
     const double se = u.ok ? std::sqrt(std::max(u.cov(I, I), 0.0)) : 0.0;
     const bool disagree = u.ok ? std::fabs(a - b) > z * se : std::fabs(a - b) > 1e-3 * std::max(a, b);
     if (disagree)
-      notes.push_back(std::string(mine) + " and " + theirs + " disagree on " +
-                      std::string(symbol(primary.terms[i])) + ": " + fmt("%.6g", std::sqrt(a)) +
-                      " vs " + fmt("%.6g", std::sqrt(b)) + " (SI), beyond the " + mine +
-                      " interval; objective " + fmt("%.8g", primary.solution.cost) + " vs " +
-                      fmt("%.8g", other.cost));
+      notes.push_back({.code = FitNoteCode::solvers_disagree, .term = primary.terms[i], .solver = options.method,
+                       .values = {std::sqrt(a), std::sqrt(b), primary.solution.cost, other.cost}});
   }
   if (other.cost < primary.solution.cost * (1.0 - 1e-9) - 1e-12)
-    notes.push_back(std::string(theirs) + " found a lower objective (" + fmt("%.8g", other.cost) +
-                    " < " + fmt("%.8g", primary.solution.cost) + ") on the same terms");
+    notes.push_back({.code = FitNoteCode::other_solver_lower, .solver = options.method,
+                     .values = {other.cost, primary.solution.cost}});
 }
 
 }  // namespace
 
+void bound_unresolved(TermEstimate& t, double confidence) {
+  const double z_one_sided = boost::math::quantile(boost::math::normal(), confidence);
+  // se(c) = se(a) / (2 c) = c / (2 z) with z = a / se(a) (delta method, as fill_terms)
+  t.resolved = false;
+  t.ci_low = 0.0;
+  t.ci_high = t.z_score > 0.0 ? t.value * (1.0 + z_one_sided / (2.0 * t.z_score)) : t.ci_high;
+}
+
 FitResult fit_weighted(const Curve& curve, const FitOptions& options) {
   FitResult result;
-  std::vector<std::string> notes;
+  std::vector<FitNote> notes;
   const bool automatic = !options.terms.has_value();
   const std::vector<NoiseTerm> terms = automatic ? std::vector<NoiseTerm>{} : requested_terms(options);
   if (!automatic && terms.size() >= curve.size())
@@ -467,16 +454,16 @@ FitResult fit_weighted(const Curve& curve, const FitOptions& options) {
                                 : evaluate(curve, terms, options, nullptr);
   // The reported covariance comes from ceres::Covariance (the selection's candidates use
   // the same (G^T G)^-1 from Eigen); its notes are those of the candidate's own fit.
-  std::vector<std::string> same_notes;
+  std::vector<FitNote> same_notes;
   current.u = uncertainty(curve, current.fit, options, same_notes, Bread::ceres);
   for (auto& note : current.notes) notes.push_back(std::move(note));
   const TermFit& f = current.fit;
   const Uncertainty& u = current.u;
-  if (!u.ok) notes.push_back("no intervals: the fitted terms are not separable on this curve");
+  if (!u.ok) notes.push_back({.code = FitNoteCode::no_intervals});
   if (options.method == FitMethod::nlopt || options.cross_check) cross_check(curve, f, u, options, notes);
 
   fill_terms(f, u, options.confidence, result);
-  if (automatic) weak_term_notes(result, notes);
+  if (automatic) unresolved_terms(result, options.confidence, notes);
   const SquaredCoefficients full = expand(f.terms, f.solution.a);
   const Quality q = quality(curve, full, f.stats);
   result.residuals = q.residuals;
@@ -490,10 +477,9 @@ FitResult fit_weighted(const Curve& curve, const FitOptions& options) {
   result.reweight_iterations = f.iterations;
   result.edf = f.stats.edf;
   result.alpha = f.stats.alpha;
-  result.warnings = std::move(notes);
+  result.notes = std::move(notes);
   if (!curve.knows_record() && options.tau_correlation == TauCorrelation::modelled)
-    result.warnings.push_back("the record length is unknown: the correlation between taus is not "
-                              "modelled and the intervals assume independent points");
+    result.notes.push_back({.code = FitNoteCode::record_length_unknown});
   return result;
 }
 

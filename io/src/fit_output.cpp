@@ -114,7 +114,19 @@ std::string format_fit_json(const FitReport& report) {
   for (auto t : kAllTerms) coefficients[std::string(symbol(t))] = term_json(r[t]);
   j["coefficients"] = std::move(coefficients);
   j["quality"] = quality_json(report);
-  j["warnings"] = r.warnings;
+  nlohmann::ordered_json warnings = nlohmann::ordered_json::array();
+  nlohmann::ordered_json notes = nlohmann::ordered_json::array();
+  for (const auto& n : r.notes) {
+    warnings.push_back(analysis::message(n));
+    nlohmann::ordered_json note;
+    note["code"] = std::string(analysis::name(n.code));
+    if (n.term) note["term"] = std::string(symbol(*n.term));
+    else note["term"] = nullptr;
+    note["message"] = analysis::message(n);
+    notes.push_back(std::move(note));
+  }
+  j["warnings"] = std::move(warnings);
+  j["notes"] = std::move(notes);
   return j.dump(2) + "\n";
 }
 
@@ -147,7 +159,7 @@ std::string format_fit_table(const FitReport& report) {
       << (r.degrees_of_freedom > 0 ? g5(r.p_value) : "none (no degrees of freedom left to test the fit)") << "\n";
   if (r.interval_inflation != 1.0)
     out << "# intervals widened by " << g5(r.interval_inflation) << " (model misfit)\n";
-  for (const auto& w : r.warnings) out << "# warning: " << w << "\n";
+  for (const auto& n : r.notes) out << "# warning: " << analysis::message(n) << "\n";
   return out.str();
 }
 

@@ -1,5 +1,6 @@
 #include "gyronoise/io/validation_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -98,6 +99,8 @@ ordered_json coefficient_json(const CoefficientScore& s) {
           {"coverage_standard_error", optional_number(s.coverage_standard_error)},
           {"coverage_clopper_pearson_95", coverage_ci},
           {"median_relative_interval_width", optional_number(s.median_relative_interval_width)},
+          {"upper_bounds", s.bounds},
+          {"upper_bounds_covered", s.bounds_covered},
           {"resolved", s.resolved}};
 }
 
@@ -232,6 +235,10 @@ std::string cell_coverage(const CoefficientScore& s) {
   return percent(*s.coverage) + " (" + std::to_string(s.covered) + "/" + std::to_string(s.intervals) + "; " +
          fmt("%.1f", 100.0 * *s.coverage_ci_low) + "-" + fmt("%.1f", 100.0 * *s.coverage_ci_high) + " %)";
 }
+std::string cell_bounds(const CoefficientScore& s) {
+  if (!s.bound_coverage) return "-";
+  return percent(*s.bound_coverage) + " (" + std::to_string(s.bounds_covered) + "/" + std::to_string(s.bounds) + ")";
+}
 std::string cell_width(const CoefficientScore& s) {
   return s.median_relative_interval_width ? percent(*s.median_relative_interval_width) : "-";
 }
@@ -255,6 +262,8 @@ std::string method_table(const ValidationResult& r, const MethodScore& m) {
   out += row("RMSE ± MC s.e. (relative)", m, r.truth_terms, cell_rmse);
   out += row("Median relative error", m, r.truth_terms, cell_median_error);
   out += row(confidence_label(r) + " coverage (covered/intervals; 95 % CP)", m, r.truth_terms, cell_coverage);
+  if (std::any_of(m.coefficients.begin(), m.coefficients.end(), [](const CoefficientScore& c) { return c.bounds > 0; }))
+    out += row("of which one-sided upper bounds (unresolved): truth <= bound", m, r.truth_terms, cell_bounds);
   out += row("Median interval width / truth", m, r.truth_terms, cell_width);
   out += row("Failures / trials", m, r.truth_terms, cell_failures);
   out += row("Resolved", m, r.truth_terms, cell_resolved);

@@ -196,10 +196,15 @@ TEST(FitCeres, WeaklySupportedTermsAreSaidSo) {
   bool some_weak = false;
   for (auto t : kAllTerms) {
     if (!r[t].fitted) continue;
-    const std::string name = "term " + std::string(symbol(t)) + " is weakly supported";
     bool warned = false;
-    for (const auto& w : r.warnings) warned |= w.find(name) != std::string::npos;
+    for (const auto& n : r.notes) warned |= n.code == FitNoteCode::weakly_supported && n.term == t;
     EXPECT_EQ(warned, r[t].z_score < 2.0) << symbol(t) << " z " << r[t].z_score;
+    EXPECT_EQ(r[t].resolved, !warned) << symbol(t);
+    if (!r[t].resolved) {
+      // the one-sided bound [0, c (1 + z_p / (2 z))], z_p = Phi^-1(0.95) = 1.6449 (fit.hpp)
+      EXPECT_EQ(r[t].ci_low, 0.0) << symbol(t);
+      EXPECT_NEAR(r[t].ci_high / (r[t].value * (1.0 + 1.6448536269514722 / (2.0 * r[t].z_score))), 1.0, 1e-12);
+    }
     some_weak |= warned;
   }
   EXPECT_GT(r[NoiseTerm::N].z_score, 2.0);
@@ -241,7 +246,7 @@ TEST(FitNlopt, AgreesWithCeresOnAnExactCurve) {
   const NoiseCoefficients c = mems();
   const FitResult r = fit(log_mean_curve(c), with_terms(FitMethod::nlopt, {NoiseTerm::N, NoiseTerm::B, NoiseTerm::K}));
   for (auto t : {NoiseTerm::N, NoiseTerm::B, NoiseTerm::K}) EXPECT_NEAR(r[t].value / c[t], 1.0, 1e-5) << symbol(t);
-  for (const auto& w : r.warnings) EXPECT_EQ(w.find("disagree"), std::string::npos) << w;
+  for (const auto& n : r.notes) EXPECT_NE(n.code, FitNoteCode::solvers_disagree) << message(n);
 }
 
 TEST(FitNlopt, CrossCheckAgreesOnANoisyCurve) {
@@ -263,9 +268,9 @@ TEST(FitNlopt, CrossCheckAgreesOnANoisyCurve) {
   global.method = FitMethod::nlopt;
   const FitResult nlopt = fit(in, global);
   for (const auto* r : {&ceres, &nlopt})
-    for (const auto& w : r->warnings) {
-      EXPECT_EQ(w.find("disagree"), std::string::npos) << w;
-      EXPECT_EQ(w.find("lower objective"), std::string::npos) << w;
+    for (const auto& n : r->notes) {
+      EXPECT_NE(n.code, FitNoteCode::solvers_disagree) << message(n);
+      EXPECT_NE(n.code, FitNoteCode::other_solver_lower) << message(n);
     }
   for (auto t : kAllTerms) {
     ASSERT_EQ(ceres[t].fitted, nlopt[t].fitted) << symbol(t);
@@ -333,7 +338,7 @@ TEST(FitSlopes, ReadsTheCurveAtTheIeeeTaus) {
   EXPECT_GT(r[NoiseTerm::K].value, c.K);         // the N tail lifts the +1/2 line
   EXPECT_LT(r[NoiseTerm::K].value, 1.5 * c.K);
   bool warned = false;
-  for (const auto& w : r.warnings) warned |= w.find("extrapolated") != std::string::npos;
+  for (const auto& n : r.notes) warned |= n.code == FitNoteCode::readoff_extrapolated;
   EXPECT_TRUE(warned);
 }
 

@@ -14,6 +14,11 @@ using namespace gyronoise;
 
 namespace {
 
+/// The one note of report(): B weakly supported.
+analysis::FitNote f_note() {
+  return {.code = analysis::FitNoteCode::weakly_supported, .term = NoiseTerm::B, .values = {1.5}};
+}
+
 /// A report with N and K fitted with intervals, B fitted without, Q and R not fitted.
 io::FitReport report() {
   io::FitReport r;
@@ -46,7 +51,7 @@ io::FitReport report() {
   f.residuals = {0.01, -0.02, 0.005};
   f.edf = {100, 50, 20};
   f.alpha = {0, 0, -2};
-  f.warnings = {"a note"};
+  f.notes = {f_note()};
   return r;
 }
 
@@ -78,7 +83,10 @@ TEST(FitOutput, JsonHasEveryTermWithTheSpecifiedKeys) {
   ASSERT_EQ(q["residuals"].size(), 3u);
   EXPECT_DOUBLE_EQ(q["residuals"][2]["tau_s"].get<double>(), 0.04);
   EXPECT_EQ(q["residuals"][2]["alpha"], -2);
-  EXPECT_EQ(j["warnings"][0], "a note");
+  EXPECT_EQ(j["warnings"][0], analysis::message(f_note()));
+  EXPECT_EQ(j["notes"][0]["code"], "weakly_supported");
+  EXPECT_EQ(j["notes"][0]["term"], "B");
+  EXPECT_EQ(j["notes"][0]["message"], j["warnings"][0]);
 }
 
 TEST(FitOutput, RefusesNonFiniteNumbers) {
@@ -92,7 +100,7 @@ TEST(FitOutput, TableShowsUnitsAndUnfittedTerms) {
   EXPECT_NE(t.find("deg/sqrt(h)"), std::string::npos);
   EXPECT_NE(t.find("not fitted"), std::string::npos);
   EXPECT_NE(t.find("intervals at 90 %"), std::string::npos);
-  EXPECT_NE(t.find("# warning: a note"), std::string::npos);
+  EXPECT_NE(t.find("# warning: " + analysis::message(f_note()) + "\n"), std::string::npos);
 }
 
 TEST(FitOutput, KalibrGetsNAndKNeverB) {

@@ -61,10 +61,12 @@ std::vector<double> rate_in_si(const TimeSeries& series) {
   return rate;
 }
 
-MethodTrial fit_one(const analysis::FitInput& input, const analysis::FitOptions& fit_options) {
+/// The fit of one trial, with the record at hand (analysis::fit_record: the ramp from its trend).
+MethodTrial fit_one(const analysis::FitInput& input, std::span<const double> phase,
+                    const analysis::FitOptions& fit_options) {
   MethodTrial outcome;
   try {
-    const analysis::FitResult fitted = analysis::fit(input, fit_options);
+    const analysis::FitResult fitted = analysis::fit_record(input, phase, fit_options);
     outcome.fit_ok = true;
     outcome.terms = fitted.terms;
   } catch (const InputError& e) {
@@ -105,7 +107,7 @@ TrialRecord run_trial(const StudyPlan& plan, long t, std::vector<double>* taus_o
     analysis::FitOptions fit_options = options.fit;
     fit_options.method = method;
     fit_options.terms = plan.fit_terms;
-    record.methods.push_back(fit_one(input, fit_options));
+    record.methods.push_back(fit_one(input, phase, fit_options));
   }
   return record;
 }
@@ -172,7 +174,8 @@ MethodScore score_method(const ValidationResult& result, const std::vector<Trial
                          .value = e.value,
                          .has_interval = e.has_interval,
                          .ci_low = e.ci_low,
-                         .ci_high = e.ci_high});
+                         .ci_high = e.ci_high,
+                         .upper_bound = !e.resolved});
     }
     score.coefficients.push_back(
         score_coefficient(term, result.truth[term], samples, result.options.resolvability));

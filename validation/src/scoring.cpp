@@ -69,9 +69,15 @@ void score_intervals(const std::vector<const TermSample*>& with_interval, Coeffi
   std::vector<double> widths;
   widths.reserve(with_interval.size());
   for (const TermSample* t : with_interval) {
-    if (t->ci_low <= s.truth && s.truth <= t->ci_high) ++s.covered;
+    const bool covers = t->upper_bound ? s.truth <= t->ci_high : t->ci_low <= s.truth && s.truth <= t->ci_high;
+    if (covers) ++s.covered;
+    if (t->upper_bound) {
+      ++s.bounds;
+      if (covers) ++s.bounds_covered;
+    }
     widths.push_back((t->ci_high - t->ci_low) / s.truth);
   }
+  if (s.bounds > 0) s.bound_coverage = static_cast<double>(s.bounds_covered) / static_cast<double>(s.bounds);
   const double n = static_cast<double>(s.intervals);
   const double p = static_cast<double>(s.covered) / n;
   s.coverage = p;

@@ -19,6 +19,7 @@
 // (fit_unweighted.cpp). These three give no intervals.
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -111,7 +112,48 @@ struct TermEstimate {
   /// Weighted methods: significance of the term, a / se(a) for its squared
   /// coefficient a (0 when not fitted or the method gives no interval).
   double z_score = 0.0;
+  /// false: an automatic term kept with z_score < 2 (FitNoteCode::weakly_supported),
+  /// which the record does not resolve. Its interval is then the one-sided bound
+  /// [0, ci_high]: ci_low = 0 and ci_high the upper bound at FitResult::confidence
+  /// (c + z_p se(c), z_p the one-sided normal quantile); value stays the estimate.
+  bool resolved = true;
 };
+
+/// What a fit noticed about its own result: a typed code, the facts it quotes, and
+/// one function (message) that turns them into the prose the outputs print.
+enum class FitNoteCode {
+  solver_restarted,       ///< ceres did not converge from its start; restarted from NLopt's optimum (detail: solver report)
+  solver_not_converged,   ///< unweighted: ceres did not converge (detail: solver report)
+  reweight_not_settled,   ///< EDF re-weighting still changing after values[0] passes
+  misfit_widened,         ///< chi2 improbable: values = {chi2, expected chi2, p, factor}; intervals widened
+  no_intervals,           ///< the fitted terms are not separable: no intervals
+  solvers_disagree,       ///< ceres and nlopt disagree on `term`: values = {mine, theirs, my cost, their cost}
+  other_solver_lower,     ///< the cross-check solver found a lower objective: values = {theirs, mine}
+  term_dropped,           ///< selection dropped `term` (values = {z, selection_z}, or none: singular) once `other_term` was added
+  terms_not_supported,    ///< automatic selection kept `terms`, the others below values[0] = selection_z
+  weakly_supported,       ///< automatic `term` kept with z = values[0] < 2: unresolved, one-sided bound at values[1]
+  record_length_unknown,  ///< N or tau0 unknown: the taus' correlation not modelled
+  term_at_zero,           ///< unweighted: `term` ends at zero, not fitted
+  no_slope_region,        ///< slopes: no part of the curve has `term`'s slope
+  readoff_extrapolated,   ///< slopes: `term`'s read-off tau values[0] (s) outside its slope region
+  no_minimum,             ///< slopes: the curve has no minimum inside its tau range (B not fitted)
+  paper_not_positive,     ///< paper: `term`'s A_i of Eq. (9) is not positive (values[0] = i)
+  ramp_from_record,       ///< fit_record: R from the record's rate trend, |slope| / se = values[0]; N, B, K from the detrended record
+  ramp_not_resolved,      ///< fit_record: the rate trend's |slope| / se = values[0] < values[1]: no R
+};
+std::string_view name(FitNoteCode c);  ///< snake_case, as above (the JSON "code")
+
+struct FitNote {
+  FitNoteCode code = FitNoteCode::no_intervals;
+  std::optional<NoiseTerm> term;        ///< the term the note is about
+  std::optional<NoiseTerm> other_term;  ///< term_dropped: the term whose addition dropped it
+  std::vector<NoiseTerm> terms;         ///< terms_not_supported: the terms kept
+  FitMethod solver = FitMethod::ceres;  ///< solvers_disagree, other_solver_lower: the primary solver
+  std::vector<double> values;           ///< the numbers the message quotes (per code, above)
+  std::string detail;                   ///< a solver's own report, where the code has one
+};
+/// The note's prose, as the table and JSON print it.
+std::string message(const FitNote& note);
 
 struct FitResult {
   FitMethod method = FitMethod::ceres;
@@ -119,7 +161,7 @@ struct FitResult {
   double chi2_per_dof = 0.0;            ///< weighted residual sum / degrees of freedom
   int degrees_of_freedom = 0;
   std::vector<double> residuals;        ///< per point, ln(measured/model AVAR)
-  std::vector<std::string> warnings;    ///< e.g. ceres and nlopt disagree, term dropped
+  std::vector<FitNote> notes;           ///< e.g. ceres and nlopt disagree, term dropped
 
   // Additions beyond the first contract:
   double confidence = 0.95;      ///< level of the intervals
@@ -158,6 +200,28 @@ inline constexpr int kMaxFitPointsPerDecade = 100;
 /// or non-finite deviation, all-zero curve, more than kMaxFitPoints points) rather than
 /// returning nonsense.
 FitResult fit(const FitInput& input, const FitOptions& options = {});
+
+/// fit() with the record itself at hand: `phase` is the record's phase (rad, SI,
+/// input.n_phase_points points at input.tau0, as allan() took it). The weighted methods
+/// (ceres, nlopt) then estimate the rate ramp R from the record, not from the curve (an
+/// Allan curve cannot tell a ramp from a random walk at its last taus, the record can):
+/// R is the least-squares slope of the rate, its standard error the one the noise
+/// model predicts for that slope (analysis/src/fit_record.cpp: exact for white rate and
+/// angle noise and the random walk, an upper bound for flicker), from N, B, K fitted
+/// on the Allan curve of the detrended record (same taus). Automatic selection keeps R
+/// when its squared slope is significant as the curve's terms must be (|slope| / se >=
+/// 2 selection_z, i.e. z = a / se(a) >= selection_z), and N, B, K then come from the
+/// detrended curve; otherwise R is left out and the others are fitted on the curve as
+/// given, without R. Terms listed in options.terms that include R: R from the slope,
+/// the others from the detrended curve. The other methods, or terms without R: fit().
+/// Throws InputError as fit() does; a phase of another length than n_phase_points is
+/// a programmer error.
+FitResult fit_record(const FitInput& input, std::span<const double> phase, const FitOptions& options = {});
+
+/// The variance (rad^2/s^4) of the least-squares slope of `rate_samples` rate samples at
+/// tau0 under noise c (SI; Q, N, K exact, B an upper bound; R and the rest ignored):
+/// the standard error fit_record gives its R (derivation: analysis/src/fit_record.cpp).
+double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double tau0);
 
 /// The model of the points' joint scatter that the weighted fits' intervals rest on,
 /// for a record of input.n_phase_points phase points at input.tau0 (both required) and

@@ -21,7 +21,8 @@
 //                  "p_value" (null with no degrees of freedom), "interval_inflation", "correlation_modelled",
 //                  "reweight_iterations",
 //                  "residuals": [ { "tau_s", "log_ratio", "edf", "alpha" }, ... ] },
-//     "warnings": [ "...", ... ] }
+//     "warnings": [ "...", ... ],            (analysis::message of each note)
+//     "notes": [ { "code": "weakly_supported", "term": "K" | null, "message": "..." }, ... ] }
 // log_ratio = ln(measured / model AVAR) per point; see analysis/fit.hpp for the rest.
 //
 // Kalibr YAML (kalibr_yaml): the two gyroscope fields of Kalibr's imu.yaml, which

@@ -19,6 +19,9 @@ struct TermSample {
   bool has_interval = false;  ///< the method gave a confidence interval for the term
   double ci_low = 0.0;        ///< SI
   double ci_high = 0.0;       ///< SI
+  /// The fit marked the term unresolved (TermEstimate::resolved false): the interval is
+  /// the one-sided upper bound [0, ci_high], which covers when truth <= ci_high.
+  bool upper_bound = false;
 };
 
 /// When a method is said to resolve a coefficient from records like the simulated
@@ -58,7 +61,10 @@ struct CoefficientScore {
 
   // Interval coverage, over the trials whose estimate has an interval:
   long intervals = 0;
-  long covered = 0;  ///< trials with ci_low <= truth <= ci_high
+  long covered = 0;  ///< trials with ci_low <= truth <= ci_high (a bound: truth <= ci_high)
+  long bounds = 0;          ///< of the intervals, one-sided upper bounds (unresolved terms)
+  long bounds_covered = 0;  ///< bounds with truth <= ci_high
+  std::optional<double> bound_coverage;  ///< bounds_covered / bounds
   std::optional<double> coverage;               ///< covered / intervals
   std::optional<double> coverage_standard_error;  ///< binomial sqrt(p (1 - p) / n)
   /// Clopper-Pearson interval of the true coverage at 95 % (Boost.Math binomial).

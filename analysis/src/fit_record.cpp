@@ -1,0 +1,183 @@
+// The fit with the record at hand (fit_record): the rate ramp R from the record's
+// least-squares rate trend, the other terms from the Allan curve of the detrended record.
+//
+// Why: at the last taus of a curve a ramp (AVAR R^2 tau^2 / 2) and a rate random walk
+// (K^2 tau / 3) are both rising lines the curve cannot tell apart, and the fit took the
+// ramp for a random walk. In the record a ramp is a trend of the rate, a random walk is
+// not, and the least-squares slope of the rate has a variance the noise model predicts.
+//
+// The slope: rate y_i = (x_{i+1} - x_i) / tau0 at t_i = i tau0, i = 0..n-1,
+//   b = sum w_i y_i,  w_i = (t_i - tbar) / Sxx,  Sxx = tau0^2 n (n^2 - 1) / 12.
+// Its variance for each term (T = n tau0; sum w_i = 0, sum w_i t_i = 1):
+//   N (white rate, variance N^2 / tau0 per sample):   N^2 / (tau0 Sxx), exact;
+//   Q (white angle of variance Q^2): the weights on x are -1 / Sxx inside and -+w_end /
+//     tau0 at the ends, so Q^2 ((n - 1) / Sxx^2 + 2 w_end^2 / tau0^2), exact;
+//   K (rate random walk, Var = K^2 t): int int w(s) w(t) K^2 min(s, t) = K^2 int S(u)^2 du
+//     with S(u) = int_u^T w = 6 u (T - u) / T^3, i.e. 1.2 K^2 / T (continuous weights;
+//     the interval averaging the generator applies changes it by O(1/n));
+//   B (flicker, one-sided PSD h_{-1} / f with h_{-1} = B^2 / pi, AVAR (2 ln 2 / pi) B^2,
+//     docs/theory.md s.1): int_0^inf (B^2 / pi f) |W(f)|^2 df with |W|^2 =
+//     (36 / T^2) (x cos x - sin x)^2 / x^4, x = pi f T, i.e. (36 B^2 / (pi T^2)) I with
+//     I = int_0^inf (x cos x - sin x)^2 / x^5 dx = 1/4 (tests/analysis/test_fit_record.cpp
+//     computes it): 9 B^2 / (pi T^2). That is the stationary-increment flicker of an
+//     infinite past; a record whose flicker starts with it (the simulator's Kasdin
+//     filter from zero) has less low-frequency power, so this is an upper bound there.
+// The terms are independent, so the variances add.
+//
+// Decision (automatic terms): R is kept when its squared slope passes the selection's
+// own test, z = a / se(a) >= selection_z with a = b^2, se(a) = 2 |b| se(b), i.e.
+// |b| / se(b) >= 2 selection_z: with no ramp b / se(b) is standard normal, so R enters
+// in 2 (1 - Phi(2 selection_z)) of such records (4.6 % at the default z = 1), below the
+// 16 % at which an absent term enters the curve's selection. se(b) comes from the fit of
+// the detrended record's curve, with the power the detrending took from the noise put
+// back (restored below) and iterated with the fit: with a ramp, the curve as given
+// would have lent the ramp to K and inflated se(b).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <boost/math/distributions/normal.hpp>
+
+#include "fit_internal.hpp"
+#include "gyronoise/core/error.hpp"
+
+namespace gyronoise::analysis {
+namespace {
+
+constexpr int kRestorePasses = 8;  ///< most fits of the restored curve (restored below)
+
+/// The least-squares slope of the rate, rad/s^2, from the phase (tau0 cancels in
+/// sum (t_i - tbar) y_i = sum (i - ibar) (x_{i+1} - x_i)).
+double rate_slope(std::span<const double> phase, double tau0) {
+  const auto n = static_cast<long double>(phase.size() - 1);
+  const long double ibar = (n - 1.0L) / 2.0L;
+  long double sum = 0.0L;
+  for (std::size_t i = 0; i + 1 < phase.size(); ++i)
+    sum += (static_cast<long double>(i) - ibar) * (static_cast<long double>(phase[i + 1]) - phase[i]);
+  const long double sxx = static_cast<long double>(tau0) * tau0 * n * (n * n - 1.0L) / 12.0L;
+  return static_cast<double>(sum / sxx);
+}
+
+/// The phase of the rate less the trend b (t - tbar): x'_i = x_i - b tau0^2 sum_{k<i} (k - ibar)
+/// = x_i - b tau0^2 i (i - 1 - 2 ibar) / 2.
+std::vector<double> detrended(std::span<const double> phase, double tau0, double slope) {
+  const double n = static_cast<double>(phase.size() - 1);
+  const double ibar = (n - 1.0) / 2.0;
+  std::vector<double> out(phase.begin(), phase.end());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const double id = static_cast<double>(i);
+    out[i] -= slope * tau0 * tau0 * 0.5 * id * (id - 1.0 - 2.0 * ibar);
+  }
+  return out;
+}
+
+/// Whether `terms` (nullopt: automatic) asks for R.
+bool asks_for_ramp(const FitOptions& options) {
+  if (!options.terms) return true;
+  return std::find(options.terms->begin(), options.terms->end(), NoiseTerm::R) != options.terms->end();
+}
+
+/// The curve of the detrended record at the input's averaging factors.
+FitInput detrended_input(const FitInput& input, std::span<const double> phase, double slope) {
+  AllanOptions o;
+  o.taus.kind = TauGrid::Kind::list;
+  for (const auto& p : input.points) o.taus.taus_s.push_back(static_cast<double>(p.m) * input.tau0);
+  const std::vector<double> x = detrended(phase, input.tau0, slope);
+  AllanCurve curve = allan(input.estimator, x, input.tau0, o);
+  FitInput out = input;
+  GYRONOISE_EXPECTS(curve.points.size() == input.points.size());
+  for (std::size_t j = 0; j < curve.points.size(); ++j) {
+    GYRONOISE_EXPECTS(curve.points[j].m == input.points[j].m);
+    out.points[j].deviation = curve.points[j].deviation;
+    out.points[j].ci_low = curve.points[j].ci_low;
+    out.points[j].ci_high = curve.points[j].ci_high;
+  }
+  return out;
+}
+
+/// The detrended curve with the power the trend removed from the noise put back: the
+/// first difference of two tau-averages of the detrended rate is that of the rate less
+/// b tau, so E AVAR_detrended(tau) = AVAR(tau) - tau^2 Var(b) / 2 (exact for white rate
+/// noise, where Cov(b, difference) = tau Var(b); a first-order statement otherwise).
+/// Without it the random walk loses a third of its power at T / 5 (Var(b) tau^2 / 2
+/// against K^2 tau / 3 is 1.8 tau / T) and the selection drops K.
+FitInput restored(const FitInput& detrended, double slope_variance) {
+  FitInput out = detrended;
+  for (auto& p : out.points)
+    p.deviation = std::sqrt(p.deviation * p.deviation + 0.5 * slope_variance * p.tau_s * p.tau_s);
+  return out;
+}
+
+}  // namespace
+
+double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double tau0) {
+  const double n = static_cast<double>(rate_samples);
+  const double T = n * tau0;
+  const double sxx = tau0 * tau0 * n * (n * n - 1.0) / 12.0;
+  const double w_end = tau0 * 0.5 * (n - 1.0) / sxx;
+  const double white = c.N * c.N / (tau0 * sxx);
+  const double angle = c.Q * c.Q * ((n - 1.0) / (sxx * sxx) + 2.0 * w_end * w_end / (tau0 * tau0));
+  const double walk = 1.2 * c.K * c.K / T;
+  const double flicker = 9.0 * c.B * c.B / (std::numbers::pi * T * T);
+  return white + angle + walk + flicker;
+}
+
+FitResult fit_record(const FitInput& input, std::span<const double> phase, const FitOptions& options) {
+  const bool weighted = options.method == FitMethod::ceres || options.method == FitMethod::nlopt;
+  if (!weighted || !asks_for_ramp(options) || (options.terms && options.terms->size() == 1))
+    return fit(input, options);
+  options.validate();
+  GYRONOISE_EXPECTS(input.n_phase_points == static_cast<long>(phase.size()) && phase.size() >= 3);
+  GYRONOISE_EXPECTS(input.tau0 > 0.0 && std::isfinite(input.tau0));
+  const double slope = rate_slope(phase, input.tau0);
+
+  FitOptions without_ramp = options;
+  if (options.terms) {
+    without_ramp.terms->erase(std::remove(without_ramp.terms->begin(), without_ramp.terms->end(), NoiseTerm::R),
+                              without_ramp.terms->end());
+  }
+  // The noise model and the slope's variance depend on each other (restored): a fixed
+  // point, approached from above, from the curve as given (whose K holds any ramp, so
+  // its variance is too large; each pass keeps about 1.8 tau / T of the excess), to 1 %.
+  // From below, from the detrended curve, a K the detrending had hidden could not
+  // come back.
+  const long samples = static_cast<long>(phase.size()) - 1;
+  const FitResult as_given = fit_detail::fit_curve(input, without_ramp, NoiseTerm::R);
+  const FitInput detrended_curve = detrended_input(input, phase, slope);
+  FitResult detrended_fit = as_given;
+  double variance = rate_slope_variance(as_given.coefficients(), samples, input.tau0);
+  for (int pass = 0; pass < kRestorePasses; ++pass) {
+    detrended_fit = fit_detail::fit_curve(restored(detrended_curve, variance), without_ramp, NoiseTerm::R);
+    const double next = rate_slope_variance(detrended_fit.coefficients(), samples, input.tau0);
+    const bool settled = std::fabs(next - variance) <= 0.01 * variance;
+    variance = next;
+    if (settled) break;
+  }
+  const double se = std::sqrt(variance);
+  const double z = se > 0.0 ? std::fabs(slope) / se : 0.0;
+  const double needed = 2.0 * options.selection_z;
+  if (!options.terms && !(z >= needed)) {
+    FitResult r = as_given;
+    r.notes.push_back({.code = FitNoteCode::ramp_not_resolved, .values = {z, needed}});
+    return r;
+  }
+  TermEstimate& ramp = detrended_fit.terms[static_cast<std::size_t>(NoiseTerm::R)];
+  const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + options.confidence));
+  ramp.term = NoiseTerm::R;
+  ramp.fitted = true;
+  ramp.value = std::fabs(slope);
+  ramp.has_interval = se > 0.0;
+  ramp.ci_low = std::max(0.0, ramp.value - q * se);
+  ramp.ci_high = ramp.value + q * se;
+  ramp.z_score = 0.5 * z;  // a / se(a) for a = b^2: b^2 / (2 |b| se)
+  detrended_fit.notes.push_back({.code = FitNoteCode::ramp_from_record, .term = NoiseTerm::R, .values = {z}});
+  if (!options.terms && ramp.z_score < 2.0) {
+    fit_detail::bound_unresolved(ramp, options.confidence);
+    detrended_fit.notes.push_back({.code = FitNoteCode::weakly_supported, .term = NoiseTerm::R,
+                                   .values = {ramp.z_score, options.confidence}});
+  }
+  return detrended_fit;
+}
+
+}  // namespace gyronoise::analysis

@@ -1,0 +1,170 @@
+// fit_record: the rate ramp from the record's least-squares trend, its standard error
+// from the noise model (analysis/src/fit_record.cpp), and the decision to keep R.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/normal_distribution.hpp>
+
+#include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/analysis/fit.hpp"
+#include "gyronoise/analysis/phase.hpp"
+
+using namespace gyronoise;
+using namespace gyronoise::analysis;
+
+namespace {
+
+/// Least-squares slope weights w_i = (t_i - tbar) / Sxx of n rate samples at tau0.
+std::vector<double> slope_weights(long n, double tau0) {
+  const double tbar = 0.5 * static_cast<double>(n - 1) * tau0;
+  double sxx = 0.0;
+  for (long i = 0; i < n; ++i) sxx += std::pow(static_cast<double>(i) * tau0 - tbar, 2);
+  std::vector<double> w(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) w[static_cast<std::size_t>(i)] = (static_cast<double>(i) * tau0 - tbar) / sxx;
+  return w;
+}
+
+struct Record {
+  std::vector<double> phase;
+  FitInput input;
+};
+
+/// White rate noise N, rate random walk K (point-sampled) and a ramp R t, as phase with
+/// its octave OADEV curve (the fit's usual input).
+Record make_record(double n_coef, double k_coef, double ramp, long n, double tau0, unsigned seed) {
+  boost::random::mt19937_64 rng(seed);
+  boost::random::normal_distribution<double> normal;
+  std::vector<double> rate(static_cast<std::size_t>(n));
+  double walk = 0.0;
+  for (long i = 0; i < n; ++i) {
+    walk += k_coef * std::sqrt(tau0) * normal(rng);
+    rate[static_cast<std::size_t>(i)] =
+        n_coef / std::sqrt(tau0) * normal(rng) + walk + ramp * static_cast<double>(i) * tau0;
+  }
+  Record r;
+  r.phase = phase_from_rate(rate, tau0);
+  const AllanCurve curve = allan(Estimator::oadev, r.phase, tau0, {});
+  r.input.points = curve.points;
+  r.input.estimator = Estimator::oadev;
+  r.input.n_phase_points = static_cast<long>(r.phase.size());
+  r.input.tau0 = tau0;
+  return r;
+}
+
+bool has_note(const FitResult& r, FitNoteCode code) {
+  for (const auto& n : r.notes)
+    if (n.code == code) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(FitRecord, SlopeVarianceOfWhiteAndAngleNoiseIsTheDirectSum) {
+  // Independent check of the closed forms: sum w_i^2 N^2 / tau0 for white rate noise;
+  // for white angle noise of variance Q^2 the weights on the phase points are the
+  // differences of the w_i over tau0, summed here directly.
+  const long n = 5000;
+  const double tau0 = 0.01;
+  const std::vector<double> w = slope_weights(n, tau0);
+  double sum_w2 = 0.0, sum_c2 = 0.0;
+  for (long j = 0; j <= n; ++j) {
+    const double before = j >= 1 ? w[static_cast<std::size_t>(j - 1)] : 0.0;
+    const double after = j < n ? w[static_cast<std::size_t>(j)] : 0.0;
+    sum_c2 += std::pow((before - after) / tau0, 2);
+    if (j < n) sum_w2 += after * after;
+  }
+  NoiseCoefficients white;
+  white.N = 3e-4;
+  EXPECT_NEAR(rate_slope_variance(white, n, tau0) / (white.N * white.N / tau0 * sum_w2), 1.0, 1e-9);
+  NoiseCoefficients angle;
+  angle.Q = 2e-5;
+  EXPECT_NEAR(rate_slope_variance(angle, n, tau0) / (angle.Q * angle.Q * sum_c2), 1.0, 1e-9);
+}
+
+TEST(FitRecord, SlopeVarianceOfARandomWalkIsTheMinCovarianceSum) {
+  // Var = K^2 tau0 sum_k (sum_{i>=k} w_i)^2 for a walk point-sampled at i tau0 (covariance
+  // K^2 tau0 min(i, j)); the closed form 1.2 K^2 / T is its continuous limit, O(1/n) away.
+  const long n = 20000;
+  const double tau0 = 0.01;
+  const std::vector<double> w = slope_weights(n, tau0);
+  double tail = 0.0, sum = 0.0;
+  for (long k = n - 1; k >= 0; --k) {
+    tail += w[static_cast<std::size_t>(k)];
+    sum += tail * tail;
+  }
+  NoiseCoefficients c;
+  c.K = 1e-5;
+  EXPECT_NEAR(rate_slope_variance(c, n, tau0) / (c.K * c.K * tau0 * sum), 1.0, 5.0 / static_cast<double>(n) * 10.0);
+}
+
+TEST(FitRecord, FlickerSlopeVarianceIsTheSpectralIntegral) {
+  // 36 B^2 / (pi T^2) int_0^inf (x cos x - sin x)^2 / x^5 dx: the integral computed here
+  // by Gauss-Kronrod over [0, 200] plus its tail int cos^2 / x^3 ~ 1 / (4 * 200^2).
+  const double integral =
+      boost::math::quadrature::gauss_kronrod<double, 61>::integrate(
+          [](double x) {
+            if (x < 1e-3) return x / 9.0;  // (x cos x - sin x) ~ -x^3 / 3
+            const double g = x * std::cos(x) - std::sin(x);
+            return g * g / std::pow(x, 5);
+          },
+          0.0, 200.0, 15, 1e-12) +
+      1.0 / (4.0 * 200.0 * 200.0);
+  EXPECT_NEAR(integral, 0.25, 1e-5);
+  const long n = 100000;
+  const double tau0 = 0.01, T = static_cast<double>(n) * tau0;
+  NoiseCoefficients c;
+  c.B = 4e-5;
+  EXPECT_NEAR(rate_slope_variance(c, n, tau0) / (36.0 * c.B * c.B * integral / (std::numbers::pi * T * T)), 1.0, 1e-4);
+}
+
+TEST(FitRecord, ARampAboveARandomWalkIsResolvedFromTheTrend) {
+  // White noise, a random walk (above N from sqrt(3) N / K = 17 s) and a ramp that
+  // dominates it at the longest taus (the crossover 2 K^2 / (3 R^2) = 0.67 s is far below
+  // T / 4): R from the trend, its interval covering the truth, and K no longer inflated
+  // by the ramp. Fixed seed; the record's |slope| / se is about R T^0.5 / (1.1 K) = 29.
+  const double N = 1e-3, K = 1e-4, R = 1e-4;
+  const Record rec = make_record(N, K, R, 100000, 0.01, 7);
+  const FitResult r = fit_record(rec.input, rec.phase);
+  ASSERT_TRUE(r[NoiseTerm::R].fitted);
+  EXPECT_TRUE(has_note(r, FitNoteCode::ramp_from_record));
+  EXPECT_LE(r[NoiseTerm::R].ci_low, R);
+  EXPECT_GE(r[NoiseTerm::R].ci_high, R);
+  EXPECT_GT(r[NoiseTerm::R].z_score, 2.0);
+  ASSERT_TRUE(r[NoiseTerm::K].fitted);
+  // The ramp no longer moves K: fit_record's K on the ramped record is within 25 % of K
+  // fitted on the curve of the same noise without the ramp (same seed, same draws; that
+  // K is itself 0.54 of the truth on this one record, inside its interval), while the
+  // curve of the ramped record alone gives a K several times larger.
+  const Record plain = make_record(N, K, 0.0, 100000, 0.01, 7);
+  const double k_plain = fit(plain.input)[NoiseTerm::K].value;
+  EXPECT_NEAR(r[NoiseTerm::K].value / k_plain, 1.0, 0.25);
+  EXPECT_GT(fit(rec.input)[NoiseTerm::K].value, 2.0 * k_plain);
+}
+
+TEST(FitRecord, NoRampNoR) {
+  // The same noise without a ramp: the trend is not significant (|slope| / se below
+  // 2 selection_z happens with probability 95.4 %; fixed seed), R is left out and said so.
+  const Record rec = make_record(1e-3, 1e-4, 0.0, 100000, 0.01, 7);
+  const FitResult r = fit_record(rec.input, rec.phase);
+  EXPECT_FALSE(r[NoiseTerm::R].fitted);
+  EXPECT_TRUE(has_note(r, FitNoteCode::ramp_not_resolved));
+}
+
+TEST(FitRecord, OtherMethodsAndTermListsWithoutRAreTheCurveFit) {
+  const Record rec = make_record(1e-3, 1e-5, 1e-5, 20000, 0.01, 3);
+  for (FitMethod m : {FitMethod::slopes, FitMethod::unweighted}) {
+    FitOptions o;
+    o.method = m;
+    const FitResult a = fit_record(rec.input, rec.phase, o), b = fit(rec.input, o);
+    for (auto t : kAllTerms) EXPECT_EQ(a[t].value, b[t].value) << name(m) << " " << symbol(t);
+  }
+  FitOptions listed;
+  listed.terms = {NoiseTerm::N, NoiseTerm::K};
+  const FitResult a = fit_record(rec.input, rec.phase, listed), b = fit(rec.input, listed);
+  for (auto t : kAllTerms) EXPECT_EQ(a[t].value, b[t].value) << symbol(t);
+}
