@@ -125,7 +125,9 @@ double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double
 
 FitResult fit_record(const FitInput& input, std::span<const double> phase, const FitOptions& options) {
   const bool weighted = options.method == FitMethod::ceres || options.method == FitMethod::nlopt;
-  if (!weighted || !asks_for_ramp(options) || (options.terms && options.terms->size() == 1))
+  // A curve of fewer than five points cannot hold the noise model N, B, K and a spare point.
+  if (!weighted || !asks_for_ramp(options) || (options.terms && options.terms->size() == 1) ||
+      input.points.size() < 5)
     return fit(input, options);
   options.validate();
   GYRONOISE_EXPECTS(input.n_phase_points == static_cast<long>(phase.size()) && phase.size() >= 3);
@@ -142,14 +144,19 @@ FitResult fit_record(const FitInput& input, std::span<const double> phase, const
   // its variance is too large; each pass keeps about 1.8 tau / T of the excess), to 1 %.
   // From below, from the detrended curve, a K the detrending had hidden could not
   // come back.
+  // The slope's variance is that of the noise model N, B, K fitted as such, not of the
+  // automatic selection's terms: a random walk the selection leaves out as unresolved
+  // is still there, and without it se(b) came out too small (docs/validation.md).
   const long samples = static_cast<long>(phase.size()) - 1;
   const FitResult as_given = fit_detail::fit_curve(input, without_ramp, NoiseTerm::R);
+  FitOptions noise_model = without_ramp;
+  if (!options.terms) noise_model.terms = std::vector<NoiseTerm>{NoiseTerm::N, NoiseTerm::B, NoiseTerm::K};
   const FitInput detrended_curve = detrended_input(input, phase, slope);
-  FitResult detrended_fit = as_given;
-  double variance = rate_slope_variance(as_given.coefficients(), samples, input.tau0);
+  double variance =
+      rate_slope_variance(fit_detail::fit_curve(input, noise_model, NoiseTerm::R).coefficients(), samples, input.tau0);
   for (int pass = 0; pass < kRestorePasses; ++pass) {
-    detrended_fit = fit_detail::fit_curve(restored(detrended_curve, variance), without_ramp, NoiseTerm::R);
-    const double next = rate_slope_variance(detrended_fit.coefficients(), samples, input.tau0);
+    const FitResult model = fit_detail::fit_curve(restored(detrended_curve, variance), noise_model, NoiseTerm::R);
+    const double next = rate_slope_variance(model.coefficients(), samples, input.tau0);
     const bool settled = std::fabs(next - variance) <= 0.01 * variance;
     variance = next;
     if (settled) break;
@@ -162,6 +169,7 @@ FitResult fit_record(const FitInput& input, std::span<const double> phase, const
     r.notes.push_back({.code = FitNoteCode::ramp_not_resolved, .values = {z, needed}});
     return r;
   }
+  FitResult detrended_fit = fit_detail::fit_curve(restored(detrended_curve, variance), without_ramp, NoiseTerm::R);
   TermEstimate& ramp = detrended_fit.terms[static_cast<std::size_t>(NoiseTerm::R)];
   const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + options.confidence));
   ramp.term = NoiseTerm::R;

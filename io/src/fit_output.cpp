@@ -46,6 +46,9 @@ nlohmann::ordered_json term_json(const analysis::TermEstimate& e) {
     j["ci_low"] = nullptr;
     j["ci_high"] = nullptr;
   }
+  // false: not resolved by the record; the interval is then the one-sided upper bound
+  // [0, ci_high] (analysis/fit.hpp, TermEstimate::resolved)
+  j["resolved"] = e.resolved;
   j["si_value"] = finite(e.value, "value");
   j["si_unit"] = std::string(si_unit_symbol(t));
   if (e.has_interval) {

@@ -126,3 +126,22 @@ TEST(Scoring, StatisticsOfGaussianEstimatesMatchTheory) {
   EXPECT_NEAR(*s.median_relative_error, 0.67449 * sd, 3.0 / (2.0 * density * std::sqrt(n)));
   EXPECT_TRUE(s.resolved);
 }
+
+TEST(Scoring, AnUpperBoundCoversWhenTheTruthIsBelowIt) {
+  // Unresolved terms carry the one-sided bound [0, ci_high] (analysis/fit.hpp): covered
+  // when truth <= ci_high, whatever ci_low says; counted apart as bounds too.
+  auto bound = [](double v, double hi) {
+    TermSample t = with_interval(v, 0.9 * v, hi);  // a ci_low above the truth must not matter
+    t.upper_bound = true;
+    return t;
+  };
+  const std::vector<TermSample> samples{bound(3.0, 4.0), bound(0.5, 0.9), with_interval(1.0, 0.9, 1.1),
+                                        with_interval(2.0, 1.5, 2.5)};
+  const CoefficientScore s = score_coefficient(NoiseTerm::K, 1.0, samples);
+  EXPECT_EQ(s.intervals, 4);
+  EXPECT_EQ(s.covered, 2);  // the first bound and the first interval
+  EXPECT_EQ(s.bounds, 2);
+  EXPECT_EQ(s.bounds_covered, 1);
+  ASSERT_TRUE(s.bound_coverage);
+  EXPECT_DOUBLE_EQ(*s.bound_coverage, 0.5);
+}

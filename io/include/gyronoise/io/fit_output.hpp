@@ -14,6 +14,7 @@
 //     "coefficients": {
 //       "N": { "fitted": true, "value": 1.72, "unit": "deg/sqrt(h)",
 //              "ci_low": 1.70, "ci_high": 1.74,            (null: no interval)
+//              "resolved": true,     (false: the interval is the one-sided bound [0, ci_high])
 //              "si_value": 5.0e-4, "si_unit": "rad/sqrt(s)",
 //              "si_ci_low": ..., "si_ci_high": ..., "z_score": 230.1 },
 //       "B": { "fitted": false }, ... one entry for each of Q, N, B, K, R },
