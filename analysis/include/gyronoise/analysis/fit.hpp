@@ -208,7 +208,8 @@ FitResult fit(const FitInput& input, const FitOptions& options = {});
 /// R is the least-squares slope of the rate, its standard error the one the noise
 /// model predicts for that slope (analysis/src/fit_record.cpp: exact for white rate and
 /// angle noise and the random walk, an upper bound for flicker), from N, B, K fitted
-/// on the Allan curve of the detrended record (same taus). Automatic selection keeps R
+/// as such on the Allan curve of the detrended record (same taus; the power the
+/// detrending removed put back, iterated to a fixed point). Automatic selection keeps R
 /// when its squared slope is significant as the curve's terms must be (|slope| / se >=
 /// 2 selection_z, i.e. z = a / se(a) >= selection_z), and N, B, K then come from the
 /// detrended curve; otherwise R is left out and the others are fitted on the curve as
