@@ -105,6 +105,7 @@ struct Prepared {
   std::string kind;            // "record" or "curve"
   std::vector<long> lines;     // curve files: the file line of each point
   std::optional<units::Unit> picture_unit;  // --output-units; none: the picture's default
+  std::vector<double> phase_si;  // records: the phase in rad, for analysis::fit_record's ramp
 };
 
 /// A rule the fit finds broken in the curve (source "curve", point j) is about the
@@ -161,6 +162,8 @@ Prepared from_record(const FitArgs& a) {
     throw InputError(error.rule(), c);
   }
   if (!a.record.output_units.empty()) p.picture_unit = result_units(record.series(), a.record.output_units).rate;
+  p.phase_si = record.phase;  // in the record's angle unit: to rad
+  for (double& v : p.phase_si) v *= record.series().unit.to_si;
   return p;
 }
 
@@ -193,7 +196,7 @@ analysis::FitOptions fit_options(const FitArgs& a) {
 
 analysis::FitResult run_fit(const Prepared& p, const analysis::FitOptions& o, const std::string& source) {
   try {
-    return analysis::fit(p.input, o);
+    return p.phase_si.empty() ? analysis::fit(p.input, o) : analysis::fit_record(p.input, p.phase_si, o);
   } catch (const InputError& error) {
     rethrow_naming_input(error, source, p.input.estimator);
   }

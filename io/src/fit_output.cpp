@@ -42,6 +42,9 @@ nlohmann::ordered_json term_json(const analysis::TermEstimate& e) {
     j["ci_low"] = nullptr;
     j["ci_high"] = nullptr;
   }
+  // false: not resolved by the record; the interval is then the one-sided upper bound
+  // [0, ci_high] (analysis/fit.hpp, TermEstimate::resolved)
+  j["resolved"] = e.resolved;
   j["si_value"] = finite(e.value, "value");
   j["si_unit"] = std::string(si_unit_symbol(t));
   if (e.has_interval) {
@@ -110,7 +113,19 @@ std::string format_fit_json(const FitReport& report) {
   for (auto t : kAllTerms) coefficients[std::string(symbol(t))] = term_json(r[t]);
   j["coefficients"] = std::move(coefficients);
   j["quality"] = quality_json(report);
-  j["warnings"] = r.warnings;
+  nlohmann::ordered_json warnings = nlohmann::ordered_json::array();
+  nlohmann::ordered_json notes = nlohmann::ordered_json::array();
+  for (const auto& n : r.notes) {
+    warnings.push_back(analysis::message(n));
+    nlohmann::ordered_json note;
+    note["code"] = std::string(analysis::name(n.code));
+    if (n.term) note["term"] = std::string(symbol(*n.term));
+    else note["term"] = nullptr;
+    note["message"] = analysis::message(n);
+    notes.push_back(std::move(note));
+  }
+  j["warnings"] = std::move(warnings);
+  j["notes"] = std::move(notes);
   return j.dump(2) + "\n";
 }
 
@@ -143,7 +158,7 @@ std::string format_fit_table(const FitReport& report) {
       << (r.degrees_of_freedom > 0 ? text::number(r.p_value, 5) : "none (no degrees of freedom left to test the fit)") << "\n";
   if (r.interval_inflation != 1.0)
     out << "# intervals widened by " << text::number(r.interval_inflation, 5) << " (model misfit)\n";
-  for (const auto& w : r.warnings) out << "# warning: " << w << "\n";
+  for (const auto& n : r.notes) out << "# warning: " << analysis::message(n) << "\n";
   return out.str();
 }
 
@@ -153,15 +168,11 @@ std::string format_fit(const FitReport& report, FitOutputFormat format) {
 
 namespace {
 
-/// The fit's own signal that a coefficient is not resolved by the record: a weighted
-/// fit's term whose z = a / se(a) is below 2, the "weakly supported" rule of
-/// analysis/src/fit_weighted.cpp (weak_term_notes), which covers a term at zero too.
-/// Methods without intervals (slopes, paper, unweighted) give no such signal.
+/// The fit's own signal that a coefficient is not resolved by the record
+/// (analysis::TermEstimate::resolved: an automatic term kept with z < 2, whose interval
+/// is a one-sided upper bound). Methods without intervals give no such signal.
 /// The one place that decides it for the Kalibr export.
-bool resolved(const analysis::TermEstimate& e) {
-  constexpr double kWeakSupportZ = 2.0;  // fit_weighted.cpp, weak_term_notes
-  return !e.has_interval || e.z_score >= kWeakSupportZ;
-}
+bool resolved(const analysis::TermEstimate& e) { return e.resolved; }
 
 /// The value a Kalibr field gets: the estimate when resolved; otherwise the upper end of
 /// its interval when asked (a filter told too much noise stays consistent, one told too
@@ -182,7 +193,7 @@ double kalibr_value(const FitReport& report, NoiseTerm t, const char* field, Unr
                        (e.value > 0.0 ? " < 2, one standard error is over 25 % of it" : ", it came out at zero") +
                        "; the tools that read " + field +
                        " take it as measured, so nothing was written. --kalibr-allow-unresolved writes the "
-                       "upper end of its " + text::number(100.0 * report.result.confidence, 5) + " % interval (" +
+                       "its " + text::number(100.0 * report.result.confidence, 5) + " % upper bound (" +
                        text::number(to_conventional(t, e.ci_high), 5) + " " + unit + ") instead, marked as a bound",
                    {.source = report.source,
                     .key = std::string(symbol(t)) + " (" + field + ")",
@@ -194,8 +205,8 @@ std::string upper_bound_comment(const FitReport& report, NoiseTerm t, const char
   const std::string unit(conventional_unit_symbol(t));
   return std::string(field) + " is NOT an estimate: " + std::string(symbol(t)) +
          " is not resolved by this " + report.input + " (z = " + text::number(e.z_score, 5) + " < 2; estimate " +
-         text::number(to_conventional(t, e.value), 5) + " " + unit + "), and this is the upper end of its " +
-         text::number(100.0 * report.result.confidence, 5) + " % interval (" + text::number(to_conventional(t, e.ci_high), 5) + " " + unit +
+         text::number(to_conventional(t, e.value), 5) + " " + unit + "), and this is its " +
+         text::number(100.0 * report.result.confidence, 5) + " % one-sided upper bound (" + text::number(to_conventional(t, e.ci_high), 5) + " " + unit +
          "), written because --kalibr-allow-unresolved was given.";
 }
 
