@@ -342,7 +342,7 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
                      "supported\" term, or one at zero) is refused (exit 1, nothing written)")
           ->type_name("FILE.yaml");
   sub.add_flag("--kalibr-allow-unresolved", a.kalibr_allow_unresolved,
-               "--kalibr: write an unresolved N or K as the upper end of its interval (at "
+               "--kalibr: write an unresolved N or K as its one-sided upper bound (at "
                "--confidence), with a YAML comment saying it is a bound, not an estimate; too much "
                "noise keeps a filter consistent, too little does not")
       ->needs(kalibr);

@@ -173,9 +173,10 @@ TEST(NoiseIdSurvey, Lag1AgreesWithPlainImplementation) {
   EXPECT_GT(compared, 300);
 }
 
-// The engine's alphas (one survey for the whole grid) are identify_noise's at each
-// tau, the previous point's alpha carried as the fallback, on every grid kind and for
-// all seven estimators: lag-1 points, B1 / R(n) points and fallbacks alike.
+// Stable32's rule through the engine (one survey for the whole grid) gives
+// identify_noise's alpha at each tau, the previous point's alpha carried as the
+// fallback, on every grid kind and for all seven estimators: lag-1 points, B1 / R(n)
+// points and fallbacks alike.
 TEST(NoiseIdSurvey, EngineMatchesPerTauIdentification) {
   std::vector<TauGrid> grids;
   for (const char* text : {"octave", "decade", "all", "log:40"}) grids.push_back(TauGrid::parse(text));
@@ -184,6 +185,7 @@ TEST(NoiseIdSurvey, EngineMatchesPerTauIdentification) {
       for (const TauGrid& grid : grids) {
         AllanOptions o;
         o.taus = grid;
+        o.noise.mode = NoiseIdPolicy::Mode::stable32;
         const AllanCurve curve = allan(e, r.phase, 1.0, o);
         int previous = 0;
         for (const AllanPoint& p : curve.points) {
@@ -191,6 +193,34 @@ TEST(NoiseIdSurvey, EngineMatchesPerTauIdentification) {
           ASSERT_EQ(p.alpha, expected) << r.name << " " << name(e) << " m=" << p.m;
           previous = expected;
         }
+      }
+    }
+  }
+}
+
+// The default (carried) identification through the survey equals the rule of
+// noise_id.hpp computed directly with identify_alpha per factor: identify_noise's own
+// reading where kTrustedAverages tau-averages remain, else the minimum of the reading
+// and the alpha of the power of two below.
+namespace {
+int carried_alpha(std::span<const double> x, long m, Estimator e) {
+  if (m == 1 || static_cast<long>(x.size() - 1) / m >= kTrustedAverages) return identify_alpha(x, m, e, 0);
+  long below = 1;
+  while (below <= (m - 1) / 2) below *= 2;
+  const int carried = carried_alpha(x, below, e);
+  return std::min(identify_alpha(x, m, e, carried), carried);
+}
+}  // namespace
+
+TEST(NoiseIdSurvey, DefaultEngineMatchesTheCarriedRulePerTau) {
+  for (const Record& r : records()) {
+    for (Estimator e : kAllEstimators) {
+      for (const char* text : {"octave", "all", "log:40"}) {
+        AllanOptions o;
+        o.taus = TauGrid::parse(text);
+        const AllanCurve curve = allan(e, r.phase, 1.0, o);
+        for (const AllanPoint& p : curve.points)
+          ASSERT_EQ(p.alpha, carried_alpha(r.phase, p.m, e)) << r.name << " " << name(e) << " " << text << " m=" << p.m;
       }
     }
   }

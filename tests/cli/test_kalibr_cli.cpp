@@ -2,7 +2,7 @@
 // OpenVINS / VINS-Mono YAML, whose readers take them as measured. An unresolved N or K
 // (a weighted fit's z = a / se(a) < 2, the fit's "weakly supported" term) is refused
 // (exit 1, the coefficient named, no file written or replaced) unless
-// --kalibr-allow-unresolved asks for the upper end of its interval, written with a
+// --kalibr-allow-unresolved asks for its one-sided upper bound, written with a
 // comment saying it is a bound.
 //
 // The unresolved case is the shipped scenario pid_davar_paper_static (the seed paper's
@@ -122,7 +122,7 @@ TEST_F(KalibrCli, AllowedAnUnresolvedCoefficientIsWrittenAsItsUpperBound) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string text = slurp(path("kalibr.yaml"));
   const YAML::Node y = YAML::Load(text);
-  // K (unresolved): the upper end of its 95 % interval, not the estimate; N (resolved):
+  // K (unresolved): the its 95 % one-sided upper bound, not the estimate; N (resolved):
   // its estimate. The YAML holds 10 significant digits.
   const auto& k = j["coefficients"]["K"];
   EXPECT_NEAR(y["gyroscope_random_walk"].as<double>() / k["si_ci_high"].get<double>(), 1.0, 1e-9);
@@ -131,7 +131,7 @@ TEST_F(KalibrCli, AllowedAnUnresolvedCoefficientIsWrittenAsItsUpperBound) {
   // The comment says so, naming the field; only K gets one.
   EXPECT_NE(text.find("# gyroscope_random_walk is NOT an estimate"), std::string::npos) << text;
   EXPECT_EQ(text.find("gyroscope_noise_density is NOT"), std::string::npos) << text;
-  EXPECT_NE(text.find("upper end of its 95 % interval"), std::string::npos) << text;
+  EXPECT_NE(text.find("its 95 % one-sided upper bound"), std::string::npos) << text;
   // Independent of the fit: the bound written lies above the scenario's true K (a
   // filter given it overstates the random walk, the safe side); the estimate alone is
   // what the refusal guards against handing over.

@@ -120,9 +120,10 @@ TEST(FitOutput, KalibrGetsNAndKNeverB) {
 }
 
 TEST(FitOutput, KalibrRefusesAnUnresolvedCoefficientUnlessAskedForItsUpperBound) {
-  // A weighted fit's coefficient with z = a / se(a) < 2 (the fit's "weakly supported"
-  // term, fit_weighted.cpp) is not handed to the filter as a value; asked, its upper
-  // bound is written with a comment. A term at zero (z = 0) counts as unresolved too.
+  // A coefficient the fit marks unresolved (TermEstimate::resolved false: an automatic
+  // term kept with z = a / se(a) < 2, whose interval is a one-sided upper bound) is not
+  // handed to the filter as a value; asked, its upper bound is written with a comment.
+  // A term at zero (z = 0) counts as unresolved too.
   struct Case {
     NoiseTerm term;
     double z;
@@ -133,6 +134,7 @@ TEST(FitOutput, KalibrRefusesAnUnresolvedCoefficientUnlessAskedForItsUpperBound)
     io::FitReport r = report();
     auto& e = r.result.terms[static_cast<std::size_t>(c.term)];
     e.z_score = c.z;
+    e.resolved = false;
     try {
       io::kalibr_yaml(r);
       ADD_FAILURE() << c.field << " z " << c.z << ": not refused";
@@ -146,7 +148,7 @@ TEST(FitOutput, KalibrRefusesAnUnresolvedCoefficientUnlessAskedForItsUpperBound)
     const YAML::Node y = YAML::Load(text);
     EXPECT_DOUBLE_EQ(y[c.field].as<double>(), e.ci_high) << c.field;
     EXPECT_NE(text.find(std::string("# ") + c.field + " is NOT an estimate"), std::string::npos) << text;
-    EXPECT_NE(text.find("90 % interval"), std::string::npos) << text;  // the report's confidence
+    EXPECT_NE(text.find("90 % one-sided upper bound"), std::string::npos) << text;  // the report's confidence
   }
   // z = 2 is resolved: the estimate, no comment, whatever is asked. A method without
   // intervals gives no such signal and is written as it is.
