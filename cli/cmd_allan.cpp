@@ -45,12 +45,7 @@ analysis::AllanOptions allan_options(const AllanArgs& a) {
   o.confidence = a.confidence;
   o.edf_model = a.edf_model == "stable32" ? analysis::EdfModel::stable32
                                            : analysis::EdfModel::sampled_phase;
-  if (a.noise_id == "stable32") {
-    o.noise.mode = analysis::NoiseIdPolicy::Mode::stable32;
-  } else if (const auto alpha = parse_noise_id(a.noise_id)) {
-    o.noise.mode = analysis::NoiseIdPolicy::Mode::fixed;
-    o.noise.alpha = *alpha;
-  }
+  o.noise = parse_noise_id(a.noise_id);
   o.validate();
   return o;
 }
@@ -83,7 +78,7 @@ io::AllanReport build_report(const AllanArgs& a, const LoadedRecord& record, con
   report.samples = static_cast<long>(s.values.size());
   report.sample_interval_s = s.sample_interval_s;
   report.confidence = o.confidence;
-  report.noise_id_automatic = o.noise.mode != analysis::NoiseIdPolicy::Mode::fixed;
+  report.noise_id = o.noise.mode;
   report.fixed_alpha = o.noise.alpha;
   for (const auto& curve : curves) report.curves.push_back(in_output_units(curve, units));
   return report;
@@ -159,8 +154,7 @@ void add_allan_options(CLI::App& sub, AllanArgs& a) {
                  "--edf-model stable32 it reproduces Stable32's bounds), or a fixed integer alpha (2 white PM / quantization, 1 flicker PM, "
                  "0 white FM / angle random walk, -1 flicker FM / bias instability, -2 random "
                  "walk FM / rate random walk)")
-      ->check(parsed_by([](const std::string& t) { if (t != "stable32") parse_noise_id(t); },
-                        "auto|stable32|ALPHA"))
+      ->check(parsed_by([](const std::string& t) { parse_noise_id(t); }, "auto|stable32|ALPHA"))
       ->capture_default_str();
   sub.add_option("--output", a.output,
                  "result format: table (text, units in the headers), csv (estimator,unit,tau_s,"

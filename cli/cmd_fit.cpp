@@ -136,10 +136,7 @@ analysis::AllanOptions allan_options(const FitArgs& a) {
   analysis::AllanOptions o;
   o.taus = analysis::TauGrid::parse(a.taus);
   o.confidence = a.confidence;
-  if (const auto alpha = parse_noise_id(a.noise_id)) {
-    o.noise.mode = analysis::NoiseIdPolicy::Mode::fixed;
-    o.noise.alpha = *alpha;
-  }
+  o.noise = parse_noise_id(a.noise_id);
   o.validate();
   return o;
 }
@@ -272,9 +269,10 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
       ->check(fit_tau_grid())
       ->capture_default_str();
   sub.add_option("--noise-id", a.noise_id,
-                 "records: noise type alpha behind each point's first EDF, auto or an integer "
-                 "-4..2 (the fit then re-weights each point by its fitted dominant term)")
-      ->check(parsed_by([](const std::string& t) { parse_noise_id(t); }, "auto|ALPHA"))
+                 "records: noise type alpha behind each point's first EDF, as allan's --noise-id: "
+                 "auto, stable32 or an integer -4..2 (the fit then re-weights each point by its "
+                 "fitted dominant term)")
+      ->check(parsed_by([](const std::string& t) { parse_noise_id(t); }, "auto|stable32|ALPHA"))
       ->capture_default_str();
   sub.add_option("--method", a.method,
                  "ceres: EDF-weighted least squares of the five-term variance model in log-AVAR "

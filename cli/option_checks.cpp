@@ -105,14 +105,21 @@ CLI::Validator integer_in(std::int64_t low, std::int64_t high) {
       "in " + range, "integer in " + range);
 }
 
-std::optional<int> parse_noise_id(const std::string& text) {
-  if (text == "auto") return std::nullopt;
+analysis::NoiseIdPolicy parse_noise_id(const std::string& text) {
+  analysis::NoiseIdPolicy policy;  // auto: Mode::automatic
+  if (text == "auto") return policy;
+  if (text == "stable32") {
+    policy.mode = analysis::NoiseIdPolicy::Mode::stable32;
+    return policy;
+  }
   int alpha = 0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, alpha);
   if (ec != std::errc{} || ptr != end || alpha < -4 || alpha > 2)
-    throw InputError("expected auto or an integer alpha in -4..2", {.key = "--noise-id", .value = shown(text)});
-  return alpha;
+    throw InputError("expected auto, stable32 or an integer alpha in -4..2", {.key = "--noise-id", .value = shown(text)});
+  policy.mode = analysis::NoiseIdPolicy::Mode::fixed;
+  policy.alpha = alpha;
+  return policy;
 }
 
 CLI::Validator tau_grid() {

@@ -17,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "gyronoise/analysis/allan.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 
@@ -56,9 +57,10 @@ CLI::Validator parsed_by(Parse parse, std::string type_name) {
       type_name, type_name);
 }
 
-/// --noise-id of allan and fit: "auto" (nullopt) or an integer alpha in -4..2.
+/// --noise-id of allan and fit: "auto" (the engine's default, NoiseIdPolicy::Mode::automatic),
+/// "stable32" (each tau identified alone) or an integer alpha in -4..2 (fixed).
 /// Throws InputError (key --noise-id) otherwise.
-std::optional<int> parse_noise_id(const std::string& text);
+analysis::NoiseIdPolicy parse_noise_id(const std::string& text);
 
 /// --taus of allan: any grid analysis::TauGrid::parse accepts.
 CLI::Validator tau_grid();

@@ -25,7 +25,10 @@ function(gyronoise_test_area area)
     GYRONOISE_SOURCE_DIR="${GYRONOISE_SOURCE_DIR}"
     GYRONOISE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gyronoise_warnings(test_${area})
-  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}")
+  # TIMEOUT: a test that hangs or turns quadratic (a billion-laughs scenario, 10^5
+  # events, a run that should refuse before its first trial) fails here instead of
+  # holding CI; no test measures its own time (speeds are benchmarks, bench/).
+  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}" TIMEOUT 400)
 endfunction()
 
 gyronoise_test_area(core gyronoise::core)

@@ -1,5 +1,7 @@
 #include "gyronoise/io/allan_output.hpp"
 
+#include "gyronoise/analysis/noise_id.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -26,9 +28,28 @@ void expect_finite(const AllanPoint& p) {
 
 std::string kind_name(SampleKind kind) { return kind == SampleKind::rate ? "rate" : "angle"; }
 
+using NoiseIdMode = analysis::NoiseIdPolicy::Mode;
+
 std::string noise_id_text(const AllanReport& r) {
-  return r.noise_id_automatic ? "automatic (lag-1 autocorrelation)"
-                              : "fixed alpha = " + std::to_string(r.fixed_alpha);
+  switch (r.noise_id) {
+    case NoiseIdMode::automatic:
+      return "automatic (lag-1 autocorrelation; where fewer than " + std::to_string(analysis::kTrustedAverages) +
+             " tau-averages remain, never above the shorter taus' alpha)";
+    case NoiseIdMode::stable32: return "Stable32's (lag-1 autocorrelation at each tau alone)";
+    case NoiseIdMode::per_tau: return "given per tau";
+    case NoiseIdMode::fixed: break;
+  }
+  return "fixed alpha = " + std::to_string(r.fixed_alpha);
+}
+
+std::string noise_id_key(NoiseIdMode mode) {
+  switch (mode) {
+    case NoiseIdMode::automatic: return "auto";
+    case NoiseIdMode::stable32: return "stable32";
+    case NoiseIdMode::per_tau: return "per_tau";
+    case NoiseIdMode::fixed: break;
+  }
+  return "fixed";
 }
 
 std::string pad_left(const std::string& s, std::size_t width) {
@@ -149,8 +170,8 @@ std::string format_allan_json(const AllanReport& report) {
   root["samples"] = report.samples;
   root["sample_interval_s"] = report.sample_interval_s;
   root["confidence"] = report.confidence;
-  root["noise_id"] = report.noise_id_automatic ? "auto" : "fixed";
-  if (!report.noise_id_automatic) root["alpha"] = report.fixed_alpha;
+  root["noise_id"] = noise_id_key(report.noise_id);
+  if (report.noise_id == NoiseIdMode::fixed) root["alpha"] = report.fixed_alpha;
   nlohmann::ordered_json estimators = nlohmann::ordered_json::object();
   for (const ReportedCurve& c : report.curves) {
     nlohmann::ordered_json entry;

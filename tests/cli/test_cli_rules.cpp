@@ -85,7 +85,7 @@ const std::vector<Rule> kRules{
     {kRecords, "--output-units deg", 2, "--output-units: value 'deg': not a rate unit"},
     {kRecords, "--units deg --input-kind rate", 2, "--units"},
     {kPlots, "--plot x.jpg", 2, "--plot: value 'x.jpg'"},
-    {{"allan"}, "--noise-id 5", 2, "--noise-id: value '5': expected auto or an integer alpha in -4..2"},
+    {{"allan"}, "--noise-id 5", 2, "--noise-id: value '5': expected auto, stable32 or an integer alpha in -4..2"},
     {{"fit"}, "--noise-id x", 2, "--noise-id: value 'x'"},
     {{"allan"}, "--estimator bogus", 2, "--estimator"},
     {{"validate"}, "--estimator mdev", 2, "--estimator"},

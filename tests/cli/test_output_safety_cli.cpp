@@ -364,10 +364,9 @@ TEST_F(OutputSafetyCli, ValidateOutIntoAFileIsRefusedBeforeTheFirstTrial) {
   };
   for (const auto& c : {Case{dir_ / "file", "not a directory"}, Case{dir_ / "d", "is a directory"}}) {
     SCOPED_TRACE(c.out.string());
-    const auto start = std::chrono::steady_clock::now();
+    // Refused before the first of 10^5 trials (else ctest's TIMEOUT, tests/CMakeLists.txt).
     const CliRun r = run("validate " + shell_quote(kStatic.string()) + " --trials 100000 --no-progress --out " +
                          shell_quote(c.out.string()));
-    EXPECT_LT(std::chrono::steady_clock::now() - start, 30s) << "no trial ran";
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_NE(r.err.find(c.what), std::string::npos) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;

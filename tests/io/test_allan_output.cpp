@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -85,7 +86,7 @@ TEST(AllanJson, KeysExactlyAsDocumented) {
 
 TEST(AllanJson, EstimatorsInTheOrderAskedAndFixedAlphaStated) {
   AllanReport report = sample_report();
-  report.noise_id_automatic = false;
+  report.noise_id = gyronoise::analysis::NoiseIdPolicy::Mode::fixed;
   report.fixed_alpha = -1;
   const std::string text = format_allan_json(report);
   EXPECT_LT(text.find("\"oadev\""), text.find("\"tdev\""));
@@ -146,4 +147,19 @@ TEST(AllanOutput, FormatNames) {
 }
 
 }  // namespace
+// Each way of choosing alpha is named in the JSON and the table header; only a fixed
+// alpha writes "alpha".
+TEST(AllanJson, NoiseIdModeNamed) {
+  using Mode = gyronoise::analysis::NoiseIdPolicy::Mode;
+  for (const auto& [mode, key, header] : {std::tuple{Mode::automatic, "auto", "never above the shorter taus' alpha"},
+                                          std::tuple{Mode::stable32, "stable32", "Stable32's"}}) {
+    AllanReport report = sample_report();
+    report.noise_id = mode;
+    const auto j = nlohmann::json::parse(format_allan_json(report));
+    EXPECT_EQ(j.at("noise_id"), key);
+    EXPECT_FALSE(j.contains("alpha"));
+    EXPECT_NE(format_allan_table(report).find(header), std::string::npos) << key;
+  }
+}
+
 }  // namespace gyronoise::io

@@ -8,7 +8,6 @@
 
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -107,8 +106,7 @@ class HostileScenario : public ::testing::TestWithParam<HostileCase> {};
 TEST_P(HostileScenario, RefusedNamingWhereAndWhy) {
   const HostileCase& c = GetParam();
   const std::string text = c.text();
-  const auto start = std::chrono::steady_clock::now();
-  try {
+  try {  // a row that hangs (aliases, 10^5 events) fails by ctest's TIMEOUT (tests/CMakeLists.txt)
     parse_scenario_yaml(text, "hostile.yaml");
     FAIL() << "accepted";
   } catch (const InputError& e) {
@@ -123,8 +121,6 @@ TEST_P(HostileScenario, RefusedNamingWhereAndWhy) {
     EXPECT_NE(what.find(c.rule), std::string::npos) << what;
     EXPECT_LT(what.size(), 700u) << "a message quotes a readable part only: " << what.substr(0, 300);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 30.0) << "refused, but only after " << seconds << " s";
 }
 
 const std::string kHugeScalar(1'700'000, '7');

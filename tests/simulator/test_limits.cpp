@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -344,10 +343,9 @@ TEST(TimelineCost, TensOfThousandsOfEventsTakeWellUnderSeconds) {
     b.ramp_s = 0.25;
     s.bursts.push_back(b);
   }
-  const auto start = std::chrono::steady_clock::now();
+  // ~1 s here; the former quadratic timeline needed > 10 minutes, which ctest's TIMEOUT
+  // (tests/CMakeLists.txt) turns into a failure.
   const SimulationResult r = simulate(s);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 20.0);  // measured ~1 s; the quadratic form needed > 10 minutes
   EXPECT_GT(r.truth.axes[0].segments.size(), 150'000u);
   EXPECT_TRUE(all_finite(r));
 }

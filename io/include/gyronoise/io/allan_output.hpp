@@ -42,8 +42,9 @@ struct AllanReport {
   long samples = 0;                    ///< samples in the record
   double sample_interval_s = 1.0;      ///< tau0, s
   double confidence = 0.683;           ///< two-sided probability of [ci_low, ci_high]
-  bool noise_id_automatic = true;      ///< lag-1 identification at every tau, else fixed
-  int fixed_alpha = 0;                 ///< the alpha used everywhere when not automatic
+  /// how each tau's alpha was chosen (per_tau is the library's, not the CLI's)
+  analysis::NoiseIdPolicy::Mode noise_id = analysis::NoiseIdPolicy::Mode::automatic;
+  int fixed_alpha = 0;                 ///< the alpha used everywhere when noise_id is fixed
   std::vector<ReportedCurve> curves;   ///< one per estimator, in the order asked for
 };
 
