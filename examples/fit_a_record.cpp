@@ -32,14 +32,15 @@ int main() {
   // Curve -> fit input in SI -> weighted fit, terms chosen automatically, 95 % intervals.
   const analysis::FitResult fit = analysis::fit(analysis::fit_input(curve));
 
+  // A term the record does not resolve gets a one-sided bound [0, upper] instead.
   std::printf("term estimate [%g %% interval] unit (truth)\n", 100.0 * fit.confidence);
   for (const NoiseTerm t : kAllTerms) {
     const analysis::TermEstimate& e = fit[t];
     const std::string name(symbol(t)), unit(conventional_unit_symbol(t));
     if (e.fitted)
-      std::printf("%s %.4g [%.4g, %.4g] %s (%.4g)\n", name.c_str(), to_conventional(t, e.value),
+      std::printf("%s %.4g [%.4g, %.4g] %s (%.4g)%s\n", name.c_str(), to_conventional(t, e.value),
                   to_conventional(t, e.ci_low), to_conventional(t, e.ci_high), unit.c_str(),
-                  to_conventional(t, truth[t]));
+                  to_conventional(t, truth[t]), e.resolved ? "" : " unresolved: upper bound");
     else if (truth[t] > 0.0)
       std::printf("%s not fitted (%.4g %s)\n", name.c_str(), to_conventional(t, truth[t]), unit.c_str());
   }
