@@ -26,11 +26,14 @@
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/tau_grid.hpp"
 #include "gyronoise/core/error.hpp"
+#include "error_support.hpp"
 
 using namespace gyronoise;
 using namespace gyronoise::analysis;
 
 namespace {
+
+using gyronoise::test::input_error_of;
 
 std::vector<double> nbs14_phase() {
   return gyronoise::test::read_column(gyronoise::test::reference_path("nbs14/nbs14_10_phase.txt"));
@@ -52,14 +55,6 @@ std::map<Estimator, std::vector<double>> nbs14_published() {
   return out;
 }
 
-std::string input_error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 

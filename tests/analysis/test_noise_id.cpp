@@ -26,19 +26,17 @@
 
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/noise_id.hpp"
+#include "analysis/noise_support.hpp"
 
 using namespace gyronoise::analysis;
 
 namespace {
 
-using Rng = boost::random::mt19937_64;
+using gyronoise::test::integrate;
+using gyronoise::test::Rng;
+using gyronoise::test::white;
 
-std::vector<double> white(long n, Rng& rng) {
-  boost::random::normal_distribution<double> normal(0.0, 1.0);
-  std::vector<double> w(static_cast<std::size_t>(n));
-  for (auto& v : w) v = normal(rng);
-  return w;
-}
+
 
 /// Kasdin & Walter (1992): white noise through (1 - z^-1)^(-1/2), PSD ~ |2 sin(pi f)|^-1.
 std::vector<double> flicker(long n, Rng& rng) {
@@ -56,11 +54,6 @@ std::vector<double> flicker(long n, Rng& rng) {
   return out;
 }
 
-std::vector<double> integrate(const std::vector<double>& y) {
-  std::vector<double> x(y.size() + 1, 0.0);
-  for (std::size_t i = 0; i < y.size(); ++i) x[i + 1] = x[i] + y[i];
-  return x;
-}
 
 struct Noise {
   std::string name;

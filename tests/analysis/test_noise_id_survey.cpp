@@ -22,25 +22,18 @@
 #include "gyronoise/analysis/allan.hpp"
 #include "gyronoise/analysis/noise_id.hpp"
 #include "gyronoise/analysis/tau_grid.hpp"
+#include "analysis/noise_support.hpp"
 
 using namespace gyronoise::analysis;
 
 namespace {
 
-using Rng = boost::random::mt19937_64;
+using gyronoise::test::integrate;
+using gyronoise::test::Rng;
+using gyronoise::test::white;
 
-std::vector<double> white(long n, Rng& rng) {
-  boost::random::normal_distribution<double> normal(0.0, 1.0);
-  std::vector<double> w(static_cast<std::size_t>(n));
-  for (auto& v : w) v = normal(rng);
-  return w;
-}
 
-std::vector<double> integrate(const std::vector<double>& y) {
-  std::vector<double> x(y.size() + 1, 0.0);
-  for (std::size_t i = 0; i < y.size(); ++i) x[i + 1] = x[i] + y[i];
-  return x;
-}
+
 
 /// A white-FM phase plus a random walk FM and a quadratic drift: the decisions span
 /// alpha 0 .. -2 along the grid, and the detrending matters.

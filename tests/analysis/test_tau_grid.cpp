@@ -11,12 +11,15 @@
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/tau_grid.hpp"
 #include "gyronoise/core/error.hpp"
+#include "error_support.hpp"
 
 using namespace gyronoise;
 using namespace gyronoise::analysis;
 using Factors = std::vector<long>;
 
 namespace {
+
+using gyronoise::test::input_error_of;
 
 TauGrid grid_of(TauGrid::Kind kind) {
   TauGrid g;
@@ -42,16 +45,6 @@ Factors table_afs(const std::string& file) {
   return afs;
 }
 
-/// The InputError message of f(), or "" if it does not throw one.
-template <class F>
-std::string input_error_of(const F& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 
