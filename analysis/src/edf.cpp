@@ -39,7 +39,6 @@
 namespace gyronoise::analysis {
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// [GR03] J_max: above this many lags the sum (10) is replaced by its
 /// asymptotic form (Tables 1-3).

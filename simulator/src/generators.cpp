@@ -193,7 +193,7 @@ void SinusoidTerm::add(std::span<double> out, std::size_t first_sample, Coeffici
 }
 
 AngleQuantizer::AngleQuantizer(double step_rad, double sample_rate_hz)
-    : step_(step_rad), inverse_step_(1.0 / step_rad), tau0_(1.0 / sample_rate_hz), step_fs_(step_rad * sample_rate_hz) {
+    : inverse_step_(1.0 / step_rad), tau0_(1.0 / sample_rate_hz), step_fs_(step_rad * sample_rate_hz) {
   GYRONOISE_EXPECTS(step_rad > 0.0);
 }
 

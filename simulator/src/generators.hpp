@@ -144,7 +144,7 @@ class AngleQuantizer {
   void apply(std::span<double> rate);
 
  private:
-  double step_, inverse_step_, tau0_, step_fs_;
+  double inverse_step_, tau0_, step_fs_;
   double angle_ = 0.0;          ///< theta[n], rad
   double previous_level_ = 0.0;  ///< floor(theta[n] / D)
 };
