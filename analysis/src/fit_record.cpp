@@ -24,20 +24,29 @@
 //     filter from zero) has less low-frequency power, so this is an upper bound there.
 // The terms are independent, so the variances add.
 //
+// se(b) is estimated: V = se(b)^2 rests on the record's own N, B, K, and K's square is
+// uncertain by about its own size on a 2 h record. b / se(b) is then Student's t with
+// Satterthwaite's nu = 2 V^2 / Var(V) degrees of freedom (rate_slope_degrees_of_freedom),
+// not normal: R's interval is b +- t_nu se(b). With the normal quantile the intervals
+// covered in 87.8 % where 95 % was asked, and P(|t_4| < 1.96) = 0.88 (docs/validation.md).
+//
 // Decision (automatic terms): R is kept when its squared slope passes the selection's
 // own test, z = a / se(a) >= selection_z with a = b^2, se(a) = 2 |b| se(b), i.e.
-// |b| / se(b) >= 2 selection_z: with no ramp b / se(b) is standard normal, so R enters
-// in 2 (1 - Phi(2 selection_z)) of such records (4.6 % at the default z = 1), below the
+// |b| / se(b) >= 2 selection_z for a known se(b), and |b| / se(b) >= the t_nu quantile
+// at Phi(2 selection_z) for the estimated one: with no ramp R then enters in
+// 2 (1 - Phi(2 selection_z)) of such records (4.6 % at the default z = 1), below the
 // 16 % at which an absent term enters the curve's selection. se(b) comes from the fit of
 // the detrended record's curve, with the power the detrending took from the noise put
 // back (restored below) and iterated with the fit: with a ramp, the curve as given
 // would have lent the ramp to K and inflated se(b).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
 
 #include "fit_internal.hpp"
 #include "gyronoise/core/error.hpp"
@@ -109,6 +118,20 @@ FitInput restored(const FitInput& detrended, double slope_variance) {
   return out;
 }
 
+/// se(a) of a fitted term's squared coefficient a = c^2, read back from its interval
+/// (fill_terms in fit_weighted.cpp: c +- q se(a) / (2 c), or sqrt(q se(a)) at a = 0).
+double squared_coefficient_se(const TermEstimate& t, double q) {
+  if (!t.fitted || !t.has_interval) return 0.0;
+  if (t.value > 0.0) return 2.0 * t.value * (t.ci_high - t.value) / q;
+  return t.ci_high * t.ci_high / q;
+}
+
+/// The quantile of b / se(b) at probability p: Student's t with nu degrees of freedom.
+double slope_quantile(double p, double nu) {
+  if (!std::isfinite(nu)) return boost::math::quantile(boost::math::normal(), p);
+  return boost::math::quantile(boost::math::students_t(nu), p);
+}
+
 }  // namespace
 
 double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double tau0) {
@@ -121,6 +144,32 @@ double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double
   const double walk = 1.2 * c.K * c.K / T;
   const double flicker = 9.0 * c.B * c.B / (std::numbers::pi * T * T);
   return white + angle + walk + flicker;
+}
+
+/// The slope's variance V = sum_j v_j a_j (rate_slope_variance is linear in each a_j =
+/// c_j^2) rests on one record's a_j, and a 2 h record leaves K's a uncertain by about its
+/// own size. Satterthwaite's rule gives V's effective degrees of freedom,
+/// nu = 2 V^2 / Var(V) with Var(V) = sum_j (v_j se(a_j))^2, and b / se(b) is then
+/// Student's t with nu degrees of freedom, not normal. The a_j's covariance is left out:
+/// B's and K's estimates are negatively correlated, so that Var(V) is an upper bound and
+/// nu a lower one (intervals that err wide). Infinite when no term is uncertain.
+double rate_slope_degrees_of_freedom(const FitResult& model, long rate_samples, double tau0) {
+  const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + model.confidence));
+  double variance = 0.0;
+  double variance_of_variance = 0.0;
+  for (NoiseTerm term : {NoiseTerm::Q, NoiseTerm::N, NoiseTerm::B, NoiseTerm::K}) {
+    const TermEstimate& t = model.terms[static_cast<std::size_t>(term)];
+    if (!t.fitted) continue;
+    NoiseCoefficients unit;
+    unit[term] = 1.0;
+    const double v = rate_slope_variance(unit, rate_samples, tau0);
+    variance += v * t.value * t.value;
+    const double spread = v * squared_coefficient_se(t, q);
+    variance_of_variance += spread * spread;
+  }
+  // No uncertain term, or no noise at all (se(b) = 0: no interval to widen).
+  if (!(variance_of_variance > 0.0) || !(variance > 0.0)) return std::numeric_limits<double>::infinity();
+  return 2.0 * variance * variance / variance_of_variance;
 }
 
 FitResult fit_record(const FitInput& input, std::span<const double> phase, const FitOptions& options) {
@@ -152,18 +201,21 @@ FitResult fit_record(const FitInput& input, std::span<const double> phase, const
   FitOptions noise_model = without_ramp;
   if (!options.terms) noise_model.terms = std::vector<NoiseTerm>{NoiseTerm::N, NoiseTerm::B, NoiseTerm::K};
   const FitInput detrended_curve = detrended_input(input, phase, slope);
-  double variance =
-      rate_slope_variance(fit_detail::fit_curve(input, noise_model, NoiseTerm::R).coefficients(), samples, input.tau0);
+  FitResult model = fit_detail::fit_curve(input, noise_model, NoiseTerm::R);
+  double variance = rate_slope_variance(model.coefficients(), samples, input.tau0);
   for (int pass = 0; pass < kRestorePasses; ++pass) {
-    const FitResult model = fit_detail::fit_curve(restored(detrended_curve, variance), noise_model, NoiseTerm::R);
+    model = fit_detail::fit_curve(restored(detrended_curve, variance), noise_model, NoiseTerm::R);
     const double next = rate_slope_variance(model.coefficients(), samples, input.tau0);
     const bool settled = std::fabs(next - variance) <= 0.01 * variance;
     variance = next;
     if (settled) break;
   }
+  const double nu = rate_slope_degrees_of_freedom(model, samples, input.tau0);
   const double se = std::sqrt(variance);
   const double z = se > 0.0 ? std::fabs(slope) / se : 0.0;
-  const double needed = 2.0 * options.selection_z;
+  // The selection's test at its stated rate: the t quantile where the normal one is 2 z.
+  const double needed =
+      slope_quantile(boost::math::cdf(boost::math::normal(), 2.0 * options.selection_z), nu);
   if (!options.terms && !(z >= needed)) {
     FitResult r = as_given;
     r.notes.push_back({.code = FitNoteCode::ramp_not_resolved, .values = {z, needed}});
@@ -171,7 +223,7 @@ FitResult fit_record(const FitInput& input, std::span<const double> phase, const
   }
   FitResult detrended_fit = fit_detail::fit_curve(restored(detrended_curve, variance), without_ramp, NoiseTerm::R);
   TermEstimate& ramp = detrended_fit.terms[static_cast<std::size_t>(NoiseTerm::R)];
-  const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + options.confidence));
+  const double q = slope_quantile(0.5 * (1.0 + options.confidence), nu);
   ramp.term = NoiseTerm::R;
   ramp.fitted = true;
   ramp.value = std::fabs(slope);

@@ -168,3 +168,93 @@ TEST(FitRecord, OtherMethodsAndTermListsWithoutRAreTheCurveFit) {
   const FitResult a = fit_record(rec.input, rec.phase, listed), b = fit(rec.input, listed);
   for (auto t : kAllTerms) EXPECT_EQ(a[t].value, b[t].value) << symbol(t);
 }
+
+namespace {
+
+/// A fitted term of value c whose squared coefficient a = c^2 has z = a / se(a), with
+/// the interval fill_terms gives it at 95 %: c +- q se(a) / (2 c).
+TermEstimate fitted_term(NoiseTerm term, double c, double z) {
+  const double q = 1.959963984540054;
+  TermEstimate t;
+  t.term = term;
+  t.fitted = t.has_interval = true;
+  t.value = c;
+  t.z_score = z;
+  const double se_c = c * c / z / (2.0 * c);
+  t.ci_low = c - q * se_c;
+  t.ci_high = c + q * se_c;
+  return t;
+}
+
+}  // namespace
+
+TEST(FitRecord, SlopeDegreesOfFreedomOfOneUncertainTermAreTwiceItsZSquared) {
+  // One term: V = v a, Var(V) = v^2 se(a)^2, so Satterthwaite's 2 V^2 / Var(V) = 2 z^2
+  // whatever the term's weight v in the slope's variance.
+  const long n = 720000;
+  const double tau0 = 0.01;
+  for (const auto& [term, c] : {std::pair{NoiseTerm::K, 1e-4}, std::pair{NoiseTerm::N, 1e-3},
+                                std::pair{NoiseTerm::B, 3e-5}}) {
+    for (double z : {0.5, 1.0, 2.0, 10.0}) {
+      FitResult model;
+      model.terms[static_cast<std::size_t>(term)] = fitted_term(term, c, z);
+      EXPECT_NEAR(rate_slope_degrees_of_freedom(model, n, tau0) / (2.0 * z * z), 1.0, 1e-9)
+          << symbol(term) << " z " << z;
+    }
+  }
+}
+
+TEST(FitRecord, TwoEqualUncertainSharesOfTheSlopeVarianceDoubleItsDegreesOfFreedom) {
+  // N and K chosen to give the slope the same variance v a each, both with z: V = 2 v a,
+  // Var(V) = 2 (v a / z)^2, so nu = 4 z^2: independent errors average out.
+  const long n = 720000;
+  const double tau0 = 0.01;
+  NoiseCoefficients unit_k;
+  unit_k.K = 1.0;
+  const double share = rate_slope_variance(NoiseCoefficients{.N = 1e-3}, n, tau0);
+  const double k = std::sqrt(share / rate_slope_variance(unit_k, n, tau0));
+  for (double z : {0.8, 1.5, 3.0}) {
+    FitResult model;
+    model.terms[static_cast<std::size_t>(NoiseTerm::N)] = fitted_term(NoiseTerm::N, 1e-3, z);
+    model.terms[static_cast<std::size_t>(NoiseTerm::K)] = fitted_term(NoiseTerm::K, k, z);
+    EXPECT_NEAR(rate_slope_degrees_of_freedom(model, n, tau0) / (4.0 * z * z), 1.0, 1e-9) << z;
+  }
+}
+
+TEST(FitRecord, SlopeDegreesOfFreedomAreInfiniteWithoutUncertainTerms) {
+  FitResult model;
+  TermEstimate t = fitted_term(NoiseTerm::K, 1e-4, 2.0);
+  t.has_interval = false;
+  model.terms[static_cast<std::size_t>(NoiseTerm::K)] = t;
+  EXPECT_TRUE(std::isinf(rate_slope_degrees_of_freedom(model, 1000, 0.01)));
+  EXPECT_TRUE(std::isinf(rate_slope_degrees_of_freedom(FitResult{}, 1000, 0.01)));
+}
+
+TEST(FitRecord, ATermAtZeroStillWidensTheSlopeUncertainty) {
+  // K estimated at 0 with an upper bound: it adds nothing to V but its se(a) to Var(V).
+  const long n = 720000;
+  const double tau0 = 0.01;
+  FitResult model;
+  model.terms[static_cast<std::size_t>(NoiseTerm::N)] = fitted_term(NoiseTerm::N, 1e-3, 3.0);
+  const double alone = rate_slope_degrees_of_freedom(model, n, tau0);
+  TermEstimate k;
+  k.term = NoiseTerm::K;
+  k.fitted = k.has_interval = true;
+  k.ci_high = 1e-5;  // sqrt(q se(a)) at a = 0
+  model.terms[static_cast<std::size_t>(NoiseTerm::K)] = k;
+  EXPECT_LT(rate_slope_degrees_of_freedom(model, n, tau0), alone);
+}
+
+TEST(FitRecord, TheRampIntervalUsesStudentsTForItsEstimatedStandardError) {
+  // The record of ARampAboveARandomWalkIsResolvedFromTheTrend: its K comes from a
+  // 1000 s record, so se(b) has finite degrees of freedom and R's half-width is t_nu se
+  // with t_nu above the normal 1.96 (se = |b| / (2 z_score), z_score = |b| / (2 se)).
+  const Record rec = make_record(1e-3, 1e-4, 1e-4, 100000, 0.01, 7);
+  const FitResult r = fit_record(rec.input, rec.phase);
+  const TermEstimate& ramp = r[NoiseTerm::R];
+  ASSERT_TRUE(ramp.fitted && ramp.has_interval && ramp.resolved);
+  const double se = ramp.value / (2.0 * ramp.z_score);
+  const double quantile = (ramp.ci_high - ramp.value) / se;
+  EXPECT_GT(quantile, 1.959963984540054 * 1.001);
+  EXPECT_LT(quantile, 12.71);  // t_1's 97.5 % quantile: nu >= 1 here
+}

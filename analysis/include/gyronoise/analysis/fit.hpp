@@ -213,7 +213,9 @@ FitResult fit(const FitInput& input, const FitOptions& options = {});
 /// as such on the Allan curve of the detrended record (same taus; the power the
 /// detrending removed put back, iterated to a fixed point). Automatic selection keeps R
 /// when its squared slope is significant as the curve's terms must be (|slope| / se >=
-/// 2 selection_z, i.e. z = a / se(a) >= selection_z), and N, B, K then come from the
+/// 2 selection_z, i.e. z = a / se(a) >= selection_z, with se estimated: the Student t
+/// quantile of rate_slope_degrees_of_freedom at that normal level; R's interval uses t
+/// too), and N, B, K then come from the
 /// detrended curve; otherwise R is left out and the others are fitted on the curve as
 /// given, without R. Terms listed in options.terms that include R: R from the slope,
 /// the others from the detrended curve. The other methods, or terms without R: fit().
@@ -225,6 +227,13 @@ FitResult fit_record(const FitInput& input, std::span<const double> phase, const
 /// tau0 under noise c (SI; Q, N, K exact, B an upper bound; R and the rest ignored):
 /// the standard error fit_record gives its R (derivation: analysis/src/fit_record.cpp).
 double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double tau0);
+
+/// The effective degrees of freedom (Satterthwaite) of rate_slope_variance evaluated at
+/// a fitted noise model: 2 V^2 / Var(V), V linear in each fitted a = c^2 and Var(V) from
+/// the terms' se(a) (read back from their intervals at model.confidence; covariances
+/// left out). fit_record takes R's interval and its keep test from Student's t with
+/// these degrees of freedom. Infinite when no fitted term has an uncertain a.
+double rate_slope_degrees_of_freedom(const FitResult& model, long rate_samples, double tau0);
 
 /// The model of the points' joint scatter that the weighted fits' intervals rest on,
 /// for a record of input.n_phase_points phase points at input.tau0 (both required) and
