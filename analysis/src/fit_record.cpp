@@ -149,7 +149,7 @@ double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double
 /// The slope's variance V = sum_j v_j a_j (rate_slope_variance is linear in each a_j =
 /// c_j^2) rests on one record's a_j, and a 2 h record leaves K's a uncertain by about its
 /// own size. Satterthwaite's rule gives V's effective degrees of freedom,
-/// nu = 2 V^2 / Var(V) with Var(V) = sum_j (v_j se(a_j))^2, and b / se(b) is then
+/// nu = 2 V^2 / Var(V) with Var(V) = sum_j (v_j min(se(a_j), a_j))^2, and b / se(b) is then
 /// Student's t with nu degrees of freedom, not normal. The a_j's covariance is left out:
 /// B's and K's estimates are negatively correlated, so that Var(V) is an upper bound and
 /// nu a lower one (intervals that err wide). Infinite when no term is uncertain.
@@ -164,7 +164,11 @@ double rate_slope_degrees_of_freedom(const FitResult& model, long rate_samples, 
     unit[term] = 1.0;
     const double v = rate_slope_variance(unit, rate_samples, tau0);
     variance += v * t.value * t.value;
-    const double spread = v * squared_coefficient_se(t, q);
+    // A term with z < 1 (an absent K fitted near 0) counts as uncertain by its own size:
+    // its a is bounded at 0, so a symmetric se(a) above a overstates how low V can be,
+    // and without the cap an absent K made nu < 2 and dropped R on rate_ramp
+    // (docs/validation.md).
+    const double spread = v * std::min(squared_coefficient_se(t, q), t.value * t.value);
     variance_of_variance += spread * spread;
   }
   // No uncertain term, or no noise at all (se(b) = 0: no interval to widen).

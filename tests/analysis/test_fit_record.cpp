@@ -190,16 +190,17 @@ TermEstimate fitted_term(NoiseTerm term, double c, double z) {
 
 TEST(FitRecord, SlopeDegreesOfFreedomOfOneUncertainTermAreTwiceItsZSquared) {
   // One term: V = v a, Var(V) = v^2 se(a)^2, so Satterthwaite's 2 V^2 / Var(V) = 2 z^2
-  // whatever the term's weight v in the slope's variance.
+  // whatever the term's weight v in the slope's variance; a term with z < 1 counts as
+  // uncertain by its own size (se(a) capped at a), i.e. nu = 2.
   const long n = 720000;
   const double tau0 = 0.01;
   for (const auto& [term, c] : {std::pair{NoiseTerm::K, 1e-4}, std::pair{NoiseTerm::N, 1e-3},
                                 std::pair{NoiseTerm::B, 3e-5}}) {
-    for (double z : {0.5, 1.0, 2.0, 10.0}) {
+    for (const auto& [z, nu] : {std::pair{0.5, 2.0}, std::pair{1.0, 2.0}, std::pair{2.0, 8.0},
+                                std::pair{10.0, 200.0}}) {
       FitResult model;
       model.terms[static_cast<std::size_t>(term)] = fitted_term(term, c, z);
-      EXPECT_NEAR(rate_slope_degrees_of_freedom(model, n, tau0) / (2.0 * z * z), 1.0, 1e-9)
-          << symbol(term) << " z " << z;
+      EXPECT_NEAR(rate_slope_degrees_of_freedom(model, n, tau0) / nu, 1.0, 1e-9) << symbol(term) << " z " << z;
     }
   }
 }
@@ -213,7 +214,7 @@ TEST(FitRecord, TwoEqualUncertainSharesOfTheSlopeVarianceDoubleItsDegreesOfFreed
   unit_k.K = 1.0;
   const double share = rate_slope_variance(NoiseCoefficients{.N = 1e-3}, n, tau0);
   const double k = std::sqrt(share / rate_slope_variance(unit_k, n, tau0));
-  for (double z : {0.8, 1.5, 3.0}) {
+  for (double z : {1.5, 3.0, 6.0}) {
     FitResult model;
     model.terms[static_cast<std::size_t>(NoiseTerm::N)] = fitted_term(NoiseTerm::N, 1e-3, z);
     model.terms[static_cast<std::size_t>(NoiseTerm::K)] = fitted_term(NoiseTerm::K, k, z);
@@ -230,19 +231,21 @@ TEST(FitRecord, SlopeDegreesOfFreedomAreInfiniteWithoutUncertainTerms) {
   EXPECT_TRUE(std::isinf(rate_slope_degrees_of_freedom(FitResult{}, 1000, 0.01)));
 }
 
-TEST(FitRecord, ATermAtZeroStillWidensTheSlopeUncertainty) {
-  // K estimated at 0 with an upper bound: it adds nothing to V but its se(a) to Var(V).
+TEST(FitRecord, ATermFittedAtZeroLeavesTheSlopeDegreesOfFreedomAlone) {
+  // K estimated at 0 with an upper bound (an absent random walk): its a is bounded at
+  // 0 and adds nothing to V, so neither to Var(V) (the cap min(se(a), a)).
   const long n = 720000;
   const double tau0 = 0.01;
   FitResult model;
   model.terms[static_cast<std::size_t>(NoiseTerm::N)] = fitted_term(NoiseTerm::N, 1e-3, 3.0);
   const double alone = rate_slope_degrees_of_freedom(model, n, tau0);
+  EXPECT_NEAR(alone, 18.0, 1e-9);
   TermEstimate k;
   k.term = NoiseTerm::K;
   k.fitted = k.has_interval = true;
   k.ci_high = 1e-5;  // sqrt(q se(a)) at a = 0
   model.terms[static_cast<std::size_t>(NoiseTerm::K)] = k;
-  EXPECT_LT(rate_slope_degrees_of_freedom(model, n, tau0), alone);
+  EXPECT_EQ(rate_slope_degrees_of_freedom(model, n, tau0), alone);
 }
 
 TEST(FitRecord, TheRampIntervalUsesStudentsTForItsEstimatedStandardError) {
