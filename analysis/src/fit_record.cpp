@@ -128,7 +128,10 @@ double squared_coefficient_se(const TermEstimate& t, double q) {
 
 /// The quantile of b / se(b) at probability p: Student's t with nu degrees of freedom.
 double slope_quantile(double p, double nu) {
-  if (!std::isfinite(nu)) return boost::math::quantile(boost::math::normal(), p);
+  // Past 10^6 degrees of freedom t is the normal to 1e-6, and Boost's t quantile
+  // overflows for the huge nu of a term known almost exactly.
+  constexpr double kNormalBeyond = 1e6;
+  if (!(nu < kNormalBeyond)) return boost::math::quantile(boost::math::normal(), p);
   return boost::math::quantile(boost::math::students_t(nu), p);
 }
 
