@@ -357,7 +357,7 @@ constexpr SpuriousBaseline kSpuriousBaseline[] = {{2.0, 6000, 176, 2000}, {1.0, 
 
 TEST(FitStatistics, DISABLED_RecordTheSpuriousTermBaseline) {
   // Prints kSpuriousBaseline's counts. Run (about 15 s in Release):
-  //   build/release/tests/test_analysis --gtest_also_run_disabled_tests \
+  //   build/release/tests/test_analysis --gtest_also_run_disabled_tests
   //       --gtest_filter='FitStatistics.DISABLED_RecordTheSpuriousTermBaseline'
   for (double z : {2.0, 1.0}) {
     const SpuriousCount n = spurious_terms(z, 6000, 310);

@@ -298,10 +298,11 @@ class Regression : public ::testing::TestWithParam<Case> {
                       const std::string& by = "") {
     const Comparison c = compare(b, r, method, "ceres");
     EXPECT_FALSE(c.regressions.empty());
-    if (!by.empty())
+    if (!by.empty()) {
       EXPECT_TRUE(std::any_of(c.regressions.begin(), c.regressions.end(),
                               [&](const std::string& f) { return f.find(by) != std::string::npos; }))
           << "no finding says '" << by << "': " << ::testing::PrintToString(c.regressions);
+    }
     std::cout << "guard (" << (c.paired ? "paired" : "unpaired")
               << ") tripped as expected by: " << ::testing::PrintToString(c.regressions) << "\n";
   }
