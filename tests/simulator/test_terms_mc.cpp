@@ -164,7 +164,8 @@ TEST(TermMonteCarlo, RealQuantizerBelowItsDitherIsBoundedAndMatchesTheExactForm)
   Scenario s = one_axis(1 << 16);
   s.axes[0].coefficients.N = n_coef;
   s.axes[0].quantizer_step = step;
-  const auto& curve = make_truth(s).axes[0].segments[0].expected_adev;
+  const auto truth = make_truth(s);  // kept: curve refers into it
+  const auto& curve = truth.axes[0].segments[0].expected_adev;
   const auto stats = mc::monte_carlo_oavar(100, kTau0, 8, [&](int t) {
     SimulateOptions o;
     o.seed = 15000 + static_cast<std::uint64_t>(t);
@@ -197,7 +198,8 @@ TEST(TermMonteCarlo, SelfDitheredQuantizerBoundIsNegligible) {
   Scenario s = one_axis();
   s.axes[0].coefficients.N = 1e-4;
   s.axes[0].quantizer_step = 2e-6;
-  for (const auto& p : make_truth(s).axes[0].segments[0].expected_adev) EXPECT_LT(p.quantizer_bound, 1e-100) << p.m;
+  const auto truth = make_truth(s);  // a range-for over a member of a temporary would dangle
+  for (const auto& p : truth.axes[0].segments[0].expected_adev) EXPECT_LT(p.quantizer_bound, 1e-100) << p.m;
 }
 
 TEST(TermMonteCarlo, SinusoidWithRandomPhase) {
