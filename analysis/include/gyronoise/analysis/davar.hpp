@@ -1,0 +1,98 @@
+#pragma once
+// The dynamic Allan variance (DAVAR; Galleani and Tavella 2009, Stable32's "dynamic
+// stability"): at each analysis time, the overlapping Allan (or Hadamard) variance of the
+// record cut to a window of L samples centred there, over a tau grid that fits the window.
+// The engine, the window placement and the precision argument: docs/davar.md.
+//
+// A window of L samples is L sample intervals of the record: L rate samples (L + 1 phase
+// points), or L + 1 angle readings of an angle record. Every point of a window carries the
+// term count, noise type, EDF and interval that allan() gives for the same stretch.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/core/units.hpp"
+
+namespace gyronoise::analysis {
+
+/// One analysis window, in phase-point indices of the record's phase: points
+/// [start, start + length] (length + 1 points, `length` sample intervals).
+struct DavarWindow {
+  long centre = 0;  ///< the analysis sample; analysis time = record start + centre * tau0
+  long start = 0;   ///< first phase point of the window
+  long length = 0;  ///< L, sample intervals (odd for a centred window)
+  bool operator==(const DavarWindow&) const = default;
+};
+
+/// How windows near the ends of the record are placed (the seed paper does not say).
+enum class WindowPlacement {
+  /// Analysis times only where the centred window lies wholly in the record: for a fixed
+  /// window, the first at sample (L - 1) / 2 and the last at N - 1 - (L - 1) / 2 (default).
+  inside,
+  /// Analysis times over the whole record; a window that would run past an end is moved
+  /// inwards to lie wholly in the record, so near the ends its centre is not the analysis
+  /// time (the output keeps both).
+  shifted,
+};
+std::string_view name(WindowPlacement p);               ///< "inside", "shifted"
+WindowPlacement parse_window_placement(std::string_view text);  ///< throws InputError
+
+/// Fixed windows of `length` sample intervals over a record of `n_intervals` sample
+/// intervals (rate samples), analysis times every `step` samples from the first allowed.
+/// Throws InputError (key "window" or "step") for an even or too short length (< 3), a
+/// window longer than the record, or a step < 1.
+std::vector<DavarWindow> fixed_windows(long n_intervals, long length, long step,
+                                       WindowPlacement placement);
+
+/// Places a window of lengths[k] at analysis sample centres[k] by `placement` (inside: a
+/// window that does not fit is a programmer error; shifted: moved inwards).
+DavarWindow place_window(long n_intervals, long centre, long length, WindowPlacement placement);
+
+struct DavarOptions {
+  Estimator estimator = Estimator::oadev;  ///< oadev or ohdev (drift-insensitive view)
+  /// Generated grids (octave, decade, all, log:K) stop, per window, at floor(L / 3)
+  /// samples (the seed's Eq. 14); a listed tau must fit the shortest window (InputError
+  /// key "taus" otherwise, naming the tau and the window).
+  TauGrid taus{};
+  double confidence = 0.683;               ///< two-sided, in (0, 1)
+  NoiseIdPolicy noise{};                   ///< automatic, stable32 or fixed (not per_tau)
+  EdfModel edf_model = EdfModel::sampled_phase;
+  int threads = 1;                         ///< in [1, 256]; results identical for every value
+  void validate() const;                   ///< throws InputError naming the option
+};
+
+/// A DAVAR surface: for each window, one AllanPoint per tau of its grid (in order), in
+/// the record's rate unit.
+struct DavarSurface {
+  Estimator estimator = Estimator::oadev;
+  std::vector<DavarWindow> windows;
+  /// Points of window k are points[first_point[k] .. first_point[k + 1]); size windows + 1.
+  std::vector<std::size_t> first_point;
+  std::vector<AllanPoint> points;
+  std::optional<units::Unit> rate_unit;
+  double tau0_s = 0.0;
+
+  std::span<const AllanPoint> window_points(std::size_t k) const;
+  /// Window k as an AllanCurve (unit, tau0, n_phase_points = length + 1), ready for
+  /// in_unit() and fit_input().
+  AllanCurve curve(std::size_t k) const;
+};
+
+/// The fast exact engine: per tau one pass over the phase (prefix sums of the squared
+/// second, or third, differences, accumulated in double-double), then O(1) per window;
+/// memory a few arrays of the windows' count, never one per tau of the record. `phase`
+/// is the record's phase (record_phase, phase.hpp) in rate_unit * s; windows lie in it.
+/// Throws InputError as allan() does for bad options or a listed tau that does not fit.
+DavarSurface davar(std::span<const double> phase, double tau0, const units::Unit& rate_unit,
+                   std::span<const DavarWindow> windows, const DavarOptions& options);
+
+/// The plain reference: each window's phase handed to allan() (kept for the tests and
+/// the benchmarks' comparison). Same result as davar() to rounding.
+DavarSurface davar_reference(std::span<const double> phase, double tau0,
+                             const units::Unit& rate_unit, std::span<const DavarWindow> windows,
+                             const DavarOptions& options);
+
+}  // namespace gyronoise::analysis

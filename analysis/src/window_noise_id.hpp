@@ -1,0 +1,32 @@
+#pragma once
+// The noise type (alpha) behind each DAVAR point, chosen exactly as allan() chooses it on
+// the window's own phase (NoiseIdPolicy: automatic, stable32, fixed). Internal to the
+// DAVAR engine (davar.cpp); docs/davar.md, "Noise types per window".
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/analysis/davar.hpp"
+
+namespace gyronoise::analysis::detail {
+
+/// For window k, the factors ms[0 .. first_point[k + 1] - first_point[k]) (a prefix of the
+/// ascending ms: the window's own grid); the result holds one alpha per point in the
+/// surface's layout, result[first_point[k] + j] for window k and factor ms[j].
+/// The fast path: O(1) per (window, factor) from running sums over the phase (one sweep
+/// per factor and difference order), equal to window_alphas_reference on every point but
+/// where a lag-1 statistic lies within rounding of a decision boundary.
+std::vector<int> window_alphas(std::span<const double> phase, std::span<const DavarWindow> windows,
+                               std::span<const long> ms, std::span<const std::size_t> first_point,
+                               Estimator e, const NoiseIdPolicy& policy, int threads);
+
+/// The reference: identify_alphas_carried (automatic), identify_noise tau by tau with the
+/// previous alpha as fallback (stable32), or the fixed alpha, on each window's phase slice.
+std::vector<int> window_alphas_reference(std::span<const double> phase,
+                                         std::span<const DavarWindow> windows,
+                                         std::span<const long> ms,
+                                         std::span<const std::size_t> first_point, Estimator e,
+                                         const NoiseIdPolicy& policy);
+
+}  // namespace gyronoise::analysis::detail
