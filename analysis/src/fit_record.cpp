@@ -34,8 +34,10 @@
 // own test, z = a / se(a) >= selection_z with a = b^2, se(a) = 2 |b| se(b), i.e.
 // |b| / se(b) >= 2 selection_z for a known se(b), and |b| / se(b) >= the t_nu quantile
 // at Phi(2 selection_z) for the estimated one: with no ramp R then enters in
-// 2 (1 - Phi(2 selection_z)) of such records (4.6 % at the default z = 1), below the
-// 16 % at which an absent term enters the curve's selection. se(b) comes from the fit of
+// 2 (1 - Phi(2 selection_z)) of such records (4.6 % at the default z = 1, the aim; measured
+// 7.5 % on consumer_rrw_2h, because the Satterthwaite degrees of freedom leave out the
+// fitted terms' covariance: docs/validation.md), below the 16 % at which an absent term
+// enters the curve's selection. se(b) comes from the fit of
 // the detrended record's curve, with the power the detrending took from the noise put
 // back (restored below) and iterated with the fit: with a ramp, the curve as given
 // would have lent the ramp to K and inflated se(b).

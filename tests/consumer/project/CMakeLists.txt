@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(gyronoise_consumer LANGUAGES CXX)
 find_package(gyronoise REQUIRED)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE gyronoise::analysis gyronoise::simulator)
+target_link_libraries(consumer PRIVATE gyronoise::analysis gyronoise::simulator gyronoise::plots)
 # The program of examples/ builds the same way against the installed package.
 if(GYRONOISE_EXAMPLES_DIR)
   add_executable(fit_a_record ${GYRONOISE_EXAMPLES_DIR}/fit_a_record.cpp)
@@ -21,9 +21,6 @@ foreach(_header ${_headers})
   file(WRITE ${_unit} "#include <${_header}>\n")
   list(APPEND _units ${_unit})
 endforeach()
-# plots is left out: its exported link interface names Boost::iostreams, which
-# gyronoiseConfig.cmake does not find (so linking gyronoise::plots fails here).
-list(FILTER _units EXCLUDE REGEX "gyronoise_plots_")
 add_library(installed_headers OBJECT ${_units})
 target_link_libraries(installed_headers PRIVATE gyronoise::core gyronoise::analysis gyronoise::simulator
-                      gyronoise::validation gyronoise::io)
+                      gyronoise::validation gyronoise::io gyronoise::plots)
