@@ -20,6 +20,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command.hpp"
@@ -144,7 +145,7 @@ analysis::AllanOptions allan_options(const FitArgs& a) {
 Prepared from_record(const FitArgs& a) {
   const analysis::Estimator e = analysis::parse_estimator(a.estimator.empty() ? "oadev" : a.estimator);
   const analysis::AllanOptions o = allan_options(a);
-  const LoadedRecord record = load_record(a.record);
+  LoadedRecord record = load_record(a.record);
   record.about(e, [&] {
     check_fit_points(a.taus, o.taus, record.series(), e, static_cast<long>(record.phase.size()));
   });
@@ -159,8 +160,11 @@ Prepared from_record(const FitArgs& a) {
     throw InputError(error.rule(), c);
   }
   if (!a.record.output_units.empty()) p.picture_unit = result_units(record.series(), a.record.output_units).rate;
-  p.phase_si = record.phase;  // in the record's angle unit: to rad
-  for (double& v : p.phase_si) v *= record.series().unit.to_si;
+  // The phase is not needed in the record's unit any more: moved, not copied (80 MB at
+  // 10^7 samples), and scaled to rad in place.
+  const double to_si = record.series().unit.to_si;
+  p.phase_si = std::move(record.phase);
+  for (double& v : p.phase_si) v *= to_si;
   return p;
 }
 
