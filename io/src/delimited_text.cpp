@@ -88,6 +88,8 @@ std::vector<std::string> split_cells(std::string_view line, char sep) {
 }
 
 NumberStatus parse_number(std::string_view cell, double& out) {
+  // A quoted number ("0.25", as spreadsheets and pandas' QUOTE_ALL write it) is the number.
+  if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"') cell = cell.substr(1, cell.size() - 2);
   const char* first = cell.data();
   const char* last = first + cell.size();
   if (first != last && *first == '+') ++first;

@@ -116,8 +116,8 @@ std::vector<std::string> split_cells(std::string_view line, char sep);
 enum class NumberStatus { ok, not_a_number, not_finite };
 
 /// One cell to a double: the whole cell must be a number (an optional leading '+',
-/// then what std::from_chars accepts); NaN, Inf and out-of-range values (1e999) are
-/// recognised to be refused as not finite.
+/// then what std::from_chars accepts), possibly in one pair of double quotes; NaN, Inf
+/// and out-of-range values (1e999) are recognised to be refused as not finite.
 NumberStatus parse_number(std::string_view cell, double& out);
 
 /// A header name split from the unit written at its end.

@@ -248,6 +248,14 @@ units::Unit resolve_unit(const RecordReadOptions& options, const std::string& co
     return unit_option(options);
   }
   if (named_column) {
+    // A bracket that names no known unit ("x [furlong]") is refused, not read as rad/s:
+    // the header says the data have a unit, and a silent default would be wrong by an
+    // unknown factor.
+    const detail::HeaderName header = detail::header_name(column_name);
+    if (!header.unit && !header.unit_text.empty())
+      throw InputError("the column name gives the unit '" + shown(header.unit_text) +
+                           "', which is not a known unit; give the unit with --units (e.g. --units deg/h)",
+                       {.source = source, .key = shown(column_name), .value = header.unit_text});
     if (const auto unit = unit_from_column_name(column_name)) {
       const units::Unit normalised = normalise_for_kind(*unit, options.kind);
       if (!fits_kind(normalised, options.kind))

@@ -533,5 +533,33 @@ TEST(RecordReaderErrors, OptionsAreValidated) {
   EXPECT_THAT(input_error_of([] { parse_record_format("xls"); }), HasSubstr("'xls'"));
 }
 
+TEST(RecordReader, UnknownUnitInTheColumnNameIsRefusedNotDefaulted) {
+  // "x [furlong]" says the data have a unit the reader does not know: reading them as the
+  // default rad/s would be wrong by an unknown factor. Refused, naming the unit; --units
+  // overrides the column name.
+  const std::string text = "time [s],x [furlong]\n0,1\n0.01,2\n0.02,1.5\n0.03,1.2\n0.04,3\n";
+  const auto path = temp_file("furlong.csv", text);
+  EXPECT_THAT(input_error_of([&] { read_record(path, {}); }),
+              AllOf(HasSubstr("furlong.csv"), HasSubstr("'furlong'"), HasSubstr("not a known unit"),
+                    HasSubstr("--units")));
+  RecordReadOptions o;
+  o.unit = "deg/h";
+  EXPECT_EQ(read_record(path, o).series.unit.symbol, "deg/h");
+  // An underscore that is no unit stays a plain name (the default unit, as before).
+  const auto plain = temp_file("plain.csv", "time,gyro_x\n0,1\n0.01,2\n0.02,1.5\n0.03,1.2\n0.04,3\n");
+  EXPECT_EQ(read_record(plain, {}).info.unit_origin, RecordInfo::UnitOrigin::default_unit);
+}
+
+TEST(RecordReader, QuotedNumbersAreNumbers) {
+  // Spreadsheets and pandas' QUOTE_ALL quote every cell: "0.01","2" is the row 0.01, 2.
+  const auto quoted = temp_file("quoted.csv", "\"time\",\"x\"\n\"0\",\"1\"\n\"0.01\",\"2\"\n\"0.02\",\"1.5\"\n\"0.03\",\"1.25\"\n");
+  const Record r = read_record(quoted, {});
+  EXPECT_EQ(r.series.values, (std::vector<double>{1, 2, 1.5, 1.25}));
+  EXPECT_EQ(r.series.sample_interval_s, 0.01);
+  // A quote that is not a pair around the whole cell is still no number.
+  const auto broken = temp_file("broken.csv", "time,x\n0,1\n0.01,\"2\n0.02,1.5\n0.03,1.25\n");
+  EXPECT_THAT(input_error_of([&] { read_record(broken, {}); }), HasSubstr("broken.csv:3"));
+}
+
 }  // namespace
 }  // namespace gyronoise::io
