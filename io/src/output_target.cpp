@@ -141,7 +141,14 @@ OutputTarget resolve_output_target(const std::filesystem::path& path) {
     if (errno == ENOENT) return {path, resolved, OutputKind::replace};  // created anew
     refuse(path, std::string("cannot examine the output path: ") + std::strerror(errno));
   }
-  if (S_ISREG(st.st_mode)) return {path, resolved, OutputKind::replace};
+  if (S_ISREG(st.st_mode)) {
+    // A file without any write permission is one its owner protected: a rename would
+    // replace it regardless (and root's access() always says yes), so the mode bits decide.
+    if ((st.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0)
+      refuse(path, (resolved == path ? std::string("is") : "links to '" + text::shown(resolved.string()) + "', which is") +
+                       " write-protected (no write permission): remove the protection or choose another name");
+    return {path, resolved, OutputKind::replace};
+  }
   if (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode)) return {path, resolved, OutputKind::stream};
   refuse(path, "is " + describe_file_type(st.st_mode) +
                    ": an output must be a regular file, a new name, a FIFO, a character device or '-'");

@@ -77,6 +77,25 @@ class OutputTarget : public ::testing::Test {
 
 // --- Classification: one table over every kind of path --------------------------------
 
+TEST_F(OutputTarget, AWriteProtectedFileIsRefusedAndKept) {
+  // A rename would replace a file whatever its mode (and root passes every access()
+  // check): a file with no write bit is refused by its mode, its bytes kept; a symlink to
+  // it too. Giving the owner the write bit back makes it an output again.
+  const fs::path file = dir_ / "protected.csv";
+  std::ofstream(file) << "old";
+  fs::permissions(file, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::create_symlink(file, dir_ / "link");
+  for (const fs::path& p : {file, dir_ / "link"}) {
+    const std::string e = error_of([&] { (void)io::resolve_output_target(p); });
+    EXPECT_NE(e.find("write-protected"), std::string::npos) << p << ": " << e;
+    EXPECT_NE(e.find("protected.csv"), std::string::npos) << e;
+  }
+  EXPECT_EQ(slurp(file), "old");
+  fs::permissions(file, fs::perms::owner_write, fs::perm_options::add);
+  EXPECT_EQ(io::resolve_output_target(file).kind, io::OutputKind::replace);
+}
+
+
 TEST_F(OutputTarget, EveryKindOfPathIsClassifiedByTheOneRule) {
   std::ofstream(dir_ / "regular") << "old";
   fs::create_directory(dir_ / "directory");
