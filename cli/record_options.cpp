@@ -37,6 +37,7 @@ io::RecordReadOptions RecordOptions::read_options() const {
   o.format = io::parse_record_format(format);
   o.data_column = column;
   o.time_column = time_column;
+  o.time_unit = time_unit;
   o.decimal_comma = decimal_comma;
   o.sample_rate_hz = rate_hz;
   o.time_tolerance = time_tolerance;
@@ -87,6 +88,13 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
                  "ambiguous")
       ->check(non_empty())
       ->type_name("NAME|N|none");
+  app.add_option("--time-unit", o.time_unit,
+                 "unit of the time column's values (s, ms, us, ns, min, h), overriding its "
+                 "name's. Default: the unit the name states, else seconds; a column that "
+                 "states none and holds values past 1e11 (ns since 1970, as ROS writes) is "
+                 "refused with the unit to give here")
+      ->check(non_empty())
+      ->type_name("UNIT");
   app.add_flag("--decimal-comma", o.decimal_comma,
                "the numbers are written with a decimal comma (0,0013); cells are then "
                "separated by ';', tabs or blanks. Without it such a file is refused");

@@ -34,6 +34,7 @@ struct RecordOptions {
   double rate_hz = 0.0;            ///< --rate, Hz; 0 = from the time column
   std::string column;              ///< --column: name or 1-based index; "" = first non-time column
   std::string time_column;         ///< --time-column: name, index, "none"; "" = detect by name
+  std::string time_unit;           ///< --time-unit: s, ms, us, ns, min, h; "" = from the column name
   bool decimal_comma = false;      ///< --decimal-comma: ',' is the decimal separator
   double time_tolerance = 1e-6;    ///< --time-tolerance, relative to the median step
   std::string input_kind = "rate"; ///< rate or angle

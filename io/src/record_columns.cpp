@@ -35,7 +35,9 @@ double seconds_per(std::string_view unit) {
 }
 
 bool is_time_base(std::string_view base) {
-  return base == "t" || base == "time" || base == "timestamp" || base == "stamp";
+  // "%time": the first column of `rostopic echo -p` (nanoseconds since 1970, stated by no
+  // unit: the reader asks for --time-unit ns).
+  return base == "t" || base == "time" || base == "timestamp" || base == "stamp" || base == "%time";
 }
 
 }  // namespace
@@ -220,9 +222,21 @@ std::size_t resolve_data_column(const Layout& layout, const RecordReadOptions& o
   return data;
 }
 
-double time_scale_of(const Layout& layout, std::size_t time) {
+double time_scale_of(const Layout& layout, std::size_t time, const RecordReadOptions& options) {
+  if (!options.time_unit.empty()) return seconds_per(options.time_unit);  // checked by validate()
   if (time == kNoColumn || !layout.has_header) return 1.0;
   return chosen_time_column_scale(layout.names[time]);
+}
+
+double seconds_per_time_unit(std::string_view unit) { return seconds_per(unit); }
+
+bool time_unit_stated(const Layout& layout, std::size_t time, const RecordReadOptions& options) {
+  if (!options.time_unit.empty()) return true;
+  if (time == kNoColumn || !layout.has_header) return false;
+  const std::string base = text::lower(detail::trim_cell(layout.names[time]));
+  if (base.find_first_of("[(") != std::string::npos) return true;  // a bracket: a unit or refused
+  const std::size_t last = base.rfind('_');
+  return last != std::string::npos && seconds_per(std::string_view(base).substr(last + 1)) > 0.0;
 }
 
 units::Unit unit_option(const RecordReadOptions& options) {

@@ -42,8 +42,17 @@ std::size_t resolve_time_column(const Layout& layout, const RecordReadOptions& o
 std::size_t resolve_data_column(const Layout& layout, const RecordReadOptions& options, std::size_t time,
                                 const std::vector<std::size_t>& time_like, const std::string& source);
 
-/// The time column's seconds per unit (1 for a column chosen by index, or none).
-double time_scale_of(const Layout& layout, std::size_t time);
+/// The time column's seconds per unit (1 for a column chosen by index, or none);
+/// options.time_unit, when given, instead.
+double time_scale_of(const Layout& layout, std::size_t time, const RecordReadOptions& options);
+
+/// Seconds per unit of a time unit's name (s, ms, us, ns, min, h and long spellings), 0
+/// when it names none.
+double seconds_per_time_unit(std::string_view unit);
+
+/// Whether the time column's unit is stated: by options.time_unit, or by its name
+/// ("t_ms", "time [s]"); false for a plain "time" or a column chosen by index.
+bool time_unit_stated(const Layout& layout, std::size_t time, const RecordReadOptions& options);
 
 /// The unit --units names, for the record kind --input-kind names: both on the
 /// command line, so a wrong one is a UsageError.

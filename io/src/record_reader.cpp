@@ -6,6 +6,7 @@
 #include "gyronoise/io/record_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -92,6 +93,21 @@ char record_separator(std::string_view content, RecordFormat format, bool decima
   return choose_separator(first_content_line(content), !decimal_comma, format == RecordFormat::csv);
 }
 
+// A time column that states no unit is read in seconds; values past 1e11 s (3,000
+// years) are no seconds: most likely ms, us or ns since 1970 (ROS writes ns). Refused,
+// with the unit the magnitude suggests, rather than read as a sample interval of years.
+void check_plausible_seconds(const TimeChecker& clock, const std::string& column, const std::string& source) {
+  const double t = std::fabs(clock.first_time());
+  if (t <= 1e11) return;
+  const char* guess = t >= 1e17 ? "ns" : t >= 1e14 ? "us" : "ms";
+  throw InputError("the time column states no unit, and its first value would be " +
+                       text::number(t / 3.15576e7, 3) + " years in seconds: it looks like " +
+                       std::string(guess) + " since 1970; give --time-unit " + guess +
+                       " (or name the column's unit, e.g. 'time_" + guess + "')",
+                   {.source = source, .line = clock.first_line(), .key = text::shown(column),
+                    .value = text::number(clock.first_time())});
+}
+
 Record parse_delimited(std::string_view content, RecordFormat format, const std::string& source,
                        const RecordReadOptions& options) {
   if (content.empty()) throw InputError("no samples: the file is empty", {.source = source});
@@ -127,7 +143,7 @@ Record parse_delimited(std::string_view content, RecordFormat format, const std:
   std::vector<double> values = sample_vector(cursor.remaining_lines() + 1, source);
   std::optional<TimeChecker> clock;
   if (time != kNoColumn) clock.emplace(info.time_column, source, options.time_tolerance);
-  const RowSpec spec{sep, layout.count, data, time, time_scale_of(layout, time)};
+  const RowSpec spec{sep, layout.count, data, time, time_scale_of(layout, time, options)};
   RowSink sink{&values, clock ? &*clock : nullptr, 0};
   // The first rows alone (they fix the expected time step), then the rest, split over
   // two threads when it is large.
@@ -139,6 +155,7 @@ Record parse_delimited(std::string_view content, RecordFormat format, const std:
                          " is followed by no data rows",
                      {.source = source});
   check_sample_count(values.size(), options.kind, source);
+  if (clock && !time_unit_stated(layout, time, options)) check_plausible_seconds(*clock, info.time_column, source);
   const double from_time = clock ? clock->finish() : 0.0;
   const double tau0 = sample_interval(options, from_time, clock.has_value(), source);
   check_record_times(tau0, values.size(), clock ? info.time_column : "", source);
@@ -186,6 +203,9 @@ void RecordReadOptions::validate() const {
     throw UsageError("--time-tolerance: value '" + text::number(time_tolerance, 6) +
                      "': the relative time tolerance must be in (0, 1)");
   if (!unit.empty()) unit_option(*this);
+  if (!time_unit.empty() && seconds_per_time_unit(time_unit) <= 0.0)
+    throw UsageError("--time-unit: value '" + text::shown(time_unit) +
+                     "': not a time unit; choose s, ms, us, ns, min or h");
 }
 
 Record parse_record(std::string_view content, const std::string& source,

@@ -31,6 +31,9 @@ class TimeChecker {
   /// The timestamp `t` (s) of the row on `line`.
   void add(double t, long line);
   bool expected_known() const { return have_expected_; }
+  /// The first timestamp added (s) and its line (0 before any).
+  double first_time() const { return first_; }
+  long first_line() const { return first_line_; }
 
   /// A checker for the rows that follow this one's in the file, parsed on their own
   /// (another thread): same column, rule and expected step, no timestamps yet.

@@ -561,5 +561,38 @@ TEST(RecordReader, QuotedNumbersAreNumbers) {
   EXPECT_THAT(input_error_of([&] { read_record(broken, {}); }), HasSubstr("broken.csv:3"));
 }
 
+TEST(RecordReader, TimeColumnWithoutUnitPastSecondsAsksForTheUnit) {
+  // rostopic echo -p writes "%time" in ns since 1970 and no unit: read as seconds it would
+  // give a sample interval of 10^7 s. Refused with the unit its magnitude suggests;
+  // --time-unit reads it; seconds since 1970 (1.7e9) are plausible seconds and accepted.
+  std::string ns = "%time,field.x\n", s = "time,x\n", ms = "t_ms,x\n";
+  for (int i = 0; i < 8; ++i) {
+    const std::string x = std::to_string(1 + (i * 7) % 5);
+    ns += std::to_string(1734567890000000000LL + 10000000LL * i) + "," + x + "\n";
+    s += std::to_string(1734567890.0 + 0.01 * i) + "," + x + "\n";
+    ms += std::to_string(10 * i) + "," + x + "\n";
+  }
+  const auto ros = temp_file("ros.csv", ns);
+  EXPECT_THAT(input_error_of([&] { read_record(ros, {}); }),
+              AllOf(HasSubstr("ros.csv:2"), HasSubstr("'%time'"), HasSubstr("--time-unit ns")));
+  RecordReadOptions o;
+  o.time_unit = "ns";
+  // A double holds 1.7e18 to 256 ns: over 7 steps the mean step is off by up to 256/7 ns.
+  EXPECT_NEAR(read_record(ros, o).series.sample_interval_s, 0.01, 256e-9 / 7);
+  EXPECT_NEAR(read_record(temp_file("epoch_s.csv", s), {}).series.sample_interval_s, 0.01, 1e-6);
+  // --time-unit overrides the unit the name states.
+  const auto named = temp_file("t_ms.csv", ms);
+  EXPECT_NEAR(read_record(named, {}).series.sample_interval_s, 0.01, 1e-12);
+  o.time_unit = "s";
+  EXPECT_NEAR(read_record(named, o).series.sample_interval_s, 10.0, 1e-9);
+  o.time_unit = "fortnight";
+  try {
+    o.validate();
+    ADD_FAILURE() << "--time-unit fortnight accepted";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(std::string(e.what()), AllOf(HasSubstr("--time-unit"), HasSubstr("'fortnight'")));
+  }
+}
+
 }  // namespace
 }  // namespace gyronoise::io

@@ -80,6 +80,11 @@ struct RecordReadOptions {
   /// timestamps (a column detected by its name is still not the default data column),
   /// or empty to detect one by its name (see the file comment).
   std::string time_column;
+  /// Unit of the time column's values: s, ms, us, ns, min or h (with their long
+  /// spellings), overriding the unit its name states. Empty: from the name ("t_ms",
+  /// "time [ns]"), else seconds; a column that states no unit and holds values past 1e11
+  /// (over 3,000 years in seconds, such as ROS's nanoseconds since 1970) is refused.
+  std::string time_unit;
   /// Sample rate, Hz, in [1e-9, 1e12] (a sample interval of 1e-12 s to 1e9 s; a time
   /// column's step must lie there too). 0: taken from the time column, which is then
   /// required. When both are present they must agree within time_tolerance.
