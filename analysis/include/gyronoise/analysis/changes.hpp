@@ -5,7 +5,8 @@
 //    trace), as the seed paper does: detect_edges_on_trace;
 //  * penalised segmentation of the record itself (PELT, Killick et al. 2012; binary
 //    segmentation): segment_record.
-// The rules, what they assume and how a centred window's smear is corrected: docs/changes.md.
+// The rules, what they assume and how a centred window's smear is corrected: docs/changes.md
+// (segmentation) and docs/changes-davar.md (edges on a DAVAR output).
 #include <span>
 #include <string_view>
 #include <vector>
@@ -65,10 +66,21 @@ Segmentation segment_record(std::span<const double> y, double tau0, double t0_s,
 // ---- edges on a DAVAR output ----------------------------------------------------------
 
 struct TraceEdgeOptions {
-  double min_duration_s = 0.0;  ///< a disturbed stretch shorter than this is ignored (0 = default)
-  double hysteresis = 0.0;      ///< fraction of the log-level contrast (0 = default)
-  double confidence = 0.95;
-  void validate() const;
+  /// A disturbance whose located duration (rest edge - onset edge) is shorter than this
+  /// is ignored, both its edges dropped; 0 = none (the threshold alone decides).
+  double min_duration_s = 0.0;
+  /// Half the hysteresis band around the midpoint, as a fraction of the stretch's log
+  /// contrast: the trace enters a disturbance above the midpoint + hysteresis and leaves
+  /// it below the midpoint - hysteresis; in (0, 0.5), or 0 = default (0.25).
+  double hysteresis = 0.0;
+  double confidence = 0.95;     ///< of each edge's interval, two-sided, in (0, 1)
+  /// How the trace's value relates to the window-averaged variance-like level v of the
+  /// samples in its window: value ~ v^level_power. 0.5 for a deviation or a white-noise
+  /// coefficient (N), 1 for a variance; 0 = the value is not such an average (the
+  /// adaptive window trace): the edge is taken where the trace crosses the midpoint,
+  /// with no contrast correction. The smear correction: docs/changes-davar.md, s.3.
+  double level_power = 0.5;
+  void validate() const;        ///< throws InputError naming the option
 };
 
 /// A DAVAR trace: value[k] at time_s[k] (ascending), each from a centred window of
@@ -79,6 +91,18 @@ struct DavarTrace {
   std::vector<double> window_s;
 };
 
+/// The fraction of a centred window that must lie past a step of variance contrast c
+/// (the level after / before, > 0) for the log of the window-averaged level to be at
+/// the midpoint of its two plateaus: (sqrt(c) - 1) / (c - 1) = 1 / (1 + sqrt(c)); 1/2
+/// at c = 1. Symmetric: f(1/c) = 1 - f(c). docs/changes-davar.md, s.3.
+double smear_midpoint_fraction(double variance_contrast);
+
+/// Edges of the disturbed stretches of a trace (a disturbance raises the value), in
+/// time order, each with its interval at options.confidence and its direction. The
+/// rule, what it assumes and the interval: docs/changes-davar.md. Throws InputError
+/// (key "time_s", "value" or "window_s") for a trace of unequal sizes, fewer than 8
+/// points, times not finite and strictly ascending, or a value or window not finite
+/// and > 0; and for invalid options.
 std::vector<DetectedEdge> detect_edges_on_trace(const DavarTrace& trace,
                                                 const TraceEdgeOptions& options);
 
