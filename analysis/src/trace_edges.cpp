@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
 
 #include "gyronoise/analysis/changes.hpp"
 #include "gyronoise/core/error.hpp"
@@ -32,6 +32,9 @@ constexpr double kMadToSd = 1.482602218505602;
 /// Phi^-1(1/4) - Phi^-1(1/16): the spread of the lower quantiles the first guess uses.
 constexpr double kLowerQuantileSpread = 0.6744897501960817 - 1.5341205443525463;
 constexpr double kMedianEfficiency = 1.5707963267948966;  ///< var(median) = pi/2 sigma^2 / n
+/// The MAD's relative standard error, 1.166 / sqrt(n) (asymptotic, Gaussian data); the
+/// thresholds use the scale's upper bound at 2 such errors (s.2).
+constexpr double kMadRelativeError = 1.166;
 
 // ---- input checks --------------------------------------------------------------------
 
@@ -90,6 +93,9 @@ struct Level {
   double centre = 0.0;  ///< log level
   double sd = 0.0;      ///< robust SD of the log trace about it
   long points = 0;      ///< points the level was taken from
+  /// Independent windows among them (their time span / the median window), >= 2: the
+  /// trace is smooth over a window, so its scatter is known from this many draws.
+  double independent = 2.0;
 };
 
 /// The static (undisturbed, lowest) level: a first guess from the lower quantiles,
@@ -115,6 +121,12 @@ Level static_level(const std::vector<double>& x) {
   }
   level.points = static_cast<long>(previous);
   return level;
+}
+
+double independent_windows(const DavarTrace& t, long points) {
+  std::vector<double> w(t.window_s);
+  const double spacing = (t.time_s.back() - t.time_s.front()) / static_cast<double>(t.time_s.size() - 1);
+  return std::max(2.0, static_cast<double>(points) * spacing / median_of(std::move(w)));
 }
 
 // ---- stretches (s.2) -------------------------------------------------------------------
@@ -273,12 +285,17 @@ DetectedEdge locate(const EdgeContext& c, Span zone, EdgeDirection direction) {
   const double zone_time = t.time_s[zone.last] - t.time_s[zone.first];
   const double slope = c.power > 0.0 ? c.power * (up_contrast - 1.0) / (w * std::sqrt(up_contrast))
                                      : std::fabs(x[zone.last] - x[zone.first]) / zone_time;
-  const double scatter2 = 0.5 * (c.base.sd * c.base.sd + c.plateau.sd * c.plateau.sd);
-  const double base_n = std::max(1.0, static_cast<double>(c.base.points) * (t.time_s.back() - t.time_s.front()) /
-                                          (static_cast<double>(t.time_s.size()) * w));
+  // s.4: the scatter of a window that is the fraction f past the step, sd^2 of the log
+  // value [(1 - f) s_b^2 + f c^2 s_p^2] / c: the few disturbed samples dominate it when
+  // the contrast is large (three times the static scatter at c = 100).
+  const double fu = smear_midpoint_fraction(up_contrast);
+  const double sb2 = c.base.sd * c.base.sd;
+  const double sp2 = c.plateau.sd * c.plateau.sd;
+  const double scatter2 = c.power > 0.0 ? ((1.0 - fu) * sb2 + fu * up_contrast * up_contrast * sp2) / up_contrast
+                                        : 0.5 * (sb2 + sp2);
   const double plateau_n = std::max(1.0, c.plateau.duration_s / w);
   const double level2 = 0.25 * kMedianEfficiency *
-                        (c.base.sd * c.base.sd / base_n + c.plateau.sd * c.plateau.sd / plateau_n);
+                        (c.base.sd * c.base.sd / c.base.independent + c.plateau.sd * c.plateau.sd / plateau_n);
   const double step = zone_time / static_cast<double>(std::max<std::size_t>(1, zone.last - zone.first));
   double half = c.z * std::sqrt((scatter2 + level2) / (slope * slope) + step * step / 12.0);
   if (!c.plateau.resolved) half = std::max(half, 0.5 * w);  // s.5: a burst shorter than its window
@@ -332,12 +349,17 @@ std::vector<DetectedEdge> detect_edges_on_trace(const DavarTrace& trace, const T
   context.x = &x;
   context.base = static_level(x);
   context.power = options.level_power;
-  context.z = boost::math::quantile(boost::math::complement(boost::math::normal(), 0.5 * (1.0 - options.confidence)));
+  context.base.independent = independent_windows(trace, context.base.points);
+  // s.4: the scale is estimated from few independent windows: Student's t quantile.
+  const boost::math::students_t t_dist(context.base.independent - 1.0);
+  context.z = boost::math::quantile(boost::math::complement(t_dist, 0.5 * (1.0 - options.confidence)));
   const double h = options.hysteresis > 0.0 ? options.hysteresis : kDefaultHysteresis;
 
   std::vector<DetectedEdge> edges;
-  const double enter = context.base.centre + kEnterZ * context.base.sd;
-  const double leave = context.base.centre + kLeaveZ * context.base.sd;
+  const double sd_bound =
+      context.base.sd / std::max(0.5, 1.0 - kMadRelativeError / std::sqrt(context.base.independent));
+  const double enter = context.base.centre + kEnterZ * sd_bound;
+  const double leave = context.base.centre + kLeaveZ * sd_bound;
   const std::vector<Span> stretches = runs_above(x, 0, n - 1, enter, leave);
   for (std::size_t i = 0; i < stretches.size(); ++i) {
     const Span& stretch = stretches[i];
