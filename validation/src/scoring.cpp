@@ -82,15 +82,24 @@ void score_intervals(const std::vector<const TermSample*>& with_interval, Coeffi
   const double p = static_cast<double>(s.covered) / n;
   s.coverage = p;
   s.coverage_standard_error = std::sqrt(p * (1.0 - p) / n);
-  // Clopper-Pearson ("exact") 95 % interval of a binomial proportion.
-  using boost::math::binomial_distribution;
-  constexpr double kTail = 0.025;
-  s.coverage_ci_low = binomial_distribution<>::find_lower_bound_on_p(n, static_cast<double>(s.covered), kTail);
-  s.coverage_ci_high = binomial_distribution<>::find_upper_bound_on_p(n, static_cast<double>(s.covered), kTail);
+  const ProportionInterval ci = clopper_pearson(s.covered, s.intervals);
+  s.coverage_ci_low = ci.low;
+  s.coverage_ci_high = ci.high;
   s.median_relative_interval_width = median_of(std::move(widths));
 }
 
 }  // namespace
+
+ProportionInterval clopper_pearson(long successes, long trials, double confidence) {
+  GYRONOISE_EXPECTS(trials > 0 && successes >= 0 && successes <= trials);
+  GYRONOISE_EXPECTS(confidence > 0.0 && confidence < 1.0);
+  using boost::math::binomial_distribution;
+  const double tail = 0.5 * (1.0 - confidence);
+  const auto n = static_cast<double>(trials);
+  const auto k = static_cast<double>(successes);
+  return {binomial_distribution<>::find_lower_bound_on_p(n, k, tail),
+          binomial_distribution<>::find_upper_bound_on_p(n, k, tail)};
+}
 
 void ResolvabilityCriterion::validate() const {
   if (!(max_relative_rmse > 0.0) || !std::isfinite(max_relative_rmse))

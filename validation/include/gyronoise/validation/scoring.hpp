@@ -75,6 +75,14 @@ struct CoefficientScore {
   bool resolved = false;  ///< by the ResolvabilityCriterion used
 };
 
+/// Clopper-Pearson ("exact") two-sided interval of a binomial proportion successes /
+/// trials at `confidence` (Boost.Math binomial); 0 <= successes <= trials, trials > 0.
+struct ProportionInterval {
+  double low = 0.0;
+  double high = 1.0;
+};
+ProportionInterval clopper_pearson(long successes, long trials, double confidence = 0.95);
+
 /// Scores the samples (one per trial, in trial order) of a coefficient whose true
 /// value is truth (SI, > 0; else std::logic_error).
 CoefficientScore score_coefficient(NoiseTerm term, double truth, std::span<const TermSample> samples,
