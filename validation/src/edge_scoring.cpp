@@ -199,7 +199,8 @@ MarginScore margin_score(std::span<const DetectedEdge> detected, std::span<const
   const auto n_reference = static_cast<long>(reference.size());
   s.precision = ratio(s.matched, n_detected);
   s.recall = ratio(s.matched, n_reference);
-  s.f1 = ratio(2 * s.matched, n_detected + n_reference);
+  // Without a reference edge (a static scenario) F1 says nothing: false alarms per hour do.
+  if (n_reference > 0) s.f1 = ratio(2 * s.matched, n_detected + n_reference);
   return s;
 }
 

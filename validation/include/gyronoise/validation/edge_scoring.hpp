@@ -72,7 +72,8 @@ struct EdgeScoringOptions {
 };
 
 /// Counts at one margin. precision = matched / detected, recall = matched / reference,
-/// F1 = 2 matched / (detected + reference); each nullopt where its denominator is 0.
+/// F1 = 2 matched / (detected + reference); each nullopt where its denominator is 0, and
+/// F1 also without reference edges (a static scenario is scored by false alarms per hour).
 struct MarginScore {
   double margin_s = 0.0;
   long matched = 0;
