@@ -3,11 +3,18 @@
 // hand-made cases, the study aggregation, and the window classes of the tracking score.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "error_support.hpp"
+#include "gyronoise/analysis/changes.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/units.hpp"
+#include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/validation/edge_scoring.hpp"
 
 using namespace gyronoise;
@@ -284,4 +291,80 @@ TEST(EdgeScoring, TrackingClassesWindowsAndStraddlingTruth) {
   // (1 s of 2, 9 s of 1).
   EXPECT_NEAR(*sd.mean_truth, std::sqrt(1.3), 1e-12);
   EXPECT_NEAR(*sd.mean_estimate, 1.25, 1e-12);
+}
+
+// ---- end to end: simulated records, a short-tau deviation trace, detection, scoring ----
+
+namespace {
+
+/// The seed's vibration experiment as scenarios/pid_davar_paper_vibration.yaml has it.
+simulator::Scenario paper_vibration() {
+  simulator::Scenario s;
+  s.sample_rate_hz = 100.0;
+  s.duration_s = 600.0;
+  s.axes[0].coefficients.N = units::arw_from_deg_per_sqrt_h(1.72);
+  s.axes[0].coefficients.B = units::bias_from_deg_per_h(18.89);
+  s.axes[0].coefficients.K = units::rrw_from_deg_per_h_sqrt_h(102.28);
+  const double amplitude = 1.0 * std::numbers::pi / 180.0;  // 1 deg/s
+  for (auto [start, duration, f] : {std::array{40.0, 30.0, 60.0}, {230.0, 50.0, 65.0}, {460.0, 50.0, 70.0}}) {
+    simulator::VibrationBurst b;
+    b.start_s = start;
+    b.duration_s = duration;
+    b.vibration = {.frequency_hz = f, .amplitude = amplitude};
+    b.ramp_s = 1.0;
+    for (NoiseTerm t : {NoiseTerm::N, NoiseTerm::B, NoiseTerm::K}) b.noise.terms[static_cast<std::size_t>(t)] = factor(2.0);
+    s.bursts.push_back(b);
+  }
+  return s;
+}
+
+/// The overlapping Allan deviation at tau0 over centred windows of `window` samples, one
+/// point every `step` samples: AVAR(tau0) = mean((y[i+1] - y[i])^2) / 2 over the window.
+analysis::DavarTrace short_tau_trace(const std::vector<double>& y, double tau0, long window, long step) {
+  std::vector<double> prefix(y.size(), 0.0);
+  for (std::size_t i = 1; i < y.size(); ++i) prefix[i] = prefix[i - 1] + 0.5 * (y[i] - y[i - 1]) * (y[i] - y[i - 1]);
+  analysis::DavarTrace trace;
+  const auto n = static_cast<long>(y.size());
+  const long half = (window - 1) / 2;
+  for (long c = half; c + half + 1 < n; c += step) {
+    const auto lo = static_cast<std::size_t>(c - half), hi = static_cast<std::size_t>(c + half);
+    trace.time_s.push_back((static_cast<double>(c) + 0.5) * tau0);
+    trace.value.push_back(std::sqrt((prefix[hi + 1] - prefix[lo + 1]) / static_cast<double>(window)));
+    trace.window_s.push_back(static_cast<double>(window) * tau0);
+  }
+  return trace;
+}
+
+}  // namespace
+
+// Ten simulated records of the paper's vibration scenario, L = 1001: every burst edge is
+// found, none in between, and the located edges are within a fraction of a second
+// although the raw midpoint crossing is 2.9 s off (contrast ~15 at tau0). Measured
+// (docs/changes-davar.md s.5): median |error| 0.150 s, F1 at 0.5 s 0.967 +- 0.022. The
+// bound 0.3 s is twice that median: per-edge SDs are 0.1-0.3 s, so the median of 60
+// absolute errors scatters by about 0.03 s.
+TEST(EdgeScoring, EndToEndOnThePaperVibrationScenario) {
+  const simulator::Scenario scenario = paper_vibration();
+  const auto reference = reference_edges(scenario, "x");
+  ASSERT_EQ(reference.size(), 6u);
+  std::vector<RecordEdgeScore> records;
+  for (std::uint64_t trial = 0; trial < 10; ++trial) {
+    simulator::SimulateOptions o;
+    o.seed = 1000 + trial;
+    const auto sim = simulator::simulate(scenario, o);
+    const auto trace = short_tau_trace(sim.axes[0].values, sim.axes[0].sample_interval_s, 1001, 10);
+    records.push_back(score_record_edges(analysis::detect_edges_on_trace(trace, {}), reference, scenario.duration_s));
+  }
+  const EdgeStudyScore s = aggregate_edge_scores(reference, records);
+  for (const MarginSummary& m : s.margins)
+    std::printf("margin %.1f s: mean F1 %.3f (se %.3f)\n", m.margin_s, *m.mean_f1, m.f1_standard_error.value_or(0.0));
+  for (const ReferenceEdgeSummary& e : s.per_edge)
+    std::printf("edge %.1f s: found %ld, mean %.3f s, sd %.3f s\n", e.reference.time_s, e.found, *e.mean_time_s,
+                e.sd_time_s.value_or(0.0));
+  std::printf("median |error| %.3f s, mean error %.3f s, coverage %ld / %ld, false alarms %ld\n", *s.median_abs_error_s,
+              *s.mean_signed_error_s, s.covered, s.intervals, s.false_alarms);
+  EXPECT_EQ(s.matched, 60);
+  EXPECT_EQ(s.false_alarms, 0);
+  EXPECT_DOUBLE_EQ(*s.margins[4].mean_f1, 1.0);
+  EXPECT_LT(*s.median_abs_error_s, 0.3);
 }
