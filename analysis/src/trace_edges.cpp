@@ -224,10 +224,19 @@ struct Disturbance {
   Span extent;
 };
 
+std::size_t lowest_in(const std::vector<double>& x, std::size_t from, std::size_t to) {
+  return static_cast<std::size_t>(std::min_element(x.begin() + static_cast<std::ptrdiff_t>(from),
+                                                   x.begin() + static_cast<std::ptrdiff_t>(to) + 1) -
+                                  x.begin());
+}
+
 /// Disturbances seeded inside stretch s; their zones may reach out to the points
-/// [from, to] between the neighbouring stretches.
+/// [from, to] between the neighbouring stretches (of n points in all). Where a weak
+/// disturbance's lower level lies above the stretch threshold, the gap to the next
+/// stretch may never fall below it: the zone then ends at the gap's lowest point; only at
+/// the trace's ends is a zone absent.
 std::vector<Disturbance> disturbances_in(const std::vector<double>& x, Span s, std::size_t from, std::size_t to,
-                                         double upper, double lower) {
+                                         std::size_t n, double upper, double lower) {
   std::vector<Disturbance> found;
   std::size_t k = s.first;
   while (k <= s.last) {
@@ -238,14 +247,16 @@ std::vector<Disturbance> disturbances_in(const std::vector<double>& x, Span s, s
     Disturbance d;
     std::size_t a = k;
     while (a > from && x[a] >= lower) --a;
-    if (x[a] < lower) d.onset_zone = Span{a, k};
+    if (x[a] >= lower && from > 0) a = lowest_in(x, from, k);
+    if (x[a] < x[k] && (x[a] < lower || from > 0)) d.onset_zone = Span{a, k};
     std::size_t r = k;
     std::size_t last_high = k;
     while (r < to && x[r] >= lower) {
       ++r;
       if (x[r] >= upper) last_high = r;
     }
-    if (x[r] < lower) d.rest_zone = Span{last_high, r};
+    if (x[r] >= lower && to + 1 < n) r = lowest_in(x, last_high, to);
+    if (x[r] < x[last_high] && (x[r] < lower || to + 1 < n)) d.rest_zone = Span{last_high, r};
     d.extent = {d.onset_zone ? d.onset_zone->first : from, r};
     found.push_back(d);
     k = r + 1;
@@ -272,7 +283,9 @@ DetectedEdge locate(const EdgeContext& c, Span zone, EdgeDirection direction) {
   const bool onset = direction == EdgeDirection::onset;
   const double crossing = t.time_s[zone.first] + time_on_side(x, t.time_s, zone.first, zone.last, m, !onset);
   const double w = window_at(t, crossing);
-  const double up_contrast = c.power > 0.0 ? std::exp(delta / c.power) : std::exp(delta);
+  // Contrasts are capped at e^690 (~1e300) so that no product below overflows.
+  constexpr double kMaxLogContrast = 690.0;
+  const double up_contrast = std::exp(std::min(kMaxLogContrast, c.power > 0.0 ? delta / c.power : delta));
   const double contrast = onset ? up_contrast : 1.0 / up_contrast;
   const double f = c.power > 0.0 ? smear_midpoint_fraction(contrast) : 0.5;
   DetectedEdge e;
@@ -291,7 +304,7 @@ DetectedEdge locate(const EdgeContext& c, Span zone, EdgeDirection direction) {
   const double fu = smear_midpoint_fraction(up_contrast);
   const double sb2 = c.base.sd * c.base.sd;
   const double sp2 = c.plateau.sd * c.plateau.sd;
-  const double scatter2 = c.power > 0.0 ? ((1.0 - fu) * sb2 + fu * up_contrast * up_contrast * sp2) / up_contrast
+  const double scatter2 = c.power > 0.0 ? (1.0 - fu) * sb2 / up_contrast + fu * up_contrast * sp2
                                         : 0.5 * (sb2 + sp2);
   const double plateau_n = std::max(1.0, c.plateau.duration_s / w);
   const double level2 = 0.25 * kMedianEfficiency *
@@ -370,7 +383,7 @@ std::vector<DetectedEdge> detect_edges_on_trace(const DavarTrace& trace, const T
     if (!(delta > 0.0)) continue;
     const double upper = context.base.centre + (0.5 + h) * delta;
     const double lower = context.base.centre + (0.5 - h) * delta;
-    for (const Disturbance& d : disturbances_in(x, stretch, from, to, upper, lower)) {
+    for (const Disturbance& d : disturbances_in(x, stretch, from, to, n, upper, lower)) {
       context.plateau = plateau_of(x, trace, d.extent, context.base.sd);
       if (!(context.plateau.level > context.base.centre)) continue;
       add_disturbance(context, d, options.min_duration_s, edges);
