@@ -368,3 +368,29 @@ TEST(EdgeScoring, EndToEndOnThePaperVibrationScenario) {
   EXPECT_DOUBLE_EQ(*s.margins[4].mean_f1, 1.0);
   EXPECT_LT(*s.median_abs_error_s, 0.3);
 }
+
+// Surface windows and track points become WindowEstimates: the span's middle, L tau0, and
+// each term as fitted (unresolved: a bound; a failed window: nothing estimated).
+TEST(EdgeScoring, WindowEstimatesFromASurfaceAndItsTracks) {
+  analysis::DavarSurface surface;
+  surface.tau0_s = 0.01;
+  surface.windows = {{.centre = 500, .start = 0, .length = 1001}, {.centre = 600, .start = 100, .length = 1001}};
+  analysis::CoefficientTracks tracks;
+  tracks.points.resize(2);
+  analysis::TermEstimate& n = tracks.points[0].terms[static_cast<std::size_t>(NoiseTerm::N)];
+  n = {.term = NoiseTerm::N, .fitted = true, .value = 2e-4, .ci_low = 0.0, .ci_high = 3e-4, .has_interval = true,
+       .resolved = false};
+  tracks.points[1].terms[static_cast<std::size_t>(NoiseTerm::N)] = n;
+  tracks.points[1].ok = false;
+  const auto w = window_estimates(surface, tracks, 10.0);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NEAR(w[0].time_s, 10.0 + 5.005, 1e-12);
+  EXPECT_NEAR(w[1].time_s, 10.0 + 6.005, 1e-12);
+  EXPECT_NEAR(w[0].window_s, 10.01, 1e-12);
+  const TermSample& s0 = w[0].terms[static_cast<std::size_t>(NoiseTerm::N)];
+  EXPECT_TRUE(s0.estimated);
+  EXPECT_TRUE(s0.upper_bound);
+  EXPECT_DOUBLE_EQ(s0.ci_high, 3e-4);
+  EXPECT_FALSE(w[0].terms[static_cast<std::size_t>(NoiseTerm::B)].estimated);  // not fitted
+  EXPECT_FALSE(w[1].terms[static_cast<std::size_t>(NoiseTerm::N)].estimated);  // the window failed
+}

@@ -94,6 +94,28 @@ struct Accumulator {
 
 }  // namespace
 
+std::vector<WindowEstimate> window_estimates(const analysis::DavarSurface& surface,
+                                             const analysis::CoefficientTracks& tracks, double t0_s) {
+  GYRONOISE_EXPECTS(surface.windows.size() == tracks.points.size());
+  std::vector<WindowEstimate> out;
+  out.reserve(surface.windows.size());
+  for (std::size_t k = 0; k < surface.windows.size(); ++k) {
+    const analysis::DavarWindow& w = surface.windows[k];
+    const analysis::TrackPoint& p = tracks.points[k];
+    WindowEstimate e;
+    e.window_s = static_cast<double>(w.length) * surface.tau0_s;
+    e.time_s = t0_s + (static_cast<double>(w.start) + 0.5 * static_cast<double>(w.length)) * surface.tau0_s;
+    for (std::size_t t = 0; t < e.terms.size(); ++t) {
+      const analysis::TermEstimate& te = p.terms[t];
+      if (!p.ok || !te.fitted) continue;
+      e.terms[t] = {.estimated = true, .value = te.value, .has_interval = te.has_interval,
+                    .ci_low = te.ci_low, .ci_high = te.ci_high, .upper_bound = !te.resolved};
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
 std::string_view name(WindowClass c) {
   switch (c) {
     case WindowClass::static_stretch: return "static";

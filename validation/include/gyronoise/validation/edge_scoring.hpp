@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "gyronoise/analysis/changes.hpp"
+#include "gyronoise/analysis/davar.hpp"
+#include "gyronoise/analysis/davar_tracks.hpp"
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 #include "gyronoise/simulator/truth.hpp"
@@ -160,6 +162,15 @@ struct WindowEstimate {
   double window_s = 0.0;
   std::array<TermSample, 5> terms{};
 };
+
+/// The windows of a DAVAR surface with their track points (one per window, in order),
+/// as WindowEstimates: the time is the middle of the window's actual span (phase points
+/// [start, start + length] at t0_s + i tau0, so a shifted window near an end is placed
+/// where it lies), the length L tau0; a term is estimated where the window's fit is ok
+/// and the term fitted, with its interval, and is a one-sided bound where unresolved.
+/// Sizes must agree (else std::logic_error).
+std::vector<WindowEstimate> window_estimates(const analysis::DavarSurface& surface,
+                                             const analysis::CoefficientTracks& tracks, double t0_s = 0.0);
 
 enum class WindowClass {
   static_stretch,  ///< wholly outside every burst and edge
