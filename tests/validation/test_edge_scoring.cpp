@@ -394,3 +394,24 @@ TEST(EdgeScoring, WindowEstimatesFromASurfaceAndItsTracks) {
   EXPECT_FALSE(w[0].terms[static_cast<std::size_t>(NoiseTerm::B)].estimated);  // not fitted
   EXPECT_FALSE(w[1].terms[static_cast<std::size_t>(NoiseTerm::N)].estimated);  // the window failed
 }
+
+// The paper's static gyro (no burst), 30 records of 600 s with L = 1001: no false alarm.
+// The stretch threshold (5 SDs of the scale's upper bound) expects ~3e-7 per independent
+// window, 60 windows a record: ~5e-4 in all, so a single false alarm would be a defect.
+// Five hours without one bound the rate by Garwood's 3.69 / 5 = 0.74 per hour.
+TEST(EdgeScoring, EndToEndStaticRecordsHaveNoFalseAlarm) {
+  simulator::Scenario scenario = paper_vibration();
+  scenario.bursts.clear();
+  std::vector<RecordEdgeScore> records;
+  for (std::uint64_t trial = 0; trial < 30; ++trial) {
+    simulator::SimulateOptions o;
+    o.seed = 5000 + trial;
+    const auto sim = simulator::simulate(scenario, o);
+    const auto trace = short_tau_trace(sim.axes[0].values, sim.axes[0].sample_interval_s, 1001, 10);
+    records.push_back(score_record_edges(analysis::detect_edges_on_trace(trace, {}), {}, scenario.duration_s));
+  }
+  const EdgeStudyScore s = aggregate_edge_scores({}, records);
+  EXPECT_DOUBLE_EQ(s.hours, 5.0);
+  EXPECT_EQ(s.false_alarms, 0);
+  EXPECT_NEAR(s.false_alarms_per_hour_upper, 3.6889 / 5.0, 1e-3);
+}
