@@ -15,7 +15,9 @@
 #include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/scenario_yaml.hpp"
+#include "gyronoise/io/dynamic_report.hpp"
 #include "gyronoise/io/validation_report.hpp"
+#include "gyronoise/validation/dynamic_study.hpp"
 #include "gyronoise/validation/monte_carlo.hpp"
 #include "gyronoise/core/text.hpp"
 #include "option_checks.hpp"
@@ -43,6 +45,10 @@ struct ValidateArgs {
   std::string tau_correlation = "modelled";
   bool no_trials = false;
   bool no_progress = false;
+  // The dynamic study (scenarios with bursts or steps; docs/dynamic-validation.md):
+  double step_s = 0.1;
+  double track_step_s = 1.0;
+  bool no_tracks = false;
 };
 
 /// A one-line progress bar on stderr, redrawn at most ten times a second. Only used
@@ -82,6 +88,29 @@ std::vector<analysis::FitMethod> parse_methods(const std::string& text) {
     }
   }
   return methods;
+}
+
+/// True when the list names detectors of the dynamic study (davar:..., pelt, binseg)
+/// rather than fit methods: an item starting with "davar" or naming a segmentation.
+bool is_dynamic_method_list(const std::string& text) {
+  for (const std::string& item : text::comma_list(text, {.source = "--methods"})) {
+    const std::string lower = text::lower(item);
+    if (lower.rfind("davar", 0) == 0 || lower == "pelt" || lower == "binseg") return true;
+  }
+  return false;
+}
+
+/// --methods: a list of fit methods (static study) or of detectors (dynamic study).
+void check_methods(const std::string& text) {
+  if (is_dynamic_method_list(text)) {
+    try {
+      validation::parse_dynamic_methods(text);
+    } catch (const InputError& e) {
+      throw InputError(e.rule(), {.source = "--methods", .value = e.context().value});
+    }
+  } else {
+    parse_methods(text);
+  }
 }
 
 validation::ValidationOptions make_options(const ValidateArgs& a, const simulator::Scenario& scenario) {
@@ -125,11 +154,71 @@ std::string command_line(const ValidateArgs& a, const validation::ValidationOpti
   return cmd.str();
 }
 
+validation::DynamicStudyOptions make_dynamic_options(const ValidateArgs& a, const simulator::Scenario& scenario) {
+  validation::DynamicStudyOptions o;
+  o.trials = a.trials;
+  o.threads = a.threads;
+  o.seed = a.seed.value_or(scenario.seed);
+  if (a.methods != "all") {
+    if (!is_dynamic_method_list(a.methods))
+      throw InputError("a scenario with bursts or steps is validated by detectors: davar:L, davar:adaptive, pelt, "
+                       "binseg (fit methods score a stationary scenario)",
+                       {.source = "--methods", .value = a.methods});
+    o.methods = validation::parse_dynamic_methods(a.methods);
+  }
+  o.axis = a.axis;
+  o.duration_s = a.duration_s;
+  o.step_s = a.step_s;
+  o.track_step_s = a.track_step_s;
+  o.tracks = !a.no_tracks;
+  o.keep_trials = !a.no_trials;
+  return o;
+}
+
+std::string dynamic_command_line(const ValidateArgs& a, const validation::DynamicStudyOptions& o) {
+  std::ostringstream cmd;
+  std::string methods;
+  for (const auto& m : o.methods) methods += (methods.empty() ? "" : ",") + m.name();
+  cmd << "gyronoise validate " << a.scenario_file << " --trials " << o.trials << " --threads " << o.threads
+      << " --seed " << o.seed << " --methods " << methods;
+  if (a.duration_s) cmd << " --duration " << text::number(*a.duration_s);
+  if (!a.axis.empty()) cmd << " --axis " << a.axis;
+  if (a.step_s != 0.1) cmd << " --step " << text::number(a.step_s);
+  if (a.track_step_s != 1.0) cmd << " --track-step " << text::number(a.track_step_s);
+  if (a.no_tracks) cmd << " --no-tracks";
+  if (!a.out_dir.empty()) cmd << " --out " << a.out_dir;
+  return cmd.str();
+}
+
+validation::ProgressCallback progress_callback(const ValidateArgs& a, std::unique_ptr<ProgressBar>& bar) {
+  if (a.no_progress || isatty(STDERR_FILENO) == 0) return {};
+  bar = std::make_unique<ProgressBar>();
+  return [&bar](long done, long total) { bar->update(done, total); };
+}
+
+/// A scenario with a timeline (or detectors asked for): the dynamic study.
+int run_dynamic_validate(const ValidateArgs& a, const simulator::Scenario& scenario) {
+  const validation::DynamicStudyOptions options = make_dynamic_options(a, scenario);
+  if (!a.out_dir.empty()) io::check_dynamic_outputs(a.out_dir);  // before the first trial
+  std::unique_ptr<ProgressBar> bar;
+  const validation::ProgressCallback progress = progress_callback(a, bar);
+  const validation::DynamicStudyResult result = validation::run_dynamic_study(scenario, options, progress);
+  const io::DynamicProvenance provenance{a.scenario_file, dynamic_command_line(a, options)};
+  std::cout << "# gyronoise validate (dynamic): " << result.scenario_name << ", " << options.trials << " trials\n\n"
+            << io::dynamic_summary_markdown(result);
+  if (!a.out_dir.empty()) io::write_dynamic_outputs(a.out_dir, result, provenance);
+  std::fprintf(stderr, "gyronoise validate: %ld trials in %s s on %d thread(s)%s%s\n", options.trials,
+               text::fixed(result.wall_seconds, 2).c_str(), options.threads,
+               a.out_dir.empty() ? "" : "; wrote results.json, timing.json and report.md in ", a.out_dir.c_str());
+  return 0;
+}
+
 int run_validate(const ValidateArgs& a) {
   io::ScenarioOverrides overrides;
   overrides.duration_s = a.duration_s;
   overrides.memory = validation::trial_memory_plan(a.trials, a.threads);
   const simulator::Scenario scenario = io::read_scenario_file(a.scenario_file, overrides);
+  if (validation::has_timeline(scenario) || is_dynamic_method_list(a.methods)) return run_dynamic_validate(a, scenario);
   const validation::ValidationOptions options = make_options(a, scenario);
   if (!a.out_dir.empty()) io::check_validation_outputs(a.out_dir);  // before the first trial
 
@@ -159,7 +248,7 @@ const Registrar kRegistrar{CommandSpec{
     60,
     [](CLI::App& sub) -> std::function<int()> {
       auto args = std::make_shared<ValidateArgs>();
-      sub.add_option("scenario", args->scenario_file, "Scenario file (YAML, scenarios/*.yaml); must be stationary")
+      sub.add_option("scenario", args->scenario_file, "Scenario file (YAML, scenarios/*.yaml); one with bursts or steps runs the dynamic study")
           ->required()
           ->check(non_empty(Default::none));
       const double kUnbounded = std::numeric_limits<double>::infinity();
@@ -170,8 +259,10 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--seed", args->seed, "Master seed of the study (default: the scenario's seed)")
           ->check(seed_rule());
       sub.add_option("--methods", args->methods,
-                     "Comma-separated fit methods: ceres, nlopt, slopes, paper, unweighted, or all (default)")
-          ->check(parsed_by([](const std::string& t) { parse_methods(t); }, "LIST"));
+                     "Comma-separated fit methods: ceres, nlopt, slopes, paper, unweighted, or all (default); for a "
+                     "scenario with bursts or steps, detectors: davar:L (L odd), davar:adaptive, pelt, binseg "
+                     "(default davar:1001,davar:3001,davar:adaptive,pelt)")
+          ->check(parsed_by([](const std::string& t) { check_methods(t); }, "LIST"));
       sub.add_option("--out,-o", args->out_dir, "Directory for results.json and report.md")
           ->check(non_empty());
       sub.add_option("--duration", args->duration_s, "Record length in s (default: the scenario's)")
@@ -202,6 +293,13 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--selection-z", args->selection_z,
                      "Automatic terms (ceres, nlopt): the z = a / se(a) a term needs to be kept (default 1)")
           ->check(real_in(0.0, kUnbounded, End::open));
+      sub.add_option("--step", args->step_s,
+                     "Dynamic study: seconds between DAVAR analysis times (default 0.1)")
+          ->check(real_in(0.0, 3600.0, End::open, End::closed));
+      sub.add_option("--track-step", args->track_step_s,
+                     "Dynamic study: seconds between the windows whose N, B, K tracks are fitted (default 1)")
+          ->check(real_in(0.0, 3600.0, End::open, End::closed));
+      sub.add_flag("--no-tracks", args->no_tracks, "Dynamic study: edges only, no coefficient tracks");
       sub.add_flag("--no-trials", args->no_trials, "Leave the per-trial estimates out of results.json");
       sub.add_flag("--no-progress", args->no_progress, "Never show the progress bar (shown only on a terminal)");
       return [args] { return run_validate(*args); };
