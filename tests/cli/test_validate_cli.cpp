@@ -80,7 +80,9 @@ TEST(ValidateCli, BadInputExitsOneWithAClearMessage) {
   CliRun r = validate("/nonexistent/scenario.yaml --trials 2");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("/nonexistent/scenario.yaml"), std::string::npos) << r.err;
-  r = validate((kScenarios / "pid_davar_paper_vibration.yaml").string() + " --trials 2");
+  // A scenario with bursts runs the dynamic study (test_validate_dynamic_cli.cpp); fit
+  // methods cannot score it.
+  r = validate((kScenarios / "pid_davar_paper_vibration.yaml").string() + " --trials 2 --methods ceres");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("stationary"), std::string::npos) << r.err;
 }
