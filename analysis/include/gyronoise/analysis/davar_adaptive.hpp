@@ -3,7 +3,20 @@
 // an incremental PID law (its Eq. 25) driven by a fluctuation index of the current window.
 // The paper gives no gains, set-point, bounds, initial length or step; each choice here is
 // named, justified and configurable (docs/pid-davar.md), and the shipped gains come from
-// the tuning documented there.
+// the tuning documented there (docs/pid-tuning.md).
+//
+// Per analysis step k = 0, 1, ... at analysis sample c_k = c_0 + k * step
+// (docs/pid-davar.md, "One step"):
+//   1. the current window: length L_{k-1} (L_{-1} = L0) placed at c_k;
+//   2. index(k) of the current window's samples, from running sums;
+//   3. e(k) = index(k) - set_point (kurtosis: |index(k) - 3| - set_point, see below);
+//   4. Du(k) = Kp (e(k) - e(k-1)) + Ki e(k) + Kd (e(k) - 2 e(k-1) + e(k-2)), e(-1) = e(-2) = 0
+//      (the paper's eps_0 = 0);
+//   5. u_k = clamp(u_{k-1} - Du(k), min, max), u_{-1} = L0: more fluctuation, shorter window;
+//   6. L_k = the odd integer nearest u_k; the DAVAR window at c_k has length L_k.
+// The continuous state u keeps increments smaller than one sample (the integral action of
+// a quiet record) instead of rounding them away; clamping the state is the anti-windup.
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -14,29 +27,39 @@ namespace gyronoise::analysis {
 
 /// The fluctuation index of a window's samples (rate samples, or the rate of an angle record).
 enum class FluctuationIndex {
-  paper,     ///< Eq. 26 as printed: standard deviation minus mean (neither bias- nor scale-invariant)
-  kurtosis,  ///< the fourth standardised moment, what the seed's results (Figure 6) use
-  /// this project's index, invariant to the gyro's bias and scale (docs/pid-davar.md)
+  paper,     ///< Eq. 26 as printed: standard deviation (n - 1) minus mean (neither bias- nor scale-invariant)
+  /// the fourth standardised moment m4 / m2^2 (3 for Gaussian noise), what the seed's results
+  /// (Figure 6) use. Shocks raise it, but a sinusoidal vibration LOWERS it (a sinusoid alone
+  /// has 1.5), so the law is driven by the departure |kurtosis - 3| (docs/pid-davar.md).
+  kurtosis,
+  /// this project's index: ln(AVAR(tau0) of the window / the record's baseline), AVAR(tau0)
+  /// = half the mean squared first difference; the baseline is the median of the same
+  /// statistic over the record's non-overlapping blocks of min_length samples. Invariant to the
+  /// gyro's bias and scale; 0 where the window is as noisy as the record is typically.
   noise_ratio,
 };
 std::string_view name(FluctuationIndex i);                     ///< "paper", "kurtosis", "noise-ratio"
 FluctuationIndex parse_fluctuation_index(std::string_view text);  ///< throws InputError
 
-/// Gains of the incremental law, in samples of window length per unit of the index.
+/// Gains of the incremental law, in samples of window length per unit of the error e.
 struct PidGains {
   double kp = 0.0;
   double ki = 0.0;
   double kd = 0.0;
 };
 
+/// An empty field takes its default (docs/pid-davar.md, "Defaults"); a given one is checked.
 struct AdaptiveWindowOptions {
   FluctuationIndex index = FluctuationIndex::noise_ratio;
-  PidGains gains{};          ///< default: the tuned defaults of `index` (default_gains)
-  double set_point = 0.0;    ///< in index units; default: default_set_point(index)
-  long initial_length = 0;   ///< L0, sample intervals, odd (0: the default of docs/pid-davar.md)
-  long min_length = 0;       ///< bounds, odd, 3 <= min <= L0 <= max (0: defaults)
-  long max_length = 0;
-  long step = 0;             ///< samples between analysis times, >= 1 (0: default)
+  std::optional<PidGains> gains;      ///< default: default_gains(index)
+  /// In the units of e: the index's units; for kurtosis the tolerated departure |kurtosis - 3|.
+  std::optional<double> set_point;    ///< default: default_set_point(index)
+  std::optional<long> initial_length; ///< L0, sample intervals, odd; default: max_length
+  /// Bounds, odd, 3 <= min <= L0 <= max; defaults 10 s and 30 s (the seed's 1001 and 3001 at
+  /// 100 Hz), widened to include a given L0, cut to the record.
+  std::optional<long> min_length;
+  std::optional<long> max_length;
+  std::optional<long> step;           ///< samples between analysis times, >= 1; default 0.1 s
   WindowPlacement placement = WindowPlacement::inside;
   /// Throws InputError naming the option ("gains", "set_point", "window_bounds", "step",
   /// "initial_length") and the value: gains not finite, an even bound, min > max, ...
@@ -45,25 +68,42 @@ struct AdaptiveWindowOptions {
 
 PidGains default_gains(FluctuationIndex i);
 double default_set_point(FluctuationIndex i);
-/// The options with every 0 / default field filled for a record of n_intervals samples
-/// at tau0 (documented in docs/pid-davar.md); the result passes validate().
+/// The options with every empty field filled for a record of n_intervals samples at tau0
+/// (docs/pid-davar.md); the result passes validate(). Throws InputError when a given
+/// length does not fit the record or the given values contradict each other.
 AdaptiveWindowOptions resolved(AdaptiveWindowOptions options, long n_intervals, double tau0);
 
 /// The window chosen at each analysis time and the index that moved it.
 struct AdaptiveTrace {
-  std::vector<DavarWindow> windows;
-  std::vector<double> index;  ///< the fluctuation index of the window at each analysis time
+  std::vector<DavarWindow> windows;  ///< the DAVAR window at each analysis time (length L_k)
+  /// The current window the index was computed on (length L_{k-1} placed at the same time).
+  std::vector<DavarWindow> index_windows;
+  std::vector<double> index;  ///< the fluctuation index of index_windows[k]
+  AdaptiveWindowOptions options;  ///< as resolved() filled them
+  double baseline = 0.0;  ///< noise_ratio: the record's baseline AVAR(tau0) (squared rate units); else 0
 };
 
 /// Runs the PID law over the record's samples (rate samples; for an angle record, its
-/// first differences over tau0). O(1) per step from running sums that stay accurate on
-/// long records and large offsets. The windows feed davar() (davar.hpp) unchanged.
-/// Throws InputError when the options are invalid or the record is shorter than the
-/// initial window.
+/// first differences over tau0). From running sums (double-double, recentred when the
+/// window's mean drifts): the work per step is the samples entering and leaving the window.
+/// Placement (docs/pid-davar.md, "Ends of the record"): inside, analysis times from
+/// (L0 - 1) / 2 while a window of min_length fits, a longer window clamped to the longest
+/// odd one centred there; shifted, every step from sample 0 to the last, windows moved
+/// inwards. The windows feed davar() (davar.hpp) unchanged.
+/// Throws InputError when the options are invalid, the record is shorter than the
+/// initial window, or a window (kurtosis, noise_ratio) or the baseline does not vary.
 AdaptiveTrace adaptive_windows(std::span<const double> samples, double tau0,
                                const AdaptiveWindowOptions& options);
 
-/// The index of one window computed directly from its samples (the tests' reference).
-double fluctuation_index(FluctuationIndex i, std::span<const double> window_samples);
+/// The noise_ratio baseline: the median, over the non-overlapping blocks of block_length
+/// samples (the remainder dropped), of each block's AVAR(tau0) = half its mean squared first
+/// difference. Throws InputError when the median is zero (the record mostly constant).
+double noise_baseline(std::span<const double> samples, long block_length);
+
+/// The index of one window computed directly (two passes) from its samples: the tests'
+/// and the benchmark's reference. `baseline` is noise_ratio's (noise_baseline), unused by
+/// the others. Throws InputError where the index is undefined (a constant window).
+double fluctuation_index(FluctuationIndex i, std::span<const double> window_samples,
+                         double baseline = 1.0);
 
 }  // namespace gyronoise::analysis

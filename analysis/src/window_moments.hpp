@@ -1,0 +1,72 @@
+#pragma once
+// Running sums over a window that slides and changes length (PID-DAVAR's indices,
+// docs/pid-davar.md "Running sums"). Each sum is held in double-double: adding a term and
+// later subtracting the same double is exact to about eps^2 of the sum, so the error does
+// not grow with the record's length (10^7 samples and more). The power sums are taken
+// about a centre close to the window's mean (recentred by the caller when the mean
+// drifts), which keeps the conversion to central moments free of cancellation.
+#include <array>
+#include <span>
+
+namespace gyronoise::analysis::detail {
+
+/// A double-double accumulator (Knuth's two-sum, then a fast renormalisation).
+struct DoubleDouble {
+  double hi = 0.0;
+  double lo = 0.0;
+  void add(double x) {
+    const double s = hi + x;
+    const double bp = s - hi;
+    const double err = (hi - (s - bp)) + (x - bp);
+    const double l = lo + err;
+    hi = s + l;
+    lo = l - (hi - s);
+  }
+  double value() const { return hi + lo; }
+};
+
+/// Sums of (y[i] - centre)^p, p = 1 .. order, over the samples i in [begin, end).
+class WindowMoments {
+ public:
+  /// order 2 (mean, variance) or 4 (and kurtosis).
+  WindowMoments(std::span<const double> y, int order);
+  /// The window becomes [begin, end): the samples entering are added and those leaving
+  /// subtracted, or the window is summed afresh when that is shorter.
+  void move_to(long begin, long end);
+  /// Sums the current window afresh about `centre`.
+  void recentre(double centre);
+  long count() const { return end_ - begin_; }
+  double centre() const { return centre_; }
+  /// Mean of the window minus the centre.
+  double mean_offset() const;
+  /// Central moment of order 2 or 4 (population: divided by the count).
+  double central_moment(int p) const;
+
+ private:
+  void add_range(long begin, long end, double sign);
+  std::span<const double> y_;
+  int order_;
+  double centre_ = 0.0;
+  long begin_ = 0;
+  long end_ = 0;
+  std::array<DoubleDouble, 4> sums_{};
+};
+
+/// Sum of (y[i + 1] - y[i])^2 over the differences inside the window [begin, end):
+/// i in [begin, end - 1). Bias-free by construction, so no centre is needed.
+class WindowDifferenceSquares {
+ public:
+  explicit WindowDifferenceSquares(std::span<const double> y) : y_(y) {}
+  void move_to(long begin, long end);
+  long count() const { return end_ - begin_; }  ///< number of differences
+  double sum() const { return sum_.value(); }
+
+ private:
+  void add_range(long begin, long end, double sign);
+  std::span<const double> y_;
+  long begin_ = 0;  ///< in difference indices
+  long end_ = 0;
+  DoubleDouble sum_{};
+};
+
+}  // namespace gyronoise::analysis::detail
