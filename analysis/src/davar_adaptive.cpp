@@ -84,13 +84,22 @@ long largest_odd_within(long n) { return n % 2 == 1 ? n : n - 1; }
 
 // ---- direct (two-pass) indices: the reference ----------------------------------------
 
-double two_pass_mean(std::span<const double> y) {
+/// The mean as a double and a correction: the second pass sums the residuals about the
+/// first pass's mean, so y - (mean + correction) is accurate even where the mean itself
+/// cannot be represented to better than an ulp of a large offset.
+struct TwoPassMean {
+  double mean = 0.0;
+  double correction = 0.0;
+};
+
+TwoPassMean two_pass_mean(std::span<const double> y) {
   double sum = 0.0;
   for (double v : y) sum += v;
   const double n = static_cast<double>(y.size());
-  double mean = sum / n, correction = 0.0;
-  for (double v : y) correction += v - mean;  // the second pass repairs the first's rounding
-  return mean + correction / n;
+  TwoPassMean m{.mean = sum / n};
+  for (double v : y) m.correction += v - m.mean;
+  m.correction /= n;
+  return m;
 }
 
 double largest_magnitude(std::span<const double> y) {
@@ -328,15 +337,15 @@ double fluctuation_index(FluctuationIndex i, std::span<const double> y, double b
     if (!(avar > floor) || !(baseline > 0.0)) throw_constant_window(i, 0, n);
     return std::log(avar / baseline);
   }
-  const double mean = two_pass_mean(y);
+  const TwoPassMean mean = two_pass_mean(y);
   double s2 = 0.0, s4 = 0.0;
   for (double v : y) {
-    const double d2 = (v - mean) * (v - mean);
-    s2 += d2;
-    s4 += d2 * d2;
+    const double d = (v - mean.mean) - mean.correction;
+    s2 += d * d;
+    s4 += (d * d) * (d * d);
   }
-  if (i == FluctuationIndex::paper)
-    return std::sqrt(s2 / static_cast<double>(n - 1)) - mean;  // Eq. 26, sd with n - 1
+  if (i == FluctuationIndex::paper)  // Eq. 26, the standard deviation with n - 1
+    return std::sqrt(s2 / static_cast<double>(n - 1)) - (mean.mean + mean.correction);
   const double m2 = s2 / static_cast<double>(n);
   if (!(m2 > floor)) throw_constant_window(i, 0, n);
   return (s4 / static_cast<double>(n)) / (m2 * m2);

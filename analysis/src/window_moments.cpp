@@ -21,24 +21,34 @@ WindowMoments::WindowMoments(std::span<const double> y, int order) : y_(y), orde
   GYRONOISE_EXPECTS(order == 2 || order == 4);
 }
 
-void WindowMoments::add_range(long begin, long end, double sign) {
+template <int Order>
+void WindowMoments::add_terms(long begin, long end, double sign) {
   for (long i = begin; i < end; ++i) {
     // The same expression for a sample entering and leaving: the two cancel exactly.
     const double t = y_[static_cast<std::size_t>(i)] - centre_;
     const double t2 = t * t;
-    sums_[0].add(sign * t);
-    sums_[1].add(sign * t2);
-    if (order_ == 4) {
-      sums_[2].add(sign * (t2 * t));
-      sums_[3].add(sign * (t2 * t2));
+    const std::array<double, 4> terms{sign * t, sign * t2, sign * (t2 * t), sign * (t2 * t2)};
+    for (std::size_t p = 0; p < static_cast<std::size_t>(Order); ++p) {  // DoubleDouble::add
+      const double s = sum_[p] + terms[p];
+      const double bp = s - sum_[p];
+      compensation_[p] += (sum_[p] - (s - bp)) + (terms[p] - bp);
+      sum_[p] = s;
     }
   }
+}
+
+void WindowMoments::add_range(long begin, long end, double sign) {
+  if (order_ == 4)
+    add_terms<4>(begin, end, sign);
+  else
+    add_terms<2>(begin, end, sign);
 }
 
 void WindowMoments::move_to(long begin, long end) {
   GYRONOISE_EXPECTS(0 <= begin && begin < end && end <= static_cast<long>(y_.size()));
   if (cheaper_afresh(begin_, end_, begin, end)) {
-    sums_ = {};
+    sum_ = {};
+    compensation_ = {};
     add_range(begin, end, 1.0);
   } else {
     if (begin < begin_) add_range(begin, begin_, 1.0);
@@ -52,24 +62,25 @@ void WindowMoments::move_to(long begin, long end) {
 
 void WindowMoments::recentre(double centre) {
   centre_ = centre;
-  sums_ = {};
+  sum_ = {};
+  compensation_ = {};
   add_range(begin_, end_, 1.0);
 }
 
 double WindowMoments::mean_offset() const {
-  return sums_[0].value() / static_cast<double>(count());
+  return total(0) / static_cast<double>(count());
 }
 
 double WindowMoments::central_moment(int p) const {
   // Raw moments about the centre, M_p = S_p / n, shifted to the mean mu = M_1:
   // m2 = M2 - mu^2, m4 = M4 - 4 mu M3 + 6 mu^2 M2 - 3 mu^4 (binomial expansion).
   const double n = static_cast<double>(count());
-  const double mu = sums_[0].value() / n;
-  const double m2_raw = sums_[1].value() / n;
+  const double mu = total(0) / n;
+  const double m2_raw = total(1) / n;
   if (p == 2) return m2_raw - mu * mu;
   GYRONOISE_EXPECTS(p == 4 && order_ == 4);
-  const double m3_raw = sums_[2].value() / n;
-  const double m4_raw = sums_[3].value() / n;
+  const double m3_raw = total(2) / n;
+  const double m4_raw = total(3) / n;
   const double mu2 = mu * mu;
   return m4_raw - 4.0 * mu * m3_raw + 6.0 * mu2 * m2_raw - 3.0 * mu2 * mu2;
 }

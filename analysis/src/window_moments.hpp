@@ -10,19 +10,21 @@
 
 namespace gyronoise::analysis::detail {
 
-/// A double-double accumulator (Knuth's two-sum, then a fast renormalisation).
+/// A compensated accumulator (Ogita, Rump and Oishi 2005, "Sum2": Knuth's two-sum on every
+/// term, the rounding errors summed apart): the result is as accurate as a sum in twice
+/// the working precision, error <= eps |S| + (n eps)^2 sum |x_i|. Only the one addition
+/// to `sum` is on the dependency chain between terms, so it costs little more than a
+/// plain sum.
 struct DoubleDouble {
-  double hi = 0.0;
-  double lo = 0.0;
+  double sum = 0.0;
+  double compensation = 0.0;
   void add(double x) {
-    const double s = hi + x;
-    const double bp = s - hi;
-    const double err = (hi - (s - bp)) + (x - bp);
-    const double l = lo + err;
-    hi = s + l;
-    lo = l - (hi - s);
+    const double s = sum + x;
+    const double bp = s - sum;
+    compensation += (sum - (s - bp)) + (x - bp);
+    sum = s;
   }
-  double value() const { return hi + lo; }
+  double value() const { return sum + compensation; }
 };
 
 /// Sums of (y[i] - centre)^p, p = 1 .. order, over the samples i in [begin, end).
@@ -44,12 +46,18 @@ class WindowMoments {
 
  private:
   void add_range(long begin, long end, double sign);
+  template <int Order>
+  void add_terms(long begin, long end, double sign);
   std::span<const double> y_;
   int order_;
   double centre_ = 0.0;
   long begin_ = 0;
   long end_ = 0;
-  std::array<DoubleDouble, 4> sums_{};
+  /// The four power sums, compensated as DoubleDouble does, laid out as arrays so that
+  /// the four independent updates of one sample can share vector instructions.
+  std::array<double, 4> sum_{};
+  std::array<double, 4> compensation_{};
+  double total(int p) const { return sum_[static_cast<std::size_t>(p)] + compensation_[static_cast<std::size_t>(p)]; }
 };
 
 /// Sum of (y[i + 1] - y[i])^2 over the differences inside the window [begin, end):
