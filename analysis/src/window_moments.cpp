@@ -28,7 +28,7 @@ void WindowMoments::add_terms(long begin, long end, double sign) {
     const double t = y_[static_cast<std::size_t>(i)] - centre_;
     const double t2 = t * t;
     const std::array<double, 4> terms{sign * t, sign * t2, sign * (t2 * t), sign * (t2 * t2)};
-    for (std::size_t p = 0; p < static_cast<std::size_t>(Order); ++p) {  // DoubleDouble::add
+    for (std::size_t p = 0; p < static_cast<std::size_t>(Order); ++p) {  // CompensatedSum::add
       const double s = sum_[p] + terms[p];
       const double bp = s - sum_[p];
       compensation_[p] += (sum_[p] - (s - bp)) + (terms[p] - bp);

@@ -1,10 +1,14 @@
 #pragma once
 // Running sums over a window that slides and changes length (PID-DAVAR's indices,
-// docs/pid-davar.md "Running sums"). Each sum is held in double-double: adding a term and
-// later subtracting the same double is exact to about eps^2 of the sum, so the error does
-// not grow with the record's length (10^7 samples and more). The power sums are taken
-// about a centre close to the window's mean (recentred by the caller when the mean
-// drifts), which keeps the conversion to central moments free of cancellation.
+// docs/pid-davar.md "Running sums"). Each sum is compensated (Sum2: as if accumulated in
+// twice the working precision), so a term added and later subtracted cancels to within
+// eps^2-sized residues instead of leaving eps of the sum behind at every step. The worst-case
+// bound after n additions is eps |S| + (n eps)^2 sum |x|: for the 2 * 10^7 additions of a
+// 10^7-sample record and a window of 3001 samples, about 3e-14 of the window's sum (measured
+// on the indices, conversion included: 2e-13 for the kurtosis, 6e-15 for the noise ratio,
+// tests/analysis/test_davar_adaptive.cpp). The power sums are taken about a
+// centre close to the window's mean (recentred by the caller when the mean drifts), which
+// keeps the conversion to central moments free of cancellation.
 #include <array>
 #include <span>
 
@@ -15,7 +19,7 @@ namespace gyronoise::analysis::detail {
 /// the working precision, error <= eps |S| + (n eps)^2 sum |x_i|. Only the one addition
 /// to `sum` is on the dependency chain between terms, so it costs little more than a
 /// plain sum.
-struct DoubleDouble {
+struct CompensatedSum {
   double sum = 0.0;
   double compensation = 0.0;
   void add(double x) {
@@ -53,7 +57,7 @@ class WindowMoments {
   double centre_ = 0.0;
   long begin_ = 0;
   long end_ = 0;
-  /// The four power sums, compensated as DoubleDouble does, laid out as arrays so that
+  /// The four power sums, compensated as CompensatedSum is, laid out as arrays so that
   /// the four independent updates of one sample can share vector instructions.
   std::array<double, 4> sum_{};
   std::array<double, 4> compensation_{};
@@ -74,7 +78,7 @@ class WindowDifferenceSquares {
   std::span<const double> y_;
   long begin_ = 0;  ///< in difference indices
   long end_ = 0;
-  DoubleDouble sum_{};
+  CompensatedSum sum_{};
 };
 
 }  // namespace gyronoise::analysis::detail

@@ -80,7 +80,7 @@ std::string error_key(F f) {
 
 // ---- indices --------------------------------------------------------------------------
 
-// The running sums are double-double and recentred on a drifting mean (window_moments.hpp):
+// The running sums are compensated and recentred on a drifting mean (window_moments.hpp):
 // their error stays near eps times the conditioning (about (1 + 4^2)^2 for the kurtosis),
 // so 1e-11 leaves two orders of magnitude to the 1e-9 the design promises.
 TEST(DavarAdaptiveIndex, RunningEqualsDirectOnBurstRecord) {

@@ -84,7 +84,7 @@ struct AdaptiveTrace {
 };
 
 /// Runs the PID law over the record's samples (rate samples; for an angle record, its
-/// first differences over tau0). From running sums (double-double, recentred when the
+/// first differences over tau0). From running sums (compensated, recentred when the
 /// window's mean drifts): the work per step is the samples entering and leaving the window.
 /// Placement (docs/pid-davar.md, "Ends of the record"): inside, analysis times from
 /// (L0 - 1) / 2 while a window of min_length fits, a longer window clamped to the longest
