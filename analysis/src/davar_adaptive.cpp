@@ -334,7 +334,10 @@ double fluctuation_index(FluctuationIndex i, std::span<const double> y, double b
   const double floor = variance_floor(largest_magnitude(y));
   if (i == FluctuationIndex::noise_ratio) {
     const double avar = direct_noise_avar(y);
-    if (!(avar > floor) || !(baseline > 0.0)) throw_constant_window(i, 0, n);
+    if (!(baseline > 0.0 && std::isfinite(baseline)))
+      throw InputError("the noise-ratio baseline must be a positive, finite level (noise_baseline)",
+                       {.key = "baseline", .value = text::number(baseline)});
+    if (!(avar > floor)) throw_constant_window(i, 0, n);
     return std::log(avar / baseline);
   }
   const TwoPassMean mean = two_pass_mean(y);
@@ -372,7 +375,7 @@ AdaptiveTrace adaptive_windows(std::span<const double> samples, double tau0,
 
   double u = static_cast<double>(l0);  // the law's continuous state, u_{-1} = L0
   long current = l0;                   // L_{k-1}
-  for (long c = first; c <= last; c += step) {
+  for (long c = first;; c += step) {
     const DavarWindow now = place(n, c, current, o.placement);
     const double index = running.at(now);
     const double du = pid.increment(error_of(o.index, index, *o.set_point));
@@ -381,6 +384,7 @@ AdaptiveTrace adaptive_windows(std::span<const double> samples, double tau0,
     trace.index_windows.push_back(now);
     trace.index.push_back(index);
     trace.windows.push_back(place(n, c, current, o.placement));
+    if (last - c < step) break;  // (c + step would pass the end, or overflow for a huge step)
   }
   return trace;
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <boost/random/uniform_real_distribution.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -274,6 +275,33 @@ TEST(DavarAdaptiveLaw, ShortensAtBurstAndLengthensAfter) {
   }
 }
 
+// A shaker's vibration: a sinusoid of three noise levels at 40 Hz (the seed's 60 Hz aliased
+// at 100 Hz) over 50..80 s. It LOWERS the kurtosis (about 2.0 here, from 3: the sinusoid
+// alone has 1.5), so the paper's reading "larger kurtosis, shorter window" would lengthen
+// the window through the vibration; the departure |kurtosis - 3| shortens it, as does the
+// noise ratio (the sinusoid adds A^2 (1 - cos(0.8 pi)) / 2 to AVAR(tau0)).
+TEST(DavarAdaptiveLaw, VibrationShortensTheWindow) {
+  auto y = white_with_burst(14'000, 0, 0, 1.0, 717);
+  for (long i = 5'000; i < 8'000; ++i)
+    y[static_cast<std::size_t>(i)] += 3.0 * std::sin(2.0 * std::numbers::pi * 0.4 * static_cast<double>(i));
+  for (const auto i : {ga::FluctuationIndex::kurtosis, ga::FluctuationIndex::noise_ratio}) {
+    const auto trace = ga::adaptive_windows(y, kTau0, with_index(i));
+    long shortest = trace.windows.front().length;
+    double lowest_kurtosis = 3.0;
+    for (std::size_t k = 0; k < trace.windows.size(); ++k) {
+      const auto& w = trace.windows[k];
+      if (w.centre < 5'500 || w.centre > 7'500) continue;  // the vibration's middle
+      shortest = std::min(shortest, w.length);
+      lowest_kurtosis = std::min(lowest_kurtosis, trace.index[k]);
+    }
+    EXPECT_EQ(trace.windows.front().length, *trace.options.max_length) << ga::name(i);
+    EXPECT_EQ(shortest, *trace.options.min_length) << ga::name(i);
+    if (i == ga::FluctuationIndex::kurtosis) {
+      EXPECT_LT(lowest_kurtosis, 2.5);
+    }
+  }
+}
+
 // ---- placement ------------------------------------------------------------------------
 
 TEST(DavarAdaptivePlacement, InsideStartsAtHalfL0AndClampsAtTheEnd) {
@@ -367,6 +395,10 @@ TEST(DavarAdaptiveOptions, ErrorsNameTheOption) {
   EXPECT_EQ(error_key([&] { check(o); }), "step");
   o = {};
   EXPECT_EQ(error_key([&] { check(o); }), "");
+  // A step longer than the record: one analysis time, no overflow.
+  ga::AdaptiveWindowOptions huge_step;
+  huge_step.step = std::numeric_limits<long>::max();
+  EXPECT_EQ(ga::adaptive_windows(white_with_burst(5'000, 0, 0, 1.0, 1), kTau0, huge_step).windows.size(), 1u);
   EXPECT_EQ(error_key([] { (void)ga::parse_fluctuation_index("variance"); }), "index");
   EXPECT_EQ(ga::parse_fluctuation_index(" Noise_Ratio "), ga::FluctuationIndex::noise_ratio);
 }
