@@ -14,6 +14,7 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <map>
 #include <span>
@@ -143,16 +144,22 @@ void check_agreement() {
     const auto o = options(i);
     const auto trace = ga::adaptive_windows(rate(), kTau0, o);
     double worst = 0.0;
+    long updates = 0;  // samples entering or leaving the window: the law's work
     for (std::size_t k = 0; k < trace.index.size(); ++k) {
       const auto& w = trace.index_windows[k];
+      if (k > 0) {
+        const auto& v = trace.index_windows[k - 1];
+        updates += std::labs(w.start - v.start) + std::labs(w.start + w.length - v.start - v.length);
+      }
       const double direct = ga::fluctuation_index(
           o.index, y.subspan(static_cast<std::size_t>(w.start), static_cast<std::size_t>(w.length)),
           trace.baseline);
       const double scale = o.index == ga::FluctuationIndex::noise_ratio ? 1.0 : std::fabs(direct);
       worst = std::fmax(worst, std::fabs(trace.index[k] - direct) / scale);
     }
-    std::printf("%-12s running vs direct index: max relative difference %.2e over %zu windows\n",
-                std::string(ga::name(o.index)).c_str(), worst, trace.index.size());
+    std::printf("%-12s running vs direct index: max relative difference %.2e over %zu windows"
+                " (%ld sample updates)\n",
+                std::string(ga::name(o.index)).c_str(), worst, trace.index.size(), updates);
   }
 }
 
