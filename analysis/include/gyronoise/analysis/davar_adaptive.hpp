@@ -50,16 +50,27 @@ struct PidGains {
 
 /// An empty field takes its default (docs/pid-davar.md, "Defaults"); a given one is checked.
 struct AdaptiveWindowOptions {
+  /// Default noise_ratio: the one index invariant to bias and scale.
   FluctuationIndex index = FluctuationIndex::noise_ratio;
-  std::optional<PidGains> gains;      ///< default: default_gains(index)
-  /// In the units of e: the index's units; for kurtosis the tolerated departure |kurtosis - 3|.
-  std::optional<double> set_point;    ///< default: default_set_point(index)
-  std::optional<long> initial_length; ///< L0, sample intervals, odd; default: max_length
+  /// Default: default_gains(index), hand-chosen until tuned (analysis/src/pid_defaults.hpp:
+  /// at 100 Hz the window is at its shortest by the time the analysis time reaches a burst
+  /// that triples the noise, and back at its longest about 50 s after the burst).
+  std::optional<PidGains> gains;
+  /// In the units of e: the index's units; for kurtosis the tolerated departure
+  /// |kurtosis - 3|. Default: default_set_point(index), a few spreads of the index on a
+  /// stationary window above its typical value (the paper index: 0, as printed).
+  std::optional<double> set_point;
+  /// L0, sample intervals, odd. Default: max_length (start long: a record is quiet until
+  /// its index says otherwise).
+  std::optional<long> initial_length;
   /// Bounds, odd, 3 <= min <= L0 <= max; defaults 10 s and 30 s (the seed's 1001 and 3001 at
   /// 100 Hz), widened to include a given L0, cut to the record.
   std::optional<long> min_length;
   std::optional<long> max_length;
-  std::optional<long> step;           ///< samples between analysis times, >= 1; default 0.1 s
+  /// Samples between analysis times, >= 1. Default 0.1 s: consecutive windows share more
+  /// than 99 % of their samples, a finer step adds little.
+  std::optional<long> step;
+  /// Default inside: every window centred on its analysis time (docs/pid-davar.md, "Ends").
   WindowPlacement placement = WindowPlacement::inside;
   /// Throws InputError naming the option ("gains", "set_point", "window_bounds", "step",
   /// "initial_length") and the value: gains not finite, an even bound, min > max, ...
