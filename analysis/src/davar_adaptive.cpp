@@ -108,6 +108,28 @@ double largest_magnitude(std::span<const double> y) {
   return m;
 }
 
+/// Every sample finite (a NaN or an infinity would make every index that sees it NaN).
+void check_finite(std::span<const double> y) {
+  for (std::size_t i = 0; i < y.size(); ++i)
+    if (!std::isfinite(y[i]))
+      throw InputError("a fluctuation index needs finite samples; sample " + std::to_string(i) +
+                           " is not",
+                       {.key = "samples", .value = text::number(y[i])});
+}
+
+/// The index, refused when it overflowed (samples near 1e77 overflow a fourth power,
+/// near 1e154 a square): no result is infinite or NaN.
+double finite_index(FluctuationIndex i, double index, long start, long length) {
+  if (!std::isfinite(index))
+    throw InputError("the " + std::string(name(i)) +
+                         " index overflows on this window (the samples are too large for its "
+                         "powers; rescale the record)",
+                     {.key = "samples",
+                      .value = "window of " + std::to_string(length) + " samples from sample " +
+                               std::to_string(start)});
+  return index;
+}
+
 /// The squared spread below which a window counts as constant (kVariesRelative).
 double variance_floor(double magnitude) {
   const double spread = kVariesRelative * magnitude;
@@ -302,6 +324,7 @@ AdaptiveWindowOptions resolved(AdaptiveWindowOptions o, long n_intervals, double
 
 double noise_baseline(std::span<const double> samples, long block_length) {
   GYRONOISE_EXPECTS(block_length >= 2);
+  check_finite(samples);
   const long blocks = static_cast<long>(samples.size()) / block_length;
   if (blocks < 1)
     throw InputError("the record is shorter than one baseline block",
@@ -323,13 +346,12 @@ double noise_baseline(std::span<const double> samples, long block_length) {
                          std::to_string(block_length) +
                          " samples: the noise-ratio index has no baseline",
                      {.key = "samples", .value = std::to_string(samples.size())});
-  return median;
+  return finite_index(FluctuationIndex::noise_ratio, median, 0, static_cast<long>(samples.size()));
 }
 
-double fluctuation_index(FluctuationIndex i, std::span<const double> y, double baseline) {
-  if (y.size() < 2)
-    throw InputError("a fluctuation index needs at least two samples",
-                     {.key = "samples", .value = std::to_string(y.size())});
+namespace {
+
+double direct_index(FluctuationIndex i, std::span<const double> y, double baseline) {
   const long n = static_cast<long>(y.size());
   const double floor = variance_floor(largest_magnitude(y));
   if (i == FluctuationIndex::noise_ratio) {
@@ -354,9 +376,21 @@ double fluctuation_index(FluctuationIndex i, std::span<const double> y, double b
   return (s4 / static_cast<double>(n)) / (m2 * m2);
 }
 
+}  // namespace
+
+double fluctuation_index(FluctuationIndex i, std::span<const double> y, double baseline) {
+  if (y.size() < 2)
+    throw InputError("a fluctuation index needs at least two samples",
+                     {.key = "samples", .value = std::to_string(y.size())});
+  check_finite(y);
+  const long n = static_cast<long>(y.size());
+  return finite_index(i, direct_index(i, y, baseline), 0, n);
+}
+
 AdaptiveTrace adaptive_windows(std::span<const double> samples, double tau0,
                                const AdaptiveWindowOptions& options) {
   const long n = static_cast<long>(samples.size());
+  check_finite(samples);
   AdaptiveTrace trace;
   trace.options = resolved(options, n, tau0);
   const AdaptiveWindowOptions& o = trace.options;
@@ -377,7 +411,7 @@ AdaptiveTrace adaptive_windows(std::span<const double> samples, double tau0,
   long current = l0;                   // L_{k-1}
   for (long c = first;; c += step) {
     const DavarWindow now = place(n, c, current, o.placement);
-    const double index = running.at(now);
+    const double index = finite_index(o.index, running.at(now), now.start, now.length);
     const double du = pid.increment(error_of(o.index, index, *o.set_point));
     if (!std::isnan(du)) u = std::clamp(u - du, static_cast<double>(min_l), static_cast<double>(max_l));
     current = std::clamp(nearest_odd(u), min_l, max_l);

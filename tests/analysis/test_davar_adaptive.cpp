@@ -199,7 +199,7 @@ TEST(DavarAdaptiveLaw, WindowOddAndWithinBoundsForAnyGains) {
     signals.push_back(y);
   }
   {
-    auto y = white_with_burst(n, 0, 0, 0.1, 3);
+    auto y = white_with_burst(n, 0, n, 0.1, 3);
     for (long i = 2000; i < 9000; ++i)
       y[static_cast<std::size_t>(i)] += 50.0 * std::sin(0.7 * static_cast<double>(i));
     signals.push_back(y);
@@ -210,7 +210,7 @@ TEST(DavarAdaptiveLaw, WindowOddAndWithinBoundsForAnyGains) {
     signals.push_back(y);
   }
   {
-    auto y = white_with_burst(n, 0, 0, 1e-3, 5);
+    auto y = white_with_burst(n, 0, n, 1e-3, 5);
     for (long i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] += 1e3 * static_cast<double>(i);
     signals.push_back(y);
   }
@@ -401,6 +401,7 @@ TEST(DavarAdaptiveOptions, ErrorsNameTheOption) {
   EXPECT_EQ(ga::adaptive_windows(white_with_burst(5'000, 0, 0, 1.0, 1), kTau0, huge_step).windows.size(), 1u);
   EXPECT_EQ(error_key([] { (void)ga::parse_fluctuation_index("variance"); }), "index");
   EXPECT_EQ(ga::parse_fluctuation_index(" Noise_Ratio "), ga::FluctuationIndex::noise_ratio);
+  for (const auto i : kAllIndices) EXPECT_EQ(ga::parse_fluctuation_index(ga::name(i)), i);
 }
 
 TEST(DavarAdaptiveOptions, RecordErrors) {
@@ -427,4 +428,22 @@ TEST(DavarAdaptiveOptions, RecordErrors) {
               (void)ga::adaptive_windows(flat, kTau0, with_index(ga::FluctuationIndex::paper));
             }),
             "");
+  // Non-finite samples, and samples whose powers overflow: refused, never a NaN index.
+  auto bad = white_with_burst(20'000, 0, 0, 1.0, 1111);
+  bad[12'345] = std::nan("");
+  for (const auto i : kAllIndices)
+    EXPECT_EQ(error_key([&] { (void)ga::adaptive_windows(bad, kTau0, with_index(i)); }), "samples");
+  auto huge = white_with_burst(20'000, 0, 20'000, 1e100, 1112);
+  EXPECT_EQ(error_key([&] {
+              (void)ga::adaptive_windows(huge, kTau0, with_index(ga::FluctuationIndex::kurtosis));
+            }),
+            "samples");
+  EXPECT_EQ(error_key([&] { (void)ga::fluctuation_index(ga::FluctuationIndex::kurtosis, huge); }),
+            "samples");
+  EXPECT_EQ(error_key([&] {
+              (void)ga::fluctuation_index(ga::FluctuationIndex::noise_ratio, huge, 0.0);
+            }),
+            "baseline");
+  // Scale-free: the noise ratio of the same huge record is fine (its squares fit).
+  EXPECT_NO_THROW((void)ga::adaptive_windows(huge, kTau0, {}));
 }
