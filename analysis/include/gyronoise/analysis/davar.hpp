@@ -27,6 +27,10 @@ struct DavarWindow {
   bool operator==(const DavarWindow&) const = default;
 };
 
+/// The shortest window: L + 1 = 6 phase points, the fewest oadev and ohdev analyse
+/// (minimum_phase_points, estimators.hpp), so that every window is one allan() accepts.
+inline constexpr long kMinWindowLength = 5;
+
 /// How windows near the ends of the record are placed (the seed paper does not say).
 enum class WindowPlacement {
   /// Analysis times only where the centred window lies wholly in the record: for a fixed
@@ -42,13 +46,17 @@ WindowPlacement parse_window_placement(std::string_view text);  ///< throws Inpu
 
 /// Fixed windows of `length` sample intervals over a record of `n_intervals` sample
 /// intervals (rate samples), analysis times every `step` samples from the first allowed.
-/// Throws InputError (key "window" or "step") for an even or too short length (< 3), a
-/// window longer than the record, or a step < 1.
+/// Throws InputError (key "window" or "step") for an even or too short length
+/// (< kMinWindowLength), a window longer than the record, or a step < 1. Inside: centres
+/// (L - 1) / 2, (L - 1) / 2 + step, ... while the window fits; shifted: centres 0, step,
+/// 2 step, ... up to sample N - 1, each window's start clamped to [0, N - L].
 std::vector<DavarWindow> fixed_windows(long n_intervals, long length, long step,
                                        WindowPlacement placement);
 
-/// Places a window of lengths[k] at analysis sample centres[k] by `placement` (inside: a
-/// window that does not fit is a programmer error; shifted: moved inwards).
+/// Places a window of `length` sample intervals at analysis sample `centre` by `placement`
+/// (start = centre - (length - 1) / 2; inside: a window that does not fit is a programmer
+/// error; shifted: the start clamped to [0, n_intervals - length]). Preconditions
+/// (GYRONOISE_EXPECTS): 1 <= length <= n_intervals, 0 <= centre < n_intervals.
 DavarWindow place_window(long n_intervals, long centre, long length, WindowPlacement placement);
 
 struct DavarOptions {

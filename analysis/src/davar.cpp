@@ -1,0 +1,119 @@
+// DAVAR: the surface's layout (each window's tau grid) and the plain reference engine,
+// which hands each window's phase to allan() (docs/davar.md). The fast engine is in
+// davar_fast.cpp.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "davar_layout.hpp"
+#include "gyronoise/analysis/davar.hpp"
+#include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
+
+namespace gyronoise::analysis {
+namespace detail {
+namespace {
+
+void check_tau0(double tau0) {
+  if (!(tau0 > 0.0 && std::isfinite(tau0)))
+    throw InputError("the sample interval must be a positive, finite number of seconds",
+                     {.key = "tau0", .value = text::number(tau0, 10)});
+}
+
+void check_windows_in(std::span<const double> phase, std::span<const DavarWindow> windows) {
+  const long n_intervals = static_cast<long>(phase.size()) - 1;
+  for (const DavarWindow& w : windows) {
+    GYRONOISE_EXPECTS(w.length >= kMinWindowLength);
+    GYRONOISE_EXPECTS(w.start >= 0 && w.start + w.length <= n_intervals);
+  }
+}
+
+/// A listed grid: every tau a multiple of tau0, and the longest within the shortest window.
+std::vector<long> listed_factors(const TauGrid& taus, double tau0, long shortest) {
+  const std::vector<long> ms =
+      averaging_factors(taus, tau0, std::numeric_limits<long>::max() / 16);
+  const long fits = window_max_factor(shortest);
+  if (ms.back() > fits)
+    throw InputError("tau = " + text::number(static_cast<double>(ms.back()) * tau0) +
+                         " s (m = " + text::number(static_cast<double>(ms.back())) +
+                         ") does not fit the shortest DAVAR window of " +
+                         text::number(static_cast<double>(shortest)) +
+                         " samples: a window of L samples computes m <= floor(L / 3) = " +
+                         text::number(static_cast<double>(fits)),
+                     {.key = "taus", .value = text::number(static_cast<double>(ms.back()) * tau0)});
+  return ms;
+}
+
+}  // namespace
+
+DavarLayout davar_layout(std::span<const double> phase, double tau0,
+                         std::span<const DavarWindow> windows, const DavarOptions& options) {
+  options.validate();
+  check_tau0(tau0);
+  check_windows_in(phase, windows);
+  DavarLayout layout;
+  layout.first_point.reserve(windows.size() + 1);
+  layout.first_point.push_back(0);
+  if (windows.empty()) return layout;
+  const auto [shortest, longest] = std::minmax_element(
+      windows.begin(), windows.end(),
+      [](const DavarWindow& a, const DavarWindow& b) { return a.length < b.length; });
+  const bool listed = options.taus.kind == TauGrid::Kind::list;
+  // Generated grids are the same sequence whatever their end, so each window's grid is a
+  // prefix of the longest window's (docs/davar.md, "The tau grid of a window").
+  layout.ms = listed ? listed_factors(options.taus, tau0, shortest->length)
+                     : averaging_factors(options.taus, tau0, window_max_factor(longest->length));
+  for (const DavarWindow& w : windows) {
+    const auto count = listed ? layout.ms.size()
+                              : static_cast<std::size_t>(
+                                    std::upper_bound(layout.ms.begin(), layout.ms.end(),
+                                                     window_max_factor(w.length)) -
+                                    layout.ms.begin());
+    layout.first_point.push_back(layout.first_point.back() + count);
+  }
+  return layout;
+}
+
+DavarSurface empty_surface(double tau0, const units::Unit& rate_unit,
+                           std::span<const DavarWindow> windows, const DavarOptions& options,
+                           const DavarLayout& layout) {
+  DavarSurface s;
+  s.estimator = options.estimator;
+  s.windows.assign(windows.begin(), windows.end());
+  s.first_point = layout.first_point;
+  s.rate_unit = rate_unit;
+  s.tau0_s = tau0;
+  return s;
+}
+
+}  // namespace detail
+
+DavarSurface davar_reference(std::span<const double> phase, double tau0,
+                             const units::Unit& rate_unit, std::span<const DavarWindow> windows,
+                             const DavarOptions& options) {
+  const detail::DavarLayout layout = detail::davar_layout(phase, tau0, windows, options);
+  DavarSurface surface = detail::empty_surface(tau0, rate_unit, windows, options, layout);
+  surface.points.reserve(layout.first_point.back());
+  AllanOptions allan_options{.taus = {.kind = TauGrid::Kind::list},
+                             .confidence = options.confidence,
+                             .noise = options.noise,
+                             .edf_model = options.edf_model,
+                             .threads = options.threads};
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    // The window's own grid as an explicit list, so that allan() computes exactly these
+    // factors (its generated grids would stop at Stable32's floor((N - 2) / 4) instead).
+    const std::size_t count = layout.first_point[k + 1] - layout.first_point[k];
+    allan_options.taus.taus_s.clear();
+    for (std::size_t j = 0; j < count; ++j)
+      allan_options.taus.taus_s.push_back(static_cast<double>(layout.ms[j]) * tau0);
+    const auto slice = phase.subspan(static_cast<std::size_t>(windows[k].start),
+                                     static_cast<std::size_t>(windows[k].length) + 1);
+    const AllanCurve c = allan(options.estimator, slice, tau0, rate_unit, allan_options);
+    GYRONOISE_EXPECTS(c.points.size() == count);
+    surface.points.insert(surface.points.end(), c.points.begin(), c.points.end());
+  }
+  return surface;
+}
+
+}  // namespace gyronoise::analysis

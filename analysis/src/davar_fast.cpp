@@ -1,0 +1,255 @@
+// The fast exact DAVAR engine (docs/davar.md, "The fast engine"): for each averaging
+// factor one sweep over the phase accumulates the squared second (oadev) or third (ohdev)
+// differences as a double-double running sum, read at every window's first and one-past-
+// last term; a window's sum is the difference of its two readings. The readings are
+// taken in index order from the windows' starts and ends, each sorted once, so the
+// memory beyond the phase is a few arrays of the windows' count.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <limits>
+#include <numeric>
+#include <thread>
+#include <unordered_map>
+
+#include "davar_layout.hpp"
+#include "gyronoise/analysis/davar.hpp"
+#include "gyronoise/core/error.hpp"
+#include "window_noise_id.hpp"
+
+namespace gyronoise::analysis {
+namespace {
+
+/// An unevaluated sum hi + lo (docs/davar.md, "Why double-double").
+struct DoubleDouble {
+  double hi = 0.0;
+  double lo = 0.0;
+};
+
+/// s += v: Knuth's TwoSum gives the exact rounding error of hi + v, gathered in lo.
+/// Only hi is on the loop-carried path, so this costs one dependent addition per term.
+inline void add(DoubleDouble& s, double v) {
+  const double sum = s.hi + v;
+  const double v_part = sum - s.hi;
+  const double error = (s.hi - (sum - v_part)) + (v - v_part);
+  s.hi = sum;
+  s.lo += error;
+}
+
+/// a - b rounded to a double (TwoSum on the high parts, then the low parts).
+inline double difference(const DoubleDouble& a, const DoubleDouble& b) {
+  const double d = a.hi - b.hi;
+  const double a_part = d - a.hi;
+  const double error = (a.hi - (d - a_part)) + (-b.hi - a_part);
+  return d + (error + (a.lo - b.lo));
+}
+
+/// The windows' query indices in ascending order, computed once for every factor: by
+/// start, and by start + length (the end of window k's terms is start + L + 1 - span, a
+/// shift by the same span for every window, so one order serves every factor).
+struct QueryOrder {
+  std::vector<std::size_t> by_start;
+  std::vector<std::size_t> by_end;
+};
+
+QueryOrder query_order(std::span<const DavarWindow> windows) {
+  QueryOrder q;
+  q.by_start.resize(windows.size());
+  std::iota(q.by_start.begin(), q.by_start.end(), std::size_t{0});
+  q.by_end = q.by_start;
+  std::stable_sort(q.by_start.begin(), q.by_start.end(), [&](std::size_t a, std::size_t b) {
+    return windows[a].start < windows[b].start;
+  });
+  std::stable_sort(q.by_end.begin(), q.by_end.end(), [&](std::size_t a, std::size_t b) {
+    return windows[a].start + windows[a].length < windows[b].start + windows[b].length;
+  });
+  return q;
+}
+
+/// EDF and interval factors of one (alpha, L) at a fixed factor m: the interval of a
+/// deviation s is s times factors that depend on the EDF and the confidence only
+/// (edf.hpp, deviation_interval), and the EDF on (alpha, m, L + 1) only.
+struct EdfEntry {
+  double edf = 0.0;
+  double low = 0.0;   ///< ci_low / deviation
+  double high = 0.0;  ///< ci_high / deviation
+};
+
+class EdfCache {
+ public:
+  EdfCache(Estimator e, long m, const DavarOptions& options) : e_(e), m_(m), options_(options) {}
+
+  const EdfEntry& get(int alpha, long length) {
+    const std::int64_t key = static_cast<std::int64_t>(length) * 16 + (alpha + 8);
+    if (key == last_key_) return *last_;
+    auto [it, inserted] = entries_.try_emplace(key);
+    if (inserted) {
+      it->second.edf = edf(e_, alpha, m_, length + 1, options_.edf_model);
+      const Interval unit = deviation_interval(1.0, it->second.edf, options_.confidence);
+      it->second.low = unit.low;
+      it->second.high = unit.high;
+    }
+    last_key_ = key;
+    last_ = &it->second;
+    return *last_;
+  }
+
+ private:
+  Estimator e_;
+  long m_;
+  const DavarOptions& options_;
+  std::unordered_map<std::int64_t, EdfEntry> entries_;  // node-based: pointers stay valid
+  std::int64_t last_key_ = -1;
+  const EdfEntry* last_ = nullptr;
+};
+
+/// Everything one factor's sweep reads; the points it writes are its own.
+struct SweepInput {
+  std::span<const double> phase;
+  double tau0;
+  std::span<const DavarWindow> windows;
+  const detail::DavarLayout& layout;
+  const QueryOrder& order;
+  std::span<const int> alphas;
+  const DavarOptions& options;
+};
+
+/// Per-thread scratch: the running sum read at each window's first and end term.
+struct Readings {
+  std::vector<DoubleDouble> at_start;
+  std::vector<DoubleDouble> at_end;
+};
+
+/// The squared difference of order 2 or 3 at lag m starting at x[i], as estimators.cpp
+/// computes it (same operations in the same order, so the same term values).
+template <int Order>
+inline double squared_difference(const double* x, long m, long i) {
+  double d;
+  if constexpr (Order == 2)
+    d = x[i + 2 * m] - 2.0 * x[i + m] + x[i];
+  else
+    d = x[i + 3 * m] - 3.0 * x[i + 2 * m] + 3.0 * x[i + m] - x[i];
+  return d * d;
+}
+
+/// One sweep at factor index j: fills readings for every window whose grid has ms[j].
+template <int Order>
+void sweep(const SweepInput& in, std::size_t j, Readings& r) {
+  const long m = in.layout.ms[j];
+  const long span = Order * m;
+  const auto has = [&](std::size_t k) {
+    return in.layout.first_point[k + 1] - in.layout.first_point[k] > j;
+  };
+  const std::size_t w = in.windows.size();
+  const double* x = in.phase.data();
+  DoubleDouble acc;  // sum of the terms [0, i)
+  long i = 0;
+  std::size_t a = 0, b = 0;
+  constexpr long kNone = std::numeric_limits<long>::max();
+  while (true) {
+    while (a < w && !has(in.order.by_start[a])) ++a;
+    while (b < w && !has(in.order.by_end[b])) ++b;
+    if (a == w && b == w) break;
+    const long qa = a < w ? in.windows[in.order.by_start[a]].start : kNone;
+    const DavarWindow* wb = b < w ? &in.windows[in.order.by_end[b]] : nullptr;
+    const long qb = wb ? wb->start + wb->length + 1 - span : kNone;
+    const long target = std::min(qa, qb);
+    for (; i < target; ++i) add(acc, squared_difference<Order>(x, m, i));
+    if (qa <= qb)
+      r.at_start[in.order.by_start[a++]] = acc;
+    else
+      r.at_end[in.order.by_end[b++]] = acc;
+  }
+}
+
+void throw_not_finite() {
+  throw InputError(
+      "the phase data contain a non-finite value (NaN or infinity) or overflow; "
+      "every sample must be a finite number",
+      {.key = "phase data"});
+}
+
+/// The points of factor index j of every window that has it.
+void fill_factor(const SweepInput& in, std::size_t j, Readings& r, std::span<AllanPoint> points) {
+  const Estimator e = in.options.estimator;
+  const bool hadamard = traits(e).difference.order == 3;
+  if (hadamard)
+    sweep<3>(in, j, r);
+  else
+    sweep<2>(in, j, r);
+  const long m = in.layout.ms[j];
+  const double tau = static_cast<double>(m) * in.tau0;
+  const double divisor = hadamard ? 6.0 : 2.0;  // estimators.cpp, finish()
+  EdfCache cache(e, m, in.options);
+  for (std::size_t k = 0; k < in.windows.size(); ++k) {
+    const std::size_t index = in.layout.first_point[k] + j;
+    if (index >= in.layout.first_point[k + 1]) continue;
+    const long length = in.windows[k].length;
+    const long n_terms = term_count(e, length + 1, m);
+    const double sum = std::max(0.0, difference(r.at_end[k], r.at_start[k]));
+    const double variance = sum / (divisor * tau * tau * static_cast<double>(n_terms));
+    if (!std::isfinite(variance)) throw_not_finite();
+    AllanPoint& p = points[index];
+    p.tau_s = tau;
+    p.m = m;
+    p.n_terms = n_terms;
+    p.deviation = std::sqrt(variance);
+    p.alpha = in.alphas[index];
+    const EdfEntry& f = cache.get(p.alpha, length);
+    p.edf = f.edf;
+    p.ci_low = p.deviation * f.low;
+    p.ci_high = p.deviation * f.high;
+  }
+}
+
+/// The factors spread over the threads (factor j on thread j mod T): each point is
+/// computed by the same operations whatever T, so the surface is bit-identical.
+void fill_all(const SweepInput& in, std::span<AllanPoint> points, int threads) {
+  const std::size_t n_factors = in.layout.ms.size();
+  const std::size_t n_threads =
+      std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(n_factors, 1));
+  std::vector<std::exception_ptr> errors(n_factors);
+  const auto work = [&](std::size_t t) {
+    Readings r{std::vector<DoubleDouble>(in.windows.size()),
+               std::vector<DoubleDouble>(in.windows.size())};
+    for (std::size_t j = t; j < n_factors; j += n_threads) {
+      try {
+        fill_factor(in, j, r, points);
+      } catch (...) {
+        errors[j] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < n_threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  for (const auto& err : errors)  // the first failing factor's error, whatever the threads
+    if (err) std::rethrow_exception(err);
+}
+
+std::vector<int> surface_alphas(std::span<const double> phase, std::span<const DavarWindow> windows,
+                                const detail::DavarLayout& layout, const DavarOptions& options) {
+  if (options.noise.mode == NoiseIdPolicy::Mode::fixed)
+    return std::vector<int>(layout.first_point.back(), options.noise.alpha);
+  return detail::window_alphas(phase, windows, layout.ms, layout.first_point, options.estimator,
+                               options.noise, options.threads);
+}
+
+}  // namespace
+
+DavarSurface davar(std::span<const double> phase, double tau0, const units::Unit& rate_unit,
+                   std::span<const DavarWindow> windows, const DavarOptions& options) {
+  const detail::DavarLayout layout = detail::davar_layout(phase, tau0, windows, options);
+  DavarSurface surface = detail::empty_surface(tau0, rate_unit, windows, options, layout);
+  if (windows.empty()) return surface;
+  const std::vector<int> alphas = surface_alphas(phase, windows, layout, options);
+  const QueryOrder order = query_order(windows);
+  surface.points.resize(layout.first_point.back());
+  const SweepInput in{phase, tau0, windows, layout, order, alphas, options};
+  fill_all(in, surface.points, options.threads);
+  return surface;
+}
+
+}  // namespace gyronoise::analysis
