@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <thread>
 #include <unordered_map>
@@ -16,6 +17,7 @@
 #include "davar_layout.hpp"
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "window_noise_id.hpp"
 
 namespace gyronoise::analysis {
@@ -111,14 +113,8 @@ struct SweepInput {
   std::span<const DavarWindow> windows;
   const detail::DavarLayout& layout;
   const QueryOrder& order;
-  std::span<const int> alphas;
+  std::span<const int> alphas;  ///< per point; empty for a fixed alpha (options.noise.alpha)
   const DavarOptions& options;
-};
-
-/// Per-thread scratch: the running sum read at each window's first and end term.
-struct Readings {
-  std::vector<DoubleDouble> at_start;
-  std::vector<DoubleDouble> at_end;
 };
 
 /// The squared difference of order 2 or 3 at lag m starting at x[i], as estimators.cpp
@@ -133,11 +129,26 @@ inline double squared_difference(const double* x, long m, long i) {
   return d * d;
 }
 
-/// One sweep at factor index j: fills readings for every window whose grid has ms[j].
+void throw_not_finite() {
+  throw InputError(
+      "the phase data contain a non-finite value (NaN or infinity) or overflow; "
+      "every sample must be a finite number",
+      {.key = "phase data"});
+}
+
+/// One sweep at factor index j: the variance of every window whose grid has ms[j], into
+/// variances[k]. The running sum is read at each window's first term (kept in at_start)
+/// and at its end, where the window's sum is the difference of the two readings; a
+/// window's end comes after its start (end - start = L + 1 - span >= 1). The term count
+/// and the divisor are those of estimators.cpp's finish(): sum / (c tau^2 n), n = L + 1 -
+/// span (term_count: oadev N - 2m, ohdev N - 3m on N = L + 1 phase points).
 template <int Order>
-void sweep(const SweepInput& in, std::size_t j, Readings& r) {
+void sweep(const SweepInput& in, std::size_t j, std::vector<DoubleDouble>& at_start,
+           std::span<double> variances) {
   const long m = in.layout.ms[j];
   const long span = Order * m;
+  const double tau = static_cast<double>(m) * in.tau0;
+  const double scale = (Order == 2 ? 2.0 : 6.0) * tau * tau;
   const auto has = [&](std::size_t k) {
     return in.layout.first_point[k + 1] - in.layout.first_point[k] > j;
   };
@@ -150,72 +161,46 @@ void sweep(const SweepInput& in, std::size_t j, Readings& r) {
   while (true) {
     while (a < w && !has(in.order.by_start[a])) ++a;
     while (b < w && !has(in.order.by_end[b])) ++b;
-    if (a == w && b == w) break;
+    if (b == w) break;  // every end read (each start precedes its end)
     const long qa = a < w ? in.windows[in.order.by_start[a]].start : kNone;
-    const DavarWindow* wb = b < w ? &in.windows[in.order.by_end[b]] : nullptr;
-    const long qb = wb ? wb->start + wb->length + 1 - span : kNone;
+    const std::size_t kb = in.order.by_end[b];
+    const long n_terms = in.windows[kb].length + 1 - span;
+    const long qb = in.windows[kb].start + n_terms;
     const long target = std::min(qa, qb);
     for (; i < target; ++i) add(acc, squared_difference<Order>(x, m, i));
-    if (qa <= qb)
-      r.at_start[in.order.by_start[a++]] = acc;
-    else
-      r.at_end[in.order.by_end[b++]] = acc;
+    if (qa <= qb) {
+      at_start[in.order.by_start[a++]] = acc;
+    } else {
+      const double sum = std::max(0.0, difference(acc, at_start[kb]));
+      variances[kb] = sum / (scale * static_cast<double>(n_terms));
+      if (!std::isfinite(variances[kb])) throw_not_finite();
+      ++b;
+    }
   }
 }
 
-void throw_not_finite() {
-  throw InputError(
-      "the phase data contain a non-finite value (NaN or infinity) or overflow; "
-      "every sample must be a finite number",
-      {.key = "phase data"});
-}
-
-/// The points of factor index j of every window that has it.
-void fill_factor(const SweepInput& in, std::size_t j, Readings& r, std::span<AllanPoint> points) {
-  const Estimator e = in.options.estimator;
-  const bool hadamard = traits(e).difference.order == 3;
-  if (hadamard)
-    sweep<3>(in, j, r);
-  else
-    sweep<2>(in, j, r);
-  const long m = in.layout.ms[j];
-  const double tau = static_cast<double>(m) * in.tau0;
-  const double divisor = hadamard ? 6.0 : 2.0;  // estimators.cpp, finish()
-  EdfCache cache(e, m, in.options);
-  for (std::size_t k = 0; k < in.windows.size(); ++k) {
-    const std::size_t index = in.layout.first_point[k] + j;
-    if (index >= in.layout.first_point[k + 1]) continue;
-    const long length = in.windows[k].length;
-    const long n_terms = term_count(e, length + 1, m);
-    const double sum = std::max(0.0, difference(r.at_end[k], r.at_start[k]));
-    const double variance = sum / (divisor * tau * tau * static_cast<double>(n_terms));
-    if (!std::isfinite(variance)) throw_not_finite();
-    AllanPoint& p = points[index];
-    p.tau_s = tau;
-    p.m = m;
-    p.n_terms = n_terms;
-    p.deviation = std::sqrt(variance);
-    p.alpha = in.alphas[index];
-    const EdfEntry& f = cache.get(p.alpha, length);
-    p.edf = f.edf;
-    p.ci_low = p.deviation * f.low;
-    p.ci_high = p.deviation * f.high;
-  }
-}
-
-/// The factors spread over the threads (factor j on thread j mod T): each point is
-/// computed by the same operations whatever T, so the surface is bit-identical.
-void fill_all(const SweepInput& in, std::span<AllanPoint> points, int threads) {
+/// Every factor's variances, factor j at variances[j W .. (j + 1) W), the factors spread
+/// over the threads (factor j on thread j mod T): each value is computed by the same
+/// operations whatever T, so the surface is bit-identical for every thread count.
+std::unique_ptr<double[]> all_variances(const SweepInput& in, int threads) {
   const std::size_t n_factors = in.layout.ms.size();
+  const std::size_t w = in.windows.size();
+  // Not zero-filled: every entry a window's grid has is written, and only those are read.
+  std::unique_ptr<double[]> variances(new double[n_factors * w]);
+  system::advise_huge_pages(variances.get(), n_factors * w * sizeof(double));
   const std::size_t n_threads =
       std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(n_factors, 1));
   std::vector<std::exception_ptr> errors(n_factors);
   const auto work = [&](std::size_t t) {
-    Readings r{std::vector<DoubleDouble>(in.windows.size()),
-               std::vector<DoubleDouble>(in.windows.size())};
+    std::vector<DoubleDouble> at_start(w);
+    const bool hadamard = traits(in.options.estimator).difference.order == 3;
     for (std::size_t j = t; j < n_factors; j += n_threads) {
+      const std::span<double> out(variances.get() + j * w, w);
       try {
-        fill_factor(in, j, r, points);
+        if (hadamard)
+          sweep<3>(in, j, at_start, out);
+        else
+          sweep<2>(in, j, at_start, out);
       } catch (...) {
         errors[j] = std::current_exception();
       }
@@ -227,12 +212,46 @@ void fill_all(const SweepInput& in, std::span<AllanPoint> points, int threads) {
   for (auto& th : pool) th.join();
   for (const auto& err : errors)  // the first failing factor's error, whatever the threads
     if (err) std::rethrow_exception(err);
+  return variances;
+}
+
+/// The points in the surface's layout (window by window, each window's factors in
+/// order), written once and in order: the surface is the largest array the engine
+/// makes (64 bytes a point), so it is reserved on huge pages and never zero-filled.
+std::vector<AllanPoint> assemble_points(const SweepInput& in, const double* variances) {
+  const Estimator e = in.options.estimator;
+  const long order = traits(e).difference.order;
+  const std::size_t w = in.windows.size();
+  std::vector<EdfCache> caches;
+  caches.reserve(in.layout.ms.size());
+  for (const long m : in.layout.ms) caches.emplace_back(e, m, in.options);
+  std::vector<AllanPoint> points;
+  points.reserve(in.layout.first_point.back());
+  system::advise_huge_pages(points.data(), points.capacity() * sizeof(AllanPoint));
+  for (std::size_t k = 0; k < w; ++k) {
+    const long length = in.windows[k].length;
+    const std::size_t first = in.layout.first_point[k];
+    for (std::size_t j = 0; first + j < in.layout.first_point[k + 1]; ++j) {
+      const long m = in.layout.ms[j];
+      const double deviation = std::sqrt(variances[j * w + k]);
+      const int alpha = in.alphas.empty() ? in.options.noise.alpha : in.alphas[first + j];
+      const EdfEntry& f = caches[j].get(alpha, length);
+      points.push_back(AllanPoint{.tau_s = static_cast<double>(m) * in.tau0,
+                                  .m = m,
+                                  .n_terms = length + 1 - order * m,  // term_count
+                                  .deviation = deviation,
+                                  .ci_low = deviation * f.low,
+                                  .ci_high = deviation * f.high,
+                                  .edf = f.edf,
+                                  .alpha = alpha});
+    }
+  }
+  return points;
 }
 
 std::vector<int> surface_alphas(std::span<const double> phase, std::span<const DavarWindow> windows,
                                 const detail::DavarLayout& layout, const DavarOptions& options) {
-  if (options.noise.mode == NoiseIdPolicy::Mode::fixed)
-    return std::vector<int>(layout.first_point.back(), options.noise.alpha);
+  if (options.noise.mode == NoiseIdPolicy::Mode::fixed) return {};  // read from the options
   return detail::window_alphas(phase, windows, layout.ms, layout.first_point, options.estimator,
                                options.noise, options.threads);
 }
@@ -246,9 +265,8 @@ DavarSurface davar(std::span<const double> phase, double tau0, const units::Unit
   if (windows.empty()) return surface;
   const std::vector<int> alphas = surface_alphas(phase, windows, layout, options);
   const QueryOrder order = query_order(windows);
-  surface.points.resize(layout.first_point.back());
   const SweepInput in{phase, tau0, windows, layout, order, alphas, options};
-  fill_all(in, surface.points, options.threads);
+  surface.points = assemble_points(in, all_variances(in, options.threads).get());
   return surface;
 }
 
