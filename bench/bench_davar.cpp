@@ -25,6 +25,7 @@
 
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/analysis/phase.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "gyronoise/core/units.hpp"
 
 namespace ga = gyronoise::analysis;
@@ -111,6 +112,30 @@ BENCHMARK(BM_Fast_60k)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+/// The floor of any engine returning this surface: a vector of as many AllanPoints
+/// (64 bytes each) reserved on huge pages and written once in order, nothing computed.
+void BM_SurfaceWriteFloor_60k(benchmark::State& state) {
+  const auto windows =
+      ga::fixed_windows(kSeedSamples, state.range(0), 1, ga::WindowPlacement::inside);
+  const std::size_t taus = static_cast<std::size_t>(std::log2(state.range(0) / 3)) + 1;
+  const std::size_t n = windows.size() * taus;
+  for (auto _ : state) {
+    std::vector<ga::AllanPoint> points;
+    points.reserve(n);
+    gyronoise::system::advise_huge_pages(points.data(), n * sizeof(ga::AllanPoint));
+    for (std::size_t i = 0; i < n; ++i)
+      points.push_back(ga::AllanPoint{.tau_s = static_cast<double>(i), .m = 1, .n_terms = 2});
+    benchmark::DoNotOptimize(points.data());
+  }
+  state.counters["points"] = static_cast<double>(n);
+}
+BENCHMARK(BM_SurfaceWriteFloor_60k)
+    ->Arg(1001)
+    ->Arg(3001)
+    ->ArgName("L")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 /// allantools-style: each window cut out and its OADEV computed at every octave tau by
 /// one full pass (one running sum), as a per-window loop over allantools.oadev does.
 double per_window_oadev(const std::vector<double>& x, const ga::DavarWindow& w) {
@@ -171,36 +196,51 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const auto& run : runs)
       if (run.run_type == Run::RT_Iteration)
-        seconds[run.run_name.str()] =
-            run.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
+      {
+        const double unit = benchmark::GetTimeUnitMultiplier(run.time_unit);
+        seconds[run.run_name.str()] = run.GetAdjustedRealTime() / unit;
+        cpu_seconds[run.run_name.str()] = run.GetAdjustedCPUTime() / unit;
+      }
   }
-  double get(const std::string& name) const {
-    const auto it = seconds.find(name);
-    return it == seconds.end() ? NAN : it->second;
+  double get(const std::string& name) const { return find(seconds, name); }
+  double cpu(const std::string& name) const { return find(cpu_seconds, name); }
+  std::map<std::string, double> seconds, cpu_seconds;
+
+ private:
+  static double find(const std::map<std::string, double>& m, const std::string& name) {
+    const auto it = m.find(name);
+    return it == m.end() ? NAN : it->second;
   }
-  std::map<std::string, double> seconds;
 };
 
 void print_summary(const SummaryReporter& r) {
-  std::printf("\nSummary, %ld rate samples at 100 Hz, step 1, octave taus to floor(L/3):\n",
+  std::printf("\nSummary (wall / CPU of the main thread; on a loaded machine the CPU time is the"
+              " work),\n%ld rate samples at 100 Hz, step 1, octave taus to floor(L/3):\n",
               kSeedSamples);
+  const auto both = [&](const std::string& name) {
+    static char text[64];
+    std::snprintf(text, sizeof text, "%.1f / %.1f ms", r.get(name) * 1e3, r.cpu(name) * 1e3);
+    return std::string(text);
+  };
   for (const long length : {1001L, 3001L}) {
     const std::string l = std::to_string(length);
-    const double fixed = r.get("BM_Fast_60k/L:" + l + "/noise_id:0/real_time");
-    const double identified = r.get("BM_Fast_60k/L:" + l + "/noise_id:1/real_time");
-    const double ref1 = r.get("BM_Reference_PerWindowOadev_60k/L:" + l + "/step:1/iterations:1/real_time");
-    const double ref10 = r.get("BM_Reference_PerWindowOadev_60k/L:" + l + "/step:10/iterations:1/real_time");
-    const double davar_ref10 =
-        r.get("BM_Reference_DavarReference_60k/L:" + l + "/step:10/iterations:1/real_time");
-    std::printf("  L = %s: fast %.2f ms (noise fixed), %.1f ms (noise identified per window)\n",
-                l.c_str(), fixed * 1e3, identified * 1e3);
-    std::printf("          per-window OADEV reference: step 1 %.2f s (%.0fx the fast engine), "
-                "step 10 %.3f s; davar_reference step 10 %.3f s\n",
-                ref1, ref1 / fixed, ref10, davar_ref10);
+    const std::string fixed = "BM_Fast_60k/L:" + l + "/noise_id:0/real_time";
+    const std::string identified = "BM_Fast_60k/L:" + l + "/noise_id:1/real_time";
+    const std::string floor = "BM_SurfaceWriteFloor_60k/L:" + l + "/real_time";
+    const std::string ref1 = "BM_Reference_PerWindowOadev_60k/L:" + l + "/step:1/iterations:1/real_time";
+    const std::string ref10 = "BM_Reference_PerWindowOadev_60k/L:" + l + "/step:10/iterations:1/real_time";
+    const std::string dref10 = "BM_Reference_DavarReference_60k/L:" + l + "/step:10/iterations:1/real_time";
+    std::printf("  L = %s: fast, noise fixed %s; noise identified per window %s\n", l.c_str(),
+                both(fixed).c_str(), both(identified).c_str());
+    std::printf("    writing the surface alone (no computation) %s\n", both(floor).c_str());
+    std::printf("    per-window OADEV reference: step 1 %s (CPU %.0fx the fast engine's), step 10 %s\n",
+                both(ref1).c_str(), r.cpu(ref1) / r.cpu(fixed), both(ref10).c_str());
+    std::printf("    davar_reference (allan() per window, noise fixed), step 10: %s\n",
+                both(dref10).c_str());
   }
-  const double t7 = r.get("BM_Fast_1e7_L60001_Step100/iterations:3/real_time");
-  std::printf("  10^7 samples, L = 60001, step 100 (%.0f windows, %.0f points): %.3f s\n",
-              g_memory["windows"], g_memory["points"], t7);
+  const std::string long_run = "BM_Fast_1e7_L60001_Step100/iterations:3/real_time";
+  std::printf("  10^7 samples, L = 60001, step 100 (%.0f windows, %.0f points): %s\n",
+              g_memory["windows"], g_memory["points"], both(long_run).c_str());
   std::printf("    peak RSS %.2fx the record's bytes (phase %.2fx, engine and surface %.2fx)\n",
               g_memory["peak_rss_over_record"], g_memory["phase_over_record"],
               g_memory["engine_over_record"]);

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -46,6 +48,25 @@ inline double difference(const DoubleDouble& a, const DoubleDouble& b) {
   const double error = (a.hi - (d - a_part)) + (-b.hi - a_part);
   return d + (error + (a.lo - b.lo));
 }
+
+/// An uninitialised scratch array on huge pages: aligned to 2 MiB and rounded up to
+/// whole huge pages, so that the advice covers all of it. On a virtual machine a 4 KiB
+/// page fault costs microseconds, and a surface's scratch is megabytes.
+template <class T>
+struct HugeArray {
+  struct Free {
+    void operator()(T* p) const { std::free(p); }
+  };
+  std::unique_ptr<T[], Free> data;
+  explicit HugeArray(std::size_t n) {
+    const std::size_t page = system::kHugePageBytes;
+    const std::size_t bytes = std::max<std::size_t>(1, (n * sizeof(T) + page - 1) / page) * page;
+    data.reset(static_cast<T*>(std::aligned_alloc(page, bytes)));
+    if (!data) throw std::bad_alloc();
+    system::advise_huge_pages(data.get(), bytes);
+  }
+  T* get() const { return data.get(); }
+};
 
 /// The windows' query indices in ascending order, computed once for every factor: by
 /// start, and by start + length (the end of window k's terms is start + L + 1 - span, a
@@ -143,7 +164,7 @@ void throw_not_finite() {
 /// and the divisor are those of estimators.cpp's finish(): sum / (c tau^2 n), n = L + 1 -
 /// span (term_count: oadev N - 2m, ohdev N - 3m on N = L + 1 phase points).
 template <int Order>
-void sweep(const SweepInput& in, std::size_t j, std::vector<DoubleDouble>& at_start,
+void sweep(const SweepInput& in, std::size_t j, DoubleDouble* at_start,
            std::span<double> variances) {
   const long m = in.layout.ms[j];
   const long span = Order * m;
@@ -182,25 +203,24 @@ void sweep(const SweepInput& in, std::size_t j, std::vector<DoubleDouble>& at_st
 /// Every factor's variances, factor j at variances[j W .. (j + 1) W), the factors spread
 /// over the threads (factor j on thread j mod T): each value is computed by the same
 /// operations whatever T, so the surface is bit-identical for every thread count.
-std::unique_ptr<double[]> all_variances(const SweepInput& in, int threads) {
+HugeArray<double> all_variances(const SweepInput& in, int threads) {
   const std::size_t n_factors = in.layout.ms.size();
   const std::size_t w = in.windows.size();
   // Not zero-filled: every entry a window's grid has is written, and only those are read.
-  std::unique_ptr<double[]> variances(new double[n_factors * w]);
-  system::advise_huge_pages(variances.get(), n_factors * w * sizeof(double));
+  HugeArray<double> variances(n_factors * w);
   const std::size_t n_threads =
       std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(n_factors, 1));
   std::vector<std::exception_ptr> errors(n_factors);
   const auto work = [&](std::size_t t) {
-    std::vector<DoubleDouble> at_start(w);
+    HugeArray<DoubleDouble> at_start(w);  // each read only after its window's start wrote it
     const bool hadamard = traits(in.options.estimator).difference.order == 3;
     for (std::size_t j = t; j < n_factors; j += n_threads) {
       const std::span<double> out(variances.get() + j * w, w);
       try {
         if (hadamard)
-          sweep<3>(in, j, at_start, out);
+          sweep<3>(in, j, at_start.get(), out);
         else
-          sweep<2>(in, j, at_start, out);
+          sweep<2>(in, j, at_start.get(), out);
       } catch (...) {
         errors[j] = std::current_exception();
       }
