@@ -192,9 +192,12 @@ void sweep(const SweepInput& in, std::size_t j, DoubleDouble* at_start,
     if (qa <= qb) {
       at_start[in.order.by_start[a++]] = acc;
     } else {
-      const double sum = std::max(0.0, difference(acc, at_start[kb]));
-      variances[kb] = sum / (scale * static_cast<double>(n_terms));
-      if (!std::isfinite(variances[kb])) throw_not_finite();
+      // A sum of squares: >= 0 but for rounding; NaN (a non-finite phase) is refused
+      // before the clamp, which would turn it into 0.
+      const double sum = difference(acc, at_start[kb]);
+      const double variance = sum / (scale * static_cast<double>(n_terms));
+      if (!std::isfinite(variance)) throw_not_finite();
+      variances[kb] = std::max(0.0, variance);
       ++b;
     }
   }

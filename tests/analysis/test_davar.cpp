@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -269,7 +270,10 @@ TEST(DavarEngine, WholeRecordWindowEqualsAllanPointForPoint) {
     // allan()'s own octave grid (to floor((N - 2) / 4) = 499) as the DAVAR list.
     const AllanCurve octave = allan(e, x, 0.1, rad_s(), AllanOptions{});
     std::string list;
-    for (const auto& p : octave.points) list += (list.empty() ? "" : ",") + std::to_string(p.tau_s);
+    for (const auto& p : octave.points) {
+      if (!list.empty()) list += ',';
+      list += std::to_string(p.tau_s);
+    }
     const DavarOptions o{.estimator = e, .taus = TauGrid::parse(list)};
     const AllanCurve c = davar(x, 0.1, rad_s(), w, o).curve(0);
     ASSERT_EQ(c.points.size(), octave.points.size());
@@ -286,6 +290,18 @@ TEST(DavarEngine, WholeRecordWindowEqualsAllanPointForPoint) {
       EXPECT_EQ(d.edf, a.edf);
     }
   }
+}
+
+TEST(DavarEngine, NonFinitePhaseIsAnInputErrorAndNoWindowsAnEmptySurface) {
+  auto x = mixed_phase(2000, 12);
+  const auto w = fixed_windows(2000, 101, 50, WindowPlacement::inside);
+  const DavarOptions fixed_alpha{.noise = {.mode = NoiseIdPolicy::Mode::fixed, .alpha = 0}};
+  x[1500] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(error_key([&] { davar(x, 0.01, rad_s(), w, fixed_alpha); }), "phase data");
+  EXPECT_THROW(davar_reference(x, 0.01, rad_s(), w, fixed_alpha), InputError);
+  const DavarSurface empty = davar(x, 0.01, rad_s(), {}, {});
+  EXPECT_TRUE(empty.points.empty());
+  EXPECT_EQ(empty.first_point, (std::vector<std::size_t>{0}));
 }
 
 // ---- precision -------------------------------------------------------------------------
