@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <new>
 #include <exception>
-#include <limits>
 #include <memory>
 #include <numeric>
 #include <thread>
@@ -157,14 +156,21 @@ void throw_not_finite() {
       {.key = "phase data"});
 }
 
+/// Terms summed between two rounds of window queries: the running sum after each term
+/// of a block is kept (kSweepBlock + 1 double-doubles, 32 KiB, in cache), then every
+/// window whose start or end falls in the block reads it there, so the summing loop
+/// runs without a branch per query.
+constexpr long kSweepBlock = 2048;
+
 /// One sweep at factor index j: the variance of every window whose grid has ms[j], into
-/// variances[k]. The running sum is read at each window's first term (kept in at_start)
-/// and at its end, where the window's sum is the difference of the two readings; a
-/// window's end comes after its start (end - start = L + 1 - span >= 1). The term count
-/// and the divisor are those of estimators.cpp's finish(): sum / (c tau^2 n), n = L + 1 -
-/// span (term_count: oadev N - 2m, ohdev N - 3m on N = L + 1 phase points).
+/// variances[k]. The running sum P(i) (terms [0, i)) is read at each window's first term
+/// (kept in at_start) and at its end, where the window's sum is the difference of the two
+/// readings. A window's end comes after its start (n = L + 1 - span >= 1), so within a
+/// block the starts are read first. The term count and the divisor are those of
+/// estimators.cpp's finish(): sum / (c tau^2 n) (term_count: oadev N - 2m, ohdev N - 3m on
+/// N = L + 1 phase points).
 template <int Order>
-void sweep(const SweepInput& in, std::size_t j, DoubleDouble* at_start,
+void sweep(const SweepInput& in, std::size_t j, DoubleDouble* at_start, DoubleDouble* block,
            std::span<double> variances) {
   const long m = in.layout.ms[j];
   const long span = Order * m;
@@ -175,30 +181,35 @@ void sweep(const SweepInput& in, std::size_t j, DoubleDouble* at_start,
   };
   const std::size_t w = in.windows.size();
   const double* x = in.phase.data();
-  DoubleDouble acc;  // sum of the terms [0, i)
-  long i = 0;
+  const long n_terms_record = static_cast<long>(in.phase.size()) - span;
+  DoubleDouble acc;  // P(i)
   std::size_t a = 0, b = 0;
-  constexpr long kNone = std::numeric_limits<long>::max();
-  while (true) {
-    while (a < w && !has(in.order.by_start[a])) ++a;
-    while (b < w && !has(in.order.by_end[b])) ++b;
-    if (b == w) break;  // every end read (each start precedes its end)
-    const long qa = a < w ? in.windows[in.order.by_start[a]].start : kNone;
-    const std::size_t kb = in.order.by_end[b];
-    const long n_terms = in.windows[kb].length + 1 - span;
-    const long qb = in.windows[kb].start + n_terms;
-    const long target = std::min(qa, qb);
-    for (; i < target; ++i) add(acc, squared_difference<Order>(x, m, i));
-    if (qa <= qb) {
-      at_start[in.order.by_start[a++]] = acc;
-    } else {
+  for (long begin = 0; b < w; begin += kSweepBlock) {
+    GYRONOISE_EXPECTS(begin <= n_terms_record);  // every window lies in the phase
+    const long last = std::min(begin + kSweepBlock, n_terms_record);  // block holds P(begin..last)
+    block[0] = acc;
+    for (long i = begin; i < last; ++i) {
+      add(acc, squared_difference<Order>(x, m, i));
+      block[i - begin + 1] = acc;
+    }
+    for (; a < w; ++a) {
+      const std::size_t k = in.order.by_start[a];
+      if (!has(k)) continue;
+      if (in.windows[k].start > last) break;
+      at_start[k] = block[in.windows[k].start - begin];
+    }
+    for (; b < w; ++b) {
+      const std::size_t k = in.order.by_end[b];
+      if (!has(k)) continue;
+      const long n_terms = in.windows[k].length + 1 - span;
+      const long q = in.windows[k].start + n_terms;
+      if (q > last) break;
       // A sum of squares: >= 0 but for rounding; NaN (a non-finite phase) is refused
       // before the clamp, which would turn it into 0.
-      const double sum = difference(acc, at_start[kb]);
+      const double sum = difference(block[q - begin], at_start[k]);
       const double variance = sum / (scale * static_cast<double>(n_terms));
       if (!std::isfinite(variance)) throw_not_finite();
-      variances[kb] = std::max(0.0, variance);
-      ++b;
+      variances[k] = std::max(0.0, variance);
     }
   }
 }
@@ -216,14 +227,15 @@ HugeArray<double> all_variances(const SweepInput& in, int threads) {
   std::vector<std::exception_ptr> errors(n_factors);
   const auto work = [&](std::size_t t) {
     HugeArray<DoubleDouble> at_start(w);  // each read only after its window's start wrote it
+    std::vector<DoubleDouble> block(static_cast<std::size_t>(kSweepBlock) + 1);
     const bool hadamard = traits(in.options.estimator).difference.order == 3;
     for (std::size_t j = t; j < n_factors; j += n_threads) {
       const std::span<double> out(variances.get() + j * w, w);
       try {
         if (hadamard)
-          sweep<3>(in, j, at_start.get(), out);
+          sweep<3>(in, j, at_start.get(), block.data(), out);
         else
-          sweep<2>(in, j, at_start.get(), out);
+          sweep<2>(in, j, at_start.get(), block.data(), out);
       } catch (...) {
         errors[j] = std::current_exception();
       }

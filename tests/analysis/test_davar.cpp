@@ -267,7 +267,7 @@ TEST(DavarEngine, WholeRecordWindowEqualsAllanPointForPoint) {
   const auto w = fixed_windows(n, n, 1, WindowPlacement::inside);
   ASSERT_EQ(w.size(), 1u);
   for (Estimator e : {Estimator::oadev, Estimator::ohdev}) {
-    // allan()'s own octave grid (to floor((N - 2) / 4) = 499) as the DAVAR list.
+    // allan()'s own octave grid (to floor((N - 2) / 4) = 500) as the DAVAR list.
     const AllanCurve octave = allan(e, x, 0.1, rad_s(), AllanOptions{});
     std::string list;
     for (const auto& p : octave.points) {
