@@ -3,12 +3,14 @@
 // davar_fast.cpp.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
 #include "davar_layout.hpp"
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "gyronoise/core/text.hpp"
 
 namespace gyronoise::analysis {
@@ -45,6 +47,24 @@ std::vector<long> listed_factors(const TauGrid& taus, double tau0, long shortest
   return ms;
 }
 
+/// The surface is sized by the input (windows x taus): its bytes (each point, its
+/// variance and its noise type while it is assembled, and per window the engine's sort
+/// orders and readings) are checked against the memory there is before any is taken.
+void check_surface_memory(std::size_t n_points, std::size_t n_windows, int threads) {
+  const double needed =
+      static_cast<double>(n_points) * static_cast<double>(sizeof(AllanPoint) + sizeof(double) + sizeof(int)) +
+      static_cast<double>(n_windows) * (sizeof(DavarWindow) + 2.0 * sizeof(std::size_t) +
+                                        16.0 * static_cast<double>(threads) + sizeof(std::size_t));
+  const system::AvailableMemory available = system::available_memory();
+  if (needed > static_cast<double>(available.bytes))
+    throw InputError("the DAVAR surface of " + text::number(static_cast<double>(n_windows)) +
+                         " windows and " + text::number(static_cast<double>(n_points)) +
+                         " points needs " + text::bytes(static_cast<std::uint64_t>(needed)) +
+                         ", more than the " + text::bytes(available.bytes) + " available (" +
+                         available.limited_by + "): use a larger step or a coarser tau grid",
+                     {.key = "step", .value = text::number(static_cast<double>(n_windows)) + " windows"});
+}
+
 }  // namespace
 
 DavarLayout davar_layout(std::span<const double> phase, double tau0,
@@ -72,6 +92,7 @@ DavarLayout davar_layout(std::span<const double> phase, double tau0,
                                     layout.ms.begin());
     layout.first_point.push_back(layout.first_point.back() + count);
   }
+  check_surface_memory(layout.first_point.back(), windows.size(), options.threads);
   return layout;
 }
 

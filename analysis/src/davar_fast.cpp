@@ -226,19 +226,20 @@ HugeArray<double> all_variances(const SweepInput& in, int threads) {
       std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(n_factors, 1));
   std::vector<std::exception_ptr> errors(n_factors);
   const auto work = [&](std::size_t t) {
-    HugeArray<DoubleDouble> at_start(w);  // each read only after its window's start wrote it
-    std::vector<DoubleDouble> block(static_cast<std::size_t>(kSweepBlock) + 1);
-    const bool hadamard = traits(in.options.estimator).difference.order == 3;
-    for (std::size_t j = t; j < n_factors; j += n_threads) {
-      const std::span<double> out(variances.get() + j * w, w);
-      try {
+    std::size_t j = t;
+    try {  // nothing may escape a thread: the error is kept for its factor
+      HugeArray<DoubleDouble> at_start(w);  // each read only after its window's start wrote it
+      std::vector<DoubleDouble> block(static_cast<std::size_t>(kSweepBlock) + 1);
+      const bool hadamard = traits(in.options.estimator).difference.order == 3;
+      for (; j < n_factors; j += n_threads) {
+        const std::span<double> out(variances.get() + j * w, w);
         if (hadamard)
           sweep<3>(in, j, at_start.get(), block.data(), out);
         else
           sweep<2>(in, j, at_start.get(), block.data(), out);
-      } catch (...) {
-        errors[j] = std::current_exception();
       }
+    } catch (...) {
+      errors[j] = std::current_exception();
     }
   };
   std::vector<std::thread> pool;
