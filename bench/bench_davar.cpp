@@ -8,7 +8,8 @@
 // L = 60,001, step 100: time and peak memory (getrusage) relative to the record's bytes.
 //
 //   bench_davar                               (all; the step-1 references take seconds)
-//   bench_davar --benchmark_filter=Fast       (the fast engine only)
+//   bench_davar --benchmark_filter='Fast|Floor' --benchmark_repetitions=5
+//                                             (the fast engine only, medians)
 //
 // The 10^7 benchmark is registered first so that the process's peak resident size after
 // it is its own (the later ones use far less).
@@ -194,9 +195,11 @@ class SummaryReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
+    // One figure per benchmark: the run, or with --benchmark_repetitions the median
+    // (aggregates are reported after the runs, so the median overwrites them).
     for (const auto& run : runs)
-      if (run.run_type == Run::RT_Iteration)
-      {
+      if (run.run_type == Run::RT_Iteration ||
+          (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median")) {
         const double unit = benchmark::GetTimeUnitMultiplier(run.time_unit);
         seconds[run.run_name.str()] = run.GetAdjustedRealTime() / unit;
         cpu_seconds[run.run_name.str()] = run.GetAdjustedCPUTime() / unit;

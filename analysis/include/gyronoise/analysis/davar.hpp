@@ -69,7 +69,9 @@ struct DavarOptions {
   NoiseIdPolicy noise{};                   ///< automatic, stable32 or fixed (not per_tau)
   EdfModel edf_model = EdfModel::sampled_phase;
   int threads = 1;                         ///< in [1, 256]; results identical for every value
-  void validate() const;                   ///< throws InputError naming the option
+  /// Throws InputError naming the option: "estimator" (not oadev or ohdev), "noise"
+  /// (per_tau), "noise.alpha" (outside the estimator's range), "confidence", "threads".
+  void validate() const;
 };
 
 /// A DAVAR surface: for each window, one AllanPoint per tau of its grid (in order), in
@@ -93,7 +95,11 @@ struct DavarSurface {
 /// second, or third, differences, accumulated in double-double), then O(1) per window;
 /// memory a few arrays of the windows' count, never one per tau of the record. `phase`
 /// is the record's phase (record_phase, phase.hpp) in rate_unit * s; windows lie in it.
-/// Throws InputError as allan() does for bad options or a listed tau that does not fit.
+/// Throws InputError as allan() does for bad options (DavarOptions::validate), a listed
+/// tau that does not fit the shortest window (key "taus"), a non-finite phase (key
+/// "phase data"), or a surface larger than the memory available (key "step").
+/// Preconditions (GYRONOISE_EXPECTS): every window has length >= kMinWindowLength and
+/// lies in the phase (start >= 0, start + length <= phase.size() - 1).
 DavarSurface davar(std::span<const double> phase, double tau0, const units::Unit& rate_unit,
                    std::span<const DavarWindow> windows, const DavarOptions& options);
 
