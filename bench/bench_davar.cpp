@@ -81,6 +81,9 @@ void BM_Fast_1e7_L60001_Step100(benchmark::State& state) {
     points = s.points.size();
     benchmark::DoNotOptimize(s.points.data());
   }
+  state.counters["windows"] = static_cast<double>(windows.size());
+  state.counters["points"] = static_cast<double>(points);
+  if (g_memory.count("peak_rss_over_record") != 0) return;  // a repetition: the peak is the first's
   const double record_bytes = 8.0 * static_cast<double>(kLongSamples);
   g_memory["peak_rss_over_record"] = static_cast<double>(peak_rss_bytes()) / record_bytes;
   g_memory["engine_over_record"] =
@@ -88,8 +91,6 @@ void BM_Fast_1e7_L60001_Step100(benchmark::State& state) {
   g_memory["phase_over_record"] = static_cast<double>(with_phase - before_phase) / record_bytes;
   g_memory["windows"] = static_cast<double>(windows.size());
   g_memory["points"] = static_cast<double>(points);
-  state.counters["windows"] = static_cast<double>(windows.size());
-  state.counters["points"] = static_cast<double>(points);
 }
 BENCHMARK(BM_Fast_1e7_L60001_Step100)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 

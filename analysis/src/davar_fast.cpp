@@ -80,12 +80,17 @@ QueryOrder query_order(std::span<const DavarWindow> windows) {
   q.by_start.resize(windows.size());
   std::iota(q.by_start.begin(), q.by_start.end(), std::size_t{0});
   q.by_end = q.by_start;
-  std::stable_sort(q.by_start.begin(), q.by_start.end(), [&](std::size_t a, std::size_t b) {
+  const auto by_start = [&](std::size_t a, std::size_t b) {
     return windows[a].start < windows[b].start;
-  });
-  std::stable_sort(q.by_end.begin(), q.by_end.end(), [&](std::size_t a, std::size_t b) {
+  };
+  const auto by_end = [&](std::size_t a, std::size_t b) {
     return windows[a].start + windows[a].length < windows[b].start + windows[b].length;
-  });
+  };
+  // Fixed windows come in order already: a check is cheaper than a sort.
+  if (!std::is_sorted(q.by_start.begin(), q.by_start.end(), by_start))
+    std::stable_sort(q.by_start.begin(), q.by_start.end(), by_start);
+  if (!std::is_sorted(q.by_end.begin(), q.by_end.end(), by_end))
+    std::stable_sort(q.by_end.begin(), q.by_end.end(), by_end);
   return q;
 }
 
