@@ -3,12 +3,15 @@
 // whole-record window against allan(), precision on large offsets and on 10^7 samples,
 // bit-identity across thread counts, and the intervals' coverage on a stationary record.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <cstdint>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <string>
@@ -302,6 +305,54 @@ TEST(DavarEngine, NonFinitePhaseIsAnInputErrorAndNoWindowsAnEmptySurface) {
   const DavarSurface empty = davar(x, 0.01, rad_s(), {}, {});
   EXPECT_TRUE(empty.points.empty());
   EXPECT_EQ(empty.first_point, (std::vector<std::size_t>{0}));
+}
+
+/// Lowers this process's address-space limit to its current size plus `room` for the
+/// guard's lifetime (available_memory() then reports about `room`).
+class AddressSpaceLimit {
+ public:
+  explicit AddressSpaceLimit(std::uint64_t room) {
+    getrlimit(RLIMIT_AS, &old_);
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    std::uint64_t vm_kib = 0;
+    while (std::getline(status, line))
+      if (line.rfind("VmSize:", 0) == 0) vm_kib = std::stoull(line.substr(7));
+    rlimit lower = old_;
+    lower.rlim_cur = vm_kib * 1024 + room;
+    ok_ = vm_kib > 0 && setrlimit(RLIMIT_AS, &lower) == 0;
+  }
+  ~AddressSpaceLimit() { setrlimit(RLIMIT_AS, &old_); }
+  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
+  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
+  bool ok() const { return ok_; }
+
+ private:
+  rlimit old_{};
+  bool ok_ = false;
+};
+
+// 2e6 windows x 5 taus = 1e7 points need ~0.9 GB: refused by name before any is taken.
+TEST(DavarEngine, SurfaceBeyondTheMemoryAvailableIsAnInputError) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizers reserve address space far beyond any such limit";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+  GTEST_SKIP() << "the sanitizers reserve address space far beyond any such limit";
+#endif
+#endif
+  const long n = 2'000'000;
+  std::vector<double> x(static_cast<std::size_t>(n) + 1);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i % 7);
+  const auto w = fixed_windows(n, 61, 1, WindowPlacement::inside);
+  const DavarOptions o{.noise = {.mode = NoiseIdPolicy::Mode::fixed, .alpha = 0}};
+  std::string key;
+  {
+    const AddressSpaceLimit limit(std::uint64_t{256} << 20);
+    ASSERT_TRUE(limit.ok());
+    key = error_key([&] { davar(x, 0.01, rad_s(), w, o); });
+  }
+  EXPECT_EQ(key, "step");
 }
 
 // ---- precision -------------------------------------------------------------------------
