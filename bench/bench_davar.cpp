@@ -114,6 +114,26 @@ BENCHMARK(BM_Fast_60k)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+/// Variable windows, one length per analysis time (as the adaptive window law makes
+/// them): every sample an analysis time, the length a random odd number in [1001, 3001]
+/// (fixed seed), inside placement; the same engine as for fixed windows, so it should
+/// cost what a fixed window of the mean length costs.
+void BM_Fast_60k_VariableWindows(benchmark::State& state) {
+  boost::random::mt19937 gen(99u);
+  std::vector<ga::DavarWindow> windows;
+  for (long c = 1500; c < kSeedSamples - 1500; ++c) {
+    const long length = 1001 + 2 * static_cast<long>(gen() % 1001);
+    windows.push_back(ga::place_window(kSeedSamples, c, length, ga::WindowPlacement::inside));
+  }
+  const ga::DavarOptions o = options_with(false);
+  for (auto _ : state) {
+    const ga::DavarSurface s = ga::davar(seed_phase(), kTau0, rad_s(), windows, o);
+    benchmark::DoNotOptimize(s.points.data());
+  }
+  state.counters["windows"] = static_cast<double>(windows.size());
+}
+BENCHMARK(BM_Fast_60k_VariableWindows)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 /// The floor of any engine returning this surface: a vector of as many AllanPoints
 /// (64 bytes each) reserved on huge pages and written once in order, nothing computed.
 void BM_SurfaceWriteFloor_60k(benchmark::State& state) {
@@ -242,6 +262,9 @@ void print_summary(const SummaryReporter& r) {
     std::printf("    davar_reference (allan() per window, noise fixed), step 10: %s\n",
                 both(dref10).c_str());
   }
+  const std::string variable = "BM_Fast_60k_VariableWindows/real_time";
+  std::printf("  variable windows, L random odd in [1001, 3001], one per sample: %s\n",
+              both(variable).c_str());
   const std::string long_run = "BM_Fast_1e7_L60001_Step100/iterations:3/real_time";
   std::printf("  10^7 samples, L = 60001, step 100 (%.0f windows, %.0f points): %s\n",
               g_memory["windows"], g_memory["points"], both(long_run).c_str());
