@@ -13,6 +13,7 @@
 #include <memory>
 #include <numeric>
 #include <thread>
+#include <utility>
 #include <unordered_map>
 
 #include "davar_layout.hpp"
@@ -75,23 +76,26 @@ struct QueryOrder {
   std::vector<std::size_t> by_end;
 };
 
+/// Window indices in ascending key(k) order, ties by index (so the order is unique).
+template <class Key>
+std::vector<std::size_t> ascending(std::size_t n, const Key& key) {
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const auto before = [&](std::size_t a, std::size_t b) { return key(a) < key(b); };
+  if (std::is_sorted(order.begin(), order.end(), before)) return order;  // fixed windows
+  // Sort (key, index) pairs: no indirection in the comparisons.
+  std::vector<std::pair<long, std::size_t>> keyed(n);
+  for (std::size_t k = 0; k < n; ++k) keyed[k] = {key(k), k};
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t k = 0; k < n; ++k) order[k] = keyed[k].second;
+  return order;
+}
+
 QueryOrder query_order(std::span<const DavarWindow> windows) {
-  QueryOrder q;
-  q.by_start.resize(windows.size());
-  std::iota(q.by_start.begin(), q.by_start.end(), std::size_t{0});
-  q.by_end = q.by_start;
-  const auto by_start = [&](std::size_t a, std::size_t b) {
-    return windows[a].start < windows[b].start;
-  };
-  const auto by_end = [&](std::size_t a, std::size_t b) {
-    return windows[a].start + windows[a].length < windows[b].start + windows[b].length;
-  };
-  // Fixed windows come in order already: a check is cheaper than a sort.
-  if (!std::is_sorted(q.by_start.begin(), q.by_start.end(), by_start))
-    std::stable_sort(q.by_start.begin(), q.by_start.end(), by_start);
-  if (!std::is_sorted(q.by_end.begin(), q.by_end.end(), by_end))
-    std::stable_sort(q.by_end.begin(), q.by_end.end(), by_end);
-  return q;
+  return {.by_start = ascending(windows.size(), [&](std::size_t k) { return windows[k].start; }),
+          .by_end = ascending(windows.size(), [&](std::size_t k) {
+            return windows[k].start + windows[k].length;
+          })};
 }
 
 /// EDF and interval factors of one (alpha, L) at a fixed factor m: the interval of a
