@@ -6,6 +6,7 @@
 #include <sys/resource.h>
 
 #include <boost/random/mersenne_twister.hpp>
+#include <boost/random/normal_distribution.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
 #include <cmath>
 #include <cstdio>
@@ -40,18 +41,20 @@ std::string error_key(const std::function<void()>& f) {
 }
 
 /// Phase of white rate noise (unit variance per sample) plus a random walk of rate, so
-/// that the noise identification meets more than one noise type.
+/// that the noise identification meets more than one noise type; with a rate bias and a
+/// ramp (rate units per sample) on request. Generated in one pass (10^7 samples: only
+/// the phase is held).
 std::vector<double> mixed_phase(long n, unsigned seed, double bias = 0.0, double ramp = 0.0) {
   test::Rng rng(seed);
-  const std::vector<double> w = test::white(n, rng);
-  const std::vector<double> v = test::white(n, rng);
-  std::vector<double> y(static_cast<std::size_t>(n));
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> x(static_cast<std::size_t>(n) + 1, 0.0);
   double walk = 0.0;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    walk += 0.01 * v[i];
-    y[i] = bias + ramp * static_cast<double>(i) + w[i] + walk;
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+    const double white = normal(rng);
+    walk += 0.01 * normal(rng);
+    x[i + 1] = x[i] + bias + ramp * static_cast<double>(i) + white + walk;
   }
-  return test::integrate(y);
+  return x;
 }
 
 double relative(double a, double b) {
@@ -373,10 +376,10 @@ TEST(DavarPrecision, LargeBiasAndDriftStayWithin1e12) {
   }
 }
 
-// 10^7 samples, a few windows at the far end where the running sum is ~10^4-10^6 times a
-// window's sum: one plain double running sum would lose about that factor in the
-// difference (1e-16 x 1e6 x the accumulated rounding), a blocked one less, double-double
-// nothing measurable.
+// 10^7 samples, windows at the far end where the running sum is 10^4 (L = 1001) to 10^6
+// (L = 7) times the window's sum, so that the difference of two readings cancels that
+// much: with a plain double running sum this test fails (1.2e-12 to 1.6e-12 measured,
+// docs/davar.md "Why double-double"); with the double-double one the worst point is 8e-16.
 TEST(DavarPrecision, TenMillionSamplesFastEqualsReference) {
   const long n = 10'000'000;
   const auto x = mixed_phase(n, 11, 50.0, 0.0);
