@@ -6,9 +6,8 @@
 //
 //   bench_davar_adaptive [--benchmark_repetitions=5]   (5 is the default here)
 //
-// The whole PID-DAVAR (law + surface) case needs the DAVAR engine (davar(), davar.hpp);
-// it is compiled when GYRONOISE_BENCH_DAVAR_ENGINE is defined (the engine is another part
-// of the code base, linked once it is merged).
+// BM_PidDavar: the whole PID-DAVAR (law, phase and surface with noise types, EDFs and
+// intervals on the adaptive windows).
 #include <benchmark/benchmark.h>
 
 #include <boost/random/mersenne_twister.hpp>
@@ -22,11 +21,9 @@
 #include <vector>
 
 #include "gyronoise/analysis/davar_adaptive.hpp"
-#ifdef GYRONOISE_BENCH_DAVAR_ENGINE
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/units.hpp"
-#endif
 
 namespace ga = gyronoise::analysis;
 
@@ -89,7 +86,6 @@ BENCHMARK(BM_PidLaw)->Arg(kPaper)->Arg(kKurtosis)->Arg(kNoiseRatio)->Unit(benchm
 BENCHMARK(BM_DirectIndexPerWindow)
     ->Arg(kPaper)->Arg(kKurtosis)->Arg(kNoiseRatio)->Unit(benchmark::kMillisecond);
 
-#ifdef GYRONOISE_BENCH_DAVAR_ENGINE
 /// The whole PID-DAVAR: the law, the phase and the surface on the adaptive windows.
 void BM_PidDavar(benchmark::State& state) {
   const auto o = options(state.range(0));
@@ -103,7 +99,6 @@ void BM_PidDavar(benchmark::State& state) {
   state.SetLabel(std::string(ga::name(o.index)));
 }
 BENCHMARK(BM_PidDavar)->Arg(kKurtosis)->Arg(kNoiseRatio)->Unit(benchmark::kMillisecond);
-#endif
 
 /// Console output plus the median CPU time (s) of every benchmark.
 class SummaryReporter : public benchmark::ConsoleReporter {
