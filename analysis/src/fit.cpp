@@ -168,8 +168,7 @@ PointScatterModel point_scatter_model(const FitInput& input, const NoiseCoeffici
   if (!curve.knows_record())
     throw InputError("the scatter model needs the record length and sample interval",
                      {.source = "curve", .key = "n_phase_points/tau0", .value = "0"});
-  const auto table = fit_detail::CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m,
-                                                          fit_detail::terms_averaged(curve));
+  const auto table = fit_detail::correlation_table(curve);
   fit_detail::SquaredCoefficients a{};
   for (auto t : kAllTerms) {
     if (!(std::isfinite(c[t]) && c[t] >= 0.0))
@@ -194,17 +193,26 @@ FitResult fit(const FitInput& input, const FitOptions& options) {
 }
 
 FitResult fit_detail::fit_curve(const FitInput& input, const FitOptions& options, std::optional<NoiseTerm> excluded) {
+  return fit_prepared(prepared_curve(input, options, excluded), options);
+}
+
+fit_detail::Curve fit_detail::prepared_curve(const FitInput& input, const FitOptions& options,
+                                             std::optional<NoiseTerm> excluded) {
   options.validate();
-  fit_detail::Curve curve = fit_detail::validated_curve(input);
+  Curve curve = validated_curve(input);
   curve.deterministic_ramp = options.ramp_model == RampModel::deterministic;
   if (excluded) curve.candidate[static_cast<std::size_t>(*excluded)] = false;
+  return curve;
+}
+
+FitResult fit_detail::fit_prepared(const Curve& curve, const FitOptions& options, const SquaredCoefficients* warm) {
   FitResult result;
   switch (options.method) {
     case FitMethod::ceres:
-    case FitMethod::nlopt: result = fit_detail::fit_weighted(curve, options); break;
-    case FitMethod::unweighted: result = fit_detail::fit_unweighted(curve, options); break;
-    case FitMethod::slopes: result = fit_detail::fit_slopes(curve, options); break;
-    case FitMethod::paper: result = fit_detail::fit_paper(curve, options); break;
+    case FitMethod::nlopt: result = fit_weighted(curve, options, warm); break;
+    case FitMethod::unweighted: result = fit_unweighted(curve, options); break;
+    case FitMethod::slopes: result = fit_slopes(curve, options); break;
+    case FitMethod::paper: result = fit_paper(curve, options); break;
   }
   result.method = options.method;
   result.confidence = options.confidence;

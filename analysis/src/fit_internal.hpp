@@ -29,6 +29,9 @@ struct Curve {
   /// Terms the automatic selection may choose (fit_record takes R from the record's
   /// trend, not from the curve).
   std::array<bool, 5> candidate{true, true, true, true, true};
+  /// The tau-correlation table of this curve when the caller holds it (the coefficient
+  /// tracks' cache by window length, davar_tracks.cpp); null: CorrelationTable::cached.
+  std::shared_ptr<const CorrelationTable> correlation;
 
   std::size_t size() const { return tau.size(); }
   /// The record facts needed to recompute each point's EDF (N, tau0, every m).
@@ -43,6 +46,10 @@ struct Curve {
 
 /// Checks the input (InputError naming the point and the rule) and converts it.
 Curve validated_curve(const FitInput& input);
+
+/// The curve's tau-correlation table: curve.correlation when set, else the shared
+/// cache's (CorrelationTable::cached). Requires curve.knows_record().
+std::shared_ptr<const CorrelationTable> correlation_table(const Curve& curve);
 
 /// Squared coefficients c_i^2 in NoiseTerm order (SI); the model is linear in them.
 using SquaredCoefficients = std::array<double, 5>;
@@ -140,8 +147,19 @@ FitResult fit_curve(const FitInput& input, const FitOptions& options, std::optio
 /// (z_p = Phi^-1(confidence)); the value stays the estimate.
 void bound_unresolved(TermEstimate& t, double confidence);
 
+/// fit_curve's first half: options validated, the input checked and converted, the
+/// ramp model and the excluded candidate set (InputError as fit()).
+Curve prepared_curve(const FitInput& input, const FitOptions& options, std::optional<NoiseTerm> excluded);
+/// fit_curve's second half: the method on a prepared curve; `warm` as fit_weighted's.
+FitResult fit_prepared(const Curve& curve, const FitOptions& options, const SquaredCoefficients* warm = nullptr);
+
 /// Methods.
-FitResult fit_weighted(const Curve& curve, const FitOptions& options);   // ceres, nlopt
+/// ceres, nlopt. `warm` (listed terms only; ignored by the automatic selection): the
+/// squared coefficients of a neighbouring curve's fit (a DAVAR window's neighbour),
+/// the start of the solver and, through the model's noise types, of the EDF
+/// re-weighting; the optimum is the cold start's (same fixed point of the
+/// re-weighting), reached with fewer solves.
+FitResult fit_weighted(const Curve& curve, const FitOptions& options, const SquaredCoefficients* warm = nullptr);
 FitResult fit_unweighted(const Curve& curve, const FitOptions& options);
 FitResult fit_slopes(const Curve& curve, const FitOptions& options);
 FitResult fit_paper(const Curve& curve, const FitOptions& options);

@@ -97,7 +97,7 @@ PointStatistics model_statistics(const Curve& curve, const SquaredCoefficients& 
       // A deterministic ramp has no EDF of its own: the point's scatter is that of the
       // noise around it (fit_correlation.hpp), usually far less than RW FM's.
       if (!table) {
-        table = CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m, terms_averaged(curve));
+        table = correlation_table(curve);
         model = model_avar(curve, a);
       }
       s.edf[j] = table->model_edf(j, scatter_weights(a, curve.tau0, curve.tau.back(), true),
@@ -134,6 +134,12 @@ Quality quality(const Curve& curve, const SquaredCoefficients& a, const PointSta
   return q;
 }
 
+std::shared_ptr<const CorrelationTable> correlation_table(const Curve& curve) {
+  GYRONOISE_EXPECTS(curve.knows_record());
+  if (curve.correlation) return curve.correlation;
+  return CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m, terms_averaged(curve));
+}
+
 std::vector<long> terms_averaged(const Curve& curve) {
   std::vector<long> n(curve.size());
   const long N = curve.n_phase_points;
@@ -153,8 +159,7 @@ Eigen::MatrixXd whitened_covariance(const Curve& curve, const SquaredCoefficient
   const auto M = static_cast<Eigen::Index>(curve.size());
   modelled = curve.knows_record();
   if (!modelled) return Eigen::MatrixXd::Identity(M, M);
-  const auto table = CorrelationTable::cached(curve.estimator, curve.n_phase_points, curve.m,
-                                              terms_averaged(curve));
+  const auto table = correlation_table(curve);
   const auto weights = scatter_weights(a, curve.tau0, curve.tau.back(), curve.deterministic_ramp);
   // The row-major correlation goes straight into V (symmetric: the storage order of
   // the Eigen matrix does not matter) and is scaled in place.

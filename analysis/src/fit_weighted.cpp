@@ -439,7 +439,27 @@ void bound_unresolved(TermEstimate& t, double confidence) {
   t.ci_high = t.z_score > 0.0 ? t.value * (1.0 + z_one_sided / (2.0 * t.z_score)) : t.ci_high;
 }
 
-FitResult fit_weighted(const Curve& curve, const FitOptions& options) {
+namespace {
+/// The evaluation of listed terms, cold or from a neighbour's squared coefficients
+/// `warm` (fit_internal.hpp): its values of the terms as the solver's start and the
+/// noise types of its model as the first weights. A neighbour without a positive value
+/// among the terms (or a curve without record facts) starts cold.
+Candidate listed_terms(const Curve& curve, const std::vector<NoiseTerm>& terms, const FitOptions& options,
+                       const SquaredCoefficients* warm) {
+  if (warm == nullptr || !curve.knows_record()) return evaluate(curve, terms, options, nullptr);
+  Eigen::VectorXd start(static_cast<Eigen::Index>(terms.size()));
+  SquaredCoefficients restricted{};
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    const auto t = static_cast<std::size_t>(terms[i]);
+    start[static_cast<Eigen::Index>(i)] = restricted[t] = (*warm)[t];
+  }
+  if (!((start.array() > 0.0).any())) return evaluate(curve, terms, options, nullptr);
+  const PointStatistics stats = model_statistics(curve, restricted);
+  return evaluate(curve, terms, options, &start, &stats);
+}
+}  // namespace
+
+FitResult fit_weighted(const Curve& curve, const FitOptions& options, const SquaredCoefficients* warm) {
   FitResult result;
   std::vector<FitNote> notes;
   const bool automatic = !options.terms.has_value();
@@ -449,7 +469,7 @@ FitResult fit_weighted(const Curve& curve, const FitOptions& options) {
                          " terms need at least " + std::to_string(terms.size() + 1) + " points",
                      {.source = "curve", .key = "points", .value = std::to_string(curve.size())});
   Candidate current = automatic ? select_terms(curve, options, notes)
-                                : evaluate(curve, terms, options, nullptr);
+                                : listed_terms(curve, terms, options, warm);
   // The reported covariance comes from ceres::Covariance (the selection's candidates use
   // the same (G^T G)^-1 from Eigen); its notes are those of the candidate's own fit.
   std::vector<FitNote> same_notes;
