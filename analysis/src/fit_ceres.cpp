@@ -56,13 +56,9 @@ std::unique_ptr<ceres::Problem> build(const LogProblem& problem, const Eigen::Ve
 
 }  // namespace
 
-Solution solve_ceres(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales) {
-  const auto n = problem.basis.cols();
-  std::vector<double> x(static_cast<std::size_t>(n));
-  // Start slightly inside the bounds: a term at exactly zero has to be pushed off by the
-  // trust region, which it does, but an interior start avoids needless boundary steps.
-  for (Eigen::Index i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = std::max(start[i] / scales[i], 1e-4);
-  auto p = build(problem, scales, x);
+namespace {
+
+ceres::Solver::Options solver_options() {
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -74,8 +70,12 @@ Solution solve_ceres(const LogProblem& problem, const Eigen::VectorXd& start, co
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, p.get(), &summary);
+  return options;
+}
+
+Solution solved(const LogProblem& problem, const Eigen::VectorXd& scales, const std::vector<double>& x,
+                const ceres::Solver::Summary& summary) {
+  const auto n = problem.basis.cols();
   Solution s;
   s.a.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) s.a[i] = x[static_cast<std::size_t>(i)] * scales[i];
@@ -83,6 +83,58 @@ Solution solve_ceres(const LogProblem& problem, const Eigen::VectorXd& start, co
   s.converged = summary.termination_type == ceres::CONVERGENCE && std::isfinite(s.cost);
   if (!s.converged) s.message = summary.message;
   return s;
+}
+
+}  // namespace
+
+Solution solve_ceres(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales) {
+  const auto n = problem.basis.cols();
+  std::vector<double> x(static_cast<std::size_t>(n));
+  // Start slightly inside the bounds: a term at exactly zero has to be pushed off by the
+  // trust region, which it does, but an interior start avoids needless boundary steps.
+  for (Eigen::Index i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = std::max(start[i] / scales[i], 1e-4);
+  auto p = build(problem, scales, x);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(), p.get(), &summary);
+  return solved(problem, scales, x, summary);
+}
+
+Solution solve_ceres_face(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales,
+                          const std::vector<int>& at_zero) {
+  const auto n = problem.basis.cols();
+  GYRONOISE_EXPECTS(static_cast<Eigen::Index>(at_zero.size()) < n);
+  std::vector<double> x(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = std::max(start[i] / scales[i], 1e-4);
+  for (int i : at_zero) x[static_cast<std::size_t>(i)] = 0.0;
+  ceres::Problem p;
+  p.AddResidualBlock(new LogAvarResiduals(problem, scales), nullptr, x.data());
+  if (!at_zero.empty()) p.SetManifold(x.data(), new ceres::SubsetManifold(static_cast<int>(n), at_zero));
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(), &p, &summary);
+  Solution s = solved(problem, scales, x, summary);
+  if ((s.a.array() < 0.0).any()) {  // left the feasible set: not a point of this problem
+    s.converged = false;
+    s.message = "the unbounded face solve left a >= 0";
+  }
+  return s;
+}
+
+bool optimal_at_zero(const LogProblem& problem, const Eigen::VectorXd& a, const std::vector<int>& at_zero) {
+  // d(0.5 sum r^2)/da_i = -sum_j sqrt(w_j) r_j B_ji / model_j; at a_i = 0 the bound is
+  // active at an optimum only if this is >= 0 (raising a_i would not lower the cost).
+  // Tolerance: rounding of the sum relative to its largest term.
+  const Eigen::VectorXd model = problem.basis * a;
+  for (int i : at_zero) {
+    double gradient = 0.0, largest = 0.0;
+    for (Eigen::Index j = 0; j < model.size(); ++j) {
+      const double r = problem.sqrt_w[j] * (problem.target[j] - std::log(model[j]));
+      const double term = -problem.sqrt_w[j] * r * problem.basis(j, i) / model[j];
+      gradient += term;
+      largest = std::max(largest, std::fabs(term));
+    }
+    if (gradient < -1e-9 * largest) return false;
+  }
+  return true;
 }
 
 bool ceres_bread(const LogProblem& problem, const Eigen::VectorXd& a, const Eigen::VectorXd& scales,

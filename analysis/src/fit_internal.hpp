@@ -128,6 +128,15 @@ struct Solution {
 /// Levenberg-Marquardt (Ceres) with bounds a >= 0, from `start`.
 Solution solve_ceres(const LogProblem& problem, const Eigen::VectorXd& start,
                      const Eigen::VectorXd& scales);
+/// Ceres on the face a_i = 0 for i in at_zero (held constant), the other terms free and
+/// unbounded (the bounds' projected line search is most of a bounded solve's cost, and
+/// where it stalls at a bound the face solve finishes the job); not converged when it
+/// ends outside a >= 0. Requires at_zero.size() < terms (none: the unbounded problem).
+Solution solve_ceres_face(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales,
+                          const std::vector<int>& at_zero);
+/// The Karush-Kuhn-Tucker condition of the bounds at_zero at a: no term at zero could
+/// lower the cost by growing (gradient >= 0 to rounding).
+bool optimal_at_zero(const LogProblem& problem, const Eigen::VectorXd& a, const std::vector<int>& at_zero);
 /// NLopt: global DIRECT-L over ln a in a box around the scales, then BOBYQA polish.
 Solution solve_nlopt(const LogProblem& problem, const Eigen::VectorXd& scales);
 
@@ -155,10 +164,9 @@ FitResult fit_prepared(const Curve& curve, const FitOptions& options, const Squa
 
 /// Methods.
 /// ceres, nlopt. `warm` (listed terms only; ignored by the automatic selection): the
-/// squared coefficients of a neighbouring curve's fit (a DAVAR window's neighbour),
-/// the start of the solver and, through the model's noise types, of the EDF
-/// re-weighting; the optimum is the cold start's (same fixed point of the
-/// re-weighting), reached with fewer solves.
+/// squared coefficients of a neighbouring curve's fit (a DAVAR window's neighbour), the
+/// solver's start (the re-weighting starts from the curve's own EDFs, as cold: so the
+/// result is the cold fit's to the solver's tolerance, reached in fewer iterations).
 FitResult fit_weighted(const Curve& curve, const FitOptions& options, const SquaredCoefficients* warm = nullptr);
 FitResult fit_unweighted(const Curve& curve, const FitOptions& options);
 FitResult fit_slopes(const Curve& curve, const FitOptions& options);

@@ -65,11 +65,62 @@ struct TermFit {
   int iterations = 0;
 };
 
-/// The solver of a method. ceres falls back to the NLopt global optimum as its start
-/// when it does not converge from its own (a hard curve), and keeps the better of the two.
+/// The terms at exactly zero in a.
+std::vector<int> zero_terms(const Eigen::VectorXd& a) {
+  std::vector<int> zeros;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (a[i] == 0.0) zeros.push_back(static_cast<int>(i));
+  return zeros;
+}
+
+/// The bounds a >= 0 by active sets, each face solved by Ceres without bounds: from the
+/// terms at zero in `start`, solve the free terms; a term that goes negative joins the
+/// zeros (from its last feasible value); at a feasible face optimum, a zero whose
+/// gradient says it should grow (Karush-Kuhn-Tucker) is freed; done when neither
+/// happens. Ceres' own bounds handling (a projected line search) is most of a bounded
+/// solve's cost and can stop short of a bound by ~1e-3 of the cost (docs/davar-tracks.md,
+/// "Exact optima"); this finds the optimum to the solver's tolerance. Not converged
+/// (the caller falls back to the bounded solve) when a face does not converge or the
+/// sets cycle.
+Solution active_set_ceres(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales) {
+  const auto n = start.size();
+  std::vector<int> zeros = zero_terms(start);
+  if (zeros.size() == static_cast<std::size_t>(n)) zeros.clear();
+  Eigen::VectorXd from = start;
+  Solution face;
+  for (int pass = 0; pass < 4 * static_cast<int>(n) + 2; ++pass) {
+    face = solve_ceres_face(problem, from, scales, zeros);
+    const bool negative = (face.a.array() < 0.0).any();
+    if (!face.converged && !negative) return face;
+    if (negative) {
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (face.a[i] < 0.0) zeros.push_back(static_cast<int>(i));
+      std::sort(zeros.begin(), zeros.end());
+      zeros.erase(std::unique(zeros.begin(), zeros.end()), zeros.end());
+      if (zeros.size() == static_cast<std::size_t>(n)) break;
+      from = face.a.cwiseMax(0.0);
+      continue;
+    }
+    std::vector<int> keep;
+    for (int i : zeros)
+      if (optimal_at_zero(problem, face.a, {i})) keep.push_back(i);
+    if (keep.size() == zeros.size()) return face;
+    zeros = std::move(keep);
+    from = face.a;
+  }
+  face.converged = false;
+  face.message = "the active sets of the bounds did not settle";
+  return face;
+}
+
+/// The solver of a method. ceres: the active-set solve above, else (a face that does not
+/// converge) Ceres with bounds; when that does not converge either (a hard curve) it
+/// restarts from the NLopt global optimum and keeps the better of the two.
 Solution solve(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales,
                FitMethod method, std::vector<FitNote>& notes) {
   if (method == FitMethod::nlopt) return solve_nlopt(problem, scales);
+  Solution exact = active_set_ceres(problem, start, scales);
+  if (exact.converged) return exact;
   Solution s = solve_ceres(problem, start, scales);
   if (s.converged) return s;
   const Solution global = solve_nlopt(problem, scales);
@@ -441,21 +492,19 @@ void bound_unresolved(TermEstimate& t, double confidence) {
 
 namespace {
 /// The evaluation of listed terms, cold or from a neighbour's squared coefficients
-/// `warm` (fit_internal.hpp): its values of the terms as the solver's start and the
-/// noise types of its model as the first weights. A neighbour without a positive value
-/// among the terms (or a curve without record facts) starts cold.
+/// `warm` (fit_internal.hpp) as the solver's start. The re-weighting still starts from
+/// the curve's own EDFs, as a cold fit does: at a crossover of two terms the
+/// re-weighting can have two fixed points (the point's noise type that of either term,
+/// each consistent with its own fit), and starting it from the neighbour's types would
+/// pick the neighbour's, a result that depended on the start (docs/davar-tracks.md,
+/// "The warm start"). A neighbour without a positive value among the terms starts cold.
 Candidate listed_terms(const Curve& curve, const std::vector<NoiseTerm>& terms, const FitOptions& options,
                        const SquaredCoefficients* warm) {
-  if (warm == nullptr || !curve.knows_record()) return evaluate(curve, terms, options, nullptr);
+  if (warm == nullptr) return evaluate(curve, terms, options, nullptr);
   Eigen::VectorXd start(static_cast<Eigen::Index>(terms.size()));
-  SquaredCoefficients restricted{};
-  for (std::size_t i = 0; i < terms.size(); ++i) {
-    const auto t = static_cast<std::size_t>(terms[i]);
-    start[static_cast<Eigen::Index>(i)] = restricted[t] = (*warm)[t];
-  }
-  if (!((start.array() > 0.0).any())) return evaluate(curve, terms, options, nullptr);
-  const PointStatistics stats = model_statistics(curve, restricted);
-  return evaluate(curve, terms, options, &start, &stats);
+  for (std::size_t i = 0; i < terms.size(); ++i)
+    start[static_cast<Eigen::Index>(i)] = (*warm)[static_cast<std::size_t>(terms[i])];
+  return evaluate(curve, terms, options, &start);
 }
 }  // namespace
 
