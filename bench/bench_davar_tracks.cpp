@@ -1,4 +1,4 @@
-// Speed of the coefficient tracks (target: 6,000 windows of the seed's record size --
+// Speed of the coefficient tracks (target: about 6,000 windows of the seed's record size --
 // 60,000 samples at 100 Hz, L = 1001, step 10, octave taus to L / 3 -- with N, B, K by
 // ceres in at most 1 s on one core).
 //
@@ -7,7 +7,8 @@
 // The surface is built once, the plain way (allan() per window), outside the timing.
 // Reference in the same process: each window fitted by plain fit() (cold start, the
 // fit's shared table cache, which for one window length always hits). "Variable" gives
-// every window a different length of three in turn (the table cache by length).
+// every window a different length of three in turn (the table cache by length);
+// "Sweep" 301 distinct lengths, 801 to 1401, each used by ~20 windows (301 tables built).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -43,7 +44,9 @@ std::vector<double> record_phase() {
   return x;
 }
 
-DavarSurface plain_surface(bool variable) {
+enum class Lengths { fixed, three, sweep };
+
+DavarSurface plain_surface(Lengths lengths_kind) {
   static const std::vector<double> phase = record_phase();
   DavarSurface s;
   s.rate_unit = units::si_unit(units::Dimension::rate);
@@ -51,8 +54,10 @@ DavarSurface plain_surface(bool variable) {
   s.first_point.push_back(0);
   const long lengths[] = {1001, 999, 1003};
   long i = 0;
-  for (long c = 501; c + 501 < kSamples; c += 10, ++i) {
-    const long length = variable ? lengths[i % 3] : 1001;
+  for (long c = 701; c + 701 < kSamples; c += 10, ++i) {
+    const long length = lengths_kind == Lengths::fixed   ? 1001
+                        : lengths_kind == Lengths::three ? lengths[i % 3]
+                                                         : 801 + 2 * (i % 301);
     const DavarWindow w{.centre = c, .start = c - (length - 1) / 2, .length = length};
     AllanOptions o;
     o.taus.kind = TauGrid::Kind::list;
@@ -68,18 +73,24 @@ DavarSurface plain_surface(bool variable) {
 }
 
 const DavarSurface& fixed_surface() {
-  static const DavarSurface s = plain_surface(false);
+  static const DavarSurface s = plain_surface(Lengths::fixed);
   return s;
 }
 const DavarSurface& variable_surface() {
-  static const DavarSurface s = plain_surface(true);
+  static const DavarSurface s = plain_surface(Lengths::three);
+  return s;
+}
+const DavarSurface& sweep_surface() {
+  static const DavarSurface s = plain_surface(Lengths::sweep);
   return s;
 }
 
 void report(benchmark::State& state, std::size_t windows) {
   state.counters["windows"] = static_cast<double>(windows);
-  state.counters["us_per_window"] =
-      benchmark::Counter(static_cast<double>(windows) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // Wall time per window (real time, as the benchmarks run; under load the CPU column is
+  // the one-core figure).
+  state.counters["per_window"] =
+      benchmark::Counter(static_cast<double>(windows), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_TracksFixed(benchmark::State& state) {
@@ -107,6 +118,18 @@ void BM_TracksVariable(benchmark::State& state) {
   state.counters["cache_hit_rate"] = t.cache.hit_rate();
 }
 BENCHMARK(BM_TracksVariable)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_TracksSweep(benchmark::State& state) {
+  const DavarSurface& s = sweep_surface();
+  CoefficientTracks t;
+  for (auto _ : state) {
+    t = coefficient_tracks(s, {});
+    benchmark::DoNotOptimize(t.points.data());
+  }
+  report(state, s.windows.size());
+  state.counters["cache_hit_rate"] = t.cache.hit_rate();
+}
+BENCHMARK(BM_TracksSweep)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The reference: plain fit() of every window, cold.
 void BM_PlainFitPerWindow(benchmark::State& state) {

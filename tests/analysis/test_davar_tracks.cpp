@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "gyronoise/analysis/allan.hpp"
@@ -76,9 +78,11 @@ const TermEstimate& term(const TrackPoint& p, NoiseTerm t) { return p.terms[stat
 
 // Every window's track point is plain fit() of that window's curve (cold, the shared
 // cache) with the resolved rule applied: the warm start and the per-call cache change
-// nothing beyond the solver's tolerance. Ceres stops at a relative function change of
-// 1e-13 and a parameter change of 1e-11 (x of order one): the values agree to ~1e-9
-// relative of the larger of value and bound; 1e-6 leaves room for the different path.
+// nothing beyond the solver's tolerance. Ceres stops at a relative cost change of 1e-13;
+// along a weakly determined term the cost is flat (quadratic in the distance d from the
+// optimum, 0.5 (d / se)^2), so the stop leaves d ~ sqrt(2e-13 cost) se ~ 1e-6 se at
+// most (cost ~ a few): compared to the larger of value and upper bound (>= se / 2 or
+// so), 1e-6 relative. Observed: 1.8e-7 (printed).
 TEST(DavarTracks, EqualPlainFitPerWindow) {
   const long n = 20000;
   const auto phase = white_fm_phase(n, 1e-3, 1e-3, n, 7);
@@ -88,6 +92,7 @@ TEST(DavarTracks, EqualPlainFitPerWindow) {
   ASSERT_EQ(tracks.points.size(), surface.windows.size());
   FitOptions plain;
   plain.terms = options.terms;
+  double largest = 0.0;  // the largest difference seen, relative to its scale (reported)
   for (std::size_t k = 0; k < surface.windows.size(); ++k) {
     const FitResult f = fit(fit_input(surface.curve(k)), plain);
     const TrackPoint& p = tracks.points[k];
@@ -98,6 +103,7 @@ TEST(DavarTracks, EqualPlainFitPerWindow) {
       const TermEstimate& b = f[t];
       ASSERT_TRUE(a.fitted);
       const double scale = std::max({b.value, b.ci_high, 1e-30});
+      largest = std::max(largest, std::fabs(a.value - b.value) / scale);
       EXPECT_NEAR(a.value, b.value, 1e-6 * scale) << "window " << k << " term " << symbol(t);
       EXPECT_NEAR(a.z_score, b.z_score, 1e-6 * std::max(1.0, b.z_score)) << "window " << k << " term " << symbol(t);
       EXPECT_EQ(a.resolved, b.has_interval && b.z_score >= 2.0) << "window " << k << " term " << symbol(t);
@@ -110,6 +116,8 @@ TEST(DavarTracks, EqualPlainFitPerWindow) {
       }
     }
   }
+  RecordProperty("largest_relative_difference", std::to_string(largest));
+  std::printf("largest relative difference from plain fit(): %.3g\n", largest);
   // One window length, one grid: one table built, every other window a hit.
   EXPECT_EQ(tracks.cache.lookups, surface.windows.size());
   EXPECT_EQ(tracks.cache.built, 1u);
