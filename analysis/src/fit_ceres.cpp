@@ -1,5 +1,6 @@
-// The weighted log-AVAR problem solved with Ceres (Levenberg-Marquardt with bounds),
-// and its covariance from ceres::Covariance.
+// The weighted log-AVAR problem solved with Ceres (Levenberg-Marquardt with bounds, or
+// on one face of the bounds: the active-set solve of fit_weighted.cpp), the face's
+// optimality test, and the covariance from ceres::Covariance.
 #include <algorithm>
 #include <cmath>
 #include <memory>

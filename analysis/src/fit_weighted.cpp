@@ -9,6 +9,10 @@
 // the variance and mean offset of ln of a chi-square estimate with nu_j EDF, so the fit
 // is unbiased in ln AVAR and each point counts by its information.
 //
+// Bounds a >= 0: by active sets, each face solved by Ceres without bounds
+// (active_set_ceres below; docs/davar-tracks.md, "Exact optima"), Ceres' own bounded
+// solve the fallback.
+//
 // Covariance of a (the "sandwich"): with G the whitened Jacobian (G_ji = sqrt(w_j)
 // basis_i(tau_j) / model_j) and V = W^1/2 Cov(ln s) W^1/2 the covariance of the
 // points' ln s_j under the fitted model (fit_correlation.hpp: the exact covariance of
