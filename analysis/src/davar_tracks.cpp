@@ -122,17 +122,45 @@ SquaredCoefficients squared(const FitResult& fit) {
   return a;
 }
 
+/// The last few window lengths' curves of a chunk, whose memoised EDFs serve the next
+/// window of the same length (Curve::share_edfs: the values are the same function of
+/// (estimator, N, m); only the time to compute them is saved). A few, because variable
+/// windows come back to a handful of lengths.
+class RecentCurves {
+ public:
+  void lend_edfs(Curve& curve) const {
+    for (const Curve& c : curves_)
+      if (c.n_phase_points == curve.n_phase_points) curve.share_edfs(c);
+  }
+  void keep(Curve&& curve) {
+    for (Curve& c : curves_)
+      if (c.n_phase_points == curve.n_phase_points) {
+        c = std::move(curve);
+        return;
+      }
+    if (curves_.size() == kKept) curves_.erase(curves_.begin());
+    curves_.push_back(std::move(curve));
+  }
+
+ private:
+  static constexpr std::size_t kKept = 8;
+  std::vector<Curve> curves_;
+};
+
 /// Fits windows [first, last) in order, the first cold, each next one from its
 /// predecessor's solution (a window that failed leaves the next one cold).
 void fit_chunk(const DavarSurface& surface, const FitOptions& fit_options, TableCache& cache, std::size_t first,
                std::size_t last, std::vector<TrackPoint>& out) {
   std::optional<SquaredCoefficients> warm;
+  RecentCurves recent;
   for (std::size_t k = first; k < last; ++k) {
     try {
       Curve curve = fit_detail::prepared_curve(fit_input(surface.curve(k)), fit_options, std::nullopt);
       if (curve.knows_record()) curve.correlation = cache.table(curve);
+      recent.lend_edfs(curve);
       FitResult fit = fit_detail::fit_prepared(curve, fit_options, warm ? &*warm : nullptr);
       warm = squared(fit);
+      recent.keep(std::move(curve));
       out[k] = track_point(std::move(fit));
     } catch (const InputError& e) {
       out[k] = TrackPoint{};

@@ -39,6 +39,10 @@ struct Curve {
   /// analysis::edf(estimator, alpha, m[j], N), computed once per (alpha, point): the
   /// re-weighting and the term selection ask for the same values many times.
   double edf_of(int alpha, std::size_t j) const;
+  /// Takes over the EDFs `other` has computed when they are this curve's too (same
+  /// estimator, N and averaging factors: the EDF depends on nothing else), as for the
+  /// consecutive windows of one length of a DAVAR track. Changes no value, only speed.
+  void share_edfs(const Curve& other);
 
  private:
   mutable std::array<std::vector<double>, 7> edf_memo_;  ///< by alpha + 4, per point (0: not yet)

@@ -48,6 +48,11 @@ double Curve::edf_of(int alpha, std::size_t j) const {
   return memo[j];
 }
 
+void Curve::share_edfs(const Curve& other) {
+  if (other.estimator == estimator && other.n_phase_points == n_phase_points && other.m == m)
+    edf_memo_ = other.edf_memo_;
+}
+
 int term_alpha(NoiseTerm term) {
   switch (term) {
     case NoiseTerm::Q: return 2;
