@@ -172,6 +172,8 @@ TEST(DavarTracks, StepInNFollowedWithTheWindowsLag) {
   // the N-B-K collinearity) against a slope dN/dc = (N2^2 - N1^2) / (2 N L) ~ N1 / L, so
   // each window's crossing scatters by ~0.045 L; the count averages ~L / (step) windows
   // that are correlated over ~L / step, leaving about that. 0.15 L is over 3 of them.
+  std::printf("miss %.4f of %ld windows (allowed %.4f); crossing %.1f, expected %.1f (step at %ld)\n", miss, away,
+              0.05 + 4.0 * std::sqrt(0.05 * 0.95 / independent), crossing, expected, t0);
   EXPECT_NEAR(crossing, expected, 0.15 * static_cast<double>(length))
       << in_transition << " transition windows, " << above_mid << " above the midpoint";
   EXPECT_LT(std::fabs(crossing - static_cast<double>(t0)), 0.5 * static_cast<double>(length));
@@ -203,6 +205,28 @@ TEST(DavarTracks, ShortWindowsDoNotResolveBOrK) {
   EXPECT_LT(static_cast<double>(b) / windows, 0.13);
   EXPECT_LT(static_cast<double>(k) / windows, 0.13);
   EXPECT_EQ(nn, static_cast<long>(tracks.points.size()));  // N is what the window does resolve
+}
+
+// Automatic terms (terms = nullopt): each window selects its own model, cold, equal to
+// plain fit() with automatic terms; on white FM N is kept and resolved in every window.
+TEST(DavarTracks, AutomaticTermsPerWindow) {
+  const long n = 10000;
+  const auto phase = white_fm_phase(n, 1e-3, 1e-3, n, 31);
+  const DavarSurface surface = plain_surface(phase, centred_windows(n, 1001, 200));
+  TrackOptions options;
+  options.terms.reset();
+  const CoefficientTracks tracks = coefficient_tracks(surface, options);
+  EXPECT_EQ(tracks.terms.size(), 5u);
+  for (std::size_t k = 0; k < tracks.points.size(); ++k) {
+    const TrackPoint& p = tracks.points[k];
+    ASSERT_TRUE(p.ok) << p.failure;
+    EXPECT_TRUE(term(p, NoiseTerm::N).fitted && term(p, NoiseTerm::N).resolved) << k;
+    const FitResult f = fit(fit_input(surface.curve(k)), FitOptions{});
+    for (auto t : kAllTerms) {
+      EXPECT_EQ(term(p, t).fitted, f[t].fitted) << k << " " << symbol(t);
+      EXPECT_NEAR(term(p, t).value, f[t].value, 1e-6 * std::max({f[t].value, f[t].ci_high, 1e-30}));
+    }
+  }
 }
 
 // Fixed chunk boundaries: 1, 2 and 3 threads give the same bits.
