@@ -176,6 +176,9 @@ void check_surface(const DavarSurface& surface) {
   if (!surface.rate_unit)
     throw InputError("the surface's unit is unknown: the record's rate unit must be given to the DAVAR engine",
                      {.source = "tracks", .key = "unit", .value = std::string(name(surface.estimator))});
+  if (surface.rate_unit->dimension != units::Dimension::rate)
+    throw InputError("coefficient tracks need a gyro record in rate or angle units, not dimensionless data",
+                     {.source = "tracks", .key = "unit", .value = std::string(surface.rate_unit->symbol)});
   if (surface.estimator != Estimator::oadev && surface.estimator != Estimator::adev)
     throw InputError("coefficient tracks fit the five-term Allan model: the surface must be an oadev (or adev) one",
                      {.source = "tracks", .key = "estimator", .value = std::string(name(surface.estimator))});

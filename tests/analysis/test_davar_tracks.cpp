@@ -329,6 +329,9 @@ TEST(DavarTracks, BadOptionsAreInputErrors) {
   DavarSurface no_unit = surface;
   no_unit.rate_unit.reset();
   expect_input_error(no_unit, {}, "unit");
+  DavarSurface dimensionless = surface;
+  dimensionless.rate_unit = units::si_unit(units::Dimension::dimensionless);
+  expect_input_error(dimensionless, {}, "unit");
   DavarSurface hadamard = surface;
   hadamard.estimator = Estimator::ohdev;
   expect_input_error(hadamard, {}, "estimator");

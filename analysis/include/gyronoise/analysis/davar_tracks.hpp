@@ -66,7 +66,7 @@ struct CoefficientTracks {
 /// Fits every window of the surface (its curve(k) through fit_input). Tau-correlation
 /// tables depend on the window's length: they are cached by length (a window length that
 /// changes at every step does not rebuild them). Throws InputError for invalid options,
-/// a surface without a rate unit (key "unit") or of an estimator the five-term model
+/// a surface without a rate unit or of dimensionless data (key "unit"), or of an estimator the five-term model
 /// does not describe (key "estimator": adev, oadev only).
 CoefficientTracks coefficient_tracks(const DavarSurface& surface, const TrackOptions& options = {});
 
