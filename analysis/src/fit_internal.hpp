@@ -29,6 +29,9 @@ struct Curve {
   /// Terms the automatic selection may choose (fit_record takes R from the record's
   /// trend, not from the curve).
   std::array<bool, 5> candidate{true, true, true, true, true};
+  /// The tau-correlation table of this curve when the caller holds it (the coefficient
+  /// tracks' cache by window length, davar_tracks.cpp); null: CorrelationTable::cached.
+  std::shared_ptr<const CorrelationTable> correlation;
 
   std::size_t size() const { return tau.size(); }
   /// The record facts needed to recompute each point's EDF (N, tau0, every m).
@@ -36,6 +39,10 @@ struct Curve {
   /// analysis::edf(estimator, alpha, m[j], N), computed once per (alpha, point): the
   /// re-weighting and the term selection ask for the same values many times.
   double edf_of(int alpha, std::size_t j) const;
+  /// Takes over the EDFs `other` has computed when they are this curve's too (same
+  /// estimator, N and averaging factors: the EDF depends on nothing else), as for the
+  /// consecutive windows of one length of a DAVAR track. Changes no value, only speed.
+  void share_edfs(const Curve& other);
 
  private:
   mutable std::array<std::vector<double>, 7> edf_memo_;  ///< by alpha + 4, per point (0: not yet)
@@ -43,6 +50,10 @@ struct Curve {
 
 /// Checks the input (InputError naming the point and the rule) and converts it.
 Curve validated_curve(const FitInput& input);
+
+/// The curve's tau-correlation table: curve.correlation when set, else the shared
+/// cache's (CorrelationTable::cached). Requires curve.knows_record().
+std::shared_ptr<const CorrelationTable> correlation_table(const Curve& curve);
 
 /// Squared coefficients c_i^2 in NoiseTerm order (SI); the model is linear in them.
 using SquaredCoefficients = std::array<double, 5>;
@@ -121,6 +132,15 @@ struct Solution {
 /// Levenberg-Marquardt (Ceres) with bounds a >= 0, from `start`.
 Solution solve_ceres(const LogProblem& problem, const Eigen::VectorXd& start,
                      const Eigen::VectorXd& scales);
+/// Ceres on the face a_i = 0 for i in at_zero (held constant), the other terms free and
+/// unbounded (the bounds' projected line search is most of a bounded solve's cost, and
+/// where it stalls at a bound the face solve finishes the job); not converged when it
+/// ends outside a >= 0. Requires at_zero.size() < terms (none: the unbounded problem).
+Solution solve_ceres_face(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales,
+                          const std::vector<int>& at_zero);
+/// The Karush-Kuhn-Tucker condition of the bounds at_zero at a: no term at zero could
+/// lower the cost by growing (gradient >= 0 to rounding).
+bool optimal_at_zero(const LogProblem& problem, const Eigen::VectorXd& a, const std::vector<int>& at_zero);
 /// NLopt: global DIRECT-L over ln a in a box around the scales, then BOBYQA polish.
 Solution solve_nlopt(const LogProblem& problem, const Eigen::VectorXd& scales);
 
@@ -140,8 +160,18 @@ FitResult fit_curve(const FitInput& input, const FitOptions& options, std::optio
 /// (z_p = Phi^-1(confidence)); the value stays the estimate.
 void bound_unresolved(TermEstimate& t, double confidence);
 
+/// fit_curve's first half: options validated, the input checked and converted, the
+/// ramp model and the excluded candidate set (InputError as fit()).
+Curve prepared_curve(const FitInput& input, const FitOptions& options, std::optional<NoiseTerm> excluded);
+/// fit_curve's second half: the method on a prepared curve; `warm` as fit_weighted's.
+FitResult fit_prepared(const Curve& curve, const FitOptions& options, const SquaredCoefficients* warm = nullptr);
+
 /// Methods.
-FitResult fit_weighted(const Curve& curve, const FitOptions& options);   // ceres, nlopt
+/// ceres, nlopt. `warm` (listed terms only; ignored by the automatic selection): the
+/// squared coefficients of a neighbouring curve's fit (a DAVAR window's neighbour), the
+/// solver's start (the re-weighting starts from the curve's own EDFs, as cold: so the
+/// result is the cold fit's to the solver's tolerance, reached in fewer iterations).
+FitResult fit_weighted(const Curve& curve, const FitOptions& options, const SquaredCoefficients* warm = nullptr);
 FitResult fit_unweighted(const Curve& curve, const FitOptions& options);
 FitResult fit_slopes(const Curve& curve, const FitOptions& options);
 FitResult fit_paper(const Curve& curve, const FitOptions& options);
