@@ -9,6 +9,10 @@
 // the variance and mean offset of ln of a chi-square estimate with nu_j EDF, so the fit
 // is unbiased in ln AVAR and each point counts by its information.
 //
+// Bounds a >= 0: by active sets, each face solved by Ceres without bounds
+// (active_set_ceres below; docs/davar-tracks.md, "Exact optima"), Ceres' own bounded
+// solve the fallback.
+//
 // Covariance of a (the "sandwich"): with G the whitened Jacobian (G_ji = sqrt(w_j)
 // basis_i(tau_j) / model_j) and V = W^1/2 Cov(ln s) W^1/2 the covariance of the
 // points' ln s_j under the fitted model (fit_correlation.hpp: the exact covariance of
@@ -65,11 +69,62 @@ struct TermFit {
   int iterations = 0;
 };
 
-/// The solver of a method. ceres falls back to the NLopt global optimum as its start
-/// when it does not converge from its own (a hard curve), and keeps the better of the two.
+/// The terms at exactly zero in a.
+std::vector<int> zero_terms(const Eigen::VectorXd& a) {
+  std::vector<int> zeros;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (a[i] == 0.0) zeros.push_back(static_cast<int>(i));
+  return zeros;
+}
+
+/// The bounds a >= 0 by active sets, each face solved by Ceres without bounds: from the
+/// terms at zero in `start`, solve the free terms; a term that goes negative joins the
+/// zeros (from its last feasible value); at a feasible face optimum, a zero whose
+/// gradient says it should grow (Karush-Kuhn-Tucker) is freed; done when neither
+/// happens. Ceres' own bounds handling (a projected line search) is most of a bounded
+/// solve's cost and can stop short of a bound by ~1e-3 of the cost (docs/davar-tracks.md,
+/// "Exact optima"); this finds the optimum to the solver's tolerance. Not converged
+/// (the caller falls back to the bounded solve) when a face does not converge or the
+/// sets cycle.
+Solution active_set_ceres(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales) {
+  const auto n = start.size();
+  std::vector<int> zeros = zero_terms(start);
+  if (zeros.size() == static_cast<std::size_t>(n)) zeros.clear();
+  Eigen::VectorXd from = start;
+  Solution face;
+  for (int pass = 0; pass < 4 * static_cast<int>(n) + 2; ++pass) {
+    face = solve_ceres_face(problem, from, scales, zeros);
+    const bool negative = (face.a.array() < 0.0).any();
+    if (!face.converged && !negative) return face;
+    if (negative) {
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (face.a[i] < 0.0) zeros.push_back(static_cast<int>(i));
+      std::sort(zeros.begin(), zeros.end());
+      zeros.erase(std::unique(zeros.begin(), zeros.end()), zeros.end());
+      if (zeros.size() == static_cast<std::size_t>(n)) break;
+      from = face.a.cwiseMax(0.0);
+      continue;
+    }
+    std::vector<int> keep;
+    for (int i : zeros)
+      if (optimal_at_zero(problem, face.a, {i})) keep.push_back(i);
+    if (keep.size() == zeros.size()) return face;
+    zeros = std::move(keep);
+    from = face.a;
+  }
+  face.converged = false;
+  face.message = "the active sets of the bounds did not settle";
+  return face;
+}
+
+/// The solver of a method. ceres: the active-set solve above, else (a face that does not
+/// converge) Ceres with bounds; when that does not converge either (a hard curve) it
+/// restarts from the NLopt global optimum and keeps the better of the two.
 Solution solve(const LogProblem& problem, const Eigen::VectorXd& start, const Eigen::VectorXd& scales,
                FitMethod method, std::vector<FitNote>& notes) {
   if (method == FitMethod::nlopt) return solve_nlopt(problem, scales);
+  Solution exact = active_set_ceres(problem, start, scales);
+  if (exact.converged) return exact;
   Solution s = solve_ceres(problem, start, scales);
   if (s.converged) return s;
   const Solution global = solve_nlopt(problem, scales);
@@ -439,7 +494,25 @@ void bound_unresolved(TermEstimate& t, double confidence) {
   t.ci_high = t.z_score > 0.0 ? t.value * (1.0 + z_one_sided / (2.0 * t.z_score)) : t.ci_high;
 }
 
-FitResult fit_weighted(const Curve& curve, const FitOptions& options) {
+namespace {
+/// The evaluation of listed terms, cold or from a neighbour's squared coefficients
+/// `warm` (fit_internal.hpp) as the solver's start. The re-weighting still starts from
+/// the curve's own EDFs, as a cold fit does: at a crossover of two terms the
+/// re-weighting can have two fixed points (the point's noise type that of either term,
+/// each consistent with its own fit), and starting it from the neighbour's types would
+/// pick the neighbour's, a result that depended on the start (docs/davar-tracks.md,
+/// "The warm start"). A neighbour without a positive value among the terms starts cold.
+Candidate listed_terms(const Curve& curve, const std::vector<NoiseTerm>& terms, const FitOptions& options,
+                       const SquaredCoefficients* warm) {
+  if (warm == nullptr) return evaluate(curve, terms, options, nullptr);
+  Eigen::VectorXd start(static_cast<Eigen::Index>(terms.size()));
+  for (std::size_t i = 0; i < terms.size(); ++i)
+    start[static_cast<Eigen::Index>(i)] = (*warm)[static_cast<std::size_t>(terms[i])];
+  return evaluate(curve, terms, options, &start);
+}
+}  // namespace
+
+FitResult fit_weighted(const Curve& curve, const FitOptions& options, const SquaredCoefficients* warm) {
   FitResult result;
   std::vector<FitNote> notes;
   const bool automatic = !options.terms.has_value();
@@ -449,7 +522,7 @@ FitResult fit_weighted(const Curve& curve, const FitOptions& options) {
                          " terms need at least " + std::to_string(terms.size() + 1) + " points",
                      {.source = "curve", .key = "points", .value = std::to_string(curve.size())});
   Candidate current = automatic ? select_terms(curve, options, notes)
-                                : evaluate(curve, terms, options, nullptr);
+                                : listed_terms(curve, terms, options, warm);
   // The reported covariance comes from ceres::Covariance (the selection's candidates use
   // the same (G^T G)^-1 from Eigen); its notes are those of the candidate's own fit.
   std::vector<FitNote> same_notes;
