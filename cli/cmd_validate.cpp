@@ -11,6 +11,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "dynamic_html.hpp"
 #include "seed_option.hpp"
 #include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/core/error.hpp"
@@ -49,6 +50,7 @@ struct ValidateArgs {
   double step_s = 0.1;
   double track_step_s = 1.0;
   bool no_tracks = false;
+  bool no_html = false;
 };
 
 /// A one-line progress bar on stderr, redrawn at most ten times a second. Only used
@@ -199,17 +201,26 @@ validation::ProgressCallback progress_callback(const ValidateArgs& a, std::uniqu
 /// A scenario with a timeline (or detectors asked for): the dynamic study.
 int run_dynamic_validate(const ValidateArgs& a, const simulator::Scenario& scenario) {
   const validation::DynamicStudyOptions options = make_dynamic_options(a, scenario);
-  if (!a.out_dir.empty()) io::check_dynamic_outputs(a.out_dir);  // before the first trial
+  if (!a.out_dir.empty()) {  // before the first trial
+    io::check_dynamic_outputs(a.out_dir);
+    if (!a.no_html) check_dynamic_html(a.out_dir);
+  }
   std::unique_ptr<ProgressBar> bar;
   const validation::ProgressCallback progress = progress_callback(a, bar);
   const validation::DynamicStudyResult result = validation::run_dynamic_study(scenario, options, progress);
   const io::DynamicProvenance provenance{a.scenario_file, dynamic_command_line(a, options)};
   std::cout << "# gyronoise validate (dynamic): " << result.scenario_name << ", " << options.trials << " trials\n\n"
             << io::dynamic_summary_markdown(result);
-  if (!a.out_dir.empty()) io::write_dynamic_outputs(a.out_dir, result, provenance);
-  std::fprintf(stderr, "gyronoise validate: %ld trials in %s s on %d thread(s)%s%s\n", options.trials,
-               text::fixed(result.wall_seconds, 2).c_str(), options.threads,
-               a.out_dir.empty() ? "" : "; wrote results.json, timing.json and report.md in ", a.out_dir.c_str());
+  if (!a.out_dir.empty()) {
+    io::write_dynamic_outputs(a.out_dir, result, provenance);
+    if (!a.no_html) write_dynamic_html(a.out_dir, result, io::dynamic_report_markdown(result, provenance));
+  }
+  std::string wrote;
+  if (!a.out_dir.empty())
+    wrote = std::string("; wrote results.json, timing.json, report.md") + (a.no_html ? "" : ", report.html") + " in " +
+            a.out_dir;
+  std::fprintf(stderr, "gyronoise validate: %ld trials in %s s on %d thread(s)%s\n", options.trials,
+               text::fixed(result.wall_seconds, 2).c_str(), options.threads, wrote.c_str());
   return 0;
 }
 
@@ -300,6 +311,7 @@ const Registrar kRegistrar{CommandSpec{
                      "Dynamic study: seconds between the windows whose N, B, K tracks are fitted (default 1)")
           ->check(real_in(0.0, 3600.0, End::open, End::closed));
       sub.add_flag("--no-tracks", args->no_tracks, "Dynamic study: edges only, no coefficient tracks");
+      sub.add_flag("--no-html", args->no_html, "Dynamic study: no report.html (its pictures need gnuplot)");
       sub.add_flag("--no-trials", args->no_trials, "Leave the per-trial estimates out of results.json");
       sub.add_flag("--no-progress", args->no_progress, "Never show the progress bar (shown only on a terminal)");
       return [args] { return run_validate(*args); };

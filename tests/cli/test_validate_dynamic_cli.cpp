@@ -84,6 +84,14 @@ TEST(ValidateDynamicCli, TheDocumentedCommandWritesReportAndResults) {
   EXPECT_NE(report.find("--methods davar:1001,davar:3001,davar:adaptive,pelt"), std::string::npos);
   const auto timing = nlohmann::json::parse(slurp(dir / "timing.json"));
   EXPECT_EQ(timing["methods"].size(), 4u);
+  // report.html: self-contained, the three pictures inline (trace, tracks, edge errors)
+  const std::string html = slurp(dir / "report.html");
+  std::size_t pictures = 0;
+  for (auto at = html.find("data:image/png;base64,"); at != std::string::npos;
+       at = html.find("data:image/png;base64,", at + 1))
+    ++pictures;
+  EXPECT_EQ(pictures, 3u);
+  EXPECT_NE(html.find("Table 2: edges"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
