@@ -1,0 +1,148 @@
+#pragma once
+// The searches of the penalised segmentation over n analysed units (docs/changes.md,
+// "PELT" and "Binary segmentation"), for any cost C(a, b) of the segment [a, b):
+//  * optimal_partitioning: Jackson et al. (2005), F(t) = min_s F(s) + C(s, t) + beta,
+//    O(n^2); the reference PELT must equal.
+//  * pelt: Killick, Fearnhead & Eckley (2012), the same recursion with candidates s
+//    pruned once F(s) + C(s, t) + K > F(t) (their Theorem 3.1, K from
+//    C(s, t) + C(t, T) + K <= C(s, T)). With a minimum segment length L the argument
+//    needs t itself to be a possible change before T, i.e. T >= t + L, so a candidate
+//    found prunable at t leaves the set only at t + L: the result stays exact.
+//  * binary_segmentation: Scott & Knott (1974), the split of largest cost reduction
+//    first, while the reduction exceeds beta (and at most max_changes).
+// Every minimum takes the first of equal values in ascending s, so that the searches
+// agree to the last change point. Internal to analysis; tests and the benchmark use it.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace gyronoise::analysis::detail {
+
+struct Partition {
+  std::vector<long> changes;  ///< unit index where each new segment starts, ascending
+  double cost = 0.0;          ///< sum of segment costs + beta per change
+};
+
+inline Partition backtrack(const std::vector<long>& last, const std::vector<double>& best,
+                           long n) {
+  Partition p;
+  for (long t = last[static_cast<std::size_t>(n)]; t > 0; t = last[static_cast<std::size_t>(t)])
+    p.changes.push_back(t);
+  std::reverse(p.changes.begin(), p.changes.end());
+  p.cost = best[static_cast<std::size_t>(n)];
+  return p;
+}
+
+/// s can start a segment: the record's start, or after a first segment of >= L units.
+inline bool admissible_start(long s, long min_segment) { return s == 0 || s >= min_segment; }
+
+template <class Cost>
+Partition optimal_partitioning(const Cost& cost, long n, long min_segment, double beta) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> best(static_cast<std::size_t>(n + 1), inf);
+  std::vector<long> last(static_cast<std::size_t>(n + 1), 0);
+  best[0] = -beta;
+  for (long t = min_segment; t <= n; ++t) {
+    for (long s = 0; s <= t - min_segment; ++s) {
+      if (!admissible_start(s, min_segment)) continue;
+      const double f = best[static_cast<std::size_t>(s)] + cost(s, t) + beta;
+      if (f < best[static_cast<std::size_t>(t)]) {
+        best[static_cast<std::size_t>(t)] = f;
+        last[static_cast<std::size_t>(t)] = s;
+      }
+    }
+  }
+  return backtrack(last, best, n);
+}
+
+/// prune_constant: K of the pruning rule (0 for a cost with C(s,t) + C(t,T) <= C(s,T)).
+template <class Cost>
+Partition pelt(const Cost& cost, long n, long min_segment, double beta, double prune_constant) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> best(static_cast<std::size_t>(n + 1), inf);
+  std::vector<long> last(static_cast<std::size_t>(n + 1), 0);
+  struct Candidate {
+    long s;
+    long leaves_at;  ///< the first T it cannot be optimal for (max = not yet prunable)
+  };
+  const long never = std::numeric_limits<long>::max();
+  std::vector<Candidate> candidates{{0, never}};
+  std::vector<double> values;  // F(s) + C(s, t) of each candidate, for the pruning
+  best[0] = -beta;
+  for (long t = min_segment; t <= n; ++t) {
+    const long newcomer = t - min_segment;
+    if (newcomer >= min_segment) candidates.push_back({newcomer, never});
+    std::erase_if(candidates, [t](const Candidate& c) { return c.leaves_at <= t; });
+    values.resize(candidates.size());
+    double f_best = inf;
+    long s_best = 0;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const long s = candidates[k].s;
+      values[k] = best[static_cast<std::size_t>(s)] + cost(s, t);
+      const double f = values[k] + beta;
+      if (f < f_best) {
+        f_best = f;
+        s_best = s;
+      }
+    }
+    best[static_cast<std::size_t>(t)] = f_best;
+    last[static_cast<std::size_t>(t)] = s_best;
+    // A margin of rounding keeps a candidate that ties to the last bits.
+    const double bar = f_best + 1e-9 * (std::abs(f_best) + 1.0);
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      if (candidates[k].leaves_at == never && values[k] + prune_constant > bar)
+        candidates[k].leaves_at = t + min_segment;
+  }
+  return backtrack(last, best, n);
+}
+
+struct Split {
+  long at = -1;        ///< -1: the segment cannot be split
+  double gain = 0.0;   ///< C(a, b) - C(a, at) - C(at, b)
+};
+
+template <class Cost>
+Split best_split(const Cost& cost, long a, long b, long min_segment) {
+  Split best;
+  const double whole = cost(a, b);
+  for (long s = a + min_segment; s <= b - min_segment; ++s) {
+    const double gain = whole - cost(a, s) - cost(s, b);
+    if (best.at < 0 || gain > best.gain) best = {s, gain};
+  }
+  return best;
+}
+
+/// max_changes <= 0: no limit but the penalty.
+template <class Cost>
+Partition binary_segmentation(const Cost& cost, long n, long min_segment, double beta,
+                              int max_changes) {
+  struct Piece {
+    long a, b;
+    Split split;
+  };
+  std::vector<Piece> pieces{{0, n, best_split(cost, 0, n, min_segment)}};
+  Partition p;
+  while (max_changes <= 0 || static_cast<int>(p.changes.size()) < max_changes) {
+    std::size_t pick = pieces.size();
+    for (std::size_t k = 0; k < pieces.size(); ++k)
+      if (pieces[k].split.at >= 0 && (pick == pieces.size() || pieces[k].split.gain > pieces[pick].split.gain))
+        pick = k;
+    if (pick == pieces.size() || !(pieces[pick].split.gain > beta)) break;
+    const Piece parent = pieces[pick];
+    const long s = parent.split.at;
+    p.changes.push_back(s);
+    pieces[pick] = {parent.a, s, best_split(cost, parent.a, s, min_segment)};
+    pieces.push_back({s, parent.b, best_split(cost, s, parent.b, min_segment)});
+  }
+  std::sort(p.changes.begin(), p.changes.end());
+  long a = 0;
+  for (long s : p.changes) {
+    p.cost += cost(a, s) + beta;
+    a = s;
+  }
+  p.cost += cost(a, n);
+  return p;
+}
+
+}  // namespace gyronoise::analysis::detail

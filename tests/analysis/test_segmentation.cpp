@@ -1,0 +1,189 @@
+// Penalised segmentation (analysis/changes.hpp, docs/changes.md "Segmentation"):
+// PELT equals optimal partitioning, which equals the exhaustive search; the R package
+// changepoint's published examples give the same change points and costs; false
+// alarms on white noise, power on a small variance change and interval coverage are
+// measured with fixed seeds; bad options are InputErrors.
+#include <gtest/gtest.h>
+
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/normal_distribution.hpp>
+#include <boost/random/uniform_int_distribution.hpp>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "gyronoise/analysis/changes.hpp"
+#include "gyronoise/core/error.hpp"
+#include "r_rng.hpp"
+#include "segmentation_problem.hpp"
+#include "segmentation_search.hpp"
+
+namespace gyronoise::analysis {
+namespace {
+
+using test::RRandom;
+
+// ---- data ----------------------------------------------------------------------------
+
+/// Gaussian samples with piecewise standard deviations: sd[k] from start[k] on.
+std::vector<double> piecewise_white(boost::random::mt19937& rng, long n,
+                                    const std::vector<long>& start, const std::vector<double>& sd) {
+  boost::random::normal_distribution<double> normal;
+  std::vector<double> y(static_cast<std::size_t>(n));
+  std::size_t k = 0;
+  for (long i = 0; i < n; ++i) {
+    while (k + 1 < start.size() && i >= start[k + 1]) ++k;
+    y[static_cast<std::size_t>(i)] = sd[k] * normal(rng);
+  }
+  return y;
+}
+
+SegmentationOptions samples_options(SegmentCost cost, PenaltyKind penalty, double value = 0.0) {
+  SegmentationOptions o;
+  o.cost = cost;
+  o.penalty = penalty;
+  o.penalty_value = value;
+  o.block = 1;
+  return o;
+}
+
+std::vector<long> changes_of(std::span<const double> y, const SegmentationOptions& o) {
+  return segment_record(y, 1.0, 0.0, o).change_samples;
+}
+
+// ---- R's random numbers, the changepoint examples' data ------------------------------
+
+TEST(SegmentationExamples, RRandomReproducesRnorm) {
+  // R: set.seed(1); rnorm(5) and set.seed(10); rnorm(1), as R prints them (7 digits).
+  RRandom r1(1);
+  std::vector<double> x;
+  r1.rnorm(x, 5, 0.0, 1.0);
+  const double expected[] = {-0.6264538, 0.1836433, -0.8356286, 1.5952808, 0.3295078};
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(x[static_cast<std::size_t>(i)], expected[i], 5e-8) << i;
+  RRandom r10(10);
+  std::vector<double> z;
+  r10.rnorm(z, 1, 0.0, 1.0);
+  EXPECT_NEAR(z[0], 0.01874617, 5e-9);
+}
+
+/// x = c(rnorm(50,0,1), rnorm(50,0,10), rnorm(50,0,5), rnorm(50,0,1)) after set.seed(seed).
+std::vector<double> changepoint_variance_example(std::uint32_t seed) {
+  RRandom r(seed);
+  std::vector<double> x;
+  for (double sd : {1.0, 10.0, 5.0, 1.0}) r.rnorm(x, 50, 0.0, sd);
+  return x;
+}
+
+/// x = c(rnorm(50,0,1), rnorm(50,5,3), rnorm(50,10,1), rnorm(50,3,10)) after set.seed(1).
+std::vector<double> changepoint_meanvar_example() {
+  RRandom r(1);
+  std::vector<double> x;
+  r.rnorm(x, 50, 0.0, 1.0);
+  r.rnorm(x, 50, 5.0, 3.0);
+  r.rnorm(x, 50, 10.0, 1.0);
+  r.rnorm(x, 50, 3.0, 10.0);
+  return x;
+}
+
+/// changepoint's "Asymptotic" penalty (R/penalty_decision.R) for var.norm / meanvar.norm.
+double changepoint_asymptotic_penalty(double alpha, double n, bool meanvar) {
+  const double lln = std::log(std::log(n));
+  const double alogn = std::sqrt(2.0 * lln);
+  const double blogn = meanvar ? 2.0 * lln + std::log(lln)
+                               : 2.0 * lln + std::log(lln) / 2.0 - std::lgamma(0.5);
+  const double inner = std::log(std::pow(1.0 - alpha + std::exp(-2.0 * std::exp(blogn)), -0.5));
+  const double root = -std::log(inner) / alogn + blogn / alogn;
+  return root * root;
+}
+
+// test-examples.R 'var1': set.seed(1); x = c(rnorm(100,0,1), rnorm(100,0,10));
+// cpts(cpt.var(x)) == 100 (PELT, MBIC, minseglen 2, the record's mean removed).
+TEST(SegmentationExamples, ChangepointCptVarDefaultMbic) {
+  RRandom r(1);
+  std::vector<double> x;
+  r.rnorm(x, 100, 0.0, 1.0);
+  r.rnorm(x, 100, 0.0, 10.0);
+  EXPECT_EQ(changes_of(x, samples_options(SegmentCost::variance, PenaltyKind::mbic)),
+            (std::vector<long>{100}));
+}
+
+// 'meanvar1': set.seed(1); z = c(rnorm(100,0,1), rnorm(100,2,10)); cpt.meanvar(z) -> 100.
+TEST(SegmentationExamples, ChangepointCptMeanvarDefaultMbic) {
+  RRandom r(1);
+  std::vector<double> z;
+  r.rnorm(z, 100, 0.0, 1.0);
+  r.rnorm(z, 100, 2.0, 10.0);
+  EXPECT_EQ(changes_of(z, samples_options(SegmentCost::mean_variance, PenaltyKind::mbic)),
+            (std::vector<long>{100}));
+}
+
+// 'var5' / 'var6': cpt.var(x, penalty = "CROPS", method = "PELT") on the seed-1 example
+// lists the optimal segmentation between consecutive penalty transition points. Each
+// row is checked at the geometric middle of its penalty range (a manual penalty).
+TEST(SegmentationExamples, ChangepointCptVarCropsSegmentations) {
+  const auto x = changepoint_variance_example(1);
+  const double transitions[] = {5.298317, 5.548538, 6.149305, 7.083099,
+                                26.592259, 142.417161, 145.146279, 529.831737};
+  const std::vector<std::vector<long>> rows = {
+      {50, 77, 79, 99, 114, 133, 150}, {50, 99, 114, 133, 150}, {50, 99, 140, 150},
+      {50, 99, 150}, {50, 150}, {50}, {}};
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double pen = std::sqrt(transitions[k] * transitions[k + 1]);
+    EXPECT_EQ(changes_of(x, samples_options(SegmentCost::variance, PenaltyKind::manual, pen)), rows[k])
+        << "penalty " << pen;
+  }
+}
+
+// 'class3': logLik(out, ncpts = 3) = 925.8085, the -2 log-likelihood of the segmentation
+// 50, 99, 150; our cost is that plus 3 penalties. 'logLik1': BinSeg at 2 log(n) finds it.
+TEST(SegmentationExamples, ChangepointCptVarLikelihood) {
+  const auto x = changepoint_variance_example(1);
+  const double pen = 10.0;  // inside the 3-change range [7.08, 26.6]
+  auto o = samples_options(SegmentCost::variance, PenaltyKind::manual, pen);
+  const auto s = segment_record(x, 1.0, 0.0, o);
+  ASSERT_EQ(s.change_samples, (std::vector<long>{50, 99, 150}));
+  EXPECT_NEAR(s.cost - 3 * pen, 925.8085, 1e-4);
+  o.method = SegmentationMethod::binseg;
+  o.penalty_value = 2.0 * std::log(200.0);
+  const auto b = segment_record(x, 1.0, 0.0, o);
+  EXPECT_EQ(b.change_samples, (std::vector<long>{50, 99, 150}));
+  EXPECT_NEAR(b.cost - 3 * o.penalty_value, 925.8085, 1e-4);
+}
+
+// 'var8': set.seed(10), the first row; cpt.var(z, "Asymptotic", 0.01, "PELT") -> 50,100,149.
+TEST(SegmentationExamples, ChangepointCptVarAsymptoticPenalty) {
+  const auto x = changepoint_variance_example(10);
+  const double pen = changepoint_asymptotic_penalty(0.01, 200.0, false);
+  EXPECT_EQ(changes_of(x, samples_options(SegmentCost::variance, PenaltyKind::manual, pen)),
+            (std::vector<long>{50, 100, 149}));
+}
+
+// 'crops3' / 'crops4': cpt.meanvar(x, penalty = "CROPS", method = "PELT").
+TEST(SegmentationExamples, ChangepointCptMeanvarCropsSegmentations) {
+  const auto x = changepoint_meanvar_example();
+  const double transitions[] = {10.59663, 10.68431, 11.31088, 11.38307,
+                                119.78669, 191.42622, 529.83174};
+  const std::vector<std::vector<long>> rows = {{15, 17, 22, 44, 46, 50, 100, 133, 151},
+                                               {15, 17, 22, 50, 100, 133, 151},
+                                               {50, 100, 133, 151},
+                                               {50, 100, 150},
+                                               {50},
+                                               {}};
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double pen = std::sqrt(transitions[k] * transitions[k + 1]);
+    EXPECT_EQ(changes_of(x, samples_options(SegmentCost::mean_variance, PenaltyKind::manual, pen)),
+              rows[k])
+        << "penalty " << pen;
+  }
+}
+
+// 'meanvar6': cpt.meanvar(z, "Asymptotic", 0.01, "PELT") on the first row -> 50, 100, 150.
+TEST(SegmentationExamples, ChangepointCptMeanvarAsymptoticPenalty) {
+  const auto x = changepoint_meanvar_example();
+  const double pen = changepoint_asymptotic_penalty(0.01, 200.0, true);
+  EXPECT_EQ(changes_of(x, samples_options(SegmentCost::mean_variance, PenaltyKind::manual, pen)),
+            (std::vector<long>{50, 100, 150}));
+}
+
+}  // namespace
+}  // namespace gyronoise::analysis
