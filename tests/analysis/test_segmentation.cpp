@@ -8,6 +8,7 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -183,6 +184,143 @@ TEST(SegmentationExamples, ChangepointCptMeanvarAsymptoticPenalty) {
   const double pen = changepoint_asymptotic_penalty(0.01, 200.0, true);
   EXPECT_EQ(changes_of(x, samples_options(SegmentCost::mean_variance, PenaltyKind::manual, pen)),
             (std::vector<long>{50, 100, 150}));
+}
+
+
+// ---- exactness: PELT = optimal partitioning = exhaustive search ------------------------
+
+struct Case {
+  SegmentCost cost;
+  PenaltyKind penalty;
+  long block;
+  long min_segment;
+};
+
+/// All the search configurations the exactness tests run.
+std::vector<Case> exactness_cases() {
+  std::vector<Case> cases;
+  for (PenaltyKind pen : {PenaltyKind::bic, PenaltyKind::mbic, PenaltyKind::manual}) {
+    for (long m : {1L, 2L, 3L, 7L}) {
+      cases.push_back({SegmentCost::variance, pen, 1, m});
+      cases.push_back({SegmentCost::variance, pen, 5, m});
+      if (m >= 2) cases.push_back({SegmentCost::mean_variance, pen, 1, m});
+    }
+  }
+  return cases;
+}
+
+SegmentationOptions options_of(const Case& c, double manual_value) {
+  SegmentationOptions o;
+  o.cost = c.cost;
+  o.penalty = c.penalty;
+  o.penalty_value = manual_value;
+  o.block = c.block;
+  o.min_segment = c.min_segment;
+  return o;
+}
+
+/// A random record: 0-6 changes at random places, standard deviations from 0.5 to 3,
+/// and a mean that moves too (so that the mean-and-variance cost has work).
+std::vector<double> random_record(boost::random::mt19937& rng, long n) {
+  boost::random::uniform_int_distribution<long> place(1, n - 1), count(0, 6), level(0, 5);
+  boost::random::normal_distribution<double> normal;
+  std::vector<long> starts{0};
+  for (long k = count(rng); k > 0; --k) starts.push_back(place(rng));
+  std::sort(starts.begin(), starts.end());
+  std::vector<double> y(static_cast<std::size_t>(n));
+  std::size_t seg = 0;
+  double sd = 1.0, mean = 0.0;
+  for (long i = 0; i < n; ++i) {
+    while (seg < starts.size() && i >= starts[seg]) {
+      sd = 0.5 * static_cast<double>(1 + level(rng));
+      mean = 0.3 * static_cast<double>(level(rng));
+      ++seg;
+    }
+    y[static_cast<std::size_t>(i)] = mean + sd * normal(rng);
+  }
+  return y;
+}
+
+// Killick et al.'s Theorem 3.1 made concrete: PELT's pruning never removes the optimum.
+// 30 random records x 33 configurations; the change points must be identical and the
+// costs equal to 1e-9 relative (the same sums in the same order, so in fact equal).
+TEST(SegmentationExact, PeltEqualsOptimalPartitioning) {
+  boost::random::mt19937 rng(20261222);
+  long compared = 0, with_changes = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const auto y = random_record(rng, 600);
+    for (const Case& c : exactness_cases()) {
+      const auto p = detail::prepare_segmentation(y, options_of(c, 4.0 + trial % 5));
+      const auto fast = detail::pelt(p.cost, p.units, p.min_segment, p.penalty, p.prune_constant);
+      const auto op = detail::optimal_partitioning(p.cost, p.units, p.min_segment, p.penalty);
+      ASSERT_EQ(fast.changes, op.changes) << "trial " << trial << " block " << c.block
+                                          << " min_segment " << c.min_segment;
+      ASSERT_NEAR(fast.cost, op.cost, 1e-9 * std::abs(op.cost));
+      ++compared;
+      with_changes += op.changes.empty() ? 0 : 1;
+    }
+  }
+  EXPECT_GT(with_changes, compared / 2);  // the comparisons were not all "no change"
+}
+
+/// The best partition by trying every subset of change positions (2^(n-1)).
+detail::Partition exhaustive(const detail::SegmentCosts& cost, long n, long min_segment,
+                             double beta) {
+  detail::Partition best{{}, std::numeric_limits<double>::infinity()};
+  for (unsigned long mask = 0; mask < (1UL << (n - 1)); ++mask) {
+    std::vector<long> changes;
+    for (long i = 1; i < n; ++i)
+      if (mask & (1UL << (i - 1))) changes.push_back(i);
+    long a = 0;
+    double total = 0.0;
+    bool ok = true;
+    for (long s : changes) {
+      ok = ok && s - a >= min_segment;
+      total += cost(a, s) + beta;
+      a = s;
+    }
+    ok = ok && n - a >= min_segment;
+    total += cost(a, n);
+    if (ok && total < best.cost) best = {changes, total};
+  }
+  return best;
+}
+
+// Optimal partitioning itself against the exhaustive search, on 14 units.
+TEST(SegmentationExact, OptimalPartitioningEqualsExhaustiveSearch) {
+  boost::random::mt19937 rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    const auto y = random_record(rng, 14);
+    for (long m : {1L, 2L, 3L}) {
+      SegmentationOptions o = samples_options(SegmentCost::variance, PenaltyKind::manual, 1.0 + trial % 4);
+      o.min_segment = m;
+      const auto p = detail::prepare_segmentation(y, o);
+      const auto op = detail::optimal_partitioning(p.cost, p.units, p.min_segment, p.penalty);
+      const auto all = exhaustive(p.cost, p.units, p.min_segment, p.penalty);
+      ASSERT_EQ(op.changes, all.changes) << "trial " << trial << " min_segment " << m;
+      ASSERT_NEAR(op.cost, all.cost, 1e-9 * std::abs(all.cost));
+    }
+  }
+}
+
+// Binary segmentation is greedy: never better than the optimum, and equal to it on well
+// separated changes (the changepoint example above is one; here a random one).
+TEST(SegmentationExact, BinarySegmentationNeverBeatsTheOptimum) {
+  boost::random::mt19937 rng(11);
+  for (int trial = 0; trial < 30; ++trial) {
+    const auto y = random_record(rng, 500);
+    const auto p = detail::prepare_segmentation(y, samples_options(SegmentCost::variance, PenaltyKind::bic));
+    const auto greedy = detail::binary_segmentation(p.cost, p.units, p.min_segment, p.penalty, 0);
+    const auto op = detail::optimal_partitioning(p.cost, p.units, p.min_segment, p.penalty);
+    EXPECT_GE(greedy.cost, op.cost - 1e-9 * std::abs(op.cost)) << trial;
+  }
+  const auto y = piecewise_white(rng, 3000, {0, 1000, 2000}, {1.0, 2.0, 1.0});
+  auto o = samples_options(SegmentCost::variance, PenaltyKind::mbic);
+  const auto pelt = segment_record(y, 1.0, 0.0, o);
+  o.method = SegmentationMethod::binseg;
+  EXPECT_EQ(segment_record(y, 1.0, 0.0, o).change_samples, pelt.change_samples);
+  o.max_changes = 1;
+  EXPECT_EQ(segment_record(y, 1.0, 0.0, o).change_samples.size(), 1U);
 }
 
 }  // namespace
