@@ -12,3 +12,5 @@ foreach(_src ${_benches})
 endforeach()
 # bench_simulator times the internal FFT and flicker generators (not installed).
 target_include_directories(bench_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulator/src)
+# bench_segmentation runs the internal optimal-partitioning reference (analysis/src).
+target_include_directories(bench_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/analysis/src)

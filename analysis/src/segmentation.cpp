@@ -21,7 +21,7 @@ namespace {
 
 /// Blocks and records beyond these are refused before anything is allocated.
 constexpr long kMaxBlock = 1'000'000;
-constexpr long kMaxSamples = 1L << 31;
+constexpr long kMaxSamples = 1L << 40;
 
 InputError option_error(const char* key, const std::string& value, const std::string& rule) {
   return InputError(rule, {.key = key, .value = value});

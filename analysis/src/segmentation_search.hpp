@@ -56,43 +56,94 @@ Partition optimal_partitioning(const Cost& cost, long n, long min_segment, doubl
   return backtrack(last, best, n);
 }
 
+/// The candidate set of a cost without a vector kernel: one call per candidate.
+template <class Cost>
+class ScalarCandidates {
+ public:
+  explicit ScalarCandidates(const Cost& c) : cost_(&c) {}
+  std::size_t size() const { return s_.size(); }
+  void add(long s, double f) {
+    s_.push_back(s);
+    base_.push_back(f);
+  }
+  void compact(const std::vector<char>& keep) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < s_.size(); ++i)
+      if (keep[i]) {
+        s_[kept] = s_[i];
+        base_[kept++] = base_[i];
+      }
+    s_.resize(kept);
+    base_.resize(kept);
+  }
+  void values(long t, std::vector<double>& out) const {
+    out.resize(s_.size());
+    for (std::size_t k = 0; k < s_.size(); ++k) out[k] = base_[k] + (*cost_)(s_[k], t);
+  }
+
+ private:
+  const Cost* cost_;
+  std::vector<long> s_;
+  std::vector<double> base_;
+};
+
+template <class Cost>
+auto candidate_set(const Cost& cost) {
+  if constexpr (requires { typename Cost::Candidates; })
+    return typename Cost::Candidates(cost);
+  else
+    return ScalarCandidates<Cost>(cost);
+}
+
 /// prune_constant: K of the pruning rule (0 for a cost with C(s,t) + C(t,T) <= C(s,T)).
 template <class Cost>
 Partition pelt(const Cost& cost, long n, long min_segment, double beta, double prune_constant) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> best(static_cast<std::size_t>(n + 1), inf);
   std::vector<long> last(static_cast<std::size_t>(n + 1), 0);
-  struct Candidate {
-    long s;
-    long leaves_at;  ///< the first T it cannot be optimal for (max = not yet prunable)
-  };
   const long never = std::numeric_limits<long>::max();
-  std::vector<Candidate> candidates{{0, never}};
-  std::vector<double> values;  // F(s) + C(s, t) of each candidate, for the pruning
+  // The candidates, ascending; the first T each cannot be optimal for.
+  auto candidates = candidate_set(cost);
+  std::vector<long> starts{0}, leaves_at{never};
+  std::vector<char> keep;
+  std::vector<double> values;  // F(s) + C(s, t) of each candidate
   best[0] = -beta;
+  candidates.add(0, best[0]);
   for (long t = min_segment; t <= n; ++t) {
     const long newcomer = t - min_segment;
-    if (newcomer >= min_segment) candidates.push_back({newcomer, never});
-    std::erase_if(candidates, [t](const Candidate& c) { return c.leaves_at <= t; });
-    values.resize(candidates.size());
+    if (newcomer >= min_segment) {
+      starts.push_back(newcomer);
+      leaves_at.push_back(never);
+      candidates.add(newcomer, best[static_cast<std::size_t>(newcomer)]);
+    }
+    keep.assign(starts.size(), 1);
+    bool leaving = false;
+    for (std::size_t k = 0; k < starts.size(); ++k)
+      if (leaves_at[k] <= t) leaving = true, keep[k] = 0;
+    if (leaving) {
+      candidates.compact(keep);
+      std::erase_if(leaves_at, [t](long l) { return l <= t; });
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < starts.size(); ++k)
+        if (keep[k]) starts[kept++] = starts[k];
+      starts.resize(kept);
+    }
+    candidates.values(t, values);
     double f_best = inf;
     long s_best = 0;
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      const long s = candidates[k].s;
-      values[k] = best[static_cast<std::size_t>(s)] + cost(s, t);
+    for (std::size_t k = 0; k < starts.size(); ++k) {
       const double f = values[k] + beta;
       if (f < f_best) {
         f_best = f;
-        s_best = s;
+        s_best = starts[k];
       }
     }
     best[static_cast<std::size_t>(t)] = f_best;
     last[static_cast<std::size_t>(t)] = s_best;
     // A margin of rounding keeps a candidate that ties to the last bits.
     const double bar = f_best + 1e-9 * (std::abs(f_best) + 1.0);
-    for (std::size_t k = 0; k < candidates.size(); ++k)
-      if (candidates[k].leaves_at == never && values[k] + prune_constant > bar)
-        candidates[k].leaves_at = t + min_segment;
+    for (std::size_t k = 0; k < starts.size(); ++k)
+      if (leaves_at[k] == never && values[k] + prune_constant > bar) leaves_at[k] = t + min_segment;
   }
   return backtrack(last, best, n);
 }
