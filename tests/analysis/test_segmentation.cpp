@@ -10,7 +10,9 @@
 #include <boost/random/uniform_int_distribution.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "gyronoise/analysis/changes.hpp"
@@ -321,6 +323,196 @@ TEST(SegmentationExact, BinarySegmentationNeverBeatsTheOptimum) {
   EXPECT_EQ(segment_record(y, 1.0, 0.0, o).change_samples, pelt.change_samples);
   o.max_changes = 1;
   EXPECT_EQ(segment_record(y, 1.0, 0.0, o).change_samples.size(), 1U);
+}
+
+
+// ---- statistics: false alarms, power, coverage ------------------------------------------
+
+/// A sd-step record at 100 Hz: white noise of unit sd, `factor` x sd on [on, off) s.
+std::vector<double> burst_record(boost::random::mt19937& rng, double duration_s, double on_s,
+                                 double off_s, double sd_factor) {
+  const auto at = [](double t) { return static_cast<long>(std::lround(t * 100.0)); };
+  return piecewise_white(rng, at(duration_s), {0, at(on_s), at(off_s)}, {1.0, sd_factor, 1.0});
+}
+
+// White noise, 50 records of 10 min at 100 Hz, the defaults (blocks of 10, MBIC). The
+// issue's target is at most 0.1 false alarms per hour: over 8.3 h that is a Poisson
+// count of mean 0.83, which exceeds 3 with probability 0.011; so more than 3 false
+// changes here says the rate is above the target. (Recorded: 0, also over 100 records.)
+TEST(SegmentationStatistics, FewFalseAlarmsOnWhiteNoiseAtMbic) {
+  boost::random::mt19937 rng(3);
+  long false_changes = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto y = piecewise_white(rng, 60000, {0}, {1.0});
+    false_changes += static_cast<long>(segment_record(y, 0.01, 0.0, SegmentationOptions{}).edges.size());
+  }
+  EXPECT_LE(false_changes, 3);
+}
+
+/// Trials (of 50) in which exactly the two edges of a burst [25, 35) s in 60 s are found,
+/// each within 1 s, the first an onset and the second a return to rest.
+int bursts_found(boost::random::mt19937& rng, double sd_factor, SegmentationMethod method) {
+  SegmentationOptions o;
+  o.method = method;
+  int found = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto s = segment_record(burst_record(rng, 60.0, 25.0, 35.0, sd_factor), 0.01, 0.0, o);
+    found += s.edges.size() == 2 && std::abs(s.edges[0].time_s - 25.0) < 1.0 &&
+             std::abs(s.edges[1].time_s - 35.0) < 1.0 &&
+             s.edges[0].direction == EdgeDirection::onset &&
+             s.edges[1].direction == EdgeDirection::rest;
+  }
+  return found;
+}
+
+// A burst of 10 s that raises the noise density N by 1.5 (variance x 2.25) is found in
+// every trial by PELT (recorded 50/50; >= 47 allows a 6 % miss rate, 3 binomial
+// standard errors of 50 trials at p = 0.99). Binary segmentation, greedy, recorded
+// 42/50: its first split of the whole record can land over 1 s off an edge, and the
+// split of the rest then adds a third change next to it (p ~ 0.84, standard error 2.6
+// trials: >= 34). A variance x 1.5 (N x 1.22) is near the limit of a 60 s record:
+// PELT recorded 35/50 (p ~ 0.7, standard error 3.2 trials); >= 25 guards it at 3
+// standard errors.
+TEST(SegmentationStatistics, TenSecondBurstOfSmallContrastFound) {
+  boost::random::mt19937 rng(5);
+  EXPECT_GE(bursts_found(rng, 1.5, SegmentationMethod::pelt), 47);
+  EXPECT_GE(bursts_found(rng, 1.5, SegmentationMethod::binseg), 34);
+  EXPECT_GE(bursts_found(rng, std::sqrt(1.5), SegmentationMethod::pelt), 25);
+}
+
+// Coverage of the 95 % likelihood-ratio interval (docs/changes.md, "Intervals") for one
+// variance change at a random place of a 20 s record (100 Hz), by ratio and block. The
+// threshold -2 log(1 - sqrt(0.95)) = 7.35 is the Brownian limit of small changes;
+// discrete steps make the interval conservative. Recorded coverages are in
+// docs/changes.md (300 trials each, a binomial standard error of 0.013 at 0.95); each
+// must lie in [0.90, 0.995], the 90-98 % target widened by 1 standard error
+// above, and the interval must be narrow: under 3 s on average for the weakest change,
+// under 0.5 s for x 4.
+TEST(SegmentationStatistics, IntervalCoverage) {
+  boost::random::mt19937 rng(9);
+  boost::random::uniform_int_distribution<long> place(500, 1500);
+  for (long block : {10L, 1L}) {
+    for (double ratio : {1.5, 2.0, 4.0}) {
+      SegmentationOptions o;
+      o.block = block;
+      int single = 0, covered = 0;
+      double width = 0.0;
+      for (int trial = 0; trial < 300; ++trial) {
+        const long c = place(rng);
+        const auto s = segment_record(piecewise_white(rng, 2000, {0, c}, {1.0, std::sqrt(ratio)}),
+                                      0.01, 0.0, o);
+        if (s.edges.size() != 1) continue;
+        ++single;
+        const auto& e = s.edges[0];
+        const double truth = static_cast<double>(c) * 0.01;
+        covered += e.ci_low_s <= truth && truth <= e.ci_high_s;
+        width += e.ci_high_s - e.ci_low_s;
+        EXPECT_TRUE(e.ci_low_s <= e.time_s && e.time_s <= e.ci_high_s);
+        EXPECT_EQ(e.direction, EdgeDirection::onset);
+      }
+      std::printf("block %ld ratio %g: %d single, coverage %.3f, mean width %.2f s\n", block,
+                  ratio, single, static_cast<double>(covered) / single, width / single);
+      ASSERT_GE(single, ratio < 2.0 ? 200 : 290) << "block " << block << " ratio " << ratio;
+      const double coverage = static_cast<double>(covered) / single;
+      EXPECT_GE(coverage, 0.90) << "block " << block << " ratio " << ratio;
+      EXPECT_LE(coverage, 0.995) << "block " << block << " ratio " << ratio;
+      EXPECT_LT(width / single, ratio < 2.0 ? 3.0 : (ratio < 4.0 ? 1.5 : 0.5))
+          << "block " << block << " ratio " << ratio;
+    }
+  }
+}
+
+// Times, direction and contrast on the record's own time axis.
+TEST(SegmentationStatistics, EdgesOnTheRecordTimeAxis) {
+  boost::random::mt19937 rng(13);
+  const auto y = piecewise_white(rng, 6000, {0, 2000, 4000}, {1.0, 3.0, 1.0});
+  const auto s = segment_record(y, 0.01, 100.0, SegmentationOptions{});
+  ASSERT_EQ(s.edges.size(), 2U);
+  EXPECT_NEAR(s.edges[0].time_s, 120.0, 0.1);
+  EXPECT_NEAR(s.edges[1].time_s, 140.0, 0.1);
+  EXPECT_DOUBLE_EQ(s.edges[0].time_s, 100.0 + 0.01 * static_cast<double>(s.change_samples[0]));
+  EXPECT_EQ(s.edges[0].direction, EdgeDirection::onset);
+  EXPECT_EQ(s.edges[1].direction, EdgeDirection::rest);
+  // Variance ratio 9; the estimate's relative error is about sqrt(2/dof) ~ 5 %.
+  EXPECT_NEAR(s.edges[0].contrast, 9.0, 1.5);
+  EXPECT_NEAR(s.edges[1].contrast, 1.0 / 9.0, 0.02);
+  EXPECT_EQ(name(EdgeDirection::onset), "onset");
+  EXPECT_EQ(name(EdgeDirection::rest), "rest");
+  EXPECT_DOUBLE_EQ(s.penalty, 3.0 * std::log(600.0));  // MBIC on 600 blocks, p = 1
+}
+
+// ---- bad input --------------------------------------------------------------------------
+
+/// Runs f, which must throw InputError naming `key`.
+template <class F>
+void expect_input_error(F f, const std::string& key) {
+  try {
+    f();
+    ADD_FAILURE() << "no InputError for " << key;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.context().key, key) << e.what();
+  }
+}
+
+TEST(SegmentationErrors, BadOptionsAndRecordsAreInputErrors) {
+  boost::random::mt19937 rng(17);
+  const auto y = piecewise_white(rng, 100, {0}, {1.0});
+  const auto run = [&](SegmentationOptions o) { return [o, &y] { segment_record(y, 0.01, 0.0, o); }; };
+  SegmentationOptions o = samples_options(SegmentCost::variance, PenaltyKind::manual, 0.0);
+  expect_input_error(run(o), "penalty_value");
+  o.penalty_value = -1.0;
+  expect_input_error(run(o), "penalty_value");
+  o.penalty_value = std::numeric_limits<double>::infinity();
+  expect_input_error(run(o), "penalty_value");
+  o = samples_options(SegmentCost::variance, PenaltyKind::mbic);
+  o.min_segment = 51;  // two segments of 51 samples need 102
+  expect_input_error(run(o), "samples");
+  o.min_segment = -1;
+  expect_input_error(run(o), "min_segment");
+  o = SegmentationOptions{};  // blocks of 10: 10 units, min_segment 6 needs 12
+  o.min_segment = 6;
+  expect_input_error(run(o), "samples");
+  o = SegmentationOptions{};
+  o.block = -2;
+  expect_input_error(run(o), "block");
+  o = samples_options(SegmentCost::mean_variance, PenaltyKind::bic);
+  o.block = 10;
+  expect_input_error(run(o), "block");
+  o.block = 1;
+  o.min_segment = 1;
+  expect_input_error(run(o), "min_segment");
+  o = SegmentationOptions{};
+  o.confidence = 1.0;
+  expect_input_error(run(o), "confidence");
+  o = SegmentationOptions{};
+  o.max_changes = 3;  // PELT has no such limit
+  expect_input_error(run(o), "max_changes");
+  o.method = SegmentationMethod::binseg;
+  o.max_changes = -1;
+  expect_input_error(run(o), "max_changes");
+
+  auto bad = y;
+  bad[42] = std::numeric_limits<double>::quiet_NaN();
+  expect_input_error([&] { segment_record(bad, 0.01, 0.0, SegmentationOptions{}); }, "sample 42");
+  const std::vector<double> constant(1000, 0.25);
+  expect_input_error([&] { segment_record(constant, 0.01, 0.0, SegmentationOptions{}); }, "samples");
+  expect_input_error([&] { segment_record(y, 0.0, 0.0, SegmentationOptions{}); }, "tau0");
+  expect_input_error([&] { segment_record(y, 0.01, std::nan(""), SegmentationOptions{}); }, "t0");
+}
+
+// A record of exact zeros inside: the variance floor keeps every cost finite.
+TEST(SegmentationErrors, ExactZerosGiveFiniteCosts) {
+  boost::random::mt19937 rng(19);
+  auto y = piecewise_white(rng, 3000, {0}, {1.0});
+  std::fill(y.begin() + 1000, y.begin() + 1500, 0.0);
+  for (long block : {1L, 10L}) {
+    SegmentationOptions o;
+    o.block = block;
+    const auto s = segment_record(y, 0.01, 0.0, o);
+    EXPECT_TRUE(std::isfinite(s.cost));
+    EXPECT_GE(s.edges.size(), 2U);
+    for (const auto& e : s.edges) EXPECT_TRUE(std::isfinite(e.contrast) && e.contrast > 0.0);
+  }
 }
 
 }  // namespace
