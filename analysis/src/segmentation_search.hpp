@@ -106,6 +106,7 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
   auto candidates = candidate_set(cost);
   std::vector<long> starts{0}, leaves_at{never};
   std::vector<char> keep;
+  long next_leave = never;  // the smallest leaves_at
   std::vector<double> values;  // F(s) + C(s, t) of each candidate
   best[0] = -beta;
   candidates.add(0, best[0]);
@@ -116,17 +117,20 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
       leaves_at.push_back(never);
       candidates.add(newcomer, best[static_cast<std::size_t>(newcomer)]);
     }
-    keep.assign(starts.size(), 1);
-    bool leaving = false;
-    for (std::size_t k = 0; k < starts.size(); ++k)
-      if (leaves_at[k] <= t) leaving = true, keep[k] = 0;
-    if (leaving) {
+    if (t >= next_leave) {  // some candidates leave now: compact the three arrays
+      keep.assign(starts.size(), 1);
+      for (std::size_t k = 0; k < starts.size(); ++k) keep[k] = leaves_at[k] > t;
       candidates.compact(keep);
-      std::erase_if(leaves_at, [t](long l) { return l <= t; });
       std::size_t kept = 0;
       for (std::size_t k = 0; k < starts.size(); ++k)
-        if (keep[k]) starts[kept++] = starts[k];
+        if (keep[k]) {
+          starts[kept] = starts[k];
+          leaves_at[kept++] = leaves_at[k];
+        }
       starts.resize(kept);
+      leaves_at.resize(kept);
+      next_leave = never;
+      for (long l : leaves_at) next_leave = std::min(next_leave, l);
     }
     candidates.values(t, values);
     double f_best = inf;
@@ -143,7 +147,10 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
     // A margin of rounding keeps a candidate that ties to the last bits.
     const double bar = f_best + 1e-9 * (std::abs(f_best) + 1.0);
     for (std::size_t k = 0; k < starts.size(); ++k)
-      if (leaves_at[k] == never && values[k] + prune_constant > bar) leaves_at[k] = t + min_segment;
+      if (leaves_at[k] == never && values[k] + prune_constant > bar) {
+        leaves_at[k] = t + min_segment;
+        next_leave = std::min(next_leave, leaves_at[k]);
+      }
   }
   return backtrack(last, best, n);
 }
