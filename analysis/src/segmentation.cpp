@@ -146,7 +146,8 @@ SegmentationProblem prepare_segmentation(std::span<const double> y,
   // Scale of the record: for the floor that keeps log() finite on exact zeros.
   const double scale = block > 1 ? record_mean(units) : mean_square(units);
   if (!(scale > 0.0))
-    throw InputError("the record is constant: there is no variance to segment",
+    throw InputError(block > 1 ? "the record is constant within every block: there is no variance to segment"
+                               : "the record is constant: there is no variance to segment",
                      {.key = "samples", .value = text::number(y.empty() ? 0.0 : y[0])});
   const long n = static_cast<long>(units.size());
   const bool mbic = options.penalty == PenaltyKind::mbic;
