@@ -441,6 +441,42 @@ TEST(SegmentationStatistics, EdgesOnTheRecordTimeAxis) {
   EXPECT_DOUBLE_EQ(s.penalty, 3.0 * std::log(600.0));  // MBIC on 600 blocks, p = 1
 }
 
+// The blocks' own means absorb a slow random walk of the rate (rate random walk, a
+// wandering bias): 20 records of 10 min whose mean wanders by many sigma (step sd
+// 0.05 sigma per sample: 3.9 sigma after 1 min, 12 sigma after 10), and no change is
+// found. The first minute of the same records on the samples with one mean removed (the
+// known-mean cost) shows the walk as variance changes in most records, which shows
+// that the walk is strong enough to matter (recorded 20 of 20; >= 15 guards it).
+TEST(SegmentationStatistics, BlocksIgnoreASlowRandomWalk) {
+  boost::random::mt19937 rng(23);
+  boost::random::normal_distribution<double> normal;
+  int with_blocks = 0, with_samples = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    auto y = piecewise_white(rng, 60000, {0}, {1.0});
+    double walk = 0.0;
+    for (double& v : y) v += (walk += 0.05 * normal(rng));
+    with_blocks += !segment_record(y, 0.01, 0.0, SegmentationOptions{}).edges.empty();
+    std::vector<double> head(y.begin(), y.begin() + 6000);  // 1 min: block = 1 is quadratic
+    with_samples += !changes_of(head, samples_options(SegmentCost::variance, PenaltyKind::mbic)).empty();
+  }
+  std::printf("random walk: %d of 20 with blocks, %d of 20 on samples\n", with_blocks, with_samples);
+  EXPECT_EQ(with_blocks, 0);
+  EXPECT_GE(with_samples, 15);
+}
+
+// series_log, the logarithm every cost uses, against std::log over 600 decades.
+TEST(SegmentationExact, SeriesLogMatchesStdLog) {
+  double worst = 0.0;
+  for (double x = 1e-300; x < 1e300; x *= 1.0137) {
+    const double err = std::abs(detail::series_log(x) - std::log(x));
+    worst = std::max(worst, err / std::max(std::abs(std::log(x)), 1.0));
+  }
+  for (double x = 0.5; x < 2.0; x += 1e-5) {  // near 1, where log x -> 0: absolute error
+    worst = std::max(worst, std::abs(detail::series_log(x) - std::log(x)));
+  }
+  EXPECT_LT(worst, 4.0 * std::numeric_limits<double>::epsilon());
+}
+
 // ---- bad input --------------------------------------------------------------------------
 
 /// Runs f, which must throw InputError naming `key`.
