@@ -39,11 +39,12 @@ enum class PenaltyKind { bic, mbic, manual };
 struct SegmentationOptions {
   SegmentationMethod method = SegmentationMethod::pelt;
   SegmentCost cost = SegmentCost::variance;
-  PenaltyKind penalty = PenaltyKind::mbic;
-  double penalty_value = 0.0;   ///< for manual: the penalty per change, > 0
-  long min_segment = 0;         ///< in analysed units (blocks or samples); 0 = default
+  PenaltyKind penalty = PenaltyKind::mbic;  ///< bic: (p+1) log n; mbic: (p+2) log n + log n_i
+  double penalty_value = 0.0;   ///< for manual: the penalty per change, > 0 (else ignored)
+  long min_segment = 0;         ///< in analysed units (blocks or samples); 0 = default (2)
   /// Samples per block of short-block variances the cost runs on (1 = the samples
-  /// themselves); 0 = default (docs/changes.md).
+  /// themselves); 0 = default: 10 for the variance cost, 1 for mean_variance (which
+  /// runs on samples only). docs/changes.md, "The analysed units".
   long block = 0;
   double confidence = 0.95;     ///< of each edge's interval
   int max_changes = 0;          ///< binseg only: at most this many (0 = penalty alone)
@@ -53,12 +54,18 @@ struct SegmentationOptions {
 struct Segmentation {
   std::vector<long> change_samples;  ///< sample indices where a new segment starts, ascending
   std::vector<DetectedEdge> edges;   ///< one per change, times from t0 + i tau0
-  double penalty = 0.0;              ///< the penalty used
-  double cost = 0.0;                 ///< the optimal penalised cost
+  double penalty = 0.0;              ///< the penalty used per change
+  /// The penalised cost of the partition found: sum of the segments' -2 log-likelihoods
+  /// + penalty per change (on samples exactly changepoint's; on blocks up to a constant
+  /// of the data alone, docs/changes.md "Costs").
+  double cost = 0.0;
 };
 
 /// Segments rate samples y (tau0 s apart, the first at t0_s). Throws InputError for
-/// invalid options or a record too short for two segments of min_segment.
+/// invalid options, a non-finite sample, a constant record, or a record too short for
+/// two segments of min_segment. PELT is exact (equal to optimal partitioning); its
+/// work grows with the square of each stationary stretch's length in units, so
+/// block = 1 suits short records only (docs/changes.md, "PELT, exact").
 Segmentation segment_record(std::span<const double> y, double tau0, double t0_s,
                             const SegmentationOptions& options);
 
