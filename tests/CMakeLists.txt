@@ -33,6 +33,8 @@ endfunction()
 
 gyronoise_test_area(core gyronoise::core)
 gyronoise_test_area(analysis gyronoise::analysis)
+# The DAVAR engine's internals (window_noise_id.hpp) are tested directly.
+target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/analysis/src)
 gyronoise_test_area(simulator gyronoise::simulator gyronoise::analysis)
 # The simulator's internals (fft, flicker, generators, large_buffer, random) are
 # tested directly; they are not installed, so their directory is this test's alone.

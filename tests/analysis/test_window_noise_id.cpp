@@ -1,0 +1,282 @@
+// The noise type behind each DAVAR point (analysis/src/window_noise_id.hpp): the fast
+// path (running sums over the record, O(1) per window and factor) against the reference
+// (each window's phase handed to identify_alphas_carried / identify_noise).
+//
+// Where they may differ, and why (docs/davar-noise-id.md, "Precision"): both compute the
+// same lag-1 statistic delta, in different orders of rounding. A point can differ only
+// where some delta the decision reads lies within rounding of a decision boundary
+// (0.25 for the stop rule; 0.25 + 0.5 j for round(2 delta)). Each test therefore counts,
+// window by window, the windows whose alphas differ and requires each one to hold a
+// factor whose delta, computed here directly in long double, lies within kBoundary of a
+// boundary; the counts are printed and must stay rare.
+//
+// Generators (tau0 = 1, fixed seeds, Boost.Random): white noise w; flicker by the
+// Kasdin & Walter (1992) filter (1 - z^-1)^(-1/2), truncated at 4096 taps (a flicker
+// spectrum over the taus these windows reach); integration by cumulative sums.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <boost/random/uniform_int_distribution.hpp>
+
+#include "analysis/noise_support.hpp"
+#include "gyronoise/analysis/davar.hpp"
+#include "gyronoise/analysis/estimators.hpp"
+#include "gyronoise/analysis/noise_id.hpp"
+#include "window_noise_id.hpp"
+
+using namespace gyronoise::analysis;
+using gyronoise::test::integrate;
+using gyronoise::test::Rng;
+using gyronoise::test::white;
+
+namespace {
+
+/// |delta - boundary| below which the two paths may decide differently: the statistics
+/// agree to ~1e-12 (sums in double-double; the reference's own rounding is ~1e-13 of the
+/// series' range over its rms on these records), so 1e-9 leaves a wide margin.
+constexpr double kBoundary = 1e-9;
+
+std::vector<double> flicker(long n, Rng& rng) {
+  const std::vector<double> w = white(n, rng);
+  constexpr long kTaps = 4096;
+  std::vector<double> h(kTaps);
+  h[0] = 1.0;
+  for (long k = 1; k < kTaps; ++k) h[k] = h[k - 1] * (static_cast<double>(k) - 0.5) / static_cast<double>(k);
+  std::vector<double> out(static_cast<std::size_t>(n), 0.0);
+  for (long i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (long k = 0; k <= std::min(i, kTaps - 1); ++k) s += h[k] * w[i - k];
+    out[i] = s;
+  }
+  return out;
+}
+
+std::vector<double> trim(std::vector<double> x, long n) {
+  x.resize(static_cast<std::size_t>(n));
+  return x;
+}
+
+std::vector<double> plus(std::vector<double> a, const std::vector<double>& b, double scale) {
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] += scale * b[i];
+  return a;
+}
+
+/// Phase records of n + 1 points.
+std::vector<double> white_fm(long n, Rng& rng) { return integrate(white(n, rng)); }
+std::vector<double> white_pm(long n, Rng& rng) { return white(n + 1, rng); }
+std::vector<double> flicker_fm(long n, Rng& rng) { return integrate(flicker(n, rng)); }
+std::vector<double> random_walk_fm(long n, Rng& rng) { return integrate(trim(integrate(white(n, rng)), n)); }
+std::vector<double> mixture(long n, Rng& rng) {
+  // white PM (quantisation) + white FM (ARW) + flicker FM + RWFM, each dominant somewhere.
+  std::vector<double> x = white_pm(n, rng);
+  x = plus(x, white_fm(n, rng), 0.3);
+  x = plus(x, flicker_fm(n, rng), 0.05);
+  return plus(x, random_walk_fm(n, rng), 1e-4);
+}
+
+/// A surface layout: windows, the global ascending factors and each window's prefix.
+struct Layout {
+  std::vector<DavarWindow> windows;
+  std::vector<long> ms;
+  std::vector<std::size_t> first_point{0};
+};
+
+/// Octave factors up to floor(L_max / 3); each window takes those up to floor(L / 3).
+std::vector<long> octave(long max_m) {
+  std::vector<long> out;
+  for (long m = 1; m <= max_m; m *= 2) out.push_back(m);
+  return out;
+}
+
+Layout layout(std::vector<DavarWindow> windows, std::vector<long> ms) {
+  Layout out{std::move(windows), std::move(ms), {0}};
+  for (const DavarWindow& w : out.windows) {
+    const auto own = static_cast<std::size_t>(
+        std::upper_bound(out.ms.begin(), out.ms.end(), w.length / 3) - out.ms.begin());
+    out.first_point.push_back(out.first_point.back() + own);
+  }
+  return out;
+}
+
+/// `count` windows of random odd lengths in [min_length, max_length] at random places.
+std::vector<DavarWindow> random_windows(long n_intervals, long count, long min_length, long max_length,
+                                        Rng& rng) {
+  boost::random::uniform_int_distribution<long> half(min_length / 2, max_length / 2);
+  std::vector<DavarWindow> out;
+  for (long k = 0; k < count; ++k) {
+    const long length = 2 * half(rng) + 1;
+    boost::random::uniform_int_distribution<long> start(0, n_intervals - length);
+    const long s = start(rng);
+    out.push_back({s + length / 2, s, length});
+  }
+  return out;
+}
+
+/// Windows of `length` at every start (step 1) wholly inside n_intervals (the engine's
+/// fixed_windows lives in davar.cpp; this is its "inside" placement, written out).
+std::vector<DavarWindow> fixed_windows_for_test(long n_intervals, long length) {
+  std::vector<DavarWindow> out;
+  for (long s = 0; s + length <= n_intervals; ++s) out.push_back({s + length / 2, s, length});
+  return out;
+}
+
+/// Distance of delta to the nearest decision boundary (0.25 + 0.5 j).
+double boundary_distance(long double delta) {
+  const long double j = std::round((delta - 0.25L) / 0.5L);
+  return static_cast<double>(std::fabs(delta - (0.25L + 0.5L * j)));
+}
+
+/// The lag-1 deltas of orders 0 .. dmax of window x at factor m, computed directly in
+/// long double (decimate, subtract the least-squares quadratic by Gram polynomials,
+/// difference, lag-1 autocorrelation about the mean); the least distance to a boundary.
+double nearest_boundary(std::span<const double> x, long m, int dmax) {
+  const long n = static_cast<long>(x.size() - 1) / m + 1;
+  std::vector<long double> z(static_cast<std::size_t>(n));
+  for (long k = 0; k < n; ++k) z[k] = x[static_cast<std::size_t>(k * m)];
+  const long double c = 0.5L * static_cast<long double>(n - 1);
+  long double s2 = 0.0L;  // sum (k - c)^2
+  for (long k = 0; k < n; ++k) s2 += (k - c) * (k - c);
+  const long double mean_p2 = s2 / static_cast<long double>(n);
+  long double a0 = 0, a1 = 0, a2 = 0, n1 = 0, n2 = 0;
+  for (long k = 0; k < n; ++k) {
+    const long double u = k - c, p2 = u * u - mean_p2;
+    a0 += z[k];
+    a1 += z[k] * u;
+    n1 += u * u;
+    a2 += z[k] * p2;
+    n2 += p2 * p2;
+  }
+  a0 /= static_cast<long double>(n);
+  a1 /= n1;
+  a2 /= n2;
+  for (long k = 0; k < n; ++k) {
+    const long double u = k - c;
+    z[k] -= a0 + a1 * u + a2 * (u * u - mean_p2);
+  }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int d = 0; d <= dmax; ++d) {
+    if (d > 0) {
+      for (long k = n - 1; k >= d; --k) z[k] -= z[k - 1];
+    }
+    const long count = n - d;
+    long double mean = 0.0L;
+    for (long k = d; k < n; ++k) mean += z[k];
+    mean /= static_cast<long double>(count);
+    long double lag0 = 0.0L, lag1 = 0.0L;
+    for (long k = d; k < n; ++k) lag0 += (z[k] - mean) * (z[k] - mean);
+    for (long k = d + 1; k < n; ++k) lag1 += (z[k] - mean) * (z[k - 1] - mean);
+    if (!(lag0 > 0.0L)) continue;
+    const long double r1 = lag1 / lag0;
+    nearest = std::min(nearest, boundary_distance(r1 / (1.0L + r1)));
+  }
+  return nearest;
+}
+
+/// Whether window w holds a factor (its own or the octave ladder below) read by the
+/// lag-1 method whose delta lies within kBoundary of a boundary.
+bool near_a_boundary(std::span<const double> x, long max_m, Estimator e) {
+  const long length = static_cast<long>(x.size()) - 1;
+  for (long m = 1; m <= max_m; ++m) {
+    if (m > length / 2 || length / m < 30) break;
+    if (nearest_boundary(x, m, traits(e).difference.order) < kBoundary) return true;
+  }
+  return false;
+}
+
+struct Comparison {
+  long points = 0;
+  long differing_windows = 0;
+  long unexplained_windows = 0;
+};
+
+/// Fast against reference on every point of the layout.
+Comparison compare(const std::vector<double>& phase, const Layout& l, Estimator e,
+                   const NoiseIdPolicy& policy, int threads = 1) {
+  const std::vector<int> fast =
+      detail::window_alphas(phase, l.windows, l.ms, l.first_point, e, policy, threads);
+  const std::vector<int> reference =
+      detail::window_alphas_reference(phase, l.windows, l.ms, l.first_point, e, policy);
+  EXPECT_EQ(fast.size(), reference.size());
+  Comparison out;
+  out.points = static_cast<long>(fast.size());
+  for (std::size_t k = 0; k < l.windows.size(); ++k) {
+    bool differs = false;
+    for (std::size_t p = l.first_point[k]; p < l.first_point[k + 1]; ++p) differs |= fast[p] != reference[p];
+    if (!differs) continue;
+    ++out.differing_windows;
+    const DavarWindow& w = l.windows[k];
+    const std::span<const double> x(phase.data() + w.start, static_cast<std::size_t>(w.length) + 1);
+    const long max_m = l.first_point[k + 1] > l.first_point[k] ? l.ms[l.first_point[k + 1] - l.first_point[k] - 1] : 0;
+    if (!near_a_boundary(x, max_m, e)) {
+      ++out.unexplained_windows;
+      ADD_FAILURE() << "window " << k << " (start " << w.start << ", length " << w.length
+                    << ") differs with no delta within " << kBoundary << " of a boundary";
+    }
+  }
+  std::printf("    %ld points, %zu windows, %ld differing (all at a boundary: %s)\n", out.points,
+              l.windows.size(), out.differing_windows, out.unexplained_windows == 0 ? "yes" : "NO");
+  return out;
+}
+
+NoiseIdPolicy automatic() { return {}; }
+NoiseIdPolicy stable32() { return {.mode = NoiseIdPolicy::Mode::stable32}; }
+
+using Generator = std::vector<double> (*)(long, Rng&);
+
+void check_all(Generator make, unsigned seed) {
+  Rng rng(seed);
+  const long n = 12000;
+  const std::vector<double> phase = make(n, rng);
+  const Layout random = layout(random_windows(n, 150, 61, 4001, rng), octave(4001 / 3));
+  const Layout listed = layout(random_windows(n, 80, 201, 3001, rng), {1, 3, 5, 7, 10, 20, 33, 50, 100, 300, 1000});
+  for (Estimator e : {Estimator::oadev, Estimator::ohdev}) {
+    for (const NoiseIdPolicy& policy : {automatic(), stable32()}) {
+      for (const Layout* l : {&random, &listed}) {
+        const Comparison c = compare(phase, *l, e, policy);
+        EXPECT_EQ(c.unexplained_windows, 0);
+        // Boundary coincidences are rare: at most 2 % of windows (a delta within 1e-9 of
+        // a boundary has probability ~1e-8 per reading).
+        EXPECT_LE(c.differing_windows, static_cast<long>(l->windows.size()) / 50);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST(WindowNoiseId, WhiteFm) { check_all(white_fm, 11); }
+TEST(WindowNoiseId, WhitePm) { check_all(white_pm, 12); }
+TEST(WindowNoiseId, FlickerFm) { check_all(flicker_fm, 13); }
+TEST(WindowNoiseId, RandomWalkFm) { check_all(random_walk_fm, 14); }
+TEST(WindowNoiseId, Mixture) { check_all(mixture, 15); }
+
+TEST(WindowNoiseId, FixedPolicyGivesItsAlphaEverywhere) {
+  Rng rng(16);
+  const std::vector<double> phase = white_fm(5000, rng);
+  const Layout l = layout(random_windows(5000, 20, 101, 2001, rng), octave(2001 / 3));
+  const NoiseIdPolicy fixed{.mode = NoiseIdPolicy::Mode::fixed, .alpha = -1};
+  const std::vector<int> fast = detail::window_alphas(phase, l.windows, l.ms, l.first_point, Estimator::oadev, fixed, 2);
+  ASSERT_EQ(fast.size(), l.first_point.back());
+  for (int a : fast) EXPECT_EQ(a, -1);
+  EXPECT_EQ(fast, detail::window_alphas_reference(phase, l.windows, l.ms, l.first_point, Estimator::oadev, fixed));
+}
+
+// Fixed windows at step 1, the layout the DAVAR engine uses most.
+TEST(WindowNoiseId, FixedWindowsEveryStep) {
+  Rng rng(17);
+  const long n = 6000;
+  const std::vector<double> phase = mixture(n, rng);
+  for (long length : {301L, 1001L}) {
+    const Layout l = layout(fixed_windows_for_test(n, length), octave(length / 3));
+    const Comparison c = compare(phase, l, Estimator::oadev, automatic());
+    EXPECT_EQ(c.unexplained_windows, 0);
+    EXPECT_LE(c.differing_windows, static_cast<long>(l.windows.size()) / 50);
+  }
+}
