@@ -12,3 +12,5 @@ foreach(_src ${_benches})
 endforeach()
 # bench_simulator times the internal FFT and flicker generators (not installed).
 target_include_directories(bench_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulator/src)
+# bench_window_noise_id times the DAVAR engine's internal noise identification.
+target_include_directories(bench_window_noise_id PRIVATE ${PROJECT_SOURCE_DIR}/analysis/src)

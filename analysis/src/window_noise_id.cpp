@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <thread>
 #include <vector>
@@ -136,102 +137,214 @@ struct ResidueSums {
   std::array<double, kMaxOrders> previous{};  ///< Delta^d z one decimated step back
 };
 
-/// The statistics of a decimated, quadratic-detrended series and its differences, from
-/// a window's sums and its five first and last values (docs/davar-noise-id.md, "The
-/// detrending algebra"), and the lag-1 decision of noise_id.cpp's lag1_decision on them.
-class Lag1Statistics {
- public:
-  Lag1Statistics(const WindowSums& sums, long n, long t_start, const std::array<double, 5>& head,
-                 const std::array<double, 5>& tail) {
-    using DD = DoubleDouble;
-    const double nd = static_cast<double>(n);
-    // v = 2k - (n-1), the centred index doubled (an integer), = 2t - T.
-    const double big_t = static_cast<double>(2 * t_start + n - 1);
-    const DD z0 = sums.z[0];
-    const DD zv = sums.z[1] * 2.0 - sums.z[0] * big_t;
-    const DD zv2 = sums.z[2] * 4.0 - sums.z[1] * (4.0 * big_t) + sums.z[0] * (big_t * big_t);
-    // Gram polynomials of v on the n points: 1, v, v^2 - (n^2-1)/3; their squared norms
-    // n, n(n^2-1)/3, 4n(n^2-1)(n^2-4)/45.
-    const double n2m1 = nd * nd - 1.0;
-    const DD c3 = DD{n2m1, 0.0} / 3.0;
-    const DD norm1 = DD{nd, 0.0} * n2m1 / 3.0;
-    const DD norm2 = DD{nd, 0.0} * n2m1 * (nd * nd - 4.0) * 4.0 / 45.0;
-    const DD zp2 = zv2 - c3 * z0;
-    const DD mean = z0 / nd;
-    const DD a1 = zv / norm1, a2 = zp2 / norm2;
-    const DD a0 = mean - a2 * c3;  // the fit: a0 + a1 v + a2 v^2
-    squares_[0] = (sums.z[3] - z0 * mean - zv * a1 - zp2 * a2).hi;
-    // Order 1: s1 = Delta z - g1, g1 = b0 + b1 v (the fit's first difference).
-    const DD b0 = a1 * 2.0 - a2 * 4.0, b1 = a2 * 4.0;
-    const DD sum_d1 = two_sum(tail[4], -head[0]);
-    const DD sum_d1v = two_product(tail[4], nd + 1.0) + two_product(head[0], nd - 1.0) - z0 * 2.0;
-    const DD g1_at_0 = b0 - b1 * (nd - 1.0);  // k = 0 lies outside the sum
-    const DD sum_g1 = b0 * b0 * nd + b1 * b1 * norm1 - g1_at_0 * g1_at_0;
-    squares_[1] = (sums.q[0] - (b0 * sum_d1 + b1 * sum_d1v) * 2.0 + sum_g1).hi;
-    // Order 2: s2 = Delta^2 z - g2, g2 = 8 a2; orders 3 and 4: the fit adds nothing.
-    const DD sum_d2 = two_sum(tail[4] - tail[3], -(head[1] - head[0]));
-    const DD g2 = a2 * 8.0;
-    squares_[2] = (sums.q[1] - g2 * sum_d2 * 2.0 + g2 * g2 * (nd - 2.0)).hi;
-    squares_[3] = sums.q[2].hi;
-    squares_[4] = sums.q[3].hi;
-    end_values(n, a0.hi, a1.hi, a2.hi, head, tail);
-    n_ = n;
-  }
-
-  /// delta = r1 / (1 + r1) of order d as Lag1Sums::delta computes it, or NaN where the
-  /// series is not above `floor` in rms (the caller then asks the reference).
-  double delta(int d, double floor) const {
-    const double nd = static_cast<double>(n_ - d);
-    const auto k = static_cast<std::size_t>(d);
-    const double total = d == 0 ? 0.0 : last_[k - 1] - first_[k - 1];
-    const double mean = total / nd;
-    const double lag0 = squares_[k] - nd * mean * mean;
-    // sum s_k s_{k+1} = (2 sum s^2 - first^2 - last^2 - sum (Delta s)^2) / 2
-    const double lag = squares_[k] - 0.5 * (first_[k] * first_[k] + last_[k] * last_[k] + squares_[k + 1]);
-    const double lag1 = lag - mean * ((total - last_[k]) + (total - first_[k])) + (nd - 1.0) * mean * mean;
-    if (!(lag0 > 0.0) || !(std::sqrt(lag0 / nd) > floor)) return std::nan("");
-    const double r1 = lag1 / lag0;
-    return r1 / (1.0 + r1);
-  }
-
- private:
-  /// s_d at k = d (first) and k = n - 1 (last), d = 0 .. 4, differenced from the
-  /// detrended ends as the reference differences its series.
-  void end_values(long n, double a0, double a1, double a2, const std::array<double, 5>& head,
-                  const std::array<double, 5>& tail) {
-    const double nd = static_cast<double>(n);
-    auto residual = [&](double z, double k) {
-      const double v = 2.0 * k - (nd - 1.0);
-      return z - (a0 + v * (a1 + v * a2));
-    };
-    std::array<double, 5> h{}, t{};
-    for (std::size_t j = 0; j < 5; ++j) {
-      h[j] = residual(head[j], static_cast<double>(j));
-      t[j] = residual(tail[j], nd - 5.0 + static_cast<double>(j));
-    }
-    first_[0] = h[0];
-    last_[0] = t[4];
-    for (std::size_t d = 1; d < 5; ++d) {
-      for (std::size_t k = 4; k >= d; --k) h[k] -= h[k - 1];
-      for (std::size_t j = 4; j >= 1; --j) t[j] -= t[j - 1];
-      first_[d] = h[d];
-      last_[d] = t[4];
-    }
-  }
-
-  long n_ = 0;
-  std::array<double, 5> squares_{};  ///< sum of s_d^2 over k in [d, n)
-  std::array<double, 5> first_{}, last_{};
+/// The statistics the lag-1 rule reads for orders d = 0 .. 4 of one window's decimated,
+/// quadratic-detrended series s_0 = z - fit, s_d = Delta^d s_0 (k in [d, n)): the sums of
+/// squares, the first (k = d) and last (k = n - 1) terms, and bounds on their rounding
+/// errors (zero for the double-double evaluation).
+struct Lag1Statistics {
+  long n = 0;
+  std::array<double, 5> squares{}, first{}, last{};
+  std::array<double, 5> squares_error{}, end_error{};
 };
 
-/// noise_id.cpp's lag1_decision on the fast statistics.
-Reading lag1_reading(const Lag1Statistics& stats, const EstimatorTraits& family, double floor) {
+constexpr double kEps = 0x1p-52;
+/// A generous multiple of the unit roundoff for a few chained operations.
+constexpr double kGamma = 16.0 * kEps;
+
+/// The constants of the Gram polynomials of v = 2k - (n-1) on n points: 1, v,
+/// v^2 - (n^2-1)/3, with squared norms n, n(n^2-1)/3, 4n(n^2-1)(n^2-4)/45.
+struct GramConstants {
+  DoubleDouble c3, norm1, norm2;
+  explicit GramConstants(long n) {
+    const double nd = static_cast<double>(n), n2m1 = nd * nd - 1.0;  // exact below 2^26
+    c3 = DoubleDouble{n2m1, 0.0} / 3.0;
+    norm1 = DoubleDouble{nd, 0.0} * n2m1 / 3.0;
+    norm2 = DoubleDouble{nd, 0.0} * n2m1 * (nd * nd - 4.0) * 4.0 / 45.0;
+  }
+};
+
+/// s_d at k = d and k = n - 1 for d = 0 .. 4, differenced from the detrended first and
+/// last five values as the reference differences its series; end_error bounds the
+/// rounding, given a bound on the fit's error at the ends.
+void end_values(long n, double a0, double a1, double a2, double fit_error,
+                const std::array<double, 5>& head, const std::array<double, 5>& tail,
+                Lag1Statistics& out) {
+  const double nd = static_cast<double>(n);
+  auto residual = [&](double z, double k) {
+    const double v = 2.0 * k - (nd - 1.0);
+    return z - (a0 + v * (a1 + v * a2));
+  };
+  std::array<double, 5> h{}, t{};
+  double scale = 0.0;
+  for (std::size_t j = 0; j < 5; ++j) {
+    h[j] = residual(head[j], static_cast<double>(j));
+    t[j] = residual(tail[j], nd - 5.0 + static_cast<double>(j));
+    scale = std::max({scale, std::fabs(head[j]), std::fabs(tail[j])});
+  }
+  out.first[0] = h[0];
+  out.last[0] = t[4];
+  double error = kGamma * scale + fit_error;
+  out.end_error[0] = error;
+  for (std::size_t d = 1; d < 5; ++d) {
+    for (std::size_t k = 4; k >= d; --k) h[k] -= h[k - 1];
+    for (std::size_t j = 4; j >= 1; --j) t[j] -= t[j - 1];
+    out.first[d] = h[d];
+    out.last[d] = t[4];
+    error = 2.0 * error + kGamma * (std::fabs(h[d]) + std::fabs(t[4]));
+    out.end_error[d] = error;
+  }
+}
+
+/// The decimated index v = 2k - (n-1) = 2t - T of the window's terms, T below.
+double index_offset(long n, long t_start) { return static_cast<double>(2 * t_start + n - 1); }
+
+/// The statistics in double-double (docs/davar-noise-id.md, "The detrending algebra"):
+/// the fit a0 + a1 v + a2 v^2 by the Gram polynomials, the sum of squared residuals by
+/// projection, the differenced series' squares from the sums of (Delta^d z)^2 less the
+/// fit's differences (g1 = b0 + b1 v, g2 = 8 a2, nothing beyond).
+Lag1Statistics precise_statistics(const WindowSums& sums, long n, long t_start, const GramConstants& g,
+                                  const std::array<double, 5>& head, const std::array<double, 5>& tail) {
+  using DD = DoubleDouble;
+  const double nd = static_cast<double>(n), big_t = index_offset(n, t_start);
+  const DD z0 = sums.z[0];
+  const DD zv = sums.z[1] * 2.0 - sums.z[0] * big_t;
+  const DD zv2 = sums.z[2] * 4.0 - sums.z[1] * (4.0 * big_t) + sums.z[0] * (big_t * big_t);
+  const DD zp2 = zv2 - g.c3 * z0;
+  const DD mean = z0 / nd;
+  const DD a1 = zv / g.norm1, a2 = zp2 / g.norm2;
+  const DD a0 = mean - a2 * g.c3;
+  Lag1Statistics out;
+  out.n = n;
+  out.squares[0] = (sums.z[3] - z0 * mean - zv * a1 - zp2 * a2).hi;
+  const DD b0 = a1 * 2.0 - a2 * 4.0, b1 = a2 * 4.0;
+  const DD sum_d1 = two_sum(tail[4], -head[0]);
+  const DD sum_d1v = two_product(tail[4], nd + 1.0) + two_product(head[0], nd - 1.0) - z0 * 2.0;
+  const DD g1_at_0 = b0 - b1 * (nd - 1.0);  // k = 0 lies outside the sum
+  const DD sum_g1 = b0 * b0 * nd + b1 * b1 * g.norm1 - g1_at_0 * g1_at_0;
+  out.squares[1] = (sums.q[0] - (b0 * sum_d1 + b1 * sum_d1v) * 2.0 + sum_g1).hi;
+  const DD sum_d2 = two_sum(tail[4] - tail[3], -(head[1] - head[0]));
+  const DD g2 = a2 * 8.0;
+  out.squares[2] = (sums.q[1] - g2 * sum_d2 * 2.0 + g2 * g2 * (nd - 2.0)).hi;
+  out.squares[3] = sums.q[2].hi;
+  out.squares[4] = sums.q[3].hi;
+  end_values(n, a0.hi, a1.hi, a2.hi, 0.0, head, tail, out);
+  out.end_error = {};
+  return out;
+}
+
+/// The same algebra in double, with first-order bounds on its rounding: the rounding of
+/// each sum of terms (kGamma times the sum of their magnitudes) and the propagation of
+/// the fit coefficients' errors (docs/davar-noise-id.md, "Precision").
+Lag1Statistics quick_statistics(const WindowSums& sums, long n, long t_start, const GramConstants& g,
+                                const std::array<double, 5>& head, const std::array<double, 5>& tail) {
+  const double nd = static_cast<double>(n), big_t = index_offset(n, t_start);
+  const double y = sums.z[0].hi, yt = sums.z[1].hi, yt2 = sums.z[2].hi, yy = sums.z[3].hi;
+  const double c3 = g.c3.hi, norm1 = g.norm1.hi, norm2 = g.norm2.hi;
+  const double zv = 2.0 * yt - big_t * y;
+  const double e_zv = kGamma * (2.0 * std::fabs(yt) + big_t * std::fabs(y));
+  const double zv2 = 4.0 * yt2 - 4.0 * big_t * yt + (big_t * big_t) * y;
+  const double zp2 = zv2 - c3 * y;
+  const double e_zp2 = kGamma * (4.0 * std::fabs(yt2) + 4.0 * big_t * std::fabs(yt) +
+                                 (big_t * big_t) * std::fabs(y) + c3 * std::fabs(y));
+  const double mean = y / nd, a1 = zv / norm1, a2 = zp2 / norm2, a0 = mean - a2 * c3;
+  const double e_a1 = e_zv / norm1 + kGamma * std::fabs(a1);
+  const double e_a2 = e_zp2 / norm2 + kGamma * std::fabs(a2);
+  const double e_a0 = kGamma * std::fabs(mean) + c3 * e_a2 + kGamma * std::fabs(a2 * c3);
+  Lag1Statistics out;
+  out.n = n;
+  const double p0 = y * mean, p1 = zv * a1, p2 = zp2 * a2;  // projections, each >= 0
+  out.squares[0] = yy - p0 - p1 - p2;
+  out.squares_error[0] =
+      kGamma * (yy + p0 + p1 + p2) + 2.0 * std::fabs(a1) * e_zv + 2.0 * std::fabs(a2) * e_zp2;
+  const double b0 = 2.0 * a1 - 4.0 * a2, b1 = 4.0 * a2;
+  const double sum_d1 = tail[4] - head[0];
+  const double sum_d1v = (nd + 1.0) * tail[4] + (nd - 1.0) * head[0] - 2.0 * y;
+  const double g1_at_0 = b0 - b1 * (nd - 1.0);
+  const double t_g = b0 * b0 * nd + b1 * b1 * norm1 + g1_at_0 * g1_at_0;
+  const double sum_g1 = b0 * b0 * nd + b1 * b1 * norm1 - g1_at_0 * g1_at_0;
+  const double cross = b0 * sum_d1 + b1 * sum_d1v;
+  out.squares[1] = sums.q[0].hi - 2.0 * cross + sum_g1;
+  const double fit_error = e_a0 + (nd - 1.0) * (e_a1 + (nd - 1.0) * e_a2);  // |v| <= n - 1
+  end_values(n, a0, a1, a2, fit_error, head, tail, out);
+  // d(sum s1^2)/d(a1) = -4 sum s1, d/d(a2) = -2 sum s1 (4v - 4), bounded by Cauchy-Schwarz.
+  const double s1 = std::max(out.squares[1], 0.0);
+  const double e_sum_d1v = kGamma * ((nd + 1.0) * std::fabs(tail[4]) + (nd - 1.0) * std::fabs(head[0]) +
+                                     2.0 * std::fabs(y));
+  out.squares_error[1] =
+      kGamma * (sums.q[0].hi + 2.0 * (std::fabs(b0 * sum_d1) + std::fabs(b1 * sum_d1v)) + t_g) +
+      2.0 * std::fabs(b1) * e_sum_d1v +
+      4.0 * (std::fabs(out.last[0] - out.first[0]) + 2.0 * fit_error) * e_a1 +
+      8.0 * std::sqrt(s1 * (norm1 + nd)) * e_a2 + nd * std::pow(2.0 * e_a1 + 4.0 * nd * e_a2, 2.0);
+  const double sum_d2 = (tail[4] - tail[3]) - (head[1] - head[0]);
+  const double g2 = 8.0 * a2;
+  out.squares[2] = sums.q[1].hi - 2.0 * g2 * sum_d2 + g2 * g2 * (nd - 2.0);
+  out.squares_error[2] = kGamma * (sums.q[1].hi + 2.0 * std::fabs(g2 * sum_d2) + g2 * g2 * nd) +
+                         16.0 * (std::fabs(out.last[1] - out.first[1]) + 4.0 * fit_error) * e_a2 +
+                         64.0 * nd * e_a2 * e_a2 +
+                         16.0 * kGamma * std::fabs(g2) * (std::fabs(tail[4]) + std::fabs(head[0]));
+  out.squares[3] = sums.q[2].hi;
+  out.squares[4] = sums.q[3].hi;
+  out.squares_error[3] = kGamma * sums.q[2].hi;
+  out.squares_error[4] = kGamma * sums.q[3].hi;
+  return out;
+}
+
+/// delta = r1 / (1 + r1) of order d as Lag1Sums::delta computes it (noise_id.cpp), with
+/// a bound on its error; NaN where the series is not above `floor` in rms (or might not
+/// be, within the bound).
+struct Delta {
+  double value = 0.0;
+  double error = 0.0;
+};
+Delta delta(const Lag1Statistics& s, int d, double floor) {
+  const double nd = static_cast<double>(s.n - d);
+  const auto k = static_cast<std::size_t>(d);
+  const double total = d == 0 ? 0.0 : s.last[k - 1] - s.first[k - 1];
+  const double e_total = d == 0 ? 0.0 : 2.0 * s.end_error[k - 1];
+  const double mean = total / nd;
+  const double lag0 = s.squares[k] - nd * mean * mean;
+  // sum s_k s_{k+1} = (2 sum s^2 - first^2 - last^2 - sum (Delta s)^2) / 2
+  const double ends = s.first[k] * s.first[k] + s.last[k] * s.last[k];
+  const double lag = s.squares[k] - 0.5 * (ends + s.squares[k + 1]);
+  const double lag1 = lag - mean * ((total - s.last[k]) + (total - s.first[k])) + (nd - 1.0) * mean * mean;
+  const double e_mean_terms = (2.0 * std::fabs(mean) + 4.0) * e_total * (std::fabs(mean) + 1.0);
+  const double e0 = s.squares_error[k] + kGamma * (std::fabs(s.squares[k]) + nd * mean * mean) +
+                    2.0 * std::fabs(mean) * e_total;
+  const double e1 = s.squares_error[k] + 0.5 * s.squares_error[k + 1] +
+                    (std::fabs(s.first[k]) + std::fabs(s.last[k])) * s.end_error[k] +
+                    kGamma * (std::fabs(s.squares[k]) + ends + s.squares[k + 1]) + e_mean_terms +
+                    std::fabs(mean) * (std::fabs(s.first[k]) + std::fabs(s.last[k])) * kGamma;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(lag0 - e0 > 0.0) || !(std::sqrt((lag0 - e0) / nd) > floor)) return {nan, 0.0};
+  const double r1 = lag1 / lag0;
+  const double e_r1 = (e1 + std::fabs(r1) * e0) / (lag0 - e0);
+  if (!(1.0 + r1 - e_r1 > 0.0)) return {nan, 0.0};
+  const double denominator = (1.0 + r1 - e_r1) * (1.0 + r1 - e_r1);
+  return {r1 / (1.0 + r1), e_r1 / denominator + kGamma * std::fabs(r1)};
+}
+
+/// Distance of delta to the nearest decision boundary of the lag-1 rule: 0.25 (the stop
+/// rule) and 0.25 + 0.5 j (round(2 delta)).
+double boundary_distance(double value) {
+  const double j = std::round((value - 0.25) / 0.5);
+  return std::fabs(value - (0.25 + 0.5 * j));
+}
+
+/// noise_id.cpp's lag1_decision on the statistics; kAskReference where the series may be
+/// constant to rounding, and, if `robust` is given, where a delta lies within its error
+/// bound of a boundary (*robust set false: the caller evaluates precisely).
+Reading lag1_reading(const Lag1Statistics& stats, const EstimatorTraits& family, double floor,
+                     bool* robust) {
   const int dmax = family.difference.order;
   for (int d = 0;; ++d) {
-    const double delta = stats.delta(d, floor);
-    if (std::isnan(delta)) return kAskReference;
-    if (delta < kStationaryDelta || d >= dmax) {
-      const int p = -static_cast<int>(std::lround(2.0 * delta)) - 2 * d;
+    const Delta r = delta(stats, d, floor);
+    if (robust != nullptr && (std::isnan(r.value) || !(boundary_distance(r.value) > 4.0 * r.error))) {
+      *robust = false;
+      return kAskReference;
+    }
+    if (std::isnan(r.value)) return kAskReference;
+    if (r.value < kStationaryDelta || d >= dmax) {
+      const int p = -static_cast<int>(std::lround(2.0 * r.value)) - 2 * d;
       return static_cast<Reading>(std::clamp(p + 2, family.min_alpha, family.max_alpha));
     }
   }
@@ -273,6 +386,8 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
   std::vector<ResidueSums> ring(static_cast<std::size_t>(m));
   std::vector<ResidueSums> before(chosen.size());  // the sums read before each window
   auto at = [&](long i) { return x[static_cast<std::size_t>(i)]; };
+  std::vector<GramConstants> gram;  // of the last n seen (one n for fixed windows)
+  long gram_n = 0;
   for (long row = 0; row < rows; ++row) {
     const double t = static_cast<double>(row), t2 = t * t;  // exact below 2^26 rows
     const long base = row * m, width = std::min(m, n_points - base);
@@ -320,8 +435,14 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
         head[static_cast<std::size_t>(j)] = at(w.start + j * m);
         tail[static_cast<std::size_t>(j)] = at(w.start + (n - 5 + j) * m);
       }
-      const Lag1Statistics stats(sums, n, w.start / m, head, tail);
-      out[chosen[c]] = lag1_reading(stats, family, floor);
+      if (gram.empty() || gram_n != n) gram.assign(1, GramConstants(gram_n = n));
+      bool robust = true;
+      Reading reading = lag1_reading(quick_statistics(sums, n, w.start / m, gram[0], head, tail),
+                                     family, floor, &robust);
+      if (!robust)
+        reading = lag1_reading(precise_statistics(sums, n, w.start / m, gram[0], head, tail),
+                               family, floor, nullptr);
+      out[chosen[c]] = reading;
     }
   }
 }
