@@ -367,13 +367,22 @@ struct Buckets {
   }
 };
 
-/// The lag-1 readings at factor m of the windows `chosen`, from one sweep over the
-/// (globally detrended) phase x: the running sums of each residue class mod m (a ring
-/// of m sums) are read at every window's first and last decimated index.
+/// What a sweep hands over for one window: its sums, n, first decimated index, and its
+/// first and last five decimated values.
+struct WindowData {
+  WindowSums sums;
+  long n = 0;
+  long t_start = 0;
+  std::array<double, 5> head{}, tail{};
+};
+
+/// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
+/// the running sums of each residue class mod m (a ring of m sums) are read at every
+/// window's first and last decimated index; on_window(chosen index, WindowData) follows
+/// the last reading.
+template <class OnWindow>
 void sweep_factor(std::span<const double> x, std::span<const DavarWindow> windows,
-                  std::span<const std::size_t> chosen, long m, const EstimatorTraits& family,
-                  double floor, std::span<Reading> out) {
-  const int orders = family.difference.order + 1;
+                  std::span<const std::size_t> chosen, long m, int orders, const OnWindow& on_window) {
   const auto n_points = static_cast<long>(x.size());
   const long rows = (n_points - 1) / m + 1;
   std::vector<long> start_rows(chosen.size()), end_rows(chosen.size());
@@ -386,8 +395,6 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
   std::vector<ResidueSums> ring(static_cast<std::size_t>(m));
   std::vector<ResidueSums> before(chosen.size());  // the sums read before each window
   auto at = [&](long i) { return x[static_cast<std::size_t>(i)]; };
-  std::vector<GramConstants> gram;  // of the last n seen (one n for fixed windows)
-  long gram_n = 0;
   for (long row = 0; row < rows; ++row) {
     const double t = static_cast<double>(row), t2 = t * t;  // exact below 2^26 rows
     const long base = row * m, width = std::min(m, n_points - base);
@@ -425,27 +432,42 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
     for (std::size_t c : ends.of(row)) {
       const DavarWindow& w = windows[chosen[c]];
       const ResidueSums& s = ring[static_cast<std::size_t>(w.start % m)];
-      WindowSums sums;
-      for (std::size_t j = 0; j < 4; ++j) sums.z[j] = difference(s.z[j], before[c].z[j]);
+      WindowData data;
+      for (std::size_t j = 0; j < 4; ++j) data.sums.z[j] = difference(s.z[j], before[c].z[j]);
       for (std::size_t k = 0; k < static_cast<std::size_t>(orders); ++k)
-        sums.q[k] = difference(s.q[k], before[c].q[k]);
-      const long n = w.length / m + 1;
-      std::array<double, 5> head{}, tail{};
+        data.sums.q[k] = difference(s.q[k], before[c].q[k]);
+      data.n = w.length / m + 1;
+      data.t_start = w.start / m;
       for (long j = 0; j < 5; ++j) {
-        head[static_cast<std::size_t>(j)] = at(w.start + j * m);
-        tail[static_cast<std::size_t>(j)] = at(w.start + (n - 5 + j) * m);
+        data.head[static_cast<std::size_t>(j)] = at(w.start + j * m);
+        data.tail[static_cast<std::size_t>(j)] = at(w.start + (data.n - 5 + j) * m);
       }
-      if (gram.empty() || gram_n != n) gram.assign(1, GramConstants(gram_n = n));
-      bool robust = true;
-      Reading reading = lag1_reading(quick_statistics(sums, n, w.start / m, gram[0], head, tail),
-                                     family, floor, &robust);
-      if (!robust)
-        reading = lag1_reading(precise_statistics(sums, n, w.start / m, gram[0], head, tail),
-                               family, floor, nullptr);
-      out[chosen[c]] = reading;
+      on_window(c, data);
     }
   }
 }
+
+/// The lag-1 reading of one window: in double with rounding bounds, again in
+/// double-double where a delta lies within its bound of a boundary.
+class Reader {
+ public:
+  Reader(const EstimatorTraits& family, double floor) : family_(family), floor_(floor) {}
+  Reading operator()(const WindowData& w) {
+    if (gram_n_ != w.n) gram_ = GramConstants(gram_n_ = w.n);
+    bool robust = true;
+    const Reading quick = lag1_reading(
+        quick_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail), family_, floor_, &robust);
+    if (robust) return quick;
+    return lag1_reading(precise_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail), family_,
+                        floor_, nullptr);
+  }
+
+ private:
+  const EstimatorTraits& family_;
+  double floor_;
+  long gram_n_ = 5;
+  GramConstants gram_{5};  // of the last n seen (one n per factor for fixed windows)
+};
 
 /// The factors whose lag-1 readings the policy asks for: the grid (every factor of ms a
 /// window uses) and, for the automatic policy, the octave ladder below it.
@@ -497,7 +519,9 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
       const std::size_t used = first_point[k + 1] - first_point[k];
       if (used > 0 && m <= ms[used - 1] && lag1_applies(windows[k].length, m)) chosen.push_back(k);
     }
-    if (!chosen.empty()) sweep_factor(x, windows, chosen, m, traits(e), floor, readings[f]);
+    Reader read(traits(e), floor);
+    sweep_factor(x, windows, chosen, m, traits(e).difference.order + 1,
+                 [&](std::size_t c, const WindowData& w) { readings[f][chosen[c]] = read(w); });
   });
   return readings;
 }
@@ -595,6 +619,27 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
       else stable32_alphas(id, own, slots);
     }
   });
+  return out;
+}
+
+std::vector<WindowLag1Delta> window_lag1_deltas(std::span<const double> phase, const DavarWindow& w,
+                                                long m, Estimator e) {
+  (void)window_phase(phase, w);
+  GYRONOISE_EXPECTS(lag1_applies(w.length, m));
+  const std::vector<double> x = without_global_quadratic(phase);
+  const std::size_t only[] = {0};
+  const int dmax = traits(e).difference.order;
+  std::vector<WindowLag1Delta> out;
+  sweep_factor(x, std::span<const DavarWindow>(&w, 1), only, m, dmax + 1,
+               [&](std::size_t, const WindowData& d) {
+                 const GramConstants gram(d.n);
+                 const Lag1Statistics precise = precise_statistics(d.sums, d.n, d.t_start, gram, d.head, d.tail);
+                 const Lag1Statistics quick = quick_statistics(d.sums, d.n, d.t_start, gram, d.head, d.tail);
+                 for (int k = 0; k <= dmax; ++k) {
+                   const Delta q = delta(quick, k, 0.0);
+                   out.push_back({delta(precise, k, 0.0).value, q.value, q.error});
+                 }
+               });
   return out;
 }
 

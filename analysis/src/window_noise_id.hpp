@@ -1,7 +1,7 @@
 #pragma once
 // The noise type (alpha) behind each DAVAR point, chosen exactly as allan() chooses it on
 // the window's own phase (NoiseIdPolicy: automatic, stable32, fixed). Internal to the
-// DAVAR engine (davar.cpp); docs/davar.md, "Noise types per window".
+// DAVAR engine (davar.cpp); docs/davar-noise-id.md, "Noise types per window".
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -28,5 +28,16 @@ std::vector<int> window_alphas_reference(std::span<const double> phase,
                                          std::span<const long> ms,
                                          std::span<const std::size_t> first_point, Estimator e,
                                          const NoiseIdPolicy& policy);
+
+/// The lag-1 statistic delta of window w at factor m (the lag-1 method must apply:
+/// length / m >= 30), orders d = 0 .. dmax, as the fast path computes it: in
+/// double-double, and in double with its error bound (for the precision tests).
+struct WindowLag1Delta {
+  double precise = 0.0;
+  double quick = 0.0;
+  double quick_error = 0.0;
+};
+std::vector<WindowLag1Delta> window_lag1_deltas(std::span<const double> phase, const DavarWindow& w,
+                                                long m, Estimator e);
 
 }  // namespace gyronoise::analysis::detail

@@ -136,10 +136,26 @@ double boundary_distance(long double delta) {
 /// The lag-1 deltas of orders 0 .. dmax of window x at factor m, computed directly in
 /// long double (decimate, subtract the least-squares quadratic by Gram polynomials,
 /// difference, lag-1 autocorrelation about the mean); the least distance to a boundary.
-double nearest_boundary(std::span<const double> x, long m, int dmax) {
+/// A direct reading of order d: delta, and the rounding both paths are entitled to.
+/// Either path starts from the phase as stored: a term's rounding is ~eps * max |z|, and
+/// d differences amplify it up to 2^d, so delta (a ratio of sums of squares about the
+/// rms of s_d) is good to ~2^d * eps * max |z| / rms(s_d), times a margin of 8.
+struct DirectDelta {
+  double delta = 0.0;
+  double tolerance = 0.0;
+};
+
+/// The lag-1 deltas of orders 0 .. dmax of window x at factor m, computed directly in
+/// long double (decimate, subtract the least-squares quadratic by Gram polynomials,
+/// difference, lag-1 autocorrelation about the mean); NaN for a constant series.
+std::vector<DirectDelta> direct_deltas(std::span<const double> x, long m, int dmax) {
   const long n = static_cast<long>(x.size() - 1) / m + 1;
   std::vector<long double> z(static_cast<std::size_t>(n));
-  for (long k = 0; k < n; ++k) z[k] = x[static_cast<std::size_t>(k * m)];
+  long double scale = 0.0L;
+  for (long k = 0; k < n; ++k) {
+    z[k] = x[static_cast<std::size_t>(k * m)];
+    scale = std::max(scale, std::fabs(z[k]));
+  }
   const long double c = 0.5L * static_cast<long double>(n - 1);
   long double s2 = 0.0L;  // sum (k - c)^2
   for (long k = 0; k < n; ++k) s2 += (k - c) * (k - c);
@@ -160,7 +176,7 @@ double nearest_boundary(std::span<const double> x, long m, int dmax) {
     const long double u = k - c;
     z[k] -= a0 + a1 * u + a2 * (u * u - mean_p2);
   }
-  double nearest = std::numeric_limits<double>::infinity();
+  std::vector<DirectDelta> out;
   for (int d = 0; d <= dmax; ++d) {
     if (d > 0) {
       for (long k = n - 1; k >= d; --k) z[k] -= z[k - 1];
@@ -172,20 +188,24 @@ double nearest_boundary(std::span<const double> x, long m, int dmax) {
     long double lag0 = 0.0L, lag1 = 0.0L;
     for (long k = d; k < n; ++k) lag0 += (z[k] - mean) * (z[k] - mean);
     for (long k = d + 1; k < n; ++k) lag1 += (z[k] - mean) * (z[k - 1] - mean);
-    if (!(lag0 > 0.0L)) continue;
     const long double r1 = lag1 / lag0;
-    nearest = std::min(nearest, boundary_distance(r1 / (1.0L + r1)));
+    const double rms = static_cast<double>(std::sqrt(lag0 / static_cast<long double>(count)));
+    const double eps = std::numeric_limits<double>::epsilon();
+    out.push_back({lag0 > 0.0L ? static_cast<double>(r1 / (1.0L + r1)) : std::nan(""),
+                   8.0 * std::ldexp(eps, d) * static_cast<double>(scale) / rms});
   }
-  return nearest;
+  return out;
 }
 
-/// Whether window w holds a factor (its own or the octave ladder below) read by the
-/// lag-1 method whose delta lies within kBoundary of a boundary.
+/// Whether window x holds a factor (its own or the octave ladder below) read by the
+/// lag-1 method whose delta lies within kBoundary (or the rounding the stored phase
+/// allows, if larger) of a boundary.
 bool near_a_boundary(std::span<const double> x, long max_m, Estimator e) {
   const long length = static_cast<long>(x.size()) - 1;
   for (long m = 1; m <= max_m; ++m) {
     if (m > length / 2 || length / m < 30) break;
-    if (nearest_boundary(x, m, traits(e).difference.order) < kBoundary) return true;
+    for (const DirectDelta& d : direct_deltas(x, m, traits(e).difference.order))
+      if (!std::isnan(d.delta) && boundary_distance(d.delta) < std::max(kBoundary, d.tolerance)) return true;
   }
   return false;
 }
@@ -217,7 +237,7 @@ Comparison compare(const std::vector<double>& phase, const Layout& l, Estimator 
     if (!near_a_boundary(x, max_m, e)) {
       ++out.unexplained_windows;
       ADD_FAILURE() << "window " << k << " (start " << w.start << ", length " << w.length
-                    << ") differs with no delta within " << kBoundary << " of a boundary";
+                    << ") differs with no delta within rounding of a boundary";
     }
   }
   std::printf("    %ld points, %zu windows, %ld differing (all at a boundary: %s)\n", out.points,
@@ -278,5 +298,108 @@ TEST(WindowNoiseId, FixedWindowsEveryStep) {
     const Comparison c = compare(phase, l, Estimator::oadev, automatic());
     EXPECT_EQ(c.unexplained_windows, 0);
     EXPECT_LE(c.differing_windows, static_cast<long>(l.windows.size()) / 50);
+  }
+}
+
+// Same alphas for any thread count (each factor's readings depend on it alone).
+TEST(WindowNoiseId, ThreadCountDoesNotChangeTheResult) {
+  Rng rng(18);
+  const std::vector<double> phase = mixture(8000, rng);
+  const Layout l = layout(random_windows(8000, 200, 61, 3001, rng), octave(1000));
+  const auto one = detail::window_alphas(phase, l.windows, l.ms, l.first_point, Estimator::ohdev, automatic(), 1);
+  for (int threads : {2, 3, 7})
+    EXPECT_EQ(one, detail::window_alphas(phase, l.windows, l.ms, l.first_point, Estimator::ohdev, automatic(), threads));
+}
+
+// A stretch of constant phase (a gyro at rest reading exactly zero): the lag-1 rule
+// sees a constant series and falls back; the fast path hands such windows to the
+// reference, which decides as allan() does.
+TEST(WindowNoiseId, ConstantStretchFallsBackAsTheReferenceDoes) {
+  Rng rng(19);
+  std::vector<double> phase = white_fm(6000, rng);
+  for (std::size_t i = 2000; i <= 4000; ++i) phase[i] = phase[2000];
+  const Layout l = layout(random_windows(6000, 120, 101, 1501, rng), octave(500));
+  for (const NoiseIdPolicy& policy : {automatic(), stable32()}) {
+    const Comparison c = compare(phase, l, Estimator::oadev, policy);
+    EXPECT_EQ(c.differing_windows, 0);
+  }
+}
+
+// The fast statistic against a direct long-double computation, on windows spread over a
+// record (the last window included: the largest indices, the most cancellation in the
+// running sums): delta in double-double within 1e-11 or the rounding the stored phase
+// allows either path (DirectDelta::tolerance); the double evaluation within its own
+// stated bound of the double-double one (the bound decides when double-double is
+// needed, so it must hold).
+void check_precision(const std::vector<double>& phase, long windows, long length, unsigned seed) {
+  Rng rng(seed);
+  const long n = static_cast<long>(phase.size()) - 1;
+  std::vector<DavarWindow> ws = random_windows(n, windows, length, length, rng);
+  ws.push_back({n - length / 2 - 1, n - length, length});
+  long checked = 0, bounded_by_phase = 0;
+  for (const DavarWindow& w : ws) {
+    const std::span<const double> x(phase.data() + w.start, static_cast<std::size_t>(w.length) + 1);
+    for (long m = 1; length / m >= 30; m *= 3) {
+      for (Estimator e : {Estimator::ohdev}) {  // orders 0 .. 3: oadev's 0 .. 2 and one more
+        const auto fast = detail::window_lag1_deltas(phase, w, m, e);
+        const auto direct = direct_deltas(x, m, traits(e).difference.order);
+        ASSERT_EQ(fast.size(), direct.size());
+        for (std::size_t d = 0; d < fast.size(); ++d) {
+          const double tolerance = std::max(1e-11, direct[d].tolerance);
+          bounded_by_phase += direct[d].tolerance > 1e-11;
+          EXPECT_NEAR(fast[d].precise, direct[d].delta, tolerance) << "start " << w.start << " m " << m << " d " << d;
+          EXPECT_LE(std::fabs(fast[d].quick - fast[d].precise), fast[d].quick_error + 1e-15)
+              << "start " << w.start << " m " << m << " d " << d;
+          ++checked;
+        }
+      }
+    }
+  }
+  std::printf("    %ld deltas checked, %ld with a tolerance above 1e-11 set by the phase's rounding\n",
+              checked, bounded_by_phase);
+  EXPECT_GT(checked, 150);
+}
+
+TEST(WindowNoiseId, PrecisionOnAMillionSamples) {
+  Rng rng(20);
+  const long n = 1'000'000;
+  check_precision(white_fm(n, rng), 10, 3001, 21);
+  check_precision(random_walk_fm(n, rng), 10, 3001, 22);
+}
+
+/// White FM and white PM on a rate bias of 100 noise units per sample and a drift of the
+/// rate: the phase reaches ~1e8 noise units at 10^6 samples, so both paths' deltas carry
+/// the phase's own rounding (~eps * 1e8 against an rms of order 1; DirectDelta).
+std::vector<double> biased(long n, Rng& rng) {
+  std::vector<double> x = plus(white_fm(n, rng), white_pm(n, rng), 1.0);
+  for (long i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i);
+    x[static_cast<std::size_t>(i)] += 100.0 * t + 1e-5 * t * t;
+  }
+  return x;
+}
+
+TEST(WindowNoiseId, HugeBiasAndDrift) {
+  Rng rng(23);
+  const long n = 1'000'000;
+  const std::vector<double> phase = biased(n, rng);
+  check_precision(phase, 10, 2001, 24);
+  const Layout l = layout(random_windows(n, 120, 301, 20001, rng), octave(20001 / 3));
+  for (const NoiseIdPolicy& policy : {automatic(), stable32()}) {
+    const Comparison c = compare(phase, l, Estimator::oadev, policy, 2);
+    EXPECT_EQ(c.unexplained_windows, 0);
+    EXPECT_LE(c.differing_windows, 3);
+  }
+}
+
+TEST(WindowNoiseId, MillionSamplesAgainstTheReference) {
+  Rng rng(25);
+  const long n = 1'000'000;
+  const std::vector<double> phase = mixture(n, rng);
+  const Layout l = layout(random_windows(n, 150, 301, 30001, rng), octave(30001 / 3));
+  for (Estimator e : {Estimator::oadev, Estimator::ohdev}) {
+    const Comparison c = compare(phase, l, e, automatic(), 2);
+    EXPECT_EQ(c.unexplained_windows, 0);
+    EXPECT_LE(c.differing_windows, 3);
   }
 }
