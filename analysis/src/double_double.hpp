@@ -26,15 +26,23 @@ inline DoubleDouble quick_two_sum(double a, double b) {
   const double s = a + b;
   return {s, b - (s - a)};
 }
+/// a = hi + lo with hi and lo of at most 26 significant bits (Dekker's split; an
+/// integer below 2^26 splits into itself and 0).
+struct Split {
+  double value, hi, lo;
+  explicit Split(double a) : value(a) {
+    constexpr double kSplitter = 134217729.0;  // 2^27 + 1
+    const double t = kSplitter * a;
+    hi = t - (t - a);
+    lo = a - hi;
+  }
+};
 /// p + e = a * b exactly (Dekker; no overflow for the magnitudes of phase data).
-inline DoubleDouble two_product(double a, double b) {
-  constexpr double kSplitter = 134217729.0;  // 2^27 + 1
-  const double ta = kSplitter * a, tb = kSplitter * b;
-  const double a_hi = ta - (ta - a), a_lo = a - a_hi;
-  const double b_hi = tb - (tb - b), b_lo = b - b_hi;
-  const double p = a * b;
-  return {p, ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo};
+inline DoubleDouble two_product(const Split& a, const Split& b) {
+  const double p = a.value * b.value;
+  return {p, ((a.hi * b.hi - p) + a.hi * b.lo + a.lo * b.hi) + a.lo * b.lo};
 }
+inline DoubleDouble two_product(double a, double b) { return two_product(Split(a), Split(b)); }
 
 inline DoubleDouble operator+(DoubleDouble a, DoubleDouble b) {
   DoubleDouble s = two_sum(a.hi, b.hi);
@@ -78,7 +86,7 @@ struct CompensatedSum {
     hi = s.hi;
     lo += s.lo;
   }
-  void add_product(double a, double b) {
+  void add_product(const Split& a, const Split& b) {
     const DoubleDouble p = two_product(a, b);
     const DoubleDouble s = two_sum(hi, p.hi);
     hi = s.hi;

@@ -315,7 +315,7 @@ Delta delta(const Lag1Statistics& s, int d, double floor) {
                     kGamma * (std::fabs(s.squares[k]) + ends + s.squares[k + 1]) + e_mean_terms +
                     std::fabs(mean) * (std::fabs(s.first[k]) + std::fabs(s.last[k])) * kGamma;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (!(lag0 - e0 > 0.0) || !(std::sqrt((lag0 - e0) / nd) > floor)) return {nan, 0.0};
+  if (!(lag0 - e0 > 0.0) || !((lag0 - e0) > nd * floor * floor)) return {nan, 0.0};  // rms > floor
   const double r1 = lag1 / lag0;
   const double e_r1 = (e1 + std::fabs(r1) * e0) / (lag0 - e0);
   if (!(1.0 + r1 - e_r1 > 0.0)) return {nan, 0.0};
@@ -396,22 +396,25 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
   std::vector<ResidueSums> before(chosen.size());  // the sums read before each window
   auto at = [&](long i) { return x[static_cast<std::size_t>(i)]; };
   for (long row = 0; row < rows; ++row) {
-    const double t = static_cast<double>(row), t2 = t * t;  // exact below 2^26 rows
+    const Split t(static_cast<double>(row)), t2(t.value * t.value);  // exact below 2^26 rows
     const long base = row * m, width = std::min(m, n_points - base);
     for (long r = 0; r < width; ++r) {
       ResidueSums& s = ring[static_cast<std::size_t>(r)];
       const double y = at(base + r);
+      const Split split_y(y);
       s.z[0].add(y);
-      s.z[1].add_product(y, t);
-      s.z[2].add_product(y, t2);
-      s.z[3].add_product(y, y);
+      s.z[1].add_product(split_y, t);
+      s.z[2].add_product(split_y, t2);
+      s.z[3].add_product(split_y, split_y);
       double current = y;  // Delta^d x at this point, d = 0, 1, ...
       for (int d = 1; d <= orders; ++d) {
         const auto k = static_cast<std::size_t>(d - 1);
         const double next = current - s.previous[k];
         s.previous[k] = current;
         current = next;
-        if (row >= d) s.q[k].add_product(current, current);
+        // The square's own rounding (eps relative, on positive terms) is below that of
+        // the differences themselves (eps of the phase): compensating the sum suffices.
+        if (row >= d) s.q[k].add(current * current);
       }
     }
     // Readings before a window: the z sums through the row before its first, the order-d
@@ -519,6 +522,9 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
       const std::size_t used = first_point[k + 1] - first_point[k];
       if (used > 0 && m <= ms[used - 1] && lag1_applies(windows[k].length, m)) chosen.push_back(k);
     }
+    // The decimated index t and t^2 must be exact doubles (t < 2^26); beyond (records
+    // over 6.7e7 points at m = 1), this factor's readings come from the reference.
+    if ((static_cast<long>(x.size()) - 1) / m >= (1L << 26)) return;
     Reader read(traits(e), floor);
     sweep_factor(x, windows, chosen, m, traits(e).difference.order + 1,
                  [&](std::size_t c, const WindowData& w) { readings[f][chosen[c]] = read(w); });
