@@ -96,6 +96,7 @@ constexpr int kMaxOrders = 4;
 /// A lag-1 reading of one (window, factor): an alpha, or one of these.
 using Reading = std::int8_t;
 constexpr Reading kAskReference = 100;  ///< not read here: identify_noise on the window decides
+constexpr Reading kNeedMore = 101;      ///< the decision reads orders beyond those evaluated
 
 bool lag1_applies(long length, long m) {
   return m <= length / 2 && length / m >= kMinLag1Averages;
@@ -143,11 +144,13 @@ struct ResidueSums {
 /// errors (zero for the double-double evaluation).
 struct Lag1Statistics {
   long n = 0;
+  int max_order = 4;  ///< orders d <= max_order are evaluated (their ends; squares to d + 1)
   std::array<double, 5> squares{}, first{}, last{};
   std::array<double, 5> squares_error{}, end_error{};
 };
 
 constexpr double kEps = 0x1p-52;
+constexpr double square(double v) { return v * v; }
 /// A generous multiple of the unit roundoff for a few chained operations.
 constexpr double kGamma = 16.0 * kEps;
 
@@ -174,20 +177,22 @@ void end_values(long n, double a0, double a1, double a2, double fit_error,
     const double v = 2.0 * k - (nd - 1.0);
     return z - (a0 + v * (a1 + v * a2));
   };
+  const auto orders = static_cast<std::size_t>(out.max_order);
   std::array<double, 5> h{}, t{};
   double scale = 0.0;
-  for (std::size_t j = 0; j < 5; ++j) {
+  for (std::size_t j = 0; j <= orders; ++j) {
     h[j] = residual(head[j], static_cast<double>(j));
-    t[j] = residual(tail[j], nd - 5.0 + static_cast<double>(j));
-    scale = std::max({scale, std::fabs(head[j]), std::fabs(tail[j])});
+    t[4 - j] = residual(tail[4 - j], nd - 1.0 - static_cast<double>(j));
+    const double larger = std::fabs(head[j]) > std::fabs(tail[4 - j]) ? std::fabs(head[j]) : std::fabs(tail[4 - j]);
+    scale = larger > scale ? larger : scale;
   }
   out.first[0] = h[0];
   out.last[0] = t[4];
   double error = kGamma * scale + fit_error;
   out.end_error[0] = error;
-  for (std::size_t d = 1; d < 5; ++d) {
-    for (std::size_t k = 4; k >= d; --k) h[k] -= h[k - 1];
-    for (std::size_t j = 4; j >= 1; --j) t[j] -= t[j - 1];
+  for (std::size_t d = 1; d <= orders; ++d) {
+    for (std::size_t k = orders; k >= d; --k) h[k] -= h[k - 1];
+    for (std::size_t j = 4; j >= 5 - orders + d - 1 && j >= 1; --j) t[j] -= t[j - 1];
     out.first[d] = h[d];
     out.last[d] = t[4];
     error = 2.0 * error + kGamma * (std::fabs(h[d]) + std::fabs(t[4]));
@@ -236,7 +241,8 @@ Lag1Statistics precise_statistics(const WindowSums& sums, long n, long t_start, 
 /// each sum of terms (kGamma times the sum of their magnitudes) and the propagation of
 /// the fit coefficients' errors (docs/davar-noise-id.md, "Precision").
 Lag1Statistics quick_statistics(const WindowSums& sums, long n, long t_start, const GramConstants& g,
-                                const std::array<double, 5>& head, const std::array<double, 5>& tail) {
+                                const std::array<double, 5>& head, const std::array<double, 5>& tail,
+                                int max_order) {
   const double nd = static_cast<double>(n), big_t = index_offset(n, t_start);
   const double y = sums.z[0].hi, yt = sums.z[1].hi, yt2 = sums.z[2].hi, yy = sums.z[3].hi;
   const double c3 = g.c3.hi, norm1 = g.norm1.hi, norm2 = g.norm2.hi;
@@ -252,6 +258,7 @@ Lag1Statistics quick_statistics(const WindowSums& sums, long n, long t_start, co
   const double e_a0 = kGamma * std::fabs(mean) + c3 * e_a2 + kGamma * std::fabs(a2 * c3);
   Lag1Statistics out;
   out.n = n;
+  out.max_order = max_order;
   const double p0 = y * mean, p1 = zv * a1, p2 = zp2 * a2;  // projections, each >= 0
   out.squares[0] = yy - p0 - p1 - p2;
   out.squares_error[0] =
@@ -267,14 +274,15 @@ Lag1Statistics quick_statistics(const WindowSums& sums, long n, long t_start, co
   const double fit_error = e_a0 + (nd - 1.0) * (e_a1 + (nd - 1.0) * e_a2);  // |v| <= n - 1
   end_values(n, a0, a1, a2, fit_error, head, tail, out);
   // d(sum s1^2)/d(a1) = -4 sum s1, d/d(a2) = -2 sum s1 (4v - 4), bounded by Cauchy-Schwarz.
-  const double s1 = std::max(out.squares[1], 0.0);
+  const double s1 = out.squares[1] > 0.0 ? out.squares[1] : 0.0;
   const double e_sum_d1v = kGamma * ((nd + 1.0) * std::fabs(tail[4]) + (nd - 1.0) * std::fabs(head[0]) +
                                      2.0 * std::fabs(y));
   out.squares_error[1] =
       kGamma * (sums.q[0].hi + 2.0 * (std::fabs(b0 * sum_d1) + std::fabs(b1 * sum_d1v)) + t_g) +
       2.0 * std::fabs(b1) * e_sum_d1v +
       4.0 * (std::fabs(out.last[0] - out.first[0]) + 2.0 * fit_error) * e_a1 +
-      8.0 * std::sqrt(s1 * (norm1 + nd)) * e_a2 + nd * std::pow(2.0 * e_a1 + 4.0 * nd * e_a2, 2.0);
+      8.0 * std::sqrt(s1 * (norm1 + nd)) * e_a2 + nd * square(2.0 * e_a1 + 4.0 * nd * e_a2);
+  if (max_order < 1) return out;
   const double sum_d2 = (tail[4] - tail[3]) - (head[1] - head[0]);
   const double g2 = 8.0 * a2;
   out.squares[2] = sums.q[1].hi - 2.0 * g2 * sum_d2 + g2 * g2 * (nd - 2.0);
@@ -326,8 +334,10 @@ Delta delta(const Lag1Statistics& s, int d, double floor) {
 /// Distance of delta to the nearest decision boundary of the lag-1 rule: 0.25 (the stop
 /// rule) and 0.25 + 0.5 j (round(2 delta)).
 double boundary_distance(double value) {
-  const double j = std::round((value - 0.25) / 0.5);
-  return std::fabs(value - (0.25 + 0.5 * j));
+  const double u = 2.0 * value - 0.5;  // boundaries at the integers
+  if (!(std::fabs(u) < 1e15)) return 0.0;  // beyond the integer conversion: not robust
+  const auto nearest = static_cast<double>(static_cast<long>(u + (u >= 0.0 ? 0.5 : -0.5)));
+  return 0.5 * std::fabs(u - nearest);
 }
 
 /// noise_id.cpp's lag1_decision on the statistics; kAskReference where the series may be
@@ -337,6 +347,7 @@ Reading lag1_reading(const Lag1Statistics& stats, const EstimatorTraits& family,
                      bool* robust) {
   const int dmax = family.difference.order;
   for (int d = 0;; ++d) {
+    if (d > stats.max_order) return kNeedMore;
     const Delta r = delta(stats, d, floor);
     if (robust != nullptr && (std::isnan(r.value) || !(boundary_distance(r.value) > 4.0 * r.error))) {
       *robust = false;
@@ -458,8 +469,12 @@ class Reader {
   Reading operator()(const WindowData& w) {
     if (gram_n_ != w.n) gram_ = GramConstants(gram_n_ = w.n);
     bool robust = true;
-    const Reading quick = lag1_reading(
-        quick_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail), family_, floor_, &robust);
+    // Most points stop at order 0 or 1 (white PM, white FM); higher orders where needed.
+    Reading quick = lag1_reading(quick_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail, 1),
+                                 family_, floor_, &robust);
+    if (quick == kNeedMore)
+      quick = lag1_reading(quick_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail, 4),
+                           family_, floor_, &robust);
     if (robust) return quick;
     return lag1_reading(precise_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail), family_,
                         floor_, nullptr);
@@ -640,7 +655,7 @@ std::vector<WindowLag1Delta> window_lag1_deltas(std::span<const double> phase, c
                [&](std::size_t, const WindowData& d) {
                  const GramConstants gram(d.n);
                  const Lag1Statistics precise = precise_statistics(d.sums, d.n, d.t_start, gram, d.head, d.tail);
-                 const Lag1Statistics quick = quick_statistics(d.sums, d.n, d.t_start, gram, d.head, d.tail);
+                 const Lag1Statistics quick = quick_statistics(d.sums, d.n, d.t_start, gram, d.head, d.tail, 4);
                  for (int k = 0; k <= dmax; ++k) {
                    const Delta q = delta(quick, k, 0.0);
                    out.push_back({delta(precise, k, 0.0).value, q.value, q.error});
