@@ -539,7 +539,7 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
     }
     // The decimated index t and t^2 must be exact doubles (t < 2^26); beyond (records
     // over 6.7e7 points at m = 1), this factor's readings come from the reference.
-    if ((static_cast<long>(x.size()) - 1) / m >= (1L << 26)) return;
+    if (chosen.empty() || (static_cast<long>(x.size()) - 1) / m >= (1L << 26)) return;
     Reader read(traits(e), floor);
     sweep_factor(x, windows, chosen, m, traits(e).difference.order + 1,
                  [&](std::size_t c, const WindowData& w) { readings[f][chosen[c]] = read(w); });
