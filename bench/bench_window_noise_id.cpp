@@ -3,7 +3,9 @@
 // sample (step 1), octave factors to floor(L / 3), the default (automatic) policy, OADEV.
 // The fast path (running sums over the record) against the reference (each window's
 // phase handed to identify_alphas_carried) in the same process; the reference also at
-// step 10 (its time x 10 estimates step 1). Their alphas are compared point by point.
+// step 10 (its time x 10 estimates step 1); the fast path at step 10 too, which
+// separates its per-sample sweeps from its per-window work. Their alphas are compared
+// point by point.
 //
 //   bench_window_noise_id [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
@@ -59,7 +61,7 @@ Layout layout(long length, long step) {
 }
 
 void BM_Fast(benchmark::State& state) {
-  const Layout l = layout(state.range(0), 1);
+  const Layout l = layout(state.range(0), state.range(1));
   for (auto _ : state) {
     auto a = ga::detail::window_alphas(phase(), l.windows, l.ms, l.first_point, ga::Estimator::oadev, {}, 1);
     benchmark::DoNotOptimize(a.data());
@@ -94,7 +96,8 @@ void compare() {
 
 }  // namespace
 
-BENCHMARK(BM_Fast)->Arg(1001)->Arg(3001)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fast)->Args({1001, 1})->Args({3001, 1})->Args({1001, 10})->Args({3001, 10})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Reference)->Args({1001, 10})->Args({3001, 10})->Args({1001, 1})->Args({3001, 1})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -158,11 +158,15 @@ constexpr double kGamma = 16.0 * kEps;
 /// v^2 - (n^2-1)/3, with squared norms n, n(n^2-1)/3, 4n(n^2-1)(n^2-4)/45.
 struct GramConstants {
   DoubleDouble c3, norm1, norm2;
+  double inverse_n, inverse_norm1, inverse_norm2;  ///< for the double evaluation
   explicit GramConstants(long n) {
     const double nd = static_cast<double>(n), n2m1 = nd * nd - 1.0;  // exact below 2^26
     c3 = DoubleDouble{n2m1, 0.0} / 3.0;
     norm1 = DoubleDouble{nd, 0.0} * n2m1 / 3.0;
     norm2 = DoubleDouble{nd, 0.0} * n2m1 * (nd * nd - 4.0) * 4.0 / 45.0;
+    inverse_n = 1.0 / nd;
+    inverse_norm1 = 1.0 / norm1.hi;
+    inverse_norm2 = 1.0 / norm2.hi;
   }
 };
 
@@ -245,16 +249,17 @@ Lag1Statistics quick_statistics(const WindowSums& sums, long n, long t_start, co
                                 int max_order) {
   const double nd = static_cast<double>(n), big_t = index_offset(n, t_start);
   const double y = sums.z[0].hi, yt = sums.z[1].hi, yt2 = sums.z[2].hi, yy = sums.z[3].hi;
-  const double c3 = g.c3.hi, norm1 = g.norm1.hi, norm2 = g.norm2.hi;
+  const double c3 = g.c3.hi, norm1 = g.norm1.hi;
   const double zv = 2.0 * yt - big_t * y;
   const double e_zv = kGamma * (2.0 * std::fabs(yt) + big_t * std::fabs(y));
   const double zv2 = 4.0 * yt2 - 4.0 * big_t * yt + (big_t * big_t) * y;
   const double zp2 = zv2 - c3 * y;
   const double e_zp2 = kGamma * (4.0 * std::fabs(yt2) + 4.0 * big_t * std::fabs(yt) +
                                  (big_t * big_t) * std::fabs(y) + c3 * std::fabs(y));
-  const double mean = y / nd, a1 = zv / norm1, a2 = zp2 / norm2, a0 = mean - a2 * c3;
-  const double e_a1 = e_zv / norm1 + kGamma * std::fabs(a1);
-  const double e_a2 = e_zp2 / norm2 + kGamma * std::fabs(a2);
+  const double mean = y * g.inverse_n, a1 = zv * g.inverse_norm1, a2 = zp2 * g.inverse_norm2;
+  const double a0 = mean - a2 * c3;
+  const double e_a1 = e_zv * g.inverse_norm1 + kGamma * std::fabs(a1);
+  const double e_a2 = e_zp2 * g.inverse_norm2 + kGamma * std::fabs(a2);
   const double e_a0 = kGamma * std::fabs(mean) + c3 * e_a2 + kGamma * std::fabs(a2 * c3);
   Lag1Statistics out;
   out.n = n;
@@ -396,11 +401,13 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
                   std::span<const std::size_t> chosen, long m, int orders, const OnWindow& on_window) {
   const auto n_points = static_cast<long>(x.size());
   const long rows = (n_points - 1) / m + 1;
-  std::vector<long> start_rows(chosen.size()), end_rows(chosen.size());
+  // Per window, once: its first row t_s, its class s - t_s m and its last row.
+  std::vector<long> start_rows(chosen.size()), end_rows(chosen.size()), classes(chosen.size());
   for (std::size_t c = 0; c < chosen.size(); ++c) {
     const DavarWindow& w = windows[chosen[c]];
     start_rows[c] = w.start / m;
-    end_rows[c] = w.start / m + w.length / m;
+    classes[c] = w.start - start_rows[c] * m;
+    end_rows[c] = start_rows[c] + w.length / m;
   }
   const Buckets starts(start_rows, rows), ends(end_rows, rows);
   std::vector<ResidueSums> ring(static_cast<std::size_t>(m));
@@ -434,7 +441,7 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
       const long first_row = row + 1 - d;
       if (first_row < 0 || first_row >= rows) continue;
       for (std::size_t c : starts.of(first_row)) {
-        const ResidueSums& s = ring[static_cast<std::size_t>(windows[chosen[c]].start % m)];
+        const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
         if (d == 0) {
           before[c].z = s.z;
         } else {
@@ -445,13 +452,13 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
     }
     for (std::size_t c : ends.of(row)) {
       const DavarWindow& w = windows[chosen[c]];
-      const ResidueSums& s = ring[static_cast<std::size_t>(w.start % m)];
+      const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
       WindowData data;
       for (std::size_t j = 0; j < 4; ++j) data.sums.z[j] = difference(s.z[j], before[c].z[j]);
       for (std::size_t k = 0; k < static_cast<std::size_t>(orders); ++k)
         data.sums.q[k] = difference(s.q[k], before[c].q[k]);
-      data.n = w.length / m + 1;
-      data.t_start = w.start / m;
+      data.n = end_rows[c] - start_rows[c] + 1;
+      data.t_start = start_rows[c];
       for (long j = 0; j < 5; ++j) {
         data.head[static_cast<std::size_t>(j)] = at(w.start + j * m);
         data.tail[static_cast<std::size_t>(j)] = at(w.start + (data.n - 5 + j) * m);
