@@ -383,13 +383,36 @@ struct Buckets {
   }
 };
 
-/// What a sweep hands over for one window: its sums, n, first decimated index, and its
-/// first and last five decimated values.
+/// What a sweep hands over for one window: its running sums read before it and at its
+/// last term, n, first decimated index, and its first and last five decimated values.
 struct WindowData {
-  WindowSums sums;
+  const ResidueSums* before = nullptr;
+  const ResidueSums* after = nullptr;
+  int orders = 0;
   long n = 0;
   long t_start = 0;
   std::array<double, 5> head{}, tail{};
+
+  /// The window's sums in double-double.
+  WindowSums precise_sums() const {
+    WindowSums out;
+    for (std::size_t j = 0; j < 4; ++j) out.z[j] = difference(after->z[j], before->z[j]);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(orders); ++k)
+      out.q[k] = difference(after->q[k], before->q[k]);
+    return out;
+  }
+  /// The same rounded to double (to within eps of each sum: the double evaluation's
+  /// bound counts that rounding), at a fraction of the cost.
+  WindowSums quick_sums() const {
+    auto rounded = [](const CompensatedSum& a, const CompensatedSum& b) {
+      return DoubleDouble{(a.hi - b.hi) + (a.lo - b.lo), 0.0};
+    };
+    WindowSums out;
+    for (std::size_t j = 0; j < 4; ++j) out.z[j] = rounded(after->z[j], before->z[j]);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(orders); ++k)
+      out.q[k] = rounded(after->q[k], before->q[k]);
+    return out;
+  }
 };
 
 /// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
@@ -454,9 +477,9 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
       const DavarWindow& w = windows[chosen[c]];
       const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
       WindowData data;
-      for (std::size_t j = 0; j < 4; ++j) data.sums.z[j] = difference(s.z[j], before[c].z[j]);
-      for (std::size_t k = 0; k < static_cast<std::size_t>(orders); ++k)
-        data.sums.q[k] = difference(s.q[k], before[c].q[k]);
+      data.before = &before[c];
+      data.after = &s;
+      data.orders = orders;
       data.n = end_rows[c] - start_rows[c] + 1;
       data.t_start = start_rows[c];
       for (long j = 0; j < 5; ++j) {
@@ -476,15 +499,16 @@ class Reader {
   Reading operator()(const WindowData& w) {
     if (gram_n_ != w.n) gram_ = GramConstants(gram_n_ = w.n);
     bool robust = true;
+    const WindowSums sums = w.quick_sums();
     // Most points stop at order 0 or 1 (white PM, white FM); higher orders where needed.
-    Reading quick = lag1_reading(quick_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail, 1),
+    Reading quick = lag1_reading(quick_statistics(sums, w.n, w.t_start, gram_, w.head, w.tail, 1),
                                  family_, floor_, &robust);
     if (quick == kNeedMore)
-      quick = lag1_reading(quick_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail, 4),
+      quick = lag1_reading(quick_statistics(sums, w.n, w.t_start, gram_, w.head, w.tail, 4),
                            family_, floor_, &robust);
     if (robust) return quick;
-    return lag1_reading(precise_statistics(w.sums, w.n, w.t_start, gram_, w.head, w.tail), family_,
-                        floor_, nullptr);
+    return lag1_reading(precise_statistics(w.precise_sums(), w.n, w.t_start, gram_, w.head, w.tail),
+                        family_, floor_, nullptr);
   }
 
  private:
@@ -661,8 +685,10 @@ std::vector<WindowLag1Delta> window_lag1_deltas(std::span<const double> phase, c
   sweep_factor(x, std::span<const DavarWindow>(&w, 1), only, m, dmax + 1,
                [&](std::size_t, const WindowData& d) {
                  const GramConstants gram(d.n);
-                 const Lag1Statistics precise = precise_statistics(d.sums, d.n, d.t_start, gram, d.head, d.tail);
-                 const Lag1Statistics quick = quick_statistics(d.sums, d.n, d.t_start, gram, d.head, d.tail, 4);
+                 const Lag1Statistics precise =
+                     precise_statistics(d.precise_sums(), d.n, d.t_start, gram, d.head, d.tail);
+                 const Lag1Statistics quick =
+                     quick_statistics(d.quick_sums(), d.n, d.t_start, gram, d.head, d.tail, 4);
                  for (int k = 0; k <= dmax; ++k) {
                    const Delta q = delta(quick, k, 0.0);
                    out.push_back({delta(precise, k, 0.0).value, q.value, q.error});
