@@ -283,6 +283,30 @@ double expected_b1(double n, int mu) {
   return n * (1.0 - std::pow(n, mu_d)) / (2.0 * (n - 1.0) * (1.0 - std::pow(2.0, mu_d)));
 }
 
+}  // namespace
+
+int b1_decision(double b1, double n_terms, double* margin) {
+  // Candidates from the highest alpha: PM (mu = -2), 0 (-1), -1 (0), -2 (1).
+  constexpr std::array<int, 4> kAlpha{1, 0, -1, -2};
+  constexpr std::array<int, 4> kMu{-2, -1, 0, 1};
+  int alpha = kAlpha.back();
+  bool decided = false;
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < kAlpha.size(); ++k) {
+    const double boundary =
+        std::sqrt(expected_b1(n_terms, kMu[k]) * expected_b1(n_terms, kMu[k + 1]));
+    least = std::min(least, std::fabs(b1 / boundary - 1.0));
+    if (!decided && b1 < boundary) {
+      alpha = kAlpha[k];
+      decided = true;
+    }
+  }
+  if (margin != nullptr) *margin = least;
+  return alpha;
+}
+
+namespace {
+
 /// Expected R(n) = MVAR/AVAR: white PM 1/m; flicker PM 3 ln(256/27) / (2 (1.038 +
 /// 3 ln(2 pi f_h tau))) with f_h tau = m/2 (the AVAR and MVAR
 /// power-law responses of IEEE Std 1139 / NIST SP 1065).
@@ -312,18 +336,7 @@ NoiseIdResult b1_method(std::span<const double> x, long m, Estimator e, int fall
   const double allan = avar(x, 1.0, m).variance;
   if (n_terms < 2.0 || !(allan > 0.0)) return {fallback_alpha, NoiseIdMethod::fallback, 0.0, 0};
   const double b1 = averaged_frequency_variance(x, m) / allan;
-  // Candidates from the highest alpha: PM (mu = -2), 0 (-1), -1 (0), -2 (1).
-  constexpr std::array<int, 4> kAlpha{1, 0, -1, -2};
-  constexpr std::array<int, 4> kMu{-2, -1, 0, 1};
-  int alpha = kAlpha.back();
-  for (std::size_t k = 0; k + 1 < kAlpha.size(); ++k) {
-    const double boundary =
-        std::sqrt(expected_b1(n_terms, kMu[k]) * expected_b1(n_terms, kMu[k + 1]));
-    if (b1 < boundary) {
-      alpha = kAlpha[k];
-      break;
-    }
-  }
+  const int alpha = b1_decision(b1, n_terms);
   if (alpha != 1) return {alpha, NoiseIdMethod::b1_ratio, b1, 0};
   // B1 cannot tell white from flicker PM (both mu = -2): R(n) = MVAR/AVAR can.
   if (term_count(Estimator::mdev, n_points, m) < 1)

@@ -13,6 +13,12 @@
 
 namespace gyronoise::analysis {
 
+/// The B1 rule's decision (identify_noise's B1 fallback, noise_id.hpp step 2) for the
+/// ratio b1 at n_terms terms: 1 (a PM noise, which R(n) then splits), 0, -1 or -2. If
+/// `margin` is given it receives the least relative distance |b1 / boundary - 1| to the
+/// rule's three boundaries (for callers that compute b1 another way).
+int b1_decision(double b1, double n_terms, double* margin = nullptr);
+
 class NoiseIdentifier {
  public:
   /// Surveys x for every factor of ms that the lag-1 method serves (at least 30

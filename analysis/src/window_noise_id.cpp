@@ -415,6 +415,37 @@ struct WindowData {
   }
 };
 
+/// Whether identify_noise reads the B1 ratio at m on a window of `length` intervals
+/// (noise_id.cpp: not too short, fewer than 30 averages, 2m within the estimator's
+/// stop, TOTDEV with OADEV's, and at least two terms). Then n >= 9.
+bool b1_applies(long length, long m, Estimator e) {
+  if (m > length / 2 || lag1_applies(length, m)) return false;
+  const Estimator limit_family = e == Estimator::totdev ? Estimator::oadev : e;
+  return 2 * m <= max_averaging_factor(limit_family, length + 1) && term_count(e, length + 1, m) >= 2;
+}
+
+/// The B1 reading from a window's sums over the phase as stored: the variance of the
+/// n - 1 frequency averages Delta z / m over the non-overlapped Allan variance,
+///   B1 = 2 (sum (Delta z)^2 - (sum Delta z)^2 / (n - 1)) / sum (Delta^2 z)^2
+/// (both share the denominator m^2 (n - 2)), decided by b1_decision. The reference
+/// decides where B1 reads a PM noise (R(n) needs MVAR) or lies within a bound of the
+/// rounding of either path of a boundary: the sums' rounding, the centring's
+/// cancellation, and the phase's own rounding (eps * max |x|) in each difference.
+Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double scale) {
+  const WindowSums sums = w.quick_sums();
+  const double nd = static_cast<double>(w.n);
+  const double q1 = sums.q[0].hi, q2 = sums.q[1].hi, s1 = w.tail[4] - w.head[0];
+  const double mean_part = s1 * s1 / (nd - 1.0), centred = q1 - mean_part;
+  if (!(q2 > 0.0) || !(centred > 0.0)) return kAskReference;
+  const double b1 = 2.0 * centred / q2;
+  const double error = kGamma * (4.0 + 2.0 * (q1 + mean_part) / centred) +
+                       8.0 * kEps * scale * (std::sqrt(nd / centred) + 2.0 * std::sqrt(nd / q2));
+  double margin = 0.0;
+  const int alpha = b1_decision(b1, static_cast<double>(term_count(e, length + 1, m)), &margin);
+  if (alpha == 1 || !(margin > 4.0 * error + 1e-9)) return kAskReference;
+  return static_cast<Reading>(alpha);
+}
+
 /// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
 /// the running sums of each residue class mod m (a ring of m sums) are read at every
 /// window's first and last decimated index; on_window(chosen index, WindowData) follows
@@ -563,17 +594,25 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
   parallel_for(factors.size(), threads, [&](std::size_t f) {
     const long m = factors[f];
     readings[f].assign(windows.size(), kAskReference);
-    std::vector<std::size_t> chosen;
-    for (std::size_t k = 0; k < windows.size(); ++k) {
-      const std::size_t used = first_point[k + 1] - first_point[k];
-      if (used > 0 && m <= ms[used - 1] && lag1_applies(windows[k].length, m)) chosen.push_back(k);
-    }
     // The decimated index t and t^2 must be exact doubles (t < 2^26); beyond (records
     // over 6.7e7 points at m = 1), this factor's readings come from the reference.
-    if (chosen.empty() || (static_cast<long>(x.size()) - 1) / m >= (1L << 26)) return;
-    Reader read(traits(e), floor);
-    sweep_factor(x, windows, chosen, m, traits(e).difference.order + 1,
-                 [&](std::size_t c, const WindowData& w) { readings[f][chosen[c]] = read(w); });
+    if ((static_cast<long>(x.size()) - 1) / m >= (1L << 26)) return;
+    std::vector<std::size_t> lag1, b1;
+    for (std::size_t k = 0; k < windows.size(); ++k) {
+      const std::size_t used = first_point[k + 1] - first_point[k];
+      if (used == 0 || m > ms[used - 1]) continue;
+      if (lag1_applies(windows[k].length, m)) lag1.push_back(k);
+      else if (b1_applies(windows[k].length, m, e)) b1.push_back(k);
+    }
+    if (!lag1.empty()) {
+      Reader read(traits(e), floor);
+      sweep_factor(x, windows, lag1, m, traits(e).difference.order + 1,
+                   [&](std::size_t c, const WindowData& w) { readings[f][lag1[c]] = read(w); });
+    }
+    if (!b1.empty())  // B1 is not invariant to a quadratic: the phase as it is
+      sweep_factor(phase, windows, b1, m, 2, [&](std::size_t c, const WindowData& w) {
+        readings[f][b1[c]] = b1_reading(w, windows[b1[c]].length, m, e, scale);
+      });
   });
   return readings;
 }
