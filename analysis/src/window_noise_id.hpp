@@ -14,11 +14,11 @@ namespace gyronoise::analysis::detail {
 /// For window k, the factors ms[0 .. first_point[k + 1] - first_point[k]) (a prefix of the
 /// ascending ms: the window's own grid); the result holds one alpha per point in the
 /// surface's layout, result[first_point[k] + j] for window k and factor ms[j].
-/// The fast path: O(1) per (window, factor) for the lag-1 readings, from running sums
-/// over the phase (one sweep per factor, every difference order at once); the B1 / R(n)
-/// readings and any reading it cannot vouch for come from identify_noise on the window.
-/// Equal to window_alphas_reference on every point but where a lag-1 statistic lies
-/// within rounding of a decision boundary. `threads` in [1, 256]; the result is the same
+/// The fast path: O(1) per (window, factor) for the lag-1 and B1 readings, from running
+/// sums over the phase (one sweep per factor, every difference order at once); the R(n)
+/// readings (B1 said PM) and any reading it cannot vouch for come from identify_noise on
+/// the window. Equal to window_alphas_reference on every point but where a lag-1 or B1
+/// statistic lies within rounding of a decision boundary. `threads` in [1, 256]; the result is the same
 /// for every value. Preconditions: every window lies in `phase`; ms ascending, >= 1.
 std::vector<int> window_alphas(std::span<const double> phase, std::span<const DavarWindow> windows,
                                std::span<const long> ms, std::span<const std::size_t> first_point,
