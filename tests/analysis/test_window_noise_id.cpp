@@ -8,7 +8,9 @@
 // (0.25 for the stop rule; 0.25 + 0.5 j for round(2 delta)). Each test therefore counts,
 // window by window, the windows whose alphas differ and requires each one to hold a
 // factor whose delta, computed here directly in long double, lies within kBoundary of a
-// boundary; the counts are printed and must stay rare.
+// boundary; the counts are printed and must stay rare. (The fast path hands a B1 reading
+// within its rounding bound of a boundary to the reference, so B1 readings may not
+// differ at all: a difference they caused would count as unexplained.)
 //
 // Generators (tau0 = 1, fixed seeds, Boost.Random): white noise w; flicker by the
 // Kasdin & Walter (1992) filter (1 - z^-1)^(-1/2), truncated at 4096 taps (a flicker
