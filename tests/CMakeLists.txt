@@ -33,7 +33,8 @@ endfunction()
 
 gyronoise_test_area(core gyronoise::core)
 gyronoise_test_area(analysis gyronoise::analysis)
-# The segmentation's searches and costs (analysis/src) are tested directly.
+# Internals of analysis/src are tested directly (the segmentation's searches and costs,
+# the DAVAR engine's window noise identification).
 target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/analysis/src)
 gyronoise_test_area(simulator gyronoise::simulator gyronoise::analysis)
 # The simulator's internals (fft, flicker, generators, large_buffer, random) are
