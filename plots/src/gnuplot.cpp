@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
@@ -135,6 +136,7 @@ struct GnuplotImage::Impl {
   bool finished = false;
   bool failed = false;
   bool committed = false;
+  int data_files = 0;
 
   Impl() = default;
   Impl(const Impl&) = delete;
@@ -247,6 +249,28 @@ std::ostream& GnuplotImage::script() {
 void GnuplotImage::send_rows(const std::vector<std::vector<double>>& rows) {
   GYRONOISE_EXPECTS(impl_->gp != nullptr);
   impl_->gp->send1d(rows);
+}
+
+std::string GnuplotImage::data_file(const std::vector<std::vector<double>>& rows) {
+  GYRONOISE_EXPECTS(impl_->gp != nullptr);
+  const std::filesystem::path path = impl_->scratch / ("data-" + std::to_string(++impl_->data_files) + ".dat");
+  impl_->registrations.emplace_back(path);
+  std::string text;
+  text.reserve(rows.size() * 64);
+  char cell[32];
+  for (const auto& row : rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (i > 0) text += ' ';
+      const auto done = std::to_chars(cell, cell + sizeof cell, row[i]);  // shortest round trip
+      text.append(cell, done.ptr);
+    }
+    text += '\n';
+  }
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) impl_->fail("cannot write gnuplot's data file " + path.string());
+  return quote(path.string());
 }
 
 void GnuplotImage::finish() {

@@ -66,6 +66,12 @@ class GnuplotImage {
   /// Sends one inline data block (for one "'-'" of a plot command): one row per inner
   /// vector, columns separated by blanks, terminated by "e".
   void send_rows(const std::vector<std::vector<double>>& rows);
+  /// Writes the rows into a data file of the private scratch directory (an empty row is
+  /// a blank line: a break between lines, or between the scans of a pm3d surface) and
+  /// returns its gnuplot-quoted name, to stand for "'-'" in a plot command. gnuplot
+  /// reads a file some ten times faster than inline data from its pipe (one byte per
+  /// read() there): for pictures of 10^4 rows and more. Removed with the scratch directory.
+  std::string data_file(const std::vector<std::vector<double>>& rows);
   /// Ends the script and waits for gnuplot; throws InputError with gnuplot's message if
   /// it is missing, failed, or drew nothing. The picture is then in the temporary.
   void finish();
