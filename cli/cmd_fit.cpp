@@ -62,19 +62,6 @@ struct FitArgs {
   CLI::App* app = nullptr;
 };
 
-/// --terms: "auto" (nullopt) or a comma-separated list of Q, N, B, K, R.
-std::optional<std::vector<NoiseTerm>> parse_terms(const std::string& text) {
-  if (text == "auto") return std::nullopt;
-  std::vector<NoiseTerm> terms;
-  for (const std::string& item : text::comma_list(text, {.key = "terms"}, "Q, N, B, K, R")) {
-    const NoiseTerm t = parse_noise_term(item);
-    if (std::find(terms.begin(), terms.end(), t) != terms.end())
-      throw InputError("a term is listed twice", {.key = "terms", .value = item});
-    terms.push_back(t);
-  }
-  return terms;
-}
-
 bool is_curve(const FitArgs& a) {
   if (a.input != "auto") return a.input == "curve";
   if (a.record.path == "-" || a.record.format == "f64") return false;

@@ -1,5 +1,6 @@
 #include "option_checks.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -162,6 +163,18 @@ CLI::Validator rate_unit_name() {
 
 CLI::Validator confidence_level() {
   return real_in(analysis::kMinConfidence, analysis::kMaxConfidence);
+}
+
+std::optional<std::vector<NoiseTerm>> parse_terms(const std::string& text, const std::string& key) {
+  if (text == "auto") return std::nullopt;
+  std::vector<NoiseTerm> terms;
+  for (const std::string& item : text::comma_list(text, {.key = key}, "Q, N, B, K, R")) {
+    const NoiseTerm t = parse_noise_term(item);
+    if (std::find(terms.begin(), terms.end(), t) != terms.end())
+      throw InputError("a term is listed twice", {.key = key, .value = item});
+    terms.push_back(t);
+  }
+  return terms;
 }
 
 }  // namespace gyronoise::cli

@@ -14,10 +14,12 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 
@@ -61,6 +63,10 @@ CLI::Validator parsed_by(Parse parse, std::string type_name) {
 /// "stable32" (each tau identified alone) or an integer alpha in -4..2 (fixed).
 /// Throws InputError (key --noise-id) otherwise.
 analysis::NoiseIdPolicy parse_noise_id(const std::string& text);
+
+/// --terms of fit and validate, --tracks of davar: "auto" (nullopt) or a comma-separated
+/// list of Q, N, B, K, R, none twice. Throws InputError naming `key` and the item.
+std::optional<std::vector<NoiseTerm>> parse_terms(const std::string& text, const std::string& key = "terms");
 
 /// --taus of allan: any grid analysis::TauGrid::parse accepts.
 CLI::Validator tau_grid();

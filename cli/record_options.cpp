@@ -122,9 +122,10 @@ namespace {
 
 /// Keeps the samples of [start_s, end_s) (times counted from the first sample, n * tau0).
 /// The options' own rules were checked before (check_record_options); what is left is
-/// the record's length, which only the file shows (exit 1).
-void select_stretch(io::Record& record, const RecordOptions& o) {
-  if (!o.start_s && !o.end_s) return;
+/// the record's length, which only the file shows (exit 1). Returns the index of the
+/// first sample kept.
+std::size_t select_stretch(io::Record& record, const RecordOptions& o) {
+  if (!o.start_s && !o.end_s) return 0;
   auto& values = record.series.values;
   const double tau0 = record.series.sample_interval_s;
   const double length_s = static_cast<double>(values.size()) * tau0;
@@ -145,6 +146,7 @@ void select_stretch(io::Record& record, const RecordOptions& o) {
                              : ErrorContext{.source = o.path, .key = "--start", .value = text::number(start_s, 10)});
   values = std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(first),
                                values.begin() + static_cast<std::ptrdiff_t>(last));
+  return first;
 }
 }  // namespace
 
@@ -158,7 +160,7 @@ LoadedRecord load_record(const RecordOptions& options) {
   LoadedRecord loaded;
   try {
     loaded.record = io::read_record(options.path, options.read_options());
-    select_stretch(loaded.record, options);
+    loaded.first_sample = select_stretch(loaded.record, options);
   } catch (const InputError& e) {
     // The reader checks --units against --input-kind before it reads a byte: two
     // options that conflict, a usage error.

@@ -64,6 +64,9 @@ void check_record_options(const RecordOptions& options);
 struct LoadedRecord {
   io::Record record;          ///< the samples as read, cut to --start / --end
   std::vector<double> phase;  ///< analysis::record_phase of them
+  /// Index in the file's record of the first sample kept (--start), so that the time of
+  /// sample i of the stretch is (first_sample + i) * tau0 from the record's first sample.
+  std::size_t first_sample = 0;
   /// Runs estimator e over the record's phase (analysis::allan with its rate unit); a rule
   /// broken there (too short for the estimator or for a listed tau) names the file.
   analysis::AllanCurve curve(analysis::Estimator e, const analysis::AllanOptions& options) const;

@@ -1,0 +1,679 @@
+// gyronoise davar: the dynamic Allan variance of a record (Galleani and Tavella 2009;
+// the seed paper's DAVAR and PID-DAVAR, its sections 3 and 4), with coefficient tracks.
+//
+// Loads the record with its phase (record_options.hpp, LoadedRecord: every record option
+// of `gyronoise allan`), chooses the windows (fixed, analysis::fixed_windows; or adaptive,
+// the PID law of analysis::adaptive_windows), computes the surface (analysis::davar), fits
+// each window's curve (analysis::coefficient_tracks) and writes a summary table, the
+// surface as CSV or everything as JSON (io/davar_output.hpp) to standard output, the files
+// of --out DIR, and the pictures (plots/davar_plot.hpp). The outputs are checked before
+// the work (io/output_target.hpp); each file and picture is written atomically.
+//
+// Lengths on the command line (--window, --step, --window-bounds, --initial-window) are
+// sample counts ("1001") or seconds ("30s"). A window in seconds becomes the nearest odd
+// number of samples, 2 floor(T / (2 tau0)) + 1 (a tie, T / tau0 even, goes up); a step
+// in seconds the nearest whole number of samples. What the typed text breaks by itself
+// (an even or too short sample count, a step of 0, gains that are not three finite
+// numbers) is a usage error (exit 2); what needs the record (a window longer than the
+// record, seconds that round below 3 samples, a truth of another rate) is exit 1.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "gyronoise/analysis/davar.hpp"
+#include "gyronoise/analysis/davar_adaptive.hpp"
+#include "gyronoise/analysis/davar_tracks.hpp"
+#include "gyronoise/core/error.hpp"
+#include "gyronoise/core/text.hpp"
+#include "gyronoise/io/davar_output.hpp"
+#include "gyronoise/io/output_target.hpp"
+#include "gyronoise/io/truth_json.hpp"
+#include "gyronoise/plots/davar_plot.hpp"
+#include "option_checks.hpp"
+#include "record_options.hpp"
+
+namespace gyronoise::cli {
+namespace {
+
+/// Fixed windows without --step: about this many analysis times over the record, what a
+/// picture resolves (one per pixel column or so) and what keeps the tracks' fits few.
+constexpr long kAutoAnalysisTimes = 1000;
+
+struct DavarArgs {
+  RecordOptions record;
+  std::string window = "adaptive";
+  std::string step = "auto";
+  std::string placement = "inside";
+  std::string taus = "octave";
+  std::string estimator = "oadev";
+  double confidence = 0.683;
+  std::string noise_id = "auto";
+  std::string edf_model = "sampled";
+  std::string tracks = "N,B,K";
+  double track_confidence = 0.95;
+  std::string index = "noise-ratio";
+  std::string pid;             // "": the tuned gains of --index
+  std::optional<double> set_point;
+  std::string window_bounds;   // "": the defaults of docs/pid-davar.md
+  std::string initial_window;  // "": the default of docs/pid-davar.md
+  std::string truth_file;
+  std::string output = "table";
+  std::string out_dir;
+  std::string plot_surface, plot_heatmap, plot_window, plot_tracks, plots_dir;
+  int threads = 1;
+  CLI::App* app = nullptr;
+};
+
+// -------- lengths: samples or seconds
+
+struct TypedLength {
+  std::string text;
+  double value = 0.0;  ///< samples (a whole number) or seconds
+  bool seconds = false;
+};
+
+enum class LengthRule { window, step };
+
+/// "1001" (samples) or "30s" / "30 s" (seconds). Throws InputError naming `key`.
+TypedLength parse_length(const std::string& text, const std::string& key, LengthRule rule) {
+  TypedLength l{.text = text};
+  std::string_view body = text::trim(text);
+  l.seconds = !body.empty() && body.back() == 's';
+  if (l.seconds) body = text::trim(body.substr(0, body.size() - 1));
+  const char* last = body.data() + body.size();
+  const auto [ptr, ec] = std::from_chars(body.data(), last, l.value);
+  const bool number = !body.empty() && ptr == last && ec == std::errc{} && std::isfinite(l.value);
+  if (!number) throw InputError("not a length: a sample count (1001) or seconds (30s)", {.key = key, .value = text});
+  if (l.seconds) {
+    if (!(l.value > 0)) throw InputError("a length in seconds must be > 0", {.key = key, .value = text});
+    return l;
+  }
+  if (l.value != std::floor(l.value) || l.value > 1e15)
+    throw InputError("a sample count is a whole number (or give seconds: 30s)", {.key = key, .value = text});
+  if (rule == LengthRule::step && l.value < 1)
+    throw InputError("a step is at least 1 sample", {.key = key, .value = text});
+  if (rule == LengthRule::window && (l.value < 3 || std::fmod(l.value, 2.0) == 0.0))
+    throw InputError("a window is an odd number of samples, at least 3 (centred on its analysis sample)",
+                     {.key = key, .value = text});
+  return l;
+}
+
+/// --window-bounds MIN,MAX (each a length); in samples both, MIN <= MAX is checked here.
+std::pair<TypedLength, TypedLength> parse_bounds(const std::string& text) {
+  const auto items = text::comma_list(text, {.key = "--window-bounds"});
+  if (items.size() != 2) throw InputError("give two lengths, MIN,MAX", {.key = "--window-bounds", .value = text});
+  auto bounds = std::make_pair(parse_length(items[0], "--window-bounds", LengthRule::window),
+                               parse_length(items[1], "--window-bounds", LengthRule::window));
+  if (!bounds.first.seconds && !bounds.second.seconds && bounds.first.value > bounds.second.value)
+    throw InputError("MIN is longer than MAX", {.key = "--window-bounds", .value = text});
+  return bounds;
+}
+
+/// --pid KP,KI,KD: three finite numbers.
+analysis::PidGains parse_gains(const std::string& text) {
+  const auto items = text::comma_list(text, {.key = "--pid"});
+  if (items.size() != 3) throw InputError("give three gains, KP,KI,KD", {.key = "--pid", .value = text});
+  double g[3] = {};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const char* last = items[i].data() + items[i].size();
+    const auto [ptr, ec] = std::from_chars(items[i].data(), last, g[i]);
+    if (ptr != last || ec != std::errc{} || !std::isfinite(g[i]))
+      throw InputError("a gain is not a finite number", {.key = "--pid", .value = items[i]});
+  }
+  return {.kp = g[0], .ki = g[1], .kd = g[2]};
+}
+
+/// A window length in samples on this record: seconds to the nearest odd count.
+long window_samples(const TypedLength& l, double tau0, const std::string& key, const std::string& source) {
+  if (!l.seconds) return static_cast<long>(l.value);
+  const double x = l.value / tau0;
+  if (x > 1e15) throw InputError("is far longer than any record", {.source = source, .key = key, .value = l.text});
+  const long samples = 2 * static_cast<long>(std::floor(x / 2)) + 1;
+  if (samples < 3)
+    throw InputError("is " + std::to_string(samples) + " sample at tau0 = " + text::number(tau0, 6) +
+                         " s (the nearest odd count); a window needs at least 3",
+                     {.source = source, .key = key, .value = l.text});
+  return samples;
+}
+
+long step_samples(const TypedLength& l, double tau0, const std::string& source) {
+  if (!l.seconds) return static_cast<long>(l.value);
+  const double x = std::round(l.value / tau0);
+  if (x < 1)
+    throw InputError("is less than one sample interval (tau0 = " + text::number(tau0, 6) + " s)",
+                     {.source = source, .key = "--step", .value = l.text});
+  if (x > 1e15) throw InputError("is far longer than any record", {.source = source, .key = "--step", .value = l.text});
+  return static_cast<long>(x);
+}
+
+bool adaptive(const DavarArgs& a) { return a.window == "adaptive"; }
+
+// -------- the rules between options (usage, exit 2)
+
+void check_usage(const DavarArgs& a) {
+  check_record_options(a.record);
+  if (!adaptive(a))
+    for (const char* o : {"--pid", "--set-point", "--window-bounds", "--initial-window"})
+      if (a.app->count(o) > 0)
+        throw UsageError(std::string(o) + " sets the PID law of an adaptive window; it needs --window adaptive");
+  if (a.tracks == "none" && a.app->count("--plot-tracks") > 0)
+    throw UsageError("--plot-tracks draws the coefficient tracks, which --tracks none turns off");
+}
+
+// -------- outputs
+
+struct Pictures {
+  std::string surface, heatmap, window, tracks;
+};
+
+Pictures picture_paths(const DavarArgs& a) {
+  Pictures p{a.plot_surface, a.plot_heatmap, a.plot_window, a.plot_tracks};
+  if (a.plots_dir.empty()) return p;
+  const std::filesystem::path dir(a.plots_dir);
+  if (p.surface.empty()) p.surface = (dir / "davar-surface.png").string();
+  if (p.heatmap.empty()) p.heatmap = (dir / "davar-heatmap.png").string();
+  if (p.window.empty()) p.window = (dir / "davar-window.png").string();
+  if (p.tracks.empty() && a.tracks != "none") p.tracks = (dir / "davar-tracks.png").string();
+  return p;
+}
+
+/// Whether the directory of `path` exists already (--out and --plots create theirs later).
+bool directory_exists(const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  return std::filesystem::is_directory(dir.empty() ? std::filesystem::path(".") : dir);
+}
+
+/// Every output checked before the work: directories, kinds, two naming one file.
+void check_outputs(const DavarArgs& a, const Pictures& p) {
+  for (const std::string* dir : {&a.out_dir, &a.plots_dir})
+    if (!dir->empty()) io::check_output_directory(*dir);
+  std::vector<std::pair<std::string, std::string>> outputs{
+      {"--plot-surface", p.surface}, {"--plot-heatmap", p.heatmap}, {"--plot-window", p.window}, {"--plot-tracks", p.tracks}};
+  if (!a.out_dir.empty())
+    for (const auto& f : io::davar_file_paths(a.out_dir, a.tracks != "none")) outputs.emplace_back("--out", f.string());
+  io::check_distinct_outputs(outputs);
+  for (const auto& [option, path] : outputs)
+    if (!path.empty() && directory_exists(path)) io::check_output_target(path);
+}
+
+void make_directory(const std::string& dir) {
+  if (dir.empty()) return;
+  io::check_output_directory(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError("cannot create the output directory" + (ec ? ": " + ec.message() : ""), {.source = dir});
+}
+
+// -------- the analysis
+
+analysis::Estimator estimator(const DavarArgs& a) { return analysis::parse_estimator(a.estimator); }
+
+analysis::DavarOptions davar_options(const DavarArgs& a) {
+  analysis::DavarOptions o;
+  o.estimator = estimator(a);
+  o.taus = analysis::TauGrid::parse(a.taus);
+  o.confidence = a.confidence;
+  o.noise = parse_noise_id(a.noise_id);
+  o.edf_model = a.edf_model == "stable32" ? analysis::EdfModel::stable32 : analysis::EdfModel::sampled_phase;
+  o.threads = a.threads;
+  o.validate();
+  return o;
+}
+
+/// Sample intervals of the record: the rate samples, or the angle readings less one.
+long intervals(const LoadedRecord& r) { return static_cast<long>(r.phase.size()) - 1; }
+
+/// The rate samples the fluctuation index is computed on: a rate record's samples, an
+/// angle record's first differences over tau0.
+std::vector<double> rate_samples(const LoadedRecord& r) {
+  const TimeSeries& s = r.series();
+  if (s.kind == SampleKind::rate) return s.values;
+  std::vector<double> rate(s.values.size() - 1);
+  for (std::size_t i = 0; i + 1 < s.values.size(); ++i) rate[i] = (s.values[i + 1] - s.values[i]) / s.sample_interval_s;
+  return rate;
+}
+
+/// An InputError of the adaptive law names its option by field: name the CLI option and the record.
+[[noreturn]] void rethrow_as_option(const InputError& error, const std::string& source) {
+  static const std::pair<const char*, const char*> kOptions[] = {{"gains", "--pid"},
+                                                                 {"set_point", "--set-point"},
+                                                                 {"window_bounds", "--window-bounds"},
+                                                                 {"initial_length", "--initial-window"},
+                                                                 {"step", "--step"},
+                                                                 {"window", "--window"}};
+  ErrorContext c = error.context();
+  for (const auto& [field, option] : kOptions)
+    if (c.key == field) c.key = option;
+  if (c.source.empty()) c.source = source;
+  throw InputError(error.rule(), c);
+}
+
+struct ChosenWindows {
+  std::vector<analysis::DavarWindow> windows;
+  std::vector<double> index;
+  std::string rule;
+  long step = 1;
+};
+
+/// The index of fixed windows: the PID machinery with zero gains and L0 = min = max = L
+/// is exactly a fixed window and gives the index in O(1) per step; where its windows are
+/// not these (another placement rule), each window's index is computed directly.
+std::vector<double> fixed_window_index(std::span<const double> samples, double tau0,
+                                       const std::vector<analysis::DavarWindow>& windows,
+                                       analysis::AdaptiveWindowOptions o) {
+  try {
+    const analysis::AdaptiveTrace trace = analysis::adaptive_windows(samples, tau0, o);
+    if (trace.windows == windows) return trace.index;
+  } catch (const InputError&) {  // the law refuses this as an adaptive run: compute directly
+  }
+  std::vector<double> index;
+  index.reserve(windows.size());
+  for (const auto& w : windows)
+    index.push_back(analysis::fluctuation_index(
+        o.index, samples.subspan(static_cast<std::size_t>(w.start),
+                                 std::min<std::size_t>(static_cast<std::size_t>(w.length), samples.size() - static_cast<std::size_t>(w.start)))));
+  return index;
+}
+
+ChosenWindows fixed(const DavarArgs& a, const LoadedRecord& r, analysis::WindowPlacement placement,
+                    analysis::FluctuationIndex index) {
+  const double tau0 = r.series().sample_interval_s;
+  const long n = intervals(r);
+  const long length = window_samples(parse_length(a.window, "--window", LengthRule::window), tau0, "--window", r.source());
+  if (length > n)
+    throw InputError("is longer than the record: " + std::to_string(length) + " samples, the record has " +
+                         std::to_string(n) + " sample intervals",
+                     {.source = r.source(), .key = "--window", .value = a.window});
+  ChosenWindows c;
+  c.step = a.step == "auto" ? std::max(1L, n / kAutoAnalysisTimes)
+                            : step_samples(parse_length(a.step, "--step", LengthRule::step), tau0, r.source());
+  try {
+    c.windows = analysis::fixed_windows(n, length, c.step, placement);
+  } catch (const InputError& e) {
+    rethrow_as_option(e, r.source());
+  }
+  analysis::AdaptiveWindowOptions o{.index = index, .gains = {}, .set_point = analysis::default_set_point(index),
+                                    .initial_length = length, .min_length = length, .max_length = length,
+                                    .step = c.step, .placement = placement};
+  c.index = fixed_window_index(rate_samples(r), tau0, c.windows, o);
+  c.rule = "fixed, " + std::to_string(length) + " samples (" + text::number(static_cast<double>(length) * tau0, 6) + " s)";
+  return c;
+}
+
+analysis::AdaptiveWindowOptions adaptive_options(const DavarArgs& a, const LoadedRecord& r,
+                                                 analysis::WindowPlacement placement, analysis::FluctuationIndex index) {
+  const double tau0 = r.series().sample_interval_s;
+  analysis::AdaptiveWindowOptions o;
+  o.index = index;
+  o.gains = a.pid.empty() ? analysis::default_gains(index) : parse_gains(a.pid);
+  o.set_point = a.set_point.value_or(analysis::default_set_point(index));
+  o.placement = placement;
+  if (!a.initial_window.empty())
+    o.initial_length = window_samples(parse_length(a.initial_window, "--initial-window", LengthRule::window), tau0,
+                                      "--initial-window", r.source());
+  if (!a.window_bounds.empty()) {
+    const auto [low, high] = parse_bounds(a.window_bounds);
+    o.min_length = window_samples(low, tau0, "--window-bounds", r.source());
+    o.max_length = window_samples(high, tau0, "--window-bounds", r.source());
+  }
+  if (a.step != "auto") o.step = step_samples(parse_length(a.step, "--step", LengthRule::step), tau0, r.source());
+  return o;
+}
+
+ChosenWindows adaptive_trace(const DavarArgs& a, const LoadedRecord& r, analysis::WindowPlacement placement,
+                             analysis::FluctuationIndex index) {
+  const double tau0 = r.series().sample_interval_s;
+  ChosenWindows c;
+  try {
+    const analysis::AdaptiveWindowOptions o =
+        analysis::resolved(adaptive_options(a, r, placement, index), intervals(r), tau0);
+    o.validate();
+    analysis::AdaptiveTrace trace = analysis::adaptive_windows(rate_samples(r), tau0, o);
+    c.windows = std::move(trace.windows);
+    c.index = std::move(trace.index);
+    c.step = o.step;
+    c.rule = "adaptive (PID-DAVAR, index " + std::string(analysis::name(index)) + ", gains " + text::number(o.gains.kp) +
+             ", " + text::number(o.gains.ki) + ", " + text::number(o.gains.kd) + ", set-point " +
+             text::number(o.set_point) + ", L0 " + std::to_string(o.initial_length) + ", bounds " +
+             std::to_string(o.min_length) + " .. " + std::to_string(o.max_length) + " samples)";
+  } catch (const InputError& e) {
+    rethrow_as_option(e, r.source());
+  }
+  return c;
+}
+
+ChosenWindows choose_windows(const DavarArgs& a, const LoadedRecord& r) {
+  const analysis::WindowPlacement placement = analysis::parse_window_placement(a.placement);
+  const analysis::FluctuationIndex index = analysis::parse_fluctuation_index(a.index);
+  return adaptive(a) ? adaptive_trace(a, r, placement, index) : fixed(a, r, placement, index);
+}
+
+std::optional<analysis::CoefficientTracks> fit_tracks(const DavarArgs& a, const analysis::DavarSurface& surface,
+                                                      const LoadedRecord& r) {
+  if (a.tracks == "none") return std::nullopt;
+  analysis::TrackOptions o;
+  o.terms = parse_terms(a.tracks, "--tracks");
+  o.fit.confidence = a.track_confidence;
+  o.threads = a.threads;
+  o.validate();
+  return r.about(estimator(a), [&] { return analysis::coefficient_tracks(surface, o); });
+}
+
+/// The surface with its deviations in `unit` (a rate-like unit of the same dimension):
+/// one factor for every point, as in_unit() converts a rate-like curve.
+analysis::DavarSurface in_rate_unit(analysis::DavarSurface s, const units::Unit& unit) {
+  const double factor = units::convert(1.0, *s.rate_unit, unit);
+  for (auto& p : s.points) {
+    p.deviation *= factor;
+    p.ci_low *= factor;
+    p.ci_high *= factor;
+  }
+  s.rate_unit = unit;
+  return s;
+}
+
+// -------- truth
+
+struct TruthOverlay {
+  simulator::Truth truth;
+  std::string axis;
+};
+
+/// The truth's axis the record is: by the data file's column recorded in truth.json, else
+/// its only axis, else the axis named as the column.
+std::string truth_axis(const io::TruthFile& file, const LoadedRecord& r, const std::string& path) {
+  const std::string& column = r.record.info.data_column;
+  if (file.record)
+    for (const auto& f : file.record->files)
+      if (f.column == column) return f.axis;
+  if (file.truth.axes.size() == 1) return file.truth.axes.front().name;
+  for (const auto& a : file.truth.axes)
+    if (a.name == column) return a.name;
+  std::string names;
+  for (const auto& a : file.truth.axes) names += (names.empty() ? "" : ", ") + a.name;
+  throw InputError("no axis of the truth is the record's column '" + column + "' (axes: " + names + ")",
+                   {.source = path, .key = "axes"});
+}
+
+/// Refuses a truth of another sample rate or duration than the record's.
+void check_truth_matches(const simulator::Truth& t, const LoadedRecord& r, const DavarArgs& a) {
+  const double tau0 = r.series().sample_interval_s;
+  const double rate = 1.0 / tau0;
+  if (!(std::abs(t.sample_rate_hz * tau0 - 1.0) <= 1e-9))
+    throw InputError("does not match the record's sample rate " + text::number(rate, 10) + " Hz (" + r.source() + ")",
+                     {.source = a.truth_file, .key = "sample_rate_hz", .value = text::number(t.sample_rate_hz, 10)});
+  const double start = static_cast<double>(r.first_sample) * tau0;
+  const double end = start + static_cast<double>(r.series().values.size()) * tau0;
+  const bool cut = a.record.start_s || a.record.end_s;
+  const bool matches = cut ? end <= t.duration_s + 1.01 * tau0 : std::abs(end - t.duration_s) <= 1.01 * tau0;
+  if (!matches)
+    throw InputError("does not match the record (" + r.source() + "), " + text::number(end, 10) + " s long" +
+                         (cut ? " up to the end of the analysed stretch" : ""),
+                     {.source = a.truth_file, .key = "duration_s", .value = text::number(t.duration_s, 10)});
+}
+
+std::optional<TruthOverlay> read_truth(const DavarArgs& a, const LoadedRecord& r) {
+  if (a.truth_file.empty()) return std::nullopt;
+  io::TruthFile file = io::read_truth_json(a.truth_file);
+  check_truth_matches(file.truth, r, a);
+  TruthOverlay overlay{.truth = std::move(file.truth), .axis = {}};
+  file.truth = overlay.truth;  // truth_axis reads the axes
+  overlay.axis = truth_axis(file, r, a.truth_file);
+  return overlay;
+}
+
+// -------- report and pictures
+
+io::DavarReport build_report(const DavarArgs& a, const LoadedRecord& r, const ChosenWindows& w,
+                             const analysis::DavarSurface& surface, std::optional<analysis::CoefficientTracks> tracks) {
+  const TimeSeries& s = r.series();
+  const ResultUnits units = result_units(s, a.record.output_units);
+  io::DavarReport report;
+  report.source = r.source();
+  report.data_column = r.record.info.data_column;
+  report.input_kind = s.kind;
+  report.input_unit = std::string(s.unit.symbol);
+  report.samples = static_cast<long>(s.values.size());
+  report.sample_interval_s = s.sample_interval_s;
+  report.time_offset_s = static_cast<double>(r.first_sample) * s.sample_interval_s;
+  report.window_rule = w.rule;
+  report.placement = analysis::parse_window_placement(a.placement);
+  report.step_samples = w.step;
+  report.confidence = a.confidence;
+  report.surface = in_rate_unit(surface, units.rate);
+  report.deviation_unit = std::string(units.rate.symbol);
+  report.index_name = a.index;
+  report.index = w.index;
+  report.tracks = std::move(tracks);
+  return report;
+}
+
+/// Pictures are in --output-units when given, else in deg/h as every picture of the tool
+/// (plots::default_deviation_unit); dimensionless data in its own unit.
+units::Unit picture_unit(const DavarArgs& a, const LoadedRecord& r) {
+  const units::Unit native = r.series().rate_unit();
+  if (!a.record.output_units.empty()) return result_units(r.series(), a.record.output_units).rate;
+  const units::Unit& standard = plots::default_deviation_unit();
+  return standard.dimension == native.dimension ? standard : native;
+}
+
+void draw_pictures(const DavarArgs& a, const Pictures& paths, const io::DavarReport& report,
+                   const analysis::DavarSurface& surface, const LoadedRecord& r,
+                   const std::optional<TruthOverlay>& truth) {
+  if (paths.surface.empty() && paths.heatmap.empty() && paths.window.empty() && paths.tracks.empty()) return;
+  make_directory(a.plots_dir);
+  const units::Unit unit = picture_unit(a, r);
+  const analysis::DavarSurface drawn = in_rate_unit(surface, unit);
+  plots::DavarPicture p;
+  p.surface = &drawn;
+  p.deviation_unit = std::string(unit.symbol);
+  for (std::size_t k = 0; k < report.surface.windows.size(); ++k) p.times_s.push_back(report.time_s(k));
+  p.index = report.index;
+  p.index_name = report.index_name;
+  if (report.tracks) p.tracks = &*report.tracks;
+  if (truth) {
+    p.truth = &truth->truth;
+    p.truth_axis = truth->axis;
+  }
+  const std::string name = r.source() == "-" ? "standard input" : std::filesystem::path(r.source()).filename().string();
+  p.title = "gyronoise davar: " + name + ", " + r.record.info.data_column;
+  if (!paths.surface.empty()) plots::plot_davar_surface(paths.surface, p);
+  if (!paths.heatmap.empty()) plots::plot_davar_heatmap(paths.heatmap, p);
+  if (!paths.window.empty()) plots::plot_davar_window(paths.window, p);
+  if (!paths.tracks.empty()) plots::plot_davar_tracks(paths.tracks, p);
+}
+
+int run_davar(const DavarArgs& a) {
+  check_usage(a);
+  const Pictures pictures = picture_paths(a);
+  check_outputs(a, pictures);
+  const analysis::DavarOptions options = davar_options(a);
+  const LoadedRecord record = load_record(a.record);
+  const std::optional<TruthOverlay> truth = read_truth(a, record);
+  const ChosenWindows windows = choose_windows(a, record);
+  const analysis::DavarSurface surface = record.about(options.estimator, [&] {
+    return analysis::davar(record.phase, record.series().sample_interval_s, record.series().rate_unit(),
+                           windows.windows, options);
+  });
+  const io::DavarReport report = build_report(a, record, windows, surface, fit_tracks(a, surface, record));
+  const std::string text = io::format_davar(report, io::parse_davar_output_format(a.output));
+  draw_pictures(a, pictures, report, surface, record, truth);
+  if (!a.out_dir.empty()) {
+    make_directory(a.out_dir);
+    io::write_davar_directory(a.out_dir, report);
+  }
+  std::cout << text << std::flush;
+  return 0;
+}
+
+// -------- options
+
+CLI::Validator length_check(const char* key, LengthRule rule) {
+  return parsed_by([key, rule](const std::string& t) { parse_length(t, key, rule); }, "SAMPLES|SECONDSs");
+}
+
+void add_window_options(CLI::App& sub, DavarArgs& a) {
+  sub.add_option("--window", a.window,
+                 "window length: an odd sample count (1001), seconds (30s: the nearest odd count, "
+                 "2 floor(T / (2 tau0)) + 1), or adaptive (the seed's PID-DAVAR: the window shortens where "
+                 "the fluctuation index rises; its gains, set-point, bounds and L0 are the tuned defaults "
+                 "of docs/pid-davar.md unless --pid, --set-point, --window-bounds, --initial-window say "
+                 "otherwise). Default adaptive, the seed's method")
+      ->check(parsed_by([](const std::string& t) {
+        if (t != "adaptive") parse_length(t, "--window", LengthRule::window);
+      }, "L|Ts|adaptive"))
+      ->capture_default_str();
+  sub.add_option("--step", a.step,
+                 "samples (10) or seconds (0.1s, the nearest whole count) between analysis times. Default "
+                 "auto: fixed windows about 1000 analysis times over the record (what a picture resolves; "
+                 "step 1 on request); adaptive windows the step the PID gains were tuned for "
+                 "(docs/pid-davar.md), since the law moves the window once per step")
+      ->check(parsed_by([](const std::string& t) {
+        if (t != "auto") parse_length(t, "--step", LengthRule::step);
+      }, "auto|N|Ts"))
+      ->capture_default_str();
+  sub.add_option("--placement", a.placement,
+                 "windows near the ends: inside (analysis times only where the centred window lies in the "
+                 "record) or shifted (analysis times over the whole record, the end windows moved inwards; "
+                 "windows.csv keeps each window's centre). docs/davar.md")
+      ->check(CLI::IsMember({"inside", "shifted"}))
+      ->capture_default_str();
+  sub.add_option("--index", a.index,
+                 "fluctuation index of each window (the PID's input; also reported for fixed windows): "
+                 "noise-ratio (this project's, invariant to the gyro's bias and scale), kurtosis (the seed's "
+                 "Figure 6), paper (the seed's Eq. 26 as printed: standard deviation minus mean). docs/pid-davar.md")
+      ->check(CLI::IsMember({"noise-ratio", "kurtosis", "paper"}))
+      ->capture_default_str();
+  sub.add_option("--pid", a.pid,
+                 "adaptive: gains KP,KI,KD of the incremental law (window samples per unit of the index). "
+                 "Default: the tuned gains of --index (docs/pid-davar.md, with the command that reproduces them)")
+      ->check(parsed_by([](const std::string& t) { parse_gains(t); }, "KP,KI,KD"));
+  sub.add_option("--set-point", a.set_point,
+                 "adaptive: the index value the law holds the window at (index units). Default: the tuned "
+                 "set-point of --index (docs/pid-davar.md)")
+      ->check(real_in(-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()))
+      ->type_name("X");
+  sub.add_option("--window-bounds", a.window_bounds,
+                 "adaptive: shortest and longest window, MIN,MAX, each samples (odd) or seconds. Default: "
+                 "docs/pid-davar.md")
+      ->check(parsed_by([](const std::string& t) { parse_bounds(t); }, "MIN,MAX"));
+  sub.add_option("--initial-window", a.initial_window,
+                 "adaptive: the first window L0, samples (odd) or seconds. Default: docs/pid-davar.md")
+      ->check(length_check("--initial-window", LengthRule::window));
+}
+
+void add_estimator_options(CLI::App& sub, DavarArgs& a) {
+  sub.add_option("--estimator,-e", a.estimator,
+                 "oadev (overlapping Allan, the seed's DAVAR) or ohdev (overlapping Hadamard: insensitive to "
+                 "a rate drift)")
+      ->check(CLI::IsMember({"oadev", "ohdev"}))
+      ->capture_default_str();
+  sub.add_option("--taus", a.taus,
+                 "averaging times of every window: octave, decade, all, log:K (each window's grid stops at "
+                 "floor(L / 3) samples, the seed's Eq. 14), or a list of taus in s (each must fit the shortest "
+                 "window)")
+      ->check(tau_grid())
+      ->capture_default_str();
+  sub.add_option("--confidence", a.confidence,
+                 "two-sided probability of each surface point's interval [ci_low, ci_high] (chi-square with "
+                 "the Greenhall-Riley EDF, as allan); 0.683 is Stable32's default")
+      ->check(confidence_level())
+      ->capture_default_str();
+  sub.add_option("--edf-model", a.edf_model, "EDF model of the intervals, as allan: sampled or stable32")
+      ->check(CLI::IsMember({"sampled", "stable32"}))
+      ->capture_default_str();
+  sub.add_option("--noise-id", a.noise_id,
+                 "noise type alpha behind each EDF, as allan's --noise-id: auto, stable32 or a fixed integer "
+                 "alpha in -4..2")
+      ->check(parsed_by([](const std::string& t) { parse_noise_id(t); }, "auto|stable32|ALPHA"))
+      ->capture_default_str();
+  sub.add_option("--tracks", a.tracks,
+                 "coefficient tracks: the weighted fit of every window's curve with these terms (Q, N, B, K, "
+                 "R), auto (terms chosen per window), or none. Default N,B,K, the seed's Figure 7: one model "
+                 "for every window keeps each track one quantity; a window too short for B or K says so "
+                 "(resolved 0, an upper bound) rather than drawing noise as a track")
+      ->check(parsed_by([](const std::string& t) {
+        if (t != "none") parse_terms(t, "--tracks");
+      }, "LIST|auto|none"))
+      ->capture_default_str();
+  sub.add_option("--track-confidence", a.track_confidence,
+                 "two-sided probability of each coefficient's interval (as fit's --confidence)")
+      ->check(confidence_level())
+      ->capture_default_str();
+  sub.add_option("--threads", a.threads, "worker threads; the results are identical for every count")
+      ->check(integer_in(1, 256))
+      ->capture_default_str();
+}
+
+void add_output_options(CLI::App& sub, DavarArgs& a) {
+  sub.add_option("--truth", a.truth_file,
+                 "a simulator's truth.json for this record: its piecewise coefficients and burst spans are "
+                 "drawn on the pictures (its sample rate and duration must be the record's)")
+      ->type_name("truth.json");
+  sub.add_option("--output", a.output,
+                 "standard output: table (a summary: windows, taus, time range, median deviation per tau, per "
+                 "coefficient its median track and the windows resolving it), csv (the surface in long form: "
+                 "t_s,window_samples,tau_s,m,n,deviation [U],ci_low [U],ci_high [U],edf,alpha) or json "
+                 "(everything, column arrays)")
+      ->check(CLI::IsMember({"table", "csv", "json"}))
+      ->capture_default_str();
+  sub.add_option("--out", a.out_dir,
+                 "also write DIR/surface.csv, DIR/windows.csv (t_s,window_samples,index,window_centre_s), "
+                 "DIR/tracks.csv (t_s,window_s, per coefficient value, ci_low, ci_high in its conventional "
+                 "unit and resolved) and DIR/davar.json; each replaced atomically, all complete before the "
+                 "first is renamed")
+      ->type_name("DIR");
+  const std::string units = "; deviations in --output-units if given, else deg/h";
+  sub.add_option("--plot-surface", a.plot_surface,
+                 "draw the surface, deviation over time and tau (log), as a 3-D pm3d surface (the seed's "
+                 "Figure 5) to FILE.png or FILE.svg" + units)
+      ->check(picture_name());
+  sub.add_option("--plot-heatmap", a.plot_heatmap, "draw the surface as a heat map over time and tau" + units)
+      ->check(picture_name());
+  sub.add_option("--plot-window", a.plot_window,
+                 "draw the window length (samples) and the fluctuation index against time (the seed's Figure 6)")
+      ->check(picture_name());
+  sub.add_option("--plot-tracks", a.plot_tracks,
+                 "draw the coefficient tracks with their interval bands in conventional units, unresolved "
+                 "windows as grey upper bounds, and the truth (the seed's Figure 7)")
+      ->check(picture_name());
+  sub.add_option("--plots", a.plots_dir,
+                 "draw every picture not named by its own option into DIR: davar-surface.png, "
+                 "davar-heatmap.png, davar-window.png, davar-tracks.png")
+      ->type_name("DIR");
+}
+
+void add_davar_options(CLI::App& sub, DavarArgs& a) {
+  a.app = &sub;
+  add_record_options(sub, a.record);
+  add_window_options(sub, a);
+  add_estimator_options(sub, a);
+  add_output_options(sub, a);
+  sub.footer(
+      "Analysis times are the times of their analysis samples from the record's first sample "
+      "(t_s = (first sample of --start + centre) * tau0), so they line up with a truth's segments. "
+      "The engine, the window placement and the tracks: docs/davar.md; the PID law, its index and "
+      "its tuned defaults: docs/pid-davar.md.");
+}
+
+const Registrar kRegistrar{CommandSpec{
+    "davar",
+    "dynamic Allan variance of a record (fixed or PID-adaptive windows), with coefficient tracks N(t), B(t), K(t)",
+    25,
+    [](CLI::App& sub) -> std::function<int()> {
+      auto args = std::make_shared<DavarArgs>();
+      add_davar_options(sub, *args);
+      return [args] { return run_davar(*args); };
+    }}};
+
+}  // namespace
+}  // namespace gyronoise::cli
