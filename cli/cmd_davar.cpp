@@ -100,8 +100,9 @@ TypedLength parse_length(const std::string& text, const std::string& key, Length
     throw InputError("a sample count is a whole number (or give seconds: 30s)", {.key = key, .value = text});
   if (rule == LengthRule::step && l.value < 1)
     throw InputError("a step is at least 1 sample", {.key = key, .value = text});
-  if (rule == LengthRule::window && (l.value < 3 || std::fmod(l.value, 2.0) == 0.0))
-    throw InputError("a window is an odd number of samples, at least 3 (centred on its analysis sample)",
+  if (rule == LengthRule::window && (l.value < analysis::kMinWindowLength || std::fmod(l.value, 2.0) == 0.0))
+    throw InputError("a window is an odd number of samples, at least " + std::to_string(analysis::kMinWindowLength) +
+                         " (centred on its analysis sample; the fewest the estimators take)",
                      {.key = key, .value = text});
   return l;
 }
@@ -137,9 +138,10 @@ long window_samples(const TypedLength& l, double tau0, const std::string& key, c
   const double x = l.value / tau0;
   if (x > 1e15) throw InputError("is far longer than any record", {.source = source, .key = key, .value = l.text});
   const long samples = 2 * static_cast<long>(std::floor(x / 2)) + 1;
-  if (samples < 3)
-    throw InputError("is " + std::to_string(samples) + " sample at tau0 = " + text::number(tau0, 6) +
-                         " s (the nearest odd count); a window needs at least 3",
+  if (samples < analysis::kMinWindowLength)
+    throw InputError("is " + std::to_string(samples) + " samples at tau0 = " + text::number(tau0, 6) +
+                         " s (the nearest odd count); a window needs at least " +
+                         std::to_string(analysis::kMinWindowLength),
                      {.source = source, .key = key, .value = l.text});
   return samples;
 }
@@ -156,6 +158,10 @@ long step_samples(const TypedLength& l, double tau0, const std::string& source) 
 
 bool adaptive(const DavarArgs& a) { return a.window == "adaptive"; }
 
+/// Tracks fit the five-term model of the Allan variance: with --estimator ohdev they are
+/// off unless asked for, and asking for them is refused (check_usage).
+bool tracks_on(const DavarArgs& a) { return a.tracks != "none" && a.estimator != "ohdev"; }
+
 // -------- the rules between options (usage, exit 2)
 
 void check_usage(const DavarArgs& a) {
@@ -164,8 +170,12 @@ void check_usage(const DavarArgs& a) {
     for (const char* o : {"--pid", "--set-point", "--window-bounds", "--initial-window"})
       if (a.app->count(o) > 0)
         throw UsageError(std::string(o) + " sets the PID law of an adaptive window; it needs --window adaptive");
-  if (a.tracks == "none" && a.app->count("--plot-tracks") > 0)
-    throw UsageError("--plot-tracks draws the coefficient tracks, which --tracks none turns off");
+  if (a.estimator == "ohdev" && a.app->count("--tracks") > 0 && a.tracks != "none")
+    throw UsageError("--tracks fits the five-term model of the Allan variance, which --estimator ohdev does not "
+                     "estimate; use --estimator oadev, or --tracks none");
+  if (!tracks_on(a) && a.app->count("--plot-tracks") > 0)
+    throw UsageError("--plot-tracks draws the coefficient tracks, which " +
+                     std::string(a.tracks == "none" ? "--tracks none" : "--estimator ohdev") + " turns off");
 }
 
 // -------- outputs
@@ -181,7 +191,7 @@ Pictures picture_paths(const DavarArgs& a) {
   if (p.surface.empty()) p.surface = (dir / "davar-surface.png").string();
   if (p.heatmap.empty()) p.heatmap = (dir / "davar-heatmap.png").string();
   if (p.window.empty()) p.window = (dir / "davar-window.png").string();
-  if (p.tracks.empty() && a.tracks != "none") p.tracks = (dir / "davar-tracks.png").string();
+  if (p.tracks.empty() && tracks_on(a)) p.tracks = (dir / "davar-tracks.png").string();
   return p;
 }
 
@@ -198,7 +208,7 @@ void check_outputs(const DavarArgs& a, const Pictures& p) {
   std::vector<std::pair<std::string, std::string>> outputs{
       {"--plot-surface", p.surface}, {"--plot-heatmap", p.heatmap}, {"--plot-window", p.window}, {"--plot-tracks", p.tracks}};
   if (!a.out_dir.empty())
-    for (const auto& f : io::davar_file_paths(a.out_dir, a.tracks != "none")) outputs.emplace_back("--out", f.string());
+    for (const auto& f : io::davar_file_paths(a.out_dir, tracks_on(a))) outputs.emplace_back("--out", f.string());
   io::check_distinct_outputs(outputs);
   for (const auto& [option, path] : outputs)
     if (!path.empty() && directory_exists(path)) io::check_output_target(path);
@@ -270,17 +280,17 @@ struct ChosenWindows {
 std::vector<double> fixed_window_index(std::span<const double> samples, double tau0,
                                        const std::vector<analysis::DavarWindow>& windows,
                                        analysis::AdaptiveWindowOptions o) {
-  try {
-    const analysis::AdaptiveTrace trace = analysis::adaptive_windows(samples, tau0, o);
-    if (trace.windows == windows) return trace.index;
-  } catch (const InputError&) {  // the law refuses this as an adaptive run: compute directly
-  }
+  const analysis::AdaptiveTrace trace = analysis::adaptive_windows(samples, tau0, o);
+  if (trace.windows == windows) return trace.index;
+  const double baseline =
+      o.index == analysis::FluctuationIndex::noise_ratio ? analysis::noise_baseline(samples, *o.min_length) : 1.0;
   std::vector<double> index;
   index.reserve(windows.size());
-  for (const auto& w : windows)
-    index.push_back(analysis::fluctuation_index(
-        o.index, samples.subspan(static_cast<std::size_t>(w.start),
-                                 std::min<std::size_t>(static_cast<std::size_t>(w.length), samples.size() - static_cast<std::size_t>(w.start)))));
+  for (const auto& w : windows) {
+    const auto first = static_cast<std::size_t>(w.start);
+    const std::size_t count = std::min(static_cast<std::size_t>(w.length), samples.size() - first);
+    index.push_back(analysis::fluctuation_index(o.index, samples.subspan(first, count), baseline));
+  }
   return index;
 }
 
@@ -301,10 +311,17 @@ ChosenWindows fixed(const DavarArgs& a, const LoadedRecord& r, analysis::WindowP
   } catch (const InputError& e) {
     rethrow_as_option(e, r.source());
   }
-  analysis::AdaptiveWindowOptions o{.index = index, .gains = {}, .set_point = analysis::default_set_point(index),
-                                    .initial_length = length, .min_length = length, .max_length = length,
-                                    .step = c.step, .placement = placement};
-  c.index = fixed_window_index(rate_samples(r), tau0, c.windows, o);
+  analysis::AdaptiveWindowOptions o;
+  o.index = index;
+  o.gains = analysis::PidGains{};  // zero gains: the window never moves
+  o.initial_length = o.min_length = o.max_length = length;
+  o.step = c.step;
+  o.placement = placement;
+  try {
+    c.index = fixed_window_index(rate_samples(r), tau0, c.windows, o);
+  } catch (const InputError& e) {  // a constant window has no kurtosis, ...
+    rethrow_as_option(e, r.source());
+  }
   c.rule = "fixed, " + std::to_string(length) + " samples (" + text::number(static_cast<double>(length) * tau0, 6) + " s)";
   return c;
 }
@@ -314,8 +331,8 @@ analysis::AdaptiveWindowOptions adaptive_options(const DavarArgs& a, const Loade
   const double tau0 = r.series().sample_interval_s;
   analysis::AdaptiveWindowOptions o;
   o.index = index;
-  o.gains = a.pid.empty() ? analysis::default_gains(index) : parse_gains(a.pid);
-  o.set_point = a.set_point.value_or(analysis::default_set_point(index));
+  if (!a.pid.empty()) o.gains = parse_gains(a.pid);
+  o.set_point = a.set_point;
   o.placement = placement;
   if (!a.initial_window.empty())
     o.initial_length = window_samples(parse_length(a.initial_window, "--initial-window", LengthRule::window), tau0,
@@ -334,17 +351,16 @@ ChosenWindows adaptive_trace(const DavarArgs& a, const LoadedRecord& r, analysis
   const double tau0 = r.series().sample_interval_s;
   ChosenWindows c;
   try {
-    const analysis::AdaptiveWindowOptions o =
-        analysis::resolved(adaptive_options(a, r, placement, index), intervals(r), tau0);
-    o.validate();
-    analysis::AdaptiveTrace trace = analysis::adaptive_windows(rate_samples(r), tau0, o);
+    analysis::AdaptiveTrace trace = analysis::adaptive_windows(rate_samples(r), tau0, adaptive_options(a, r, placement, index));
+    const analysis::AdaptiveWindowOptions& o = trace.options;  // every default filled
     c.windows = std::move(trace.windows);
     c.index = std::move(trace.index);
-    c.step = o.step;
-    c.rule = "adaptive (PID-DAVAR, index " + std::string(analysis::name(index)) + ", gains " + text::number(o.gains.kp) +
-             ", " + text::number(o.gains.ki) + ", " + text::number(o.gains.kd) + ", set-point " +
-             text::number(o.set_point) + ", L0 " + std::to_string(o.initial_length) + ", bounds " +
-             std::to_string(o.min_length) + " .. " + std::to_string(o.max_length) + " samples)";
+    c.step = o.step.value_or(1);
+    c.rule = "adaptive (PID-DAVAR, index " + std::string(analysis::name(index)) + ", gains " + text::number(o.gains->kp) +
+             ", " + text::number(o.gains->ki) + ", " + text::number(o.gains->kd) + ", set-point " +
+             text::number(o.set_point.value_or(0.0)) + ", L0 " + std::to_string(o.initial_length.value_or(0)) +
+             ", bounds " + std::to_string(o.min_length.value_or(0)) + " .. " + std::to_string(o.max_length.value_or(0)) +
+             " samples)";
   } catch (const InputError& e) {
     rethrow_as_option(e, r.source());
   }
@@ -359,7 +375,7 @@ ChosenWindows choose_windows(const DavarArgs& a, const LoadedRecord& r) {
 
 std::optional<analysis::CoefficientTracks> fit_tracks(const DavarArgs& a, const analysis::DavarSurface& surface,
                                                       const LoadedRecord& r) {
-  if (a.tracks == "none") return std::nullopt;
+  if (!tracks_on(a)) return std::nullopt;
   analysis::TrackOptions o;
   o.terms = parse_terms(a.tracks, "--tracks");
   o.fit.confidence = a.track_confidence;

@@ -28,7 +28,8 @@ std::span<const AllanPoint> points_of(const DavarReport& r, std::size_t k) {
 
 double window_centre_s(const DavarReport& r, std::size_t k) {
   const analysis::DavarWindow& w = r.surface.windows[k];
-  return r.time_offset_s + (static_cast<double>(w.start) + 0.5 * static_cast<double>(w.length)) * r.sample_interval_s;
+  // The time of the window's middle sample, as t_s is the time of the analysis sample.
+  return r.time_offset_s + static_cast<double>(w.start + (w.length - 1) / 2) * r.sample_interval_s;
 }
 
 const TermEstimate& estimate(const TrackPoint& p, NoiseTerm t) { return p.terms[static_cast<std::size_t>(t)]; }
