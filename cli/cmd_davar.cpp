@@ -677,8 +677,8 @@ void add_davar_options(CLI::App& sub, DavarArgs& a) {
   sub.footer(
       "Analysis times are the times of their analysis samples from the record's first sample "
       "(t_s = (first sample of --start + centre) * tau0), so they line up with a truth's segments. "
-      "The engine, the window placement and the tracks: docs/davar.md; the PID law, its index and "
-      "its tuned defaults: docs/pid-davar.md.");
+      "The engine and the window placement: docs/davar.md; the tracks: docs/davar-tracks.md; the PID "
+      "law, its index and its tuned defaults: docs/pid-davar.md.");
 }
 
 const Registrar kRegistrar{CommandSpec{
