@@ -322,6 +322,32 @@ TEST_F(DavarCli, AdaptiveWindowsStayOddWithinTheirBounds) {
   EXPECT_LT(shortest, longest);  // the burst at 40-70 s shortens it
 }
 
+TEST_F(DavarCli, FixedWindowIndexEqualsADirectKurtosis) {
+  // The index column of fixed windows (read from the PID's running sums with zero gains)
+  // against the kurtosis m4 / m2^2 of each window's samples computed here in two passes.
+  const CliRun r = davar("--window 1001 --step 1000 --index kurtosis --tracks none --out " + path("k"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<double> samples;
+  const auto record = lines_of(slurp(run_dir() / "data.csv"));
+  for (std::size_t i = 1; i < record.size(); ++i) samples.push_back(std::stod(cells_of(record[i])[1]));
+  const auto windows = lines_of(slurp(dir_ / "k" / "windows.csv"));
+  ASSERT_EQ(windows.size(), 1u + 11u);  // centres 500, 1500, ..., 10500
+  for (std::size_t k = 1; k < windows.size(); ++k) {
+    const auto cells = cells_of(windows[k]);
+    const long centre = std::lround(std::stod(cells[0]) / 0.01);
+    const long first = centre - 500;
+    double mean = 0, m2 = 0, m4 = 0;
+    for (long i = first; i <= centre + 500; ++i) mean += samples[static_cast<std::size_t>(i)] / 1001.0;
+    for (long i = first; i <= centre + 500; ++i) {
+      const double d = samples[static_cast<std::size_t>(i)] - mean;
+      m2 += d * d / 1001.0;
+      m4 += d * d * d * d / 1001.0;
+    }
+    // Two summation orders of 1001 terms: agreement to ~1e-13 relative; 1e-10 is loose.
+    EXPECT_NEAR(std::stod(cells[2]) / (m4 / (m2 * m2)), 1.0, 1e-10) << windows[k];
+  }
+}
+
 TEST_F(DavarCli, HelpStatesUnitsAndWhereTheDefaultsComeFrom) {
   const CliRun r = tool("davar --help");
   ASSERT_EQ(r.exit_code, 0) << r.err;
