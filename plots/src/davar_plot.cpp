@@ -125,7 +125,10 @@ Rows heatmap_boxes(const DavarPicture& p, const DavarPlotOptions& o) {
       const double tau = pts[i].tau_s;
       const double ratio_below = i > 0 ? tau / pts[i - 1].tau_s : (pts.size() > 1 ? pts[1].tau_s / tau : 2.0);
       const double ratio_above = i + 1 < pts.size() ? pts[i + 1].tau_s / tau : ratio_below;
-      rows.push_back({p.times_s[drawn[j]], tau, t_low, t_high, tau / std::sqrt(ratio_below),
+      // A box about one pixel wide is blended with the background at its antialiased
+      // edges (pale stripes): each reaches over its right neighbour, which paints over it.
+      const double t_reach = j + 1 < drawn.size() ? t_high + (t_high - t_low) : t_high;
+      rows.push_back({p.times_s[drawn[j]], tau, t_low, t_reach, tau / std::sqrt(ratio_below),
                       tau * std::sqrt(ratio_above), pts[i].deviation});
     }
   }
@@ -278,8 +281,9 @@ void plot_davar_heatmap(const std::filesystem::path& output, const DavarPicture&
   gp << "set ylabel 'averaging time τ [s]'\n"
      << "set cblabel " << quote(deviation_label(p)) << " noenhanced\n"
      << "set logscale y 10\nset logscale cb 10\nset format y '10^{%L}'\nset format cb '10^{%L}'\n"
-     << kPalette << "set style fill solid 1.0 noborder\nset autoscale yfix\n"
-     << "plot " << image.data_file(rows) << " using 1:2:3:4:5:6:7 with boxxy fillcolor palette notitle";
+     << kPalette << "set autoscale yfix\n"
+     << "set key outside center bottom horizontal\n"
+     << "plot " << image.data_file(rows) << " using 1:2:3:4:5:6:7 with boxxy fillcolor palette fillstyle solid 1.0 noborder notitle";
   if (arrow > 0)
     gp << ", keyentry with lines linewidth 2 dashtype 2 linecolor rgb '#000000' title \"burst edges (truth)\"";
   gp << "\n";
