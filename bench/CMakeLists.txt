@@ -14,3 +14,5 @@ endforeach()
 target_include_directories(bench_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulator/src)
 # bench_segmentation runs the internal optimal-partitioning reference (analysis/src).
 target_include_directories(bench_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/analysis/src)
+# bench_window_noise_id times the DAVAR engine's internal noise identification.
+target_include_directories(bench_window_noise_id PRIVATE ${PROJECT_SOURCE_DIR}/analysis/src)
