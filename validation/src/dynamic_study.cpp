@@ -17,6 +17,7 @@
 #include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/validation/monte_carlo.hpp"
 #include "gyronoise/validation/seeds.hpp"
+#include "trial_pool.hpp"
 
 namespace gyronoise::validation {
 namespace {
@@ -179,42 +180,13 @@ DynamicTrialRecord run_trial(const StudyPlan& plan, long t, std::vector<FirstTra
   return record;
 }
 
-/// Each trial writes its own slot: the records do not depend on the thread count.
+/// Each trial writes its own slot (trial_pool.hpp): the records do not depend on the thread count.
 std::vector<DynamicTrialRecord> run_trials(const StudyPlan& plan, const DynamicProgress& progress,
                                            std::vector<FirstTrace>& first) {
-  const long trials = plan.options.trials;
-  std::vector<DynamicTrialRecord> records(static_cast<std::size_t>(trials));
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(trials));
-  std::atomic<long> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex progress_mutex;
-  long done = 0;
-  auto worker = [&] {
-    for (;;) {
-      const long t = next.fetch_add(1);
-      if (t >= trials || stop.load()) return;
-      const auto slot = static_cast<std::size_t>(t);
-      try {
-        records[slot] = run_trial(plan, t, t == 0 && plan.options.keep_first_trace ? &first : nullptr);
-        if (progress) {
-          const std::lock_guard lock(progress_mutex);
-          progress(++done, trials);
-        }
-      } catch (...) {
-        errors[slot] = std::current_exception();
-        stop.store(true);
-      }
-    }
-  };
-  const int workers = static_cast<int>(std::min<long>(plan.options.threads, trials));
-  {
-    std::vector<std::jthread> pool;
-    for (int i = 1; i < workers; ++i) pool.emplace_back(worker);
-    worker();
-  }
-  for (const auto& error : errors)
-    if (error) std::rethrow_exception(error);
-  return records;
+  return detail::run_trials_in_slots<DynamicTrialRecord>(
+      plan.options.trials, plan.options.threads,
+      [&](long t) { return run_trial(plan, t, t == 0 && plan.options.keep_first_trace ? &first : nullptr); },
+      progress);
 }
 
 // ---- the summaries ---------------------------------------------------------------

@@ -12,6 +12,7 @@
 #include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/validation/seeds.hpp"
 #include "gyronoise/core/text.hpp"
+#include "trial_pool.hpp"
 
 namespace gyronoise::validation {
 namespace {
@@ -104,44 +105,13 @@ TrialRecord run_trial(const StudyPlan& plan, long t, std::vector<double>* taus_o
   return record;
 }
 
-/// Runs every trial on `threads` workers. Each trial writes only its own slot, so the
-/// records are the same whatever the thread count and the scheduling.
+/// Runs every trial on `threads` workers (trial_pool.hpp): the records are the same
+/// whatever the thread count and the scheduling.
 std::vector<TrialRecord> run_trials(const StudyPlan& plan, const ProgressCallback& progress,
                                     std::vector<double>& taus) {
-  const long trials = plan.options.trials;
-  std::vector<TrialRecord> records(static_cast<std::size_t>(trials));
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(trials));
-  std::atomic<long> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex progress_mutex;
-  long done = 0;
-
-  auto worker = [&] {
-    for (;;) {
-      const long t = next.fetch_add(1);
-      if (t >= trials || stop.load()) return;
-      const auto slot = static_cast<std::size_t>(t);
-      try {
-        records[slot] = run_trial(plan, t, t == 0 ? &taus : nullptr);
-        if (progress) {
-          const std::lock_guard lock(progress_mutex);
-          progress(++done, trials);
-        }
-      } catch (...) {
-        errors[slot] = std::current_exception();
-        stop.store(true);
-      }
-    }
-  };
-  const int workers = static_cast<int>(std::min<long>(plan.options.threads, trials));
-  {
-    std::vector<std::jthread> pool;
-    for (int i = 1; i < workers; ++i) pool.emplace_back(worker);
-    worker();
-  }  // jthreads join here
-  for (const auto& error : errors)  // the lowest-numbered failing trial's error
-    if (error) std::rethrow_exception(error);
-  return records;
+  return detail::run_trials_in_slots<TrialRecord>(
+      plan.options.trials, plan.options.threads,
+      [&](long t) { return run_trial(plan, t, t == 0 ? &taus : nullptr); }, progress);
 }
 
 // ---- the summaries ---------------------------------------------------------------
