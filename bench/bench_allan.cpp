@@ -10,6 +10,8 @@
 // touch / time) as a fraction of the read bandwidth.
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
@@ -179,30 +181,7 @@ BENCHMARK(BM_OadevOctave_Gyronoise)
 BENCHMARK(BM_OadevOctave_Reference)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_AllanEngine)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
-/// Console output plus the median real and CPU time (s) of every benchmark.
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const auto& run : runs) {
-      const bool single = run.repetitions <= 1 && run.run_type == Run::RT_Iteration;
-      if (single || (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median")) {
-        const double unit = benchmark::GetTimeUnitMultiplier(run.time_unit);
-        seconds[run.run_name.str()] = run.GetAdjustedRealTime() / unit;
-        cpu_seconds[run.run_name.str()] = run.GetAdjustedCPUTime() / unit;
-      }
-    }
-  }
-  double get(const std::string& name) const { return find(seconds, name); }
-  double cpu(const std::string& name) const { return find(cpu_seconds, name); }
-  std::map<std::string, double> seconds, cpu_seconds;
-
- private:
-  static double find(const std::map<std::string, double>& m, const std::string& name) {
-    const auto it = m.find(name);
-    return it == m.end() ? NAN : it->second;
-  }
-};
+using gyronoise::bench::SummaryReporter;
 
 void print_summary(const SummaryReporter& r) {
   const std::string read_name = "BM_MemoryReadBandwidth/real_time";
@@ -246,19 +225,5 @@ void check_agreement() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
-  std::string reps = "--benchmark_repetitions=5";
-  bool has_reps = false;
-  for (int i = 1; i < argc; ++i)
-    has_reps |= std::string(argv[i]).starts_with("--benchmark_repetitions");
-  if (!has_reps) args.insert(args.begin() + 1, reps.data());
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  check_agreement();
-  SummaryReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  print_summary(reporter);
-  benchmark::Shutdown();
-  return 0;
+  return gyronoise::bench::run_benchmarks(argc, argv, 5, [] { check_agreement(); }, print_summary);
 }

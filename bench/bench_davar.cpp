@@ -14,6 +14,8 @@
 // The 10^7 benchmark is registered first so that the process's peak resident size after
 // it is its own (the later ones use far less).
 #include <benchmark/benchmark.h>
+
+#include "bench_support.hpp"
 #include <sys/resource.h>
 
 #include <boost/random/mersenne_twister.hpp>
@@ -211,31 +213,7 @@ BENCHMARK(BM_Reference_DavarReference_60k)
     ->Iterations(1)
     ->UseRealTime();
 
-/// Console output plus the real time (s) of every benchmark.
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    // One figure per benchmark: the run, or with --benchmark_repetitions the median
-    // (aggregates are reported after the runs, so the median overwrites them).
-    for (const auto& run : runs)
-      if (run.run_type == Run::RT_Iteration ||
-          (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median")) {
-        const double unit = benchmark::GetTimeUnitMultiplier(run.time_unit);
-        seconds[run.run_name.str()] = run.GetAdjustedRealTime() / unit;
-        cpu_seconds[run.run_name.str()] = run.GetAdjustedCPUTime() / unit;
-      }
-  }
-  double get(const std::string& name) const { return find(seconds, name); }
-  double cpu(const std::string& name) const { return find(cpu_seconds, name); }
-  std::map<std::string, double> seconds, cpu_seconds;
-
- private:
-  static double find(const std::map<std::string, double>& m, const std::string& name) {
-    const auto it = m.find(name);
-    return it == m.end() ? NAN : it->second;
-  }
-};
+using gyronoise::bench::SummaryReporter;
 
 void print_summary(const SummaryReporter& r) {
   std::printf("\nSummary (wall / CPU of the main thread; on a loaded machine the CPU time is the"
@@ -276,11 +254,5 @@ void print_summary(const SummaryReporter& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  SummaryReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  print_summary(reporter);
-  benchmark::Shutdown();
-  return 0;
+  return gyronoise::bench::run_benchmarks(argc, argv, 0, {}, print_summary);
 }

@@ -10,6 +10,8 @@
 // intervals on the adaptive windows).
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
@@ -100,24 +102,7 @@ void BM_PidDavar(benchmark::State& state) {
 }
 BENCHMARK(BM_PidDavar)->Arg(kKurtosis)->Arg(kNoiseRatio)->Unit(benchmark::kMillisecond);
 
-/// Console output plus the median CPU time (s) of every benchmark.
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const auto& run : runs) {
-      const bool single = run.repetitions <= 1 && run.run_type == Run::RT_Iteration;
-      if (single || (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median"))
-        cpu_seconds[run.run_name.str()] =
-            run.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
-    }
-  }
-  double cpu(const std::string& name) const {
-    const auto it = cpu_seconds.find(name);
-    return it == cpu_seconds.end() ? NAN : it->second;
-  }
-  std::map<std::string, double> cpu_seconds;
-};
+using gyronoise::bench::SummaryReporter;
 
 void print_summary(const SummaryReporter& r) {
   const auto trace = ga::adaptive_windows(rate(), kTau0, options(kNoiseRatio));
@@ -161,19 +146,5 @@ void check_agreement() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
-  std::string reps = "--benchmark_repetitions=5";
-  bool has_reps = false;
-  for (int i = 1; i < argc; ++i)
-    has_reps |= std::string(argv[i]).starts_with("--benchmark_repetitions");
-  if (!has_reps) args.insert(args.begin() + 1, reps.data());
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  check_agreement();
-  SummaryReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  print_summary(reporter);
-  benchmark::Shutdown();
-  return 0;
+  return gyronoise::bench::run_benchmarks(argc, argv, 5, [] { check_agreement(); }, print_summary);
 }
