@@ -1,0 +1,146 @@
+#pragma once
+// Tuning the PID-DAVAR window law (analysis/davar_adaptive.hpp) against the simulator's
+// truth: docs/pid-tuning.md states the objective, the optimiser and its bounds.
+//
+// Objective. At each analysis time t_k the law picks a window; the window's overlapping
+// Allan variance at tau0 (the mean of (y[i+1] - y[i])^2 / 2 over the window) is compared
+// with the truth's expected Allan variance at tau0 of the coefficients in force at t_k
+// (simulator/expected.hpp: white noise, flicker, random walk, Gauss-Markov, quantizer and
+// the burst's sinusoid, the ramps of the schedule followed). The objective is the mean
+// over the analysis times of one record of the squared log error
+//     e_k = ln(AVAR_window(tau0)) - ln(AVAR_truth(t_k, tau0)),
+// averaged over the training records (several seeds of each training scenario). A long
+// window has small statistical error (E e^2 ~ 3 / L for white noise, 2 / EDF with EDF
+// ~ 2L/3) but straddles the edges of a burst for long; a short one follows the edges
+// but is noisy: the squared log error prices both in one unit, with no ad-hoc penalty.
+//
+// Records are simulated once (simulate_training_set) and every evaluation reuses them;
+// the result is identical for any thread count (each record's score in its own slot,
+// summed in record order) and the optimiser is deterministic (DIRECT-L, then BOBYQA).
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gyronoise/analysis/davar.hpp"
+#include "gyronoise/analysis/davar_adaptive.hpp"
+#include "gyronoise/simulator/scenario.hpp"
+#include "gyronoise/simulator/truth.hpp"
+
+namespace gyronoise::validation {
+
+/// One training record, simulated once and reused by every evaluation.
+struct TuningRecord {
+  std::string scenario;              ///< the scenario's name
+  std::uint64_t seed = 0;            ///< the simulation's seed
+  double tau0 = 0.0;                 ///< sample interval, s
+  std::vector<double> samples;       ///< rate samples, rad/s
+  /// truth_avar[n]: the truth's expected AVAR at tau0 at sample n's time, (rad/s)^2.
+  std::vector<double> truth_avar;
+  /// half_diff_prefix[i] = sum_{j < i} (y[j+1] - y[j])^2 / 2, size samples.size(): the
+  /// window's AVAR at tau0 in O(1) (compensated sums, docs/pid-tuning.md s.2).
+  std::vector<double> half_diff_prefix;
+};
+
+/// A record from its samples and per-sample truth (same size, >= 3 samples, every
+/// truth value finite and > 0). Throws InputError naming the rule broken.
+TuningRecord make_tuning_record(std::string scenario, std::uint64_t seed, double tau0,
+                                std::vector<double> samples, std::vector<double> truth_avar);
+
+/// The truth's expected AVAR at tau0 at every sample n (time n tau0) of one axis:
+/// each stationary segment's terms once; in a ramping segment the coefficients and the
+/// burst's amplitude interpolated linearly, as the simulator's schedule ramps them.
+std::vector<double> truth_avar_at_tau0(const simulator::AxisTruth& axis, double sample_rate_hz,
+                                       std::size_t samples);
+
+struct TrainingSetOptions {
+  long trials = 3;               ///< records per scenario, in [1, 1000]
+  std::uint64_t seed = 20261222; ///< master seed: record t of scenario s uses trial_seed(seed, s * trials + t)
+  int threads = 1;               ///< in [1, 256]; the records do not depend on it
+  void validate() const;         ///< throws InputError naming "trials" or "threads"
+};
+
+/// Simulates the first axis of every scenario `trials` times (scenario order, then trial).
+std::vector<TuningRecord> simulate_training_set(std::span<const simulator::Scenario> scenarios,
+                                                const TrainingSetOptions& options);
+
+/// Squared log errors of a record's windows: their sum and count.
+struct WindowScore {
+  double sum_squared_log_error = 0.0;
+  long windows = 0;
+  double mean() const;  ///< sum / windows (0 for no window)
+};
+
+/// Scores windows (DavarWindow: phase points [start, start + length], analysis time at
+/// sample `centre`) on one record. A window outside the record or of length < 2 is a
+/// programmer error; a window whose AVAR is 0 (constant samples) throws InputError.
+WindowScore score_windows(const TuningRecord& record, std::span<const analysis::DavarWindow> windows);
+
+/// What a window law gives for one record's samples.
+using WindowLaw = std::function<std::vector<analysis::DavarWindow>(std::span<const double> samples, double tau0)>;
+
+/// The objective: mean over records of each record's mean squared log error.
+double tuning_objective(std::span<const TuningRecord> records, const WindowLaw& law, int threads = 1);
+
+/// One coordinate of the search: the optimiser works on log10(value) when log_scale.
+struct SearchParameter {
+  std::string name;
+  double lower = 0.0;   ///< bounds of the value (not of its log)
+  double upper = 0.0;
+  double start = 0.0;   ///< the first point of the local stage's start (the defaults)
+  bool log_scale = true;
+};
+
+struct SearchResult {
+  std::vector<double> values;  ///< the best point found, in parameter units
+  double objective = 0.0;
+  long evaluations = 0;
+};
+
+/// Bounded deterministic minimisation with a fixed budget: NLopt's GN_DIRECT_L over half
+/// of it, then LN_BOBYQA from the better of DIRECT's best and `start` over the rest.
+/// Throws InputError for an empty parameter list, bounds not finite or not ordered, a
+/// log-scale bound <= 0, a start outside its bounds or a budget < 2 * (parameters + 2).
+SearchResult minimise_bounded(const std::function<double(std::span<const double>)>& objective,
+                              std::span<const SearchParameter> parameters, long max_evaluations);
+
+struct PidTuningOptions {
+  analysis::FluctuationIndex index = analysis::FluctuationIndex::noise_ratio;
+  long max_evaluations = 240;  ///< objective evaluations in all, in [16, 100000]
+  bool tune_set_point = false; ///< also search the set-point (bounds: docs/pid-tuning.md s.3)
+  int threads = 1;             ///< in [1, 256]; the result is identical for any value
+  /// The law's other choices (bounds, L0, step, placement); gains and set-point are the
+  /// searched ones, started from default_gains(index) / default_set_point(index).
+  analysis::AdaptiveWindowOptions base{};
+  void validate() const;       ///< throws InputError naming the option
+};
+
+struct PidTuningResult {
+  analysis::FluctuationIndex index = analysis::FluctuationIndex::noise_ratio;
+  analysis::PidGains start_gains{};     ///< the defaults searched from
+  double start_set_point = 0.0;
+  analysis::PidGains gains{};           ///< the tuned values
+  double set_point = 0.0;
+  double objective_start = 0.0;         ///< the objective of the defaults
+  double objective_tuned = 0.0;
+  long evaluations = 0;
+  std::vector<SearchParameter> parameters;  ///< the searched coordinates and their bounds
+};
+
+/// The search space of an index: kp, ki, kd on log scales, two decades below and one above
+/// a reference gain (the default, or kp's default for a gain defaulting to 0), and the
+/// set-point when asked (docs/pid-tuning.md s.3).
+std::vector<SearchParameter> pid_search_space(const PidTuningOptions& options);
+
+/// The law with the given gains and set-point over `base` (adaptive_windows).
+WindowLaw pid_window_law(analysis::AdaptiveWindowOptions base);
+
+/// Tunes the gains (and set-point) of one index on the records.
+PidTuningResult tune_pid(std::span<const TuningRecord> records, const PidTuningOptions& options);
+
+/// The C++ block of analysis/src/pid_defaults.hpp for tuned results (one per index), the
+/// numbers with `digits` significant digits (text::number(v, digits)).
+std::string pid_defaults_block(std::span<const PidTuningResult> results, int digits = 6);
+
+}  // namespace gyronoise::validation
