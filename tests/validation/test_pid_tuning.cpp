@@ -1,0 +1,184 @@
+// The PID tuning's objective, truth and search (docs/pid-tuning.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "gyronoise/core/error.hpp"
+#include "gyronoise/core/units.hpp"
+#include "gyronoise/simulator/simulate.hpp"
+#include "gyronoise/validation/pid_tuning.hpp"
+
+using namespace gyronoise;
+using namespace gyronoise::validation;
+using analysis::DavarWindow;
+
+namespace {
+
+/// Windows of `length` samples every `step` samples whose analysis time lags their
+/// centre by `lag` samples (lag 0: centred).
+std::vector<DavarWindow> lagging_windows(long n, long length, long step, long lag) {
+  std::vector<DavarWindow> w;
+  for (long start = 0; start + length <= n; start += step) {
+    const long centre = start + (length - 1) / 2 + lag;
+    if (centre < n) w.push_back({centre, start, length});
+  }
+  return w;
+}
+
+/// y = +-a alternately: every (y[j+1] - y[j])^2 / 2 is exactly 2 a^2, the truth set to
+/// it; `a` jumps from a1 to a2 at sample n0. A window inside one regime has no error.
+TuningRecord two_regime_record(long n, long n0, double a1, double a2) {
+  std::vector<double> y(static_cast<std::size_t>(n)), truth(y.size());
+  for (long j = 0; j < n; ++j) {
+    const double a = j < n0 ? a1 : a2;
+    y[static_cast<std::size_t>(j)] = (j % 2 == 0 ? a : -a);
+    truth[static_cast<std::size_t>(j)] = 2.0 * a * a;
+  }
+  return make_tuning_record("two regimes", 0, 0.01, y, truth);
+}
+
+simulator::Scenario white_noise_scenario(double n_deg_sqrt_h) {
+  simulator::Scenario s;
+  s.name = "white";
+  s.sample_rate_hz = 100.0;
+  s.duration_s = 600.0;
+  s.axes[0].coefficients.N = units::arw_from_deg_per_sqrt_h(n_deg_sqrt_h);
+  return s;
+}
+
+}  // namespace
+
+TEST(PidTuningObjective, ZeroInsideARegimeAndGrowsWithWindowLengthAndLag) {
+  const TuningRecord r = two_regime_record(20000, 10000, 1.0, 3.0);
+  // Windows wholly inside one regime: the estimate equals the truth up to rounding.
+  std::vector<DavarWindow> inside;
+  for (long c = 200; c < 9700; c += 37) inside.push_back({c, c - 50, 101});
+  for (long c = 10300; c < 19700; c += 37) inside.push_back({c, c - 50, 101});
+  EXPECT_LT(score_windows(r, inside).mean(), 1e-25);
+  // Every sample an analysis time: the longer the window, the longer it straddles the
+  // edge (the error there is up to ln 9 squared), so the objective grows with L.
+  double previous = 0.0;
+  for (long length : {11L, 51L, 201L, 801L}) {
+    const double value = score_windows(r, lagging_windows(20000, length, 1, 0)).mean();
+    EXPECT_GT(value, previous * 1.5) << length;
+    previous = value;
+  }
+  // A window that lags its analysis time by more than its half length is wholly in the
+  // old regime for lag - 50 samples after the edge (error ln 9): the objective grows
+  // with the lag. (A lag below the half length only moves the mixed windows in time.)
+  previous = score_windows(r, lagging_windows(20000, 101, 1, 0)).mean();
+  for (long lag : {100L, 300L, 1000L}) {
+    const double value = score_windows(r, lagging_windows(20000, 101, 1, lag)).mean();
+    EXPECT_GT(value, previous * 1.5) << lag;
+    previous = value;
+  }
+}
+
+// White rate noise, non-overlapping windows of L samples: the L - 1 first differences
+// d have lag-1 correlation -1/2, so their squares have lag-1 correlation 1/4 and the
+// window's AVAR has relative variance (2 / (L - 1)) (1 + 2/4) = 3 / (L - 1); the squared
+// log error then averages 3 / (L - 1) (to O(1/L^2)). 20 records x 59 windows: e^2 is
+// about (3/(L-1)) chi2_1, relative standard error of the mean sqrt(2 / 1180) = 4.1 %;
+// the 15 % tolerance is 3.6 standard errors.
+TEST(PidTuningObjective, WhiteNoiseMatchesTheStatisticalErrorOfTheWindow) {
+  const std::vector<simulator::Scenario> scenarios{white_noise_scenario(1.72)};
+  const std::vector<TuningRecord> records = simulate_training_set(scenarios, {.trials = 20, .seed = 7, .threads = 2});
+  ASSERT_EQ(records.size(), 20u);
+  const double n_si = scenarios[0].axes[0].coefficients.N;
+  EXPECT_NEAR(records[0].truth_avar[123], n_si * n_si / 0.01, 1e-12 * n_si * n_si / 0.01);
+  constexpr long kLength = 1001;
+  const WindowLaw fixed = [](std::span<const double> y, double) {
+    return lagging_windows(static_cast<long>(y.size()), kLength, kLength, 0);
+  };
+  const double value = tuning_objective(records, fixed, 1);
+  EXPECT_NEAR(value, 3.0 / (kLength - 1), 0.15 * 3.0 / (kLength - 1));
+}
+
+TEST(PidTuningTruth, FollowsABurstAndItsRamp) {
+  simulator::Scenario s = white_noise_scenario(1.72);
+  simulator::VibrationBurst b;
+  b.start_s = 100.0;
+  b.duration_s = 50.0;
+  b.ramp_s = 2.0;
+  b.vibration = {60.0, units::to_si(1.0, units::find_unit("deg/s")), 0.0};
+  b.noise.terms[static_cast<std::size_t>(NoiseTerm::N)] = {simulator::Change::Mode::factor, 2.0};
+  s.bursts.push_back(b);
+  const simulator::Truth truth = simulator::make_truth(s);
+  const std::vector<double> avar = truth_avar_at_tau0(truth.axes[0], 100.0, s.sample_count());
+  const double n0 = s.axes[0].coefficients.N, a = b.vibration.amplitude, tau0 = 0.01;
+  const double sine = std::sin(std::numbers::pi * 60.0 * tau0);
+  auto expected = [&](double n_factor, double a_factor) {
+    return std::pow(n_factor * n0, 2) / tau0 + std::pow(a_factor * a * sine, 2);
+  };
+  EXPECT_NEAR(avar[5000], expected(1.0, 0.0), 1e-12 * avar[5000]);     // 50 s: before
+  EXPECT_NEAR(avar[10100], expected(1.5, 0.5), 1e-12 * avar[10100]);   // 101 s: half way up the ramp
+  EXPECT_NEAR(avar[12000], expected(2.0, 1.0), 1e-12 * avar[12000]);   // 120 s: in the burst
+  EXPECT_NEAR(avar[14850], expected(1.75, 0.75), 1e-12 * avar[14850]); // 148.5 s: a quarter down
+  EXPECT_NEAR(avar[20000], expected(1.0, 0.0), 1e-12 * avar[20000]);   // 200 s: after
+}
+
+namespace {
+/// A toy window law of one parameter: window length L = 2 round(h) + 1 everywhere.
+WindowLaw toy_law(double half) {
+  return [half](std::span<const double> y, double) {
+    const long length = 2 * std::lround(half) + 1;
+    return lagging_windows(static_cast<long>(y.size()), length, 7, 0);
+  };
+}
+}  // namespace
+
+TEST(PidTuningSearch, DeterministicForAnyThreadCountAndFindsTheMinimum) {
+  // A quadratic in log10 of two parameters, minimum at (3, 0.02).
+  auto bowl = [](std::span<const double> v) {
+    return std::pow(std::log10(v[0] / 3.0), 2) + 2.0 * std::pow(std::log10(v[1] / 0.02), 2);
+  };
+  const std::vector<SearchParameter> space{{"a", 0.01, 100.0, 1.0, true}, {"b", 1e-4, 1.0, 0.5, true}};
+  const SearchResult first = minimise_bounded(bowl, space, 120);
+  const SearchResult second = minimise_bounded(bowl, space, 120);
+  EXPECT_EQ(first.values, second.values);
+  EXPECT_EQ(first.objective, second.objective);
+  EXPECT_LE(first.evaluations, 120);
+  EXPECT_NEAR(std::log10(first.values[0] / 3.0), 0.0, 1e-3);
+  EXPECT_NEAR(std::log10(first.values[1] / 0.02), 0.0, 1e-3);
+
+  // The objective over records on 1 and 2 threads: the same search, bit for bit.
+  simulator::Scenario s = white_noise_scenario(1.72);
+  s.duration_s = 120.0;
+  s.steps.push_back({60.0, 0.0, {}, {}});
+  s.steps[0].change.terms[static_cast<std::size_t>(NoiseTerm::N)] = {simulator::Change::Mode::factor, 3.0};
+  const std::vector<simulator::Scenario> scenarios{s};
+  const std::vector<TuningRecord> records = simulate_training_set(scenarios, {.trials = 3, .seed = 11});
+  const std::vector<SearchParameter> half{{"half", 2.0, 2000.0, 100.0, true}};
+  SearchResult by_threads[2];
+  for (int threads : {1, 2})
+    by_threads[threads - 1] = minimise_bounded(
+        [&](std::span<const double> v) { return tuning_objective(records, toy_law(v[0]), threads); }, half, 40);
+  EXPECT_EQ(by_threads[0].values, by_threads[1].values);
+  EXPECT_EQ(by_threads[0].objective, by_threads[1].objective);
+  // Not at a bound: the step's lag and the window's noise balance inside.
+  EXPECT_GT(by_threads[0].values[0], 4.0);
+  EXPECT_LT(by_threads[0].values[0], 1500.0);
+  EXPECT_LE(by_threads[0].objective, tuning_objective(records, toy_law(100.0), 1));
+}
+
+TEST(PidTuningSearch, RefusesBadInput) {
+  auto flat = [](std::span<const double>) { return 0.0; };
+  const std::vector<SearchParameter> reversed{{"a", 2.0, 1.0, 1.5, true}};
+  EXPECT_THROW(minimise_bounded(flat, reversed, 50), InputError);
+  const std::vector<SearchParameter> nonpositive{{"a", 0.0, 1.0, 0.5, true}};
+  EXPECT_THROW(minimise_bounded(flat, nonpositive, 50), InputError);
+  const std::vector<SearchParameter> outside{{"a", 1.0, 2.0, 3.0, false}};
+  EXPECT_THROW(minimise_bounded(flat, outside, 50), InputError);
+  const std::vector<SearchParameter> fine{{"a", 1.0, 2.0, 1.5, false}};
+  EXPECT_THROW(minimise_bounded(flat, fine, 3), InputError);
+  EXPECT_THROW(make_tuning_record("r", 0, 0.01, {1.0, 2.0, 3.0}, {1.0, 1.0}), InputError);
+  EXPECT_THROW(make_tuning_record("r", 0, 0.01, {1.0, 2.0, 3.0}, {1.0, 0.0, 1.0}), InputError);
+  EXPECT_THROW(make_tuning_record("r", 0, 0.0, {1.0, 2.0, 3.0}, {1.0, 1.0, 1.0}), InputError);
+  const TuningRecord constant = make_tuning_record("r", 0, 0.01, {1.0, 1.0, 1.0, 1.0}, {1.0, 1.0, 1.0, 1.0});
+  const std::vector<DavarWindow> w{{1, 0, 3}};
+  EXPECT_THROW(score_windows(constant, w), InputError);
+  EXPECT_THROW(simulate_training_set({}, {}), InputError);
+  EXPECT_THROW(TrainingSetOptions{.trials = 0}.validate(), InputError);
+}
