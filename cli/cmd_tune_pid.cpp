@@ -35,6 +35,7 @@ struct TunePidArgs {
   std::vector<std::string> scenarios;
   std::vector<std::string> held_out;
   long trials = 3;
+  long max_factor = 32;
   std::optional<std::uint64_t> seed;
   long max_evaluations = 240;
   int threads = 1;
@@ -74,7 +75,8 @@ std::string command_line(const TunePidArgs& a, std::uint64_t seed) {
     cmd << " --held-out";
     for (const std::string& s : a.held_out) cmd << ' ' << s;
   }
-  cmd << " --trials " << a.trials << " --seed " << seed << " --max-evaluations " << a.max_evaluations;
+  cmd << " --trials " << a.trials << " --seed " << seed << " --max-factor " << a.max_factor
+      << " --max-evaluations " << a.max_evaluations;
   if (a.tune_set_point) cmd << " --tune-set-point";
   if (!a.out_file.empty()) cmd << " --out " << a.out_file;
   return cmd.str();
@@ -117,7 +119,8 @@ int run_tune_pid(const TunePidArgs& a) {
   const std::uint64_t seed = a.seed.value_or(kDefaultSeed);
   const auto start = std::chrono::steady_clock::now();
 
-  const validation::TrainingSetOptions set{.trials = a.trials, .seed = seed, .threads = a.threads};
+  const validation::TrainingSetOptions set{
+      .trials = a.trials, .seed = seed, .threads = a.threads, .max_factor = a.max_factor};
   const std::vector<validation::TuningRecord> records = validation::simulate_training_set(training, set);
   // Held-out records from their own seed stream, so that none repeats a training record.
   validation::TrainingSetOptions held_set = set;
@@ -154,6 +157,7 @@ int run_tune_pid(const TunePidArgs& a) {
                           {"held_out", a.held_out},
                           {"trials", a.trials},
                           {"seed", seed},
+                          {"max_factor", a.max_factor},
                           {"max_evaluations", a.max_evaluations},
                           {"tune_set_point", a.tune_set_point},
                           {"results", results_json}};
@@ -187,6 +191,10 @@ const Registrar kRegistrar{CommandSpec{
           ->check(non_empty(Default::none));
       sub.add_option("--trials,-n", args->trials, "Records simulated per scenario (default 3)")
           ->check(integer_in(1, 1000));
+      sub.add_option("--max-factor", args->max_factor,
+                     "The objective's largest tau in samples: octaves 1, 2, 4, ... up to it (default 32); "
+                     "every window must hold 3 times it")
+          ->check(integer_in(1, 4096));
       sub.add_option("--seed", args->seed, "Master seed of the records (default 20261222)")->check(seed_rule());
       sub.add_option("--max-evaluations", args->max_evaluations,
                      "Objective evaluations per index: half DIRECT-L, half BOBYQA (default 240)")

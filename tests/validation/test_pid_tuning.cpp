@@ -36,7 +36,7 @@ TuningRecord two_regime_record(long n, long n0, double a1, double a2) {
     y[static_cast<std::size_t>(j)] = (j % 2 == 0 ? a : -a);
     truth[static_cast<std::size_t>(j)] = 2.0 * a * a;
   }
-  return make_tuning_record("two regimes", 0, 0.01, y, truth);
+  return make_tuning_record("two regimes", 0, 0.01, y, {1}, {truth});
 }
 
 simulator::Scenario white_noise_scenario(double n_deg_sqrt_h) {
@@ -84,16 +84,43 @@ TEST(PidTuningObjective, ZeroInsideARegimeAndGrowsWithWindowLengthAndLag) {
 // the 15 % tolerance is 3.6 standard errors.
 TEST(PidTuningObjective, WhiteNoiseMatchesTheStatisticalErrorOfTheWindow) {
   const std::vector<simulator::Scenario> scenarios{white_noise_scenario(1.72)};
-  const std::vector<TuningRecord> records = simulate_training_set(scenarios, {.trials = 20, .seed = 7, .threads = 2});
+  const std::vector<TuningRecord> records = simulate_training_set(scenarios, {.trials = 20, .seed = 7, .threads = 2, .max_factor = 1});
   ASSERT_EQ(records.size(), 20u);
   const double n_si = scenarios[0].axes[0].coefficients.N;
-  EXPECT_NEAR(records[0].truth_avar[123], n_si * n_si / 0.01, 1e-12 * n_si * n_si / 0.01);
+  EXPECT_NEAR(records[0].truth_avar[0][123], n_si * n_si / 0.01, 1e-12 * n_si * n_si / 0.01);
   constexpr long kLength = 1001;
   const WindowLaw fixed = [](std::span<const double> y, double) {
     return lagging_windows(static_cast<long>(y.size()), kLength, kLength, 0);
   };
   const double value = tuning_objective(records, fixed, 1);
   EXPECT_NEAR(value, 3.0 / (kLength - 1), 0.15 * 3.0 / (kLength - 1));
+}
+
+// The prefix sums give each window's overlapping AVAR at m tau0 (NIST SP 1065 eq. 5.4
+// over the window's phase) to 1e-11 relative, also on samples with a large bias (the
+// mean is removed before summing): checked against a direct sum in long double.
+TEST(PidTuningObjective, WindowAvarEqualsADirectComputation) {
+  simulator::Scenario s = white_noise_scenario(1.72);
+  s.axes[0].bias = 1000.0;  // rad/s, about 1e5 times the white noise per sample
+  s.duration_s = 200.0;
+  const std::vector<simulator::Scenario> scenarios{s};
+  const TuningRecord r = simulate_training_set(scenarios, {.trials = 1, .seed = 3, .max_factor = 16})[0];
+  ASSERT_EQ(r.factors, (std::vector<long>{1, 2, 4, 8, 16}));
+  for (const DavarWindow w : {DavarWindow{600, 100, 1001}, DavarWindow{15000, 14000, 2001}, DavarWindow{19950, 19901, 99}}) {
+    for (std::size_t f = 0; f < r.factors.size(); ++f) {
+      const long m = r.factors[f];
+      long double sum = 0.0L;
+      for (long j = w.start; j + 2 * m <= w.start + w.length; ++j) {
+        long double d = 0.0L;
+        for (long i = j; i < j + m; ++i) d += static_cast<long double>(r.samples[static_cast<std::size_t>(i + m)]) - r.samples[static_cast<std::size_t>(i)];
+        sum += d * d / (2.0L * m * m);
+      }
+      const auto direct = static_cast<double>(sum / static_cast<long double>(w.length - 2 * m + 1));
+      const auto first = static_cast<std::size_t>(w.start), end = static_cast<std::size_t>(w.start + w.length - 2 * m + 1);
+      const double fast = (r.avar_prefix[f][end] - r.avar_prefix[f][first]) / static_cast<double>(end - first);
+      EXPECT_NEAR(fast, direct, 1e-11 * direct) << m << " at " << w.start;
+    }
+  }
 }
 
 TEST(PidTuningTruth, FollowsABurstAndItsRamp) {
@@ -106,7 +133,7 @@ TEST(PidTuningTruth, FollowsABurstAndItsRamp) {
   b.noise.terms[static_cast<std::size_t>(NoiseTerm::N)] = {simulator::Change::Mode::factor, 2.0};
   s.bursts.push_back(b);
   const simulator::Truth truth = simulator::make_truth(s);
-  const std::vector<double> avar = truth_avar_at_tau0(truth.axes[0], 100.0, s.sample_count());
+  const std::vector<double> avar = truth_avar_at(truth.axes[0], 100.0, s.sample_count(), 1);
   const double n0 = s.axes[0].coefficients.N, a = b.vibration.amplitude, tau0 = 0.01;
   const double sine = std::sin(std::numbers::pi * 60.0 * tau0);
   auto expected = [&](double n_factor, double a_factor) {
@@ -149,8 +176,8 @@ TEST(PidTuningSearch, DeterministicForAnyThreadCountAndFindsTheMinimum) {
   s.steps.push_back({60.0, 0.0, {}, {}});
   s.steps[0].change.terms[static_cast<std::size_t>(NoiseTerm::N)] = {simulator::Change::Mode::factor, 3.0};
   const std::vector<simulator::Scenario> scenarios{s};
-  const std::vector<TuningRecord> records = simulate_training_set(scenarios, {.trials = 3, .seed = 11});
-  const std::vector<SearchParameter> half{{"half", 2.0, 2000.0, 100.0, true}};
+  const std::vector<TuningRecord> records = simulate_training_set(scenarios, {.trials = 3, .seed = 11, .max_factor = 4});
+  const std::vector<SearchParameter> half{{"half", 6.0, 2000.0, 100.0, true}};
   SearchResult by_threads[2];
   for (int threads : {1, 2})
     by_threads[threads - 1] = minimise_bounded(
@@ -158,7 +185,7 @@ TEST(PidTuningSearch, DeterministicForAnyThreadCountAndFindsTheMinimum) {
   EXPECT_EQ(by_threads[0].values, by_threads[1].values);
   EXPECT_EQ(by_threads[0].objective, by_threads[1].objective);
   // Not at a bound: the step's lag and the window's noise balance inside.
-  EXPECT_GT(by_threads[0].values[0], 4.0);
+  EXPECT_GT(by_threads[0].values[0], 8.0);
   EXPECT_LT(by_threads[0].values[0], 1500.0);
   EXPECT_LE(by_threads[0].objective, tuning_objective(records, toy_law(100.0), 1));
 }
@@ -173,12 +200,18 @@ TEST(PidTuningSearch, RefusesBadInput) {
   EXPECT_THROW(minimise_bounded(flat, outside, 50), InputError);
   const std::vector<SearchParameter> fine{{"a", 1.0, 2.0, 1.5, false}};
   EXPECT_THROW(minimise_bounded(flat, fine, 3), InputError);
-  EXPECT_THROW(make_tuning_record("r", 0, 0.01, {1.0, 2.0, 3.0}, {1.0, 1.0}), InputError);
-  EXPECT_THROW(make_tuning_record("r", 0, 0.01, {1.0, 2.0, 3.0}, {1.0, 0.0, 1.0}), InputError);
-  EXPECT_THROW(make_tuning_record("r", 0, 0.0, {1.0, 2.0, 3.0}, {1.0, 1.0, 1.0}), InputError);
-  const TuningRecord constant = make_tuning_record("r", 0, 0.01, {1.0, 1.0, 1.0, 1.0}, {1.0, 1.0, 1.0, 1.0});
+  EXPECT_THROW(make_tuning_record("r", 0, 0.01, {1.0, 2.0, 3.0}, {1}, {{1.0, 1.0}}), InputError);
+  EXPECT_THROW(make_tuning_record("r", 0, 0.01, {1.0, 2.0, 3.0}, {1}, {{1.0, 0.0, 1.0}}), InputError);
+  EXPECT_THROW(make_tuning_record("r", 0, 0.0, {1.0, 2.0, 3.0}, {1}, {{1.0, 1.0, 1.0}}), InputError);
+  EXPECT_THROW(make_tuning_record("r", 0, 0.01, {1.0, 2.0, 3.0}, {2}, {{1.0, 1.0, 1.0}}), InputError);  // 2m + 1 > 3
+  EXPECT_THROW(make_tuning_record("r", 0, 0.01, {1.0, 2.0, 3.0}, {1, 2}, {{1.0, 1.0, 1.0}}), InputError);
+  const TuningRecord constant = make_tuning_record("r", 0, 0.01, {1.0, 1.0, 1.0, 1.0}, {1}, {{1.0, 1.0, 1.0, 1.0}});
   const std::vector<DavarWindow> w{{1, 0, 3}};
   EXPECT_THROW(score_windows(constant, w), InputError);
+  const TuningRecord two = make_tuning_record("r", 0, 0.01, {1.0, 2.0, 4.0, 3.0, 5.0}, {1, 2},
+                                              {{1.0, 1.0, 1.0, 1.0, 1.0}, {1.0, 1.0, 1.0, 1.0, 1.0}});
+  const std::vector<DavarWindow> short_window{{2, 0, 5}};  // 5 < 3 x 2
+  EXPECT_THROW(score_windows(two, short_window), InputError);
   EXPECT_THROW(simulate_training_set({}, {}), InputError);
   EXPECT_THROW(TrainingSetOptions{.trials = 0}.validate(), InputError);
 }

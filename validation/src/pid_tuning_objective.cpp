@@ -124,23 +124,34 @@ void run_stage(nlopt::algorithm algorithm, Tracked& tracked, std::vector<double>
 
 }  // namespace
 
-double WindowScore::mean() const { return windows > 0 ? sum_squared_log_error / static_cast<double>(windows) : 0.0; }
+double WindowScore::mean() const { return terms > 0 ? sum_squared_log_error / static_cast<double>(terms) : 0.0; }
 
 WindowScore score_windows(const TuningRecord& record, std::span<const analysis::DavarWindow> windows) {
   const auto n = static_cast<long>(record.samples.size());
+  const long largest = record.factors.back();
   WindowScore score;
   for (const analysis::DavarWindow& w : windows) {
-    GYRONOISE_EXPECTS(w.length >= 2 && w.start >= 0 && w.start + w.length <= n && w.centre >= 0 && w.centre < n);
-    // Phase points [start, start + length] are rate samples start .. start + length - 1,
-    // their length - 1 first differences: AVAR(tau0) = mean of (y[j+1] - y[j])^2 / 2.
-    const auto first = static_cast<std::size_t>(w.start);
-    const auto last = static_cast<std::size_t>(w.start + w.length - 1);
-    const double avar = (record.half_diff_prefix[last] - record.half_diff_prefix[first]) / static_cast<double>(w.length - 1);
-    if (!(avar > 0.0))
-      throw InputError("a window's Allan variance at tau0 is 0 (constant samples): no log error",
-                       {.source = kSource, .key = "window", .value = std::to_string(w.start) + "+" + std::to_string(w.length)});
-    const double e = std::log(avar) - std::log(record.truth_avar[static_cast<std::size_t>(w.centre)]);
-    score.sum_squared_log_error += e * e;
+    GYRONOISE_EXPECTS(w.start >= 0 && w.length >= 1 && w.start + w.length <= n && w.centre >= 0 && w.centre < n);
+    const ErrorContext where{.source = kSource, .key = "window",
+                             .value = std::to_string(w.length) + " samples at sample " + std::to_string(w.start)};
+    if (w.length < 3 * largest)
+      throw InputError("the objective's largest tau, " + std::to_string(largest) + " samples, needs windows of at least " +
+                           std::to_string(3 * largest) + " samples (the DAVAR grid's floor(L / 3))",
+                       where);
+    const auto centre = static_cast<std::size_t>(w.centre);
+    for (std::size_t f = 0; f < record.factors.size(); ++f) {
+      // Phase points [start, start + length]: terms j = start .. start + length - 2m.
+      const long m = record.factors[f];
+      const auto first = static_cast<std::size_t>(w.start);
+      const auto end = static_cast<std::size_t>(w.start + w.length - 2 * m + 1);
+      const double avar = (record.avar_prefix[f][end] - record.avar_prefix[f][first]) / static_cast<double>(end - first);
+      if (!(avar > 0.0))
+        throw InputError("the window's Allan variance at " + std::to_string(m) + " tau0 is 0 (constant samples): no log error",
+                         where);
+      const double e = std::log(avar) - std::log(record.truth_avar[f][centre]);
+      score.sum_squared_log_error += e * e;
+      ++score.terms;
+    }
     ++score.windows;
   }
   return score;

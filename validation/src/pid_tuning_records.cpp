@@ -39,10 +39,11 @@ SegmentLevels mix(const SegmentLevels& a, const SegmentLevels& b, double w) {
   return out;
 }
 
-/// Expected AVAR at m = 1 of a segment's levels. The flicker in its stationary form: at
-/// tau0 the exact-from-rest correction (expected.hpp) is far below the white term.
-double avar_at_tau0(const simulator::AxisTruth& axis, const simulator::TruthSegment& seg,
-                    const SegmentLevels& levels, double tau0) {
+/// Expected AVAR at m tau0 of a segment's levels. The flicker in its stationary form: the
+/// exact-from-rest correction (expected.hpp, at most 0.8 % at m <= n/8) is far below the
+/// objective's statistical errors.
+double avar_at(const simulator::AxisTruth& axis, const simulator::TruthSegment& seg, const SegmentLevels& levels,
+               double tau0, long m) {
   simulator::ExpectedTerms terms;
   terms.coefficients = levels.coefficients;
   terms.gauss_markov = {levels.gauss_markov_sigma, seg.gauss_markov.correlation_time};
@@ -50,7 +51,7 @@ double avar_at_tau0(const simulator::AxisTruth& axis, const simulator::TruthSegm
   terms.sinusoids = axis.vibration;
   if (seg.in_burst && levels.burst_amplitude > 0.0)
     terms.sinusoids.push_back({seg.vibration_frequency_hz, levels.burst_amplitude, 0.0});
-  return simulator::expected_avar(terms, 1, tau0);
+  return simulator::expected_avar(terms, m, tau0);
 }
 
 /// Levels at time t in a ramping segment: piecewise linear through the previous
@@ -70,15 +71,61 @@ SegmentLevels ramp_levels(const simulator::AxisTruth& axis, std::size_t i, doubl
   return mix(mid, after, (t - t_mid) / (seg.end_s - t_mid));
 }
 
+/// Neumaier-compensated running sum: each partial sum exact to about one rounding.
+class CompensatedSum {
+ public:
+  void add(double term) {
+    const double next = sum_ + term;
+    compensation_ += std::abs(sum_) >= std::abs(term) ? (sum_ - next) + term : (term - next) + sum_;
+    sum_ = next;
+  }
+  double value() const { return sum_ + compensation_; }
+
+ private:
+  double sum_ = 0.0, compensation_ = 0.0;
+};
+
+/// P[i] = sum_{j < i} (y[j] - mean), size n + 1. Removing the mean keeps |P| at the
+/// noise's random-walk size, so that the differences of P below lose no digits to a bias.
+std::vector<double> centred_prefix_sums(const std::vector<double>& y) {
+  CompensatedSum mean_sum;
+  for (double v : y) mean_sum.add(v);
+  const double mean = mean_sum.value() / static_cast<double>(y.size());
+  std::vector<double> p(y.size() + 1);
+  CompensatedSum s;
+  for (std::size_t j = 0; j < y.size(); ++j) {
+    s.add(y[j] - mean);
+    p[j + 1] = s.value();
+  }
+  return p;
+}
+
+/// Q[i] = sum_{j < i} (P[j + 2m] - 2 P[j + m] + P[j])^2 / (2 m^2), i up to n - 2m + 1:
+/// the overlapping AVAR at m tau0 of phase points [s, s + L] is
+/// (Q[s + L - 2m + 1] - Q[s]) / (L - 2m + 1) (NIST SP 1065 eq. 5.4, in rate samples).
+std::vector<double> second_difference_prefix(const std::vector<double>& p, long m) {
+  const auto mu = static_cast<std::size_t>(m);
+  const std::size_t terms = p.size() - 2 * mu;  // j = 0 .. n - 2m
+  std::vector<double> q(terms + 1);
+  const double scale = 1.0 / (2.0 * static_cast<double>(m) * static_cast<double>(m));
+  CompensatedSum s;
+  for (std::size_t j = 0; j < terms; ++j) {
+    const double d = p[j + 2 * mu] - 2.0 * p[j + mu] + p[j];
+    s.add(d * d * scale);
+    q[j + 1] = s.value();
+  }
+  return q;
+}
+
 }  // namespace
 
-std::vector<double> truth_avar_at_tau0(const simulator::AxisTruth& axis, double sample_rate_hz,
-                                       std::size_t samples) {
-  GYRONOISE_EXPECTS(sample_rate_hz > 0.0 && !axis.segments.empty());
+std::vector<double> truth_avar_at(const simulator::AxisTruth& axis, double sample_rate_hz, std::size_t samples,
+                                  long m) {
+  GYRONOISE_EXPECTS(sample_rate_hz > 0.0 && !axis.segments.empty() && m >= 1);
   const double tau0 = 1.0 / sample_rate_hz;
   std::vector<double> out(samples);
   std::size_t i = 0;
-  double stationary_value = avar_at_tau0(axis, axis.segments[0], levels_of(axis.segments[0]), tau0);
+  double stationary_value = avar_at(axis, axis.segments[0], levels_of(axis.segments[0]), tau0, m);
   for (std::size_t n = 0; n < samples; ++n) {
     const double t = static_cast<double>(n) / sample_rate_hz;
     bool moved = false;
@@ -87,38 +134,43 @@ std::vector<double> truth_avar_at_tau0(const simulator::AxisTruth& axis, double 
       moved = true;
     }
     const simulator::TruthSegment& seg = axis.segments[i];
-    if (moved && seg.stationary) stationary_value = avar_at_tau0(axis, seg, levels_of(seg), tau0);
-    out[n] = seg.stationary ? stationary_value : avar_at_tau0(axis, seg, ramp_levels(axis, i, t), tau0);
+    if (moved && seg.stationary) stationary_value = avar_at(axis, seg, levels_of(seg), tau0, m);
+    out[n] = seg.stationary ? stationary_value : avar_at(axis, seg, ramp_levels(axis, i, t), tau0, m);
   }
   return out;
 }
 
-TuningRecord make_tuning_record(std::string scenario, std::uint64_t seed, double tau0,
-                                std::vector<double> samples, std::vector<double> truth_avar) {
+std::vector<long> octave_factors(long max_factor) {
+  GYRONOISE_EXPECTS(max_factor >= 1);
+  std::vector<long> out;
+  for (long m = 1; m <= max_factor; m *= 2) out.push_back(m);
+  return out;
+}
+
+TuningRecord make_tuning_record(std::string scenario, std::uint64_t seed, double tau0, std::vector<double> samples,
+                                std::vector<long> factors, std::vector<std::vector<double>> truth_avar) {
   const ErrorContext where{.source = kSource, .key = "record", .value = scenario};
   if (!(std::isfinite(tau0) && tau0 > 0.0)) throw InputError("tau0 must be finite and > 0, is " + text::number(tau0), where);
-  if (samples.size() < 3) throw InputError("a training record needs at least 3 samples", where);
-  if (truth_avar.size() != samples.size())
-    throw InputError("the truth has " + std::to_string(truth_avar.size()) + " values for " +
-                         std::to_string(samples.size()) + " samples",
-                     where);
-  for (double v : truth_avar)
-    if (!(std::isfinite(v) && v > 0.0)) throw InputError("every truth AVAR must be finite and > 0, one is " + text::number(v), where);
+  if (factors.empty() || truth_avar.size() != factors.size())
+    throw InputError("one truth per averaging factor is needed, and at least one factor", where);
+  for (long m : factors)
+    if (m < 1 || static_cast<double>(samples.size()) < 2.0 * static_cast<double>(m) + 1.0)
+      throw InputError("averaging factor " + std::to_string(m) + " needs 1 <= m and 2m + 1 <= the " +
+                           std::to_string(samples.size()) + " samples",
+                       where);
+  for (const std::vector<double>& truth : truth_avar) {
+    if (truth.size() != samples.size())
+      throw InputError("the truth has " + std::to_string(truth.size()) + " values for " +
+                           std::to_string(samples.size()) + " samples",
+                       where);
+    for (double v : truth)
+      if (!(std::isfinite(v) && v > 0.0)) throw InputError("every truth AVAR must be finite and > 0, one is " + text::number(v), where);
+  }
   for (double v : samples)
     if (!std::isfinite(v)) throw InputError("every sample must be finite", where);
-  TuningRecord r{std::move(scenario), seed, tau0, std::move(samples), std::move(truth_avar), {}};
-  // Neumaier-compensated running sum: each prefix is the exact sum to about one rounding.
-  r.half_diff_prefix.resize(r.samples.size());
-  double sum = 0.0, compensation = 0.0;
-  r.half_diff_prefix[0] = 0.0;
-  for (std::size_t j = 0; j + 1 < r.samples.size(); ++j) {
-    const double d = r.samples[j + 1] - r.samples[j];
-    const double term = 0.5 * d * d;
-    const double next = sum + term;
-    compensation += std::abs(sum) >= term ? (sum - next) + term : (term - next) + sum;
-    sum = next;
-    r.half_diff_prefix[j + 1] = sum + compensation;
-  }
+  TuningRecord r{std::move(scenario), seed, tau0, std::move(samples), std::move(factors), std::move(truth_avar), {}};
+  const std::vector<double> sums = centred_prefix_sums(r.samples);
+  for (long m : r.factors) r.avar_prefix.push_back(second_difference_prefix(sums, m));
   return r;
 }
 
@@ -127,6 +179,8 @@ void TrainingSetOptions::validate() const {
     throw InputError("must be in [1, 1000]", {.source = kSource, .key = "trials", .value = std::to_string(trials)});
   if (threads < 1 || threads > 256)
     throw InputError("must be in [1, 256]", {.source = kSource, .key = "threads", .value = std::to_string(threads)});
+  if (max_factor < 1 || max_factor > 4096)
+    throw InputError("must be in [1, 4096]", {.source = kSource, .key = "max_factor", .value = std::to_string(max_factor)});
 }
 
 std::vector<TuningRecord> simulate_training_set(std::span<const simulator::Scenario> scenarios,
@@ -142,9 +196,11 @@ std::vector<TuningRecord> simulate_training_set(std::span<const simulator::Scena
     so.seed = trial_seed(options.seed, k);
     simulator::SimulationResult sim = simulator::simulate(scenario, so);
     std::vector<double> samples = std::move(sim.axes[0].values);
-    std::vector<double> truth = truth_avar_at_tau0(sim.truth.axes[0], scenario.sample_rate_hz, samples.size());
+    std::vector<long> factors = octave_factors(options.max_factor);
+    std::vector<std::vector<double>> truth;
+    for (long m : factors) truth.push_back(truth_avar_at(sim.truth.axes[0], scenario.sample_rate_hz, samples.size(), m));
     records[k] = make_tuning_record(scenario.name, *so.seed, sim.axes[0].sample_interval_s, std::move(samples),
-                                    std::move(truth));
+                                    std::move(factors), std::move(truth));
   };
   // Each record depends on its index only; workers take indices k = w, w + threads, ...
   const auto workers = static_cast<std::size_t>(std::min<long>(options.threads, static_cast<long>(count)));

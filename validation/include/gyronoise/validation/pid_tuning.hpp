@@ -3,16 +3,17 @@
 // truth: docs/pid-tuning.md states the objective, the optimiser and its bounds.
 //
 // Objective. At each analysis time t_k the law picks a window; the window's overlapping
-// Allan variance at tau0 (the mean of (y[i+1] - y[i])^2 / 2 over the window) is compared
-// with the truth's expected Allan variance at tau0 of the coefficients in force at t_k
-// (simulator/expected.hpp: white noise, flicker, random walk, Gauss-Markov, quantizer and
-// the burst's sinusoid, the ramps of the schedule followed). The objective is the mean
-// over the analysis times of one record of the squared log error
-//     e_k = ln(AVAR_window(tau0)) - ln(AVAR_truth(t_k, tau0)),
-// averaged over the training records (several seeds of each training scenario). A long
-// window has small statistical error (E e^2 ~ 3 / L for white noise, 2 / EDF with EDF
-// ~ 2L/3) but straddles the edges of a burst for long; a short one follows the edges
-// but is noisy: the squared log error prices both in one unit, with no ad-hoc penalty.
+// Allan variance at each of the objective's octave taus m tau0 (m = 1, 2, 4, ... up to
+// max_factor) is compared with the truth's expected Allan variance at that tau of the
+// coefficients in force at t_k (simulator/expected.hpp: white noise, flicker, random
+// walk, Gauss-Markov, quantizer and the burst's sinusoid, the schedule's ramps followed):
+//     e_km = ln(AVAR_window(m tau0)) - ln(AVAR_truth(t_k, m tau0)).
+// The objective is the mean of e_km^2 over the taus and the analysis times of a record,
+// averaged over the training records (several seeds of each training scenario): the
+// mean squared log error of the DAVAR surface the windows give. A long window has small
+// statistical error (E e^2 ~ 2 / EDF, for white noise at m = 1 about 3 / L) but straddles
+// the edges of a burst for long; a short one follows the edges but is noisy: the squared
+// log error prices both in one unit, with no ad-hoc penalty (docs/pid-tuning.md s.2).
 //
 // Records are simulated once (simulate_training_set) and every evaluation reuses them;
 // the result is identical for any thread count (each record's score in its own slot,
@@ -36,45 +37,57 @@ struct TuningRecord {
   std::uint64_t seed = 0;            ///< the simulation's seed
   double tau0 = 0.0;                 ///< sample interval, s
   std::vector<double> samples;       ///< rate samples, rad/s
-  /// truth_avar[n]: the truth's expected AVAR at tau0 at sample n's time, (rad/s)^2.
-  std::vector<double> truth_avar;
-  /// half_diff_prefix[i] = sum_{j < i} (y[j+1] - y[j])^2 / 2, size samples.size(): the
-  /// window's AVAR at tau0 in O(1) (compensated sums, docs/pid-tuning.md s.2).
-  std::vector<double> half_diff_prefix;
+  std::vector<long> factors;         ///< the objective's averaging factors m (octaves from 1)
+  /// truth_avar[f][n]: the truth's expected AVAR at factors[f] tau0 at sample n's time, (rad/s)^2.
+  std::vector<std::vector<double>> truth_avar;
+  /// avar_prefix[f][i] = sum_{j < i} d_j^2 / (2 m^2), d_j = sum of y over [j + m, j + 2m)
+  /// minus the sum over [j, j + m), m = factors[f]: a window's overlapping AVAR at m tau0
+  /// in O(1) (sizes samples - 2m + 2; compensated sums of the mean-removed samples,
+  /// docs/pid-tuning.md s.2).
+  std::vector<std::vector<double>> avar_prefix;
 };
 
-/// A record from its samples and per-sample truth (same size, >= 3 samples, every
-/// truth value finite and > 0). Throws InputError naming the rule broken.
-TuningRecord make_tuning_record(std::string scenario, std::uint64_t seed, double tau0,
-                                std::vector<double> samples, std::vector<double> truth_avar);
+/// The octave factors 1, 2, 4, ... <= max_factor (max_factor >= 1).
+std::vector<long> octave_factors(long max_factor);
 
-/// The truth's expected AVAR at tau0 at every sample n (time n tau0) of one axis:
+/// A record from its samples and per-factor, per-sample truth (truth[f] the same size as
+/// samples, every value finite and > 0; samples >= 2 max factor + 1). Throws InputError
+/// naming the rule broken.
+TuningRecord make_tuning_record(std::string scenario, std::uint64_t seed, double tau0, std::vector<double> samples,
+                                std::vector<long> factors, std::vector<std::vector<double>> truth_avar);
+
+/// The truth's expected AVAR at m tau0 at every sample n (time n tau0) of one axis:
 /// each stationary segment's terms once; in a ramping segment the coefficients and the
 /// burst's amplitude interpolated linearly, as the simulator's schedule ramps them.
-std::vector<double> truth_avar_at_tau0(const simulator::AxisTruth& axis, double sample_rate_hz,
-                                       std::size_t samples);
+std::vector<double> truth_avar_at(const simulator::AxisTruth& axis, double sample_rate_hz, std::size_t samples,
+                                  long m);
 
 struct TrainingSetOptions {
   long trials = 3;               ///< records per scenario, in [1, 1000]
   std::uint64_t seed = 20261222; ///< master seed: record t of scenario s uses trial_seed(seed, s * trials + t)
   int threads = 1;               ///< in [1, 256]; the records do not depend on it
-  void validate() const;         ///< throws InputError naming "trials" or "threads"
+  /// The objective's largest averaging factor (octaves 1, 2, 4, ... up to it), in
+  /// [1, 4096]; every window scored must hold 3 times it (the DAVAR grid's floor(L / 3)).
+  long max_factor = 32;
+  void validate() const;         ///< throws InputError naming "trials", "threads" or "max_factor"
 };
 
 /// Simulates the first axis of every scenario `trials` times (scenario order, then trial).
 std::vector<TuningRecord> simulate_training_set(std::span<const simulator::Scenario> scenarios,
                                                 const TrainingSetOptions& options);
 
-/// Squared log errors of a record's windows: their sum and count.
+/// Squared log errors of a record's windows: their sum over windows and factors, and counts.
 struct WindowScore {
   double sum_squared_log_error = 0.0;
   long windows = 0;
-  double mean() const;  ///< sum / windows (0 for no window)
+  long terms = 0;       ///< windows x factors
+  double mean() const;  ///< sum / terms (0 for none)
 };
 
 /// Scores windows (DavarWindow: phase points [start, start + length], analysis time at
-/// sample `centre`) on one record. A window outside the record or of length < 2 is a
-/// programmer error; a window whose AVAR is 0 (constant samples) throws InputError.
+/// sample `centre`) on one record, every factor of the record at every window. A window
+/// outside the record is a programmer error; one shorter than 3 times the largest factor,
+/// or whose AVAR is 0 (constant samples), throws InputError.
 WindowScore score_windows(const TuningRecord& record, std::span<const analysis::DavarWindow> windows);
 
 /// What a window law gives for one record's samples.
