@@ -42,25 +42,34 @@ SearchParameter gain_parameter(const char* name, double value, double kp) {
   return p;
 }
 
-/// The law's options at a search point: magnitudes times the defaults' signs.
-analysis::AdaptiveWindowOptions options_at(const PidTuningOptions& o, std::span<const double> values) {
-  const analysis::PidGains d = analysis::default_gains(o.index);
+/// The gains at a search point: magnitudes times the defaults' signs.
+analysis::PidGains gains_at(analysis::FluctuationIndex index, std::span<const double> values) {
+  const analysis::PidGains d = analysis::default_gains(index);
+  return {reference(d.kp, d.kp).sign * values[0], reference(d.ki, d.kp).sign * values[1],
+          reference(d.kd, d.kp).sign * values[2]};
+}
+
+double set_point_at(const PidTuningOptions& o, std::span<const double> values) {
+  return o.tune_set_point ? values[3] : analysis::default_set_point(o.index);
+}
+
+/// The law's options with the given gains and set-point over the tuning's base options.
+analysis::AdaptiveWindowOptions law_options(const PidTuningOptions& o, const analysis::PidGains& gains, double set_point) {
   analysis::AdaptiveWindowOptions a = o.base;
   a.index = o.index;
-  a.gains.kp = reference(d.kp, d.kp).sign * values[0];
-  a.gains.ki = reference(d.ki, d.kp).sign * values[1];
-  a.gains.kd = reference(d.kd, d.kp).sign * values[2];
-  a.set_point = o.tune_set_point ? values[3] : analysis::default_set_point(o.index);
+  a.gains = gains;
+  a.set_point = set_point;
   return a;
 }
 
-std::string constant_prefix(analysis::FluctuationIndex i) {
+/// The constant of an index in analysis/src/pid_defaults.hpp.
+std::string constant_name(analysis::FluctuationIndex i) {
   switch (i) {
     case analysis::FluctuationIndex::paper: return "kPaper";
     case analysis::FluctuationIndex::kurtosis: return "kKurtosis";
-    case analysis::FluctuationIndex::noise_ratio: return "kNoiseRatio";
+    case analysis::FluctuationIndex::noise_ratio: break;
   }
-  return "kUnknown";
+  return "kNoiseRatio";
 }
 
 }  // namespace
@@ -97,34 +106,44 @@ PidTuningResult tune_pid(std::span<const TuningRecord> records, const PidTuningO
   PidTuningResult result;
   result.index = o.index;
   result.parameters = pid_search_space(o);
-  auto objective = [&](std::span<const double> values) {
-    return tuning_objective(records, pid_window_law(options_at(o, values)), o.threads);
+  auto objective_of = [&](const analysis::PidGains& gains, double set_point) {
+    return tuning_objective(records, pid_window_law(law_options(o, gains, set_point)), o.threads);
   };
-  std::vector<double> start;
-  for (const SearchParameter& p : result.parameters) start.push_back(p.start);
-  const analysis::AdaptiveWindowOptions start_options = options_at(o, start);
-  result.start_gains = start_options.gains;
-  result.start_set_point = start_options.set_point;
-  result.objective_start = objective(start);
-  const SearchResult best = minimise_bounded(objective, result.parameters, o.max_evaluations);
-  const analysis::AdaptiveWindowOptions tuned = options_at(o, best.values);
-  result.gains = tuned.gains;
-  result.set_point = tuned.set_point;
-  result.objective_tuned = best.objective;
-  result.evaluations = best.evaluations + 1;  // the start's own evaluation above
+  // The defaults themselves (a gain defaulting to 0 is searched from its lower bound).
+  result.start_gains = analysis::default_gains(o.index);
+  result.start_set_point = analysis::default_set_point(o.index);
+  result.objective_start = objective_of(result.start_gains, result.start_set_point);
+  const SearchResult best = minimise_bounded(
+      [&](std::span<const double> values) { return objective_of(gains_at(o.index, values), set_point_at(o, values)); },
+      result.parameters, o.max_evaluations);
+  result.evaluations = best.evaluations + 1;  // and the defaults' own evaluation
+  if (best.objective < result.objective_start) {
+    result.gains = gains_at(o.index, best.values);
+    result.set_point = set_point_at(o, best.values);
+    result.objective_tuned = best.objective;
+  } else {  // nothing better found: the defaults stay
+    result.gains = result.start_gains;
+    result.set_point = result.start_set_point;
+    result.objective_tuned = result.objective_start;
+  }
   return result;
 }
 
 std::string pid_defaults_block(std::span<const PidTuningResult> results, int digits) {
+  // A C++ double literal: text::number's %g, with ".0" where it printed an integer.
+  auto literal = [digits](double v) {
+    std::string t = text::number(v, digits);
+    if (t.find_first_of(".en") == std::string::npos) t += ".0";
+    return t;
+  };
   std::ostringstream out;
   for (const PidTuningResult& r : results) {
-    const std::string k = constant_prefix(r.index);
     out << "// " << analysis::name(r.index) << ": training objective " << text::number(r.objective_start, 4)
-        << " (start) -> " << text::number(r.objective_tuned, 4) << " (tuned), " << r.evaluations
+        << " (hand-chosen start) -> " << text::number(r.objective_tuned, 4) << " (tuned), " << r.evaluations
         << " evaluations\n";
-    out << "inline constexpr PidGains " << k << "Gains{" << text::number(r.gains.kp, digits) << ", "
-        << text::number(r.gains.ki, digits) << ", " << text::number(r.gains.kd, digits) << "};\n";
-    out << "inline constexpr double " << k << "SetPoint = " << text::number(r.set_point, digits) << ";\n";
+    out << "inline constexpr IndexDefaults " << constant_name(r.index) << "{.kp = " << literal(r.gains.kp)
+        << ", .ki = " << literal(r.gains.ki) << ", .kd = " << literal(r.gains.kd)
+        << ", .set_point = " << literal(r.set_point) << "};\n";
   }
   return out.str();
 }
