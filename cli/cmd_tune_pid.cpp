@@ -2,6 +2,8 @@
 // against the simulator's truth on training scenarios (docs/pid-tuning.md), prints the
 // block of analysis/src/pid_defaults.hpp and writes the result as JSON.
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -35,7 +37,8 @@ struct TunePidArgs {
   std::vector<std::string> scenarios;
   std::vector<std::string> held_out;
   long trials = 3;
-  long max_factor = 32;
+  long max_factor = 256;
+  std::string fixed;  ///< fixed windows scored as baselines, s, comma-separated
   std::optional<std::uint64_t> seed;
   long max_evaluations = 240;
   int threads = 1;
@@ -48,6 +51,37 @@ std::vector<analysis::FluctuationIndex> parse_indices(const std::string& text) {
     return {analysis::FluctuationIndex::paper, analysis::FluctuationIndex::kurtosis,
             analysis::FluctuationIndex::noise_ratio};
   return {analysis::parse_fluctuation_index(text)};
+}
+
+std::vector<double> parse_fixed(const std::string& text) {
+  std::vector<double> out;
+  if (text.empty()) return out;
+  for (const std::string& item : text::comma_list(text, {.source = "--fixed"}, "10,20,30")) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (end == item.c_str() || *end != '\0' || !std::isfinite(v) || v <= 0.0)
+      throw InputError("a fixed window is a duration in s, finite and > 0", {.source = "--fixed", .value = item});
+    out.push_back(v);
+  }
+  return out;
+}
+
+/// The objective of fixed windows (baselines) on the training and held-out records.
+nlohmann::json fixed_json(const std::vector<double>& fixed, const std::vector<validation::TuningRecord>& records,
+                          const std::vector<simulator::Scenario>& held,
+                          const std::vector<std::vector<validation::TuningRecord>>& held_records, int threads) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double seconds : fixed) {
+    const validation::WindowLaw law = validation::fixed_window_law(seconds);
+    nlohmann::json held_json = nlohmann::json::array();
+    for (std::size_t i = 0; i < held.size(); ++i)
+      held_json.push_back(
+          {{"scenario", held[i].name}, {"objective", validation::tuning_objective(held_records[i], law, threads)}});
+    out.push_back({{"window_s", seconds},
+                   {"objective_training", validation::tuning_objective(records, law, threads)},
+                   {"held_out", held_json}});
+  }
+  return out;
 }
 
 std::vector<simulator::Scenario> read_scenarios(const std::vector<std::string>& files) {
@@ -78,6 +112,7 @@ std::string command_line(const TunePidArgs& a, std::uint64_t seed) {
   cmd << " --trials " << a.trials << " --seed " << seed << " --max-factor " << a.max_factor
       << " --max-evaluations " << a.max_evaluations;
   if (a.tune_set_point) cmd << " --tune-set-point";
+  if (!a.fixed.empty()) cmd << " --fixed " << a.fixed;
   if (!a.out_file.empty()) cmd << " --out " << a.out_file;
   return cmd.str();
 }
@@ -113,6 +148,7 @@ nlohmann::json result_json(const validation::PidTuningResult& r, const nlohmann:
 int run_tune_pid(const TunePidArgs& a) {
   if (!a.out_file.empty()) io::check_output_target(a.out_file);
   const std::vector<analysis::FluctuationIndex> indices = parse_indices(a.index);
+  const std::vector<double> fixed = parse_fixed(a.fixed);
   const std::vector<simulator::Scenario> training = read_scenarios(a.scenarios);
   const std::vector<simulator::Scenario> held = read_scenarios(a.held_out);
   check_held_out(training, held, a.held_out);
@@ -147,6 +183,7 @@ int run_tune_pid(const TunePidArgs& a) {
     results_json.push_back(result_json(r, held_json));
     results.push_back(r);
   }
+  const nlohmann::json fixed_results = fixed_json(fixed, records, held, held_records, a.threads);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const std::string command = command_line(a, seed);
@@ -160,10 +197,28 @@ int run_tune_pid(const TunePidArgs& a) {
                           {"max_factor", a.max_factor},
                           {"max_evaluations", a.max_evaluations},
                           {"tune_set_point", a.tune_set_point},
-                          {"results", results_json}};
+                          {"results", results_json},
+                          {"fixed", fixed_results}};
     io::AtomicFile out(a.out_file);
     out.stream() << doc.dump(2) << "\n";
     out.commit();
+  }
+  for (const nlohmann::json& r : results_json) {
+    std::cerr << "gyronoise tune-pid: " << r["index"].get<std::string>() << ": training objective "
+              << text::number(r["objective_start"].get<double>(), 4) << " -> "
+              << text::number(r["objective_tuned"].get<double>(), 4);
+    for (const nlohmann::json& h : r["held_out"])
+      std::cerr << "; held-out " << h["scenario"].get<std::string>() << " "
+                << text::number(h["objective_start"].get<double>(), 4) << " -> "
+                << text::number(h["objective_tuned"].get<double>(), 4);
+    std::cerr << "\n";
+  }
+  for (const nlohmann::json& f : fixed_results) {
+    std::cerr << "gyronoise tune-pid: fixed " << text::number(f["window_s"].get<double>()) << " s: training "
+              << text::number(f["objective_training"].get<double>(), 4);
+    for (const nlohmann::json& h : f["held_out"])
+      std::cerr << "; held-out " << h["scenario"].get<std::string>() << " " << text::number(h["objective"].get<double>(), 4);
+    std::cerr << "\n";
   }
   std::fprintf(stderr, "gyronoise tune-pid: %zu record(s), %zu index(es) in %s s on %d thread(s)\n", records.size(),
                indices.size(), text::fixed(seconds, 1).c_str(), a.threads);
@@ -192,7 +247,7 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--trials,-n", args->trials, "Records simulated per scenario (default 3)")
           ->check(integer_in(1, 1000));
       sub.add_option("--max-factor", args->max_factor,
-                     "The objective's largest tau in samples: octaves 1, 2, 4, ... up to it (default 32); "
+                     "The objective's largest tau in samples: octaves 1, 2, 4, ... up to it (default 256); "
                      "every window must hold 3 times it")
           ->check(integer_in(1, 4096));
       sub.add_option("--seed", args->seed, "Master seed of the records (default 20261222)")->check(seed_rule());
@@ -203,6 +258,9 @@ const Registrar kRegistrar{CommandSpec{
           ->check(integer_in(1, 256));
       sub.add_flag("--tune-set-point", args->tune_set_point,
                    "Also search the set-point (its default +- 50 %); default: gains only");
+      sub.add_option("--fixed", args->fixed,
+                     "Also score fixed windows of these durations in s (comma-separated, e.g. 10,20,30) as baselines")
+          ->check(parsed_by([](const std::string& t) { parse_fixed(t); }, "LIST"));
       sub.add_option("--out,-o", args->out_file, "Write the result as JSON to FILE")->check(non_empty());
       return [args] { return run_tune_pid(*args); };
     }}};

@@ -13,9 +13,12 @@ namespace {
 
 constexpr const char* kSource = "pid tuning";
 /// The gains' search range around their reference: two decades below (a term that small
-/// is as good as off), one above (beyond it the window jumps between its bounds).
+/// is as good as off) and two above (a swing of the whole bounds within a step or two).
+/// The paper's index is in the record's rate unit (rad/s here, where the seed gyro's
+/// noise is about 0.005 per sample), so its gains get two more decades above.
 constexpr double kDecadesBelow = 2.0;
-constexpr double kDecadesAbove = 1.0;
+constexpr double kDecadesAbove = 2.0;
+constexpr double kPaperExtraDecades = 2.0;
 /// The set-point's range: its default +- this fraction of it (docs/pid-tuning.md s.3).
 constexpr double kSetPointSpan = 0.5;
 
@@ -31,12 +34,12 @@ Reference reference(double value, double kp) {
   return {std::abs(v), v < 0.0 ? -1.0 : 1.0};
 }
 
-SearchParameter gain_parameter(const char* name, double value, double kp) {
+SearchParameter gain_parameter(const char* name, double value, double kp, double decades_above) {
   const Reference r = reference(value, kp);
   SearchParameter p;
   p.name = name;
   p.lower = r.magnitude * std::pow(10.0, -kDecadesBelow);
-  p.upper = r.magnitude * std::pow(10.0, kDecadesAbove);
+  p.upper = r.magnitude * std::pow(10.0, decades_above);
   p.start = value != 0.0 ? std::abs(value) : p.lower;
   p.log_scale = true;
   return p;
@@ -84,8 +87,9 @@ void PidTuningOptions::validate() const {
 
 std::vector<SearchParameter> pid_search_space(const PidTuningOptions& o) {
   const analysis::PidGains d = analysis::default_gains(o.index);
-  std::vector<SearchParameter> space{gain_parameter("kp", d.kp, d.kp), gain_parameter("ki", d.ki, d.kp),
-                                     gain_parameter("kd", d.kd, d.kp)};
+  const double above = kDecadesAbove + (o.index == analysis::FluctuationIndex::paper ? kPaperExtraDecades : 0.0);
+  std::vector<SearchParameter> space{gain_parameter("kp", d.kp, d.kp, above), gain_parameter("ki", d.ki, d.kp, above),
+                                     gain_parameter("kd", d.kd, d.kp, above)};
   if (o.tune_set_point) {
     const double sp = analysis::default_set_point(o.index);
     const double half = kSetPointSpan * (sp != 0.0 ? std::abs(sp) : 1.0);

@@ -157,6 +157,26 @@ WindowScore score_windows(const TuningRecord& record, std::span<const analysis::
   return score;
 }
 
+WindowLaw fixed_window_law(double window_s, double step_s) {
+  if (!(std::isfinite(window_s) && window_s > 0.0 && std::isfinite(step_s) && step_s > 0.0))
+    throw InputError("a fixed window and its step must be finite and > 0 s",
+                     {.source = kSource, .key = "fixed", .value = text::number(window_s)});
+  return [window_s, step_s](std::span<const double> y, double tau0) {
+    const auto n = static_cast<long>(y.size());
+    // The odd count nearest window_s / tau0, as the law's own defaults in seconds.
+    const long length = std::max(3L, 2 * std::lround(std::floor((window_s / tau0 - 1.0) / 2.0 + 0.5)) + 1);
+    if (length > n)
+      throw InputError("a fixed window of " + std::to_string(length) + " samples is longer than the record (" +
+                           std::to_string(n) + ")",
+                       {.source = kSource, .key = "fixed", .value = text::number(window_s)});
+    const long step = std::max(1L, std::lround(step_s / tau0));
+    const long half = (length - 1) / 2;
+    std::vector<analysis::DavarWindow> windows;
+    for (long c = half; c + half < n; c += step) windows.push_back({c, c - half, length});
+    return windows;
+  };
+}
+
 double tuning_objective(std::span<const TuningRecord> records, const WindowLaw& law, int threads) {
   GYRONOISE_EXPECTS(!records.empty());
   const std::vector<WindowScore> scores = score_records(records, law, threads);

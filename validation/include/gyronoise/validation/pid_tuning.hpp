@@ -68,7 +68,7 @@ struct TrainingSetOptions {
   int threads = 1;               ///< in [1, 256]; the records do not depend on it
   /// The objective's largest averaging factor (octaves 1, 2, 4, ... up to it), in
   /// [1, 4096]; every window scored must hold 3 times it (the DAVAR grid's floor(L / 3)).
-  long max_factor = 32;
+  long max_factor = 256;
   void validate() const;         ///< throws InputError naming "trials", "threads" or "max_factor"
 };
 
@@ -92,6 +92,12 @@ WindowScore score_windows(const TuningRecord& record, std::span<const analysis::
 
 /// What a window law gives for one record's samples.
 using WindowLaw = std::function<std::vector<analysis::DavarWindow>(std::span<const double> samples, double tau0)>;
+
+/// The baseline of a fixed window of window_s seconds (the odd sample count nearest
+/// window_s / tau0, at least 3) centred every step_s seconds (at least one sample) where
+/// it lies wholly in the record. Throws InputError (key "fixed") for a non-finite or
+/// non-positive duration, or a window longer than a record.
+WindowLaw fixed_window_law(double window_s, double step_s = 0.1);
 
 /// The objective: mean over records of each record's mean squared log error.
 double tuning_objective(std::span<const TuningRecord> records, const WindowLaw& law, int threads = 1);
