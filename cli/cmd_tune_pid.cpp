@@ -29,18 +29,21 @@
 namespace gyronoise::cli {
 namespace {
 
-/// The seed of the documented tuning (docs/pid-tuning.md): the day it was first run.
-constexpr std::uint64_t kDefaultSeed = 20261222;
+// The defaults are the library's (TrainingSetOptions, PidTuningOptions), which the
+// reproduction test (tests/regression/test_pid_tuning_reproduce.cpp) uses: the documented
+// command and the test cannot drift apart.
+const validation::TrainingSetOptions kSetDefaults{};
+const validation::PidTuningOptions kTuningDefaults{};
 
 struct TunePidArgs {
   std::string index = "all";
   std::vector<std::string> scenarios;
   std::vector<std::string> held_out;
-  long trials = 3;
-  long max_factor = 256;
+  long trials = kSetDefaults.trials;
+  long max_factor = kSetDefaults.max_factor;
   std::string fixed;  ///< fixed windows scored as baselines, s, comma-separated
   std::optional<std::uint64_t> seed;
-  long max_evaluations = 240;
+  long max_evaluations = kTuningDefaults.max_evaluations;
   int threads = 1;
   bool tune_set_point = false;
   std::string out_file;
@@ -152,7 +155,7 @@ int run_tune_pid(const TunePidArgs& a) {
   const std::vector<simulator::Scenario> training = read_scenarios(a.scenarios);
   const std::vector<simulator::Scenario> held = read_scenarios(a.held_out);
   check_held_out(training, held, a.held_out);
-  const std::uint64_t seed = a.seed.value_or(kDefaultSeed);
+  const std::uint64_t seed = a.seed.value_or(kSetDefaults.seed);
   const auto start = std::chrono::steady_clock::now();
 
   const validation::TrainingSetOptions set{

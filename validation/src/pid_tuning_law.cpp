@@ -45,15 +45,15 @@ SearchParameter gain_parameter(const char* name, double value, double kp, double
   return p;
 }
 
-/// The gains at a search point: magnitudes times the defaults' signs.
+/// The gains at a search point: magnitudes times the start's signs.
 analysis::PidGains gains_at(analysis::FluctuationIndex index, std::span<const double> values) {
-  const analysis::PidGains d = analysis::default_gains(index);
+  const analysis::PidGains d = hand_chosen_start(index).gains;
   return {reference(d.kp, d.kp).sign * values[0], reference(d.ki, d.kp).sign * values[1],
           reference(d.kd, d.kp).sign * values[2]};
 }
 
 double set_point_at(const PidTuningOptions& o, std::span<const double> values) {
-  return o.tune_set_point ? values[3] : analysis::default_set_point(o.index);
+  return o.tune_set_point ? values[3] : hand_chosen_start(o.index).set_point;
 }
 
 /// The law's options with the given gains and set-point over the tuning's base options.
@@ -85,13 +85,23 @@ void PidTuningOptions::validate() const {
     throw InputError("must be in [1, 256]", {.source = kSource, .key = "threads", .value = std::to_string(threads)});
 }
 
+PidStart hand_chosen_start(analysis::FluctuationIndex index) {
+  // docs/pid-davar.md, "Defaults": the hand-chosen values shipped before the first tuning.
+  switch (index) {
+    case analysis::FluctuationIndex::paper: return {{300.0, 20.0, 0.0}, 0.0};
+    case analysis::FluctuationIndex::kurtosis: return {{100.0, 10.0, 0.0}, 0.25};
+    case analysis::FluctuationIndex::noise_ratio: break;
+  }
+  return {{300.0, 20.0, 0.0}, 0.2};
+}
+
 std::vector<SearchParameter> pid_search_space(const PidTuningOptions& o) {
-  const analysis::PidGains d = analysis::default_gains(o.index);
+  const analysis::PidGains d = hand_chosen_start(o.index).gains;
   const double above = kDecadesAbove + (o.index == analysis::FluctuationIndex::paper ? kPaperExtraDecades : 0.0);
   std::vector<SearchParameter> space{gain_parameter("kp", d.kp, d.kp, above), gain_parameter("ki", d.ki, d.kp, above),
                                      gain_parameter("kd", d.kd, d.kp, above)};
   if (o.tune_set_point) {
-    const double sp = analysis::default_set_point(o.index);
+    const double sp = hand_chosen_start(o.index).set_point;
     const double half = kSetPointSpan * (sp != 0.0 ? std::abs(sp) : 1.0);
     space.push_back({"set_point", sp - half, sp + half, sp, false});
   }
@@ -113,9 +123,10 @@ PidTuningResult tune_pid(std::span<const TuningRecord> records, const PidTuningO
   auto objective_of = [&](const analysis::PidGains& gains, double set_point) {
     return tuning_objective(records, pid_window_law(law_options(o, gains, set_point)), o.threads);
   };
-  // The defaults themselves (a gain defaulting to 0 is searched from its lower bound).
-  result.start_gains = analysis::default_gains(o.index);
-  result.start_set_point = analysis::default_set_point(o.index);
+  // The start itself (a gain starting at 0 is searched from its lower bound).
+  const PidStart start = hand_chosen_start(o.index);
+  result.start_gains = start.gains;
+  result.start_set_point = start.set_point;
   result.objective_start = objective_of(result.start_gains, result.start_set_point);
   const SearchResult best = minimise_bounded(
       [&](std::span<const double> values) { return objective_of(gains_at(o.index, values), set_point_at(o, values)); },
@@ -125,7 +136,7 @@ PidTuningResult tune_pid(std::span<const TuningRecord> records, const PidTuningO
     result.gains = gains_at(o.index, best.values);
     result.set_point = set_point_at(o, best.values);
     result.objective_tuned = best.objective;
-  } else {  // nothing better found: the defaults stay
+  } else {  // nothing better found: the start stays
     result.gains = result.start_gains;
     result.set_point = result.start_set_point;
     result.objective_tuned = result.objective_start;

@@ -130,26 +130,36 @@ struct PidTuningOptions {
   bool tune_set_point = false; ///< also search the set-point (bounds: docs/pid-tuning.md s.3)
   int threads = 1;             ///< in [1, 256]; the result is identical for any value
   /// The law's other choices (bounds, L0, step, placement); gains and set-point are the
-  /// searched ones, started from default_gains(index) / default_set_point(index).
+  /// searched ones, started from hand_chosen_start(index).
   analysis::AdaptiveWindowOptions base{};
   void validate() const;       ///< throws InputError naming the option
 };
 
 struct PidTuningResult {
   analysis::FluctuationIndex index = analysis::FluctuationIndex::noise_ratio;
-  analysis::PidGains start_gains{};     ///< the defaults searched from
+  analysis::PidGains start_gains{};     ///< the hand-chosen start (hand_chosen_start)
   double start_set_point = 0.0;
   analysis::PidGains gains{};           ///< the tuned values
   double set_point = 0.0;
-  double objective_start = 0.0;         ///< the objective of the defaults
+  double objective_start = 0.0;         ///< the objective of the start
   double objective_tuned = 0.0;
   long evaluations = 0;
   std::vector<SearchParameter> parameters;  ///< the searched coordinates and their bounds
 };
 
-/// The search space of an index: kp, ki, kd on log scales, two decades below and one above
-/// a reference gain (the default, or kp's default for a gain defaulting to 0), and the
-/// set-point when asked (docs/pid-tuning.md s.3).
+/// Where the search of an index starts and is centred: the hand-chosen values that
+/// docs/pid-davar.md argued for before any tuning (kp, ki, kd, set-point). Fixed here, not
+/// read from the shipped defaults, so that the tuning does not depend on what it shipped
+/// and re-running it reproduces analysis/src/pid_defaults.hpp.
+struct PidStart {
+  analysis::PidGains gains{};
+  double set_point = 0.0;
+};
+PidStart hand_chosen_start(analysis::FluctuationIndex index);
+
+/// The search space of an index: kp, ki, kd on log scales, two decades below and two above
+/// (paper: four) a reference gain (the hand-chosen start, or its kp for a gain starting at
+/// 0), and the set-point when asked (docs/pid-tuning.md s.3).
 std::vector<SearchParameter> pid_search_space(const PidTuningOptions& options);
 
 /// The law with the given gains and set-point over `base` (adaptive_windows).
