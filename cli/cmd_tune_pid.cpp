@@ -45,7 +45,7 @@ struct TunePidArgs {
   std::optional<std::uint64_t> seed;
   long max_evaluations = kTuningDefaults.max_evaluations;
   int threads = 1;
-  bool tune_set_point = false;
+  bool gains_only = false;
   std::string out_file;
 };
 
@@ -114,7 +114,7 @@ std::string command_line(const TunePidArgs& a, std::uint64_t seed) {
   }
   cmd << " --trials " << a.trials << " --seed " << seed << " --max-factor " << a.max_factor
       << " --max-evaluations " << a.max_evaluations;
-  if (a.tune_set_point) cmd << " --tune-set-point";
+  if (a.gains_only) cmd << " --gains-only";
   if (!a.fixed.empty()) cmd << " --fixed " << a.fixed;
   if (!a.out_file.empty()) cmd << " --out " << a.out_file;
   return cmd.str();
@@ -174,7 +174,7 @@ int run_tune_pid(const TunePidArgs& a) {
     validation::PidTuningOptions o;
     o.index = index;
     o.max_evaluations = a.max_evaluations;
-    o.tune_set_point = a.tune_set_point;
+    o.tune_set_point = !a.gains_only;
     o.threads = a.threads;
     const validation::PidTuningResult r = validation::tune_pid(records, o);
     nlohmann::json held_json = nlohmann::json::array();
@@ -199,7 +199,7 @@ int run_tune_pid(const TunePidArgs& a) {
                           {"seed", seed},
                           {"max_factor", a.max_factor},
                           {"max_evaluations", a.max_evaluations},
-                          {"tune_set_point", a.tune_set_point},
+                          {"tune_set_point", !a.gains_only},
                           {"results", results_json},
                           {"fixed", fixed_results}};
     io::AtomicFile out(a.out_file);
@@ -259,8 +259,8 @@ const Registrar kRegistrar{CommandSpec{
           ->check(integer_in(16, 100000));
       sub.add_option("--threads,-j", args->threads, "Worker threads (default 1); the result is identical for any value")
           ->check(integer_in(1, 256));
-      sub.add_flag("--tune-set-point", args->tune_set_point,
-                   "Also search the set-point (its default +- 50 %); default: gains only");
+      sub.add_flag("--gains-only", args->gains_only,
+                   "Search the gains only, the set-point kept at its start (default: gains and set-point)");
       sub.add_option("--fixed", args->fixed,
                      "Also score fixed windows of these durations in s (comma-separated, e.g. 10,20,30) as baselines")
           ->check(parsed_by([](const std::string& t) { parse_fixed(t); }, "LIST"));

@@ -53,7 +53,7 @@ TEST(TunePidCli, PrintsTheDefaultsBlockAndWritesTheResult) {
   EXPECT_EQ(res["index"], "kurtosis");
   EXPECT_LE(res["objective_tuned"].get<double>(), res["objective_start"].get<double>());
   EXPECT_LE(res["evaluations"].get<long>(), 21);
-  EXPECT_EQ(res["search"].size(), 3u);
+  EXPECT_EQ(res["search"].size(), 4u);  // kp, ki, kd, set_point
   ASSERT_EQ(res["held_out"].size(), 1u);
   EXPECT_EQ(res["held_out"][0]["scenario"], "pid_davar_paper_vibration");
   EXPECT_GT(res["held_out"][0]["objective_tuned"].get<double>(), 0.0);

@@ -35,7 +35,7 @@ TEST(PidTuning, TunedGainsReproduceFromTheirCommand) {
   const std::vector<validation::TuningRecord> records = validation::simulate_training_set(training_scenarios(), set);
   for (analysis::FluctuationIndex index : {analysis::FluctuationIndex::paper, analysis::FluctuationIndex::kurtosis,
                                            analysis::FluctuationIndex::noise_ratio}) {
-    validation::PidTuningOptions o;  // --max-evaluations 240, gains only
+    validation::PidTuningOptions o;  // --max-evaluations 240, gains and set-point
     o.index = index;
     o.threads = 2;
     const validation::PidTuningResult r = validation::tune_pid(records, o);

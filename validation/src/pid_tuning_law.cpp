@@ -19,8 +19,10 @@ constexpr const char* kSource = "pid tuning";
 constexpr double kDecadesBelow = 2.0;
 constexpr double kDecadesAbove = 2.0;
 constexpr double kPaperExtraDecades = 2.0;
-/// The set-point's range: its default +- this fraction of it (docs/pid-tuning.md s.3).
-constexpr double kSetPointSpan = 0.5;
+/// The set-point's range: its start +- this, in the index's units (docs/pid-tuning.md
+/// s.3): for noise_ratio a 65 % rise of AVAR(tau0), for kurtosis 3 spreads of the
+/// departure at 1001 samples, for paper (rad/s) far beyond the seed gyro's noise.
+constexpr double kSetPointHalfSpan = 0.5;
 
 /// A gain's reference magnitude and sign: the default's, or kp's for a gain whose
 /// default is 0 (the sign convention is the law's, davar_adaptive.hpp).
@@ -102,8 +104,7 @@ std::vector<SearchParameter> pid_search_space(const PidTuningOptions& o) {
                                      gain_parameter("kd", d.kd, d.kp, above)};
   if (o.tune_set_point) {
     const double sp = hand_chosen_start(o.index).set_point;
-    const double half = kSetPointSpan * (sp != 0.0 ? std::abs(sp) : 1.0);
-    space.push_back({"set_point", sp - half, sp + half, sp, false});
+    space.push_back({"set_point", sp - kSetPointHalfSpan, sp + kSetPointHalfSpan, sp, false});
   }
   return space;
 }

@@ -127,7 +127,8 @@ SearchResult minimise_bounded(const std::function<double(std::span<const double>
 struct PidTuningOptions {
   analysis::FluctuationIndex index = analysis::FluctuationIndex::noise_ratio;
   long max_evaluations = 240;  ///< objective evaluations in all, in [16, 100000]
-  bool tune_set_point = false; ///< also search the set-point (bounds: docs/pid-tuning.md s.3)
+  /// Also search the set-point (bounds: docs/pid-tuning.md s.3); it helps every index.
+  bool tune_set_point = true;
   int threads = 1;             ///< in [1, 256]; the result is identical for any value
   /// The law's other choices (bounds, L0, step, placement); gains and set-point are the
   /// searched ones, started from hand_chosen_start(index).
