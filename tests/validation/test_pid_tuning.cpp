@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <vector>
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/units.hpp"
+#include "gyronoise/io/scenario_yaml.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/validation/pid_tuning.hpp"
 
@@ -214,4 +216,31 @@ TEST(PidTuningSearch, RefusesBadInput) {
   EXPECT_THROW(score_windows(two, short_window), InputError);
   EXPECT_THROW(simulate_training_set({}, {}), InputError);
   EXPECT_THROW(TrainingSetOptions{.trials = 0}.validate(), InputError);
+}
+
+// The real law (analysis::adaptive_windows) under the search: the same result twice and
+// on 1 or 2 threads, and never worse than the hand-chosen start.
+TEST(PidTuningSearch, TunePidIsTheSameTwiceAndForAnyThreadCount) {
+  const std::vector<simulator::Scenario> scenarios{io::read_scenario_file(
+      std::filesystem::path(GYRONOISE_SOURCE_DIR) / "scenarios" / "training" / "seed_gyro_short_bursts.yaml")};
+  const std::vector<TuningRecord> records = simulate_training_set(scenarios, {.trials = 1, .seed = 5, .max_factor = 32});
+  PidTuningOptions o;
+  o.index = analysis::FluctuationIndex::kurtosis;
+  o.max_evaluations = 30;
+  PidTuningResult runs[3];
+  for (int k = 0; k < 3; ++k) {
+    o.threads = k == 1 ? 2 : 1;
+    runs[k] = tune_pid(records, o);
+  }
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_EQ(runs[k].gains.kp, runs[0].gains.kp);
+    EXPECT_EQ(runs[k].gains.ki, runs[0].gains.ki);
+    EXPECT_EQ(runs[k].gains.kd, runs[0].gains.kd);
+    EXPECT_EQ(runs[k].set_point, runs[0].set_point);
+    EXPECT_EQ(runs[k].objective_tuned, runs[0].objective_tuned);
+    EXPECT_EQ(runs[k].evaluations, runs[0].evaluations);
+  }
+  EXPECT_LE(runs[0].objective_tuned, runs[0].objective_start);
+  EXPECT_LE(runs[0].evaluations, 31);  // the budget and the start's own evaluation
+  EXPECT_EQ(runs[0].parameters.size(), 4u);
 }
