@@ -35,7 +35,9 @@ double seconds_per(std::string_view unit) {
 }
 
 bool is_time_base(std::string_view base) {
-  return base == "t" || base == "time" || base == "timestamp" || base == "stamp";
+  // "%time": the first column of `rostopic echo -p` (nanoseconds since 1970, stated by no
+  // unit: the reader asks for --time-unit ns).
+  return base == "t" || base == "time" || base == "timestamp" || base == "stamp" || base == "%time";
 }
 
 }  // namespace
@@ -220,9 +222,21 @@ std::size_t resolve_data_column(const Layout& layout, const RecordReadOptions& o
   return data;
 }
 
-double time_scale_of(const Layout& layout, std::size_t time) {
+double time_scale_of(const Layout& layout, std::size_t time, const RecordReadOptions& options) {
+  if (!options.time_unit.empty()) return seconds_per(options.time_unit);  // checked by validate()
   if (time == kNoColumn || !layout.has_header) return 1.0;
   return chosen_time_column_scale(layout.names[time]);
+}
+
+double seconds_per_time_unit(std::string_view unit) { return seconds_per(unit); }
+
+bool time_unit_stated(const Layout& layout, std::size_t time, const RecordReadOptions& options) {
+  if (!options.time_unit.empty()) return true;
+  if (time == kNoColumn || !layout.has_header) return false;
+  const std::string base = text::lower(detail::trim_cell(layout.names[time]));
+  if (base.find_first_of("[(") != std::string::npos) return true;  // a bracket: a unit or refused
+  const std::size_t last = base.rfind('_');
+  return last != std::string::npos && seconds_per(std::string_view(base).substr(last + 1)) > 0.0;
 }
 
 units::Unit unit_option(const RecordReadOptions& options) {
@@ -248,6 +262,14 @@ units::Unit resolve_unit(const RecordReadOptions& options, const std::string& co
     return unit_option(options);
   }
   if (named_column) {
+    // A bracket that names no known unit ("x [furlong]") is refused, not read as rad/s:
+    // the header says the data have a unit, and a silent default would be wrong by an
+    // unknown factor.
+    const detail::HeaderName header = detail::header_name(column_name);
+    if (!header.unit && !header.unit_text.empty())
+      throw InputError("the column name gives the unit '" + shown(header.unit_text) +
+                           "', which is not a known unit; give the unit with --units (e.g. --units deg/h)",
+                       {.source = source, .key = shown(column_name), .value = header.unit_text});
     if (const auto unit = unit_from_column_name(column_name)) {
       const units::Unit normalised = normalise_for_kind(*unit, options.kind);
       if (!fits_kind(normalised, options.kind))

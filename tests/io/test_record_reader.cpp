@@ -533,5 +533,66 @@ TEST(RecordReaderErrors, OptionsAreValidated) {
   EXPECT_THAT(input_error_of([] { parse_record_format("xls"); }), HasSubstr("'xls'"));
 }
 
+TEST(RecordReader, UnknownUnitInTheColumnNameIsRefusedNotDefaulted) {
+  // "x [furlong]" says the data have a unit the reader does not know: reading them as the
+  // default rad/s would be wrong by an unknown factor. Refused, naming the unit; --units
+  // overrides the column name.
+  const std::string text = "time [s],x [furlong]\n0,1\n0.01,2\n0.02,1.5\n0.03,1.2\n0.04,3\n";
+  const auto path = temp_file("furlong.csv", text);
+  EXPECT_THAT(input_error_of([&] { read_record(path, {}); }),
+              AllOf(HasSubstr("furlong.csv"), HasSubstr("'furlong'"), HasSubstr("not a known unit"),
+                    HasSubstr("--units")));
+  RecordReadOptions o;
+  o.unit = "deg/h";
+  EXPECT_EQ(read_record(path, o).series.unit.symbol, "deg/h");
+  // An underscore that is no unit stays a plain name (the default unit, as before).
+  const auto plain = temp_file("plain.csv", "time,gyro_x\n0,1\n0.01,2\n0.02,1.5\n0.03,1.2\n0.04,3\n");
+  EXPECT_EQ(read_record(plain, {}).info.unit_origin, RecordInfo::UnitOrigin::default_unit);
+}
+
+TEST(RecordReader, QuotedNumbersAreNumbers) {
+  // Spreadsheets and pandas' QUOTE_ALL quote every cell: "0.01","2" is the row 0.01, 2.
+  const auto quoted = temp_file("quoted.csv", "\"time\",\"x\"\n\"0\",\"1\"\n\"0.01\",\"2\"\n\"0.02\",\"1.5\"\n\"0.03\",\"1.25\"\n");
+  const Record r = read_record(quoted, {});
+  EXPECT_EQ(r.series.values, (std::vector<double>{1, 2, 1.5, 1.25}));
+  EXPECT_EQ(r.series.sample_interval_s, 0.01);
+  // A quote that is not a pair around the whole cell is still no number.
+  const auto broken = temp_file("broken.csv", "time,x\n0,1\n0.01,\"2\n0.02,1.5\n0.03,1.25\n");
+  EXPECT_THAT(input_error_of([&] { read_record(broken, {}); }), HasSubstr("broken.csv:3"));
+}
+
+TEST(RecordReader, TimeColumnWithoutUnitPastSecondsAsksForTheUnit) {
+  // rostopic echo -p writes "%time" in ns since 1970 and no unit: read as seconds it would
+  // give a sample interval of 10^7 s. Refused with the unit its magnitude suggests;
+  // --time-unit reads it; seconds since 1970 (1.7e9) are plausible seconds and accepted.
+  std::string ns = "%time,field.x\n", s = "time,x\n", ms = "t_ms,x\n";
+  for (int i = 0; i < 8; ++i) {
+    const std::string x = std::to_string(1 + (i * 7) % 5);
+    ns += std::to_string(1734567890000000000LL + 10000000LL * i) + "," + x + "\n";
+    s += std::to_string(1734567890.0 + 0.01 * i) + "," + x + "\n";
+    ms += std::to_string(10 * i) + "," + x + "\n";
+  }
+  const auto ros = temp_file("ros.csv", ns);
+  EXPECT_THAT(input_error_of([&] { read_record(ros, {}); }),
+              AllOf(HasSubstr("ros.csv:2"), HasSubstr("'%time'"), HasSubstr("--time-unit ns")));
+  RecordReadOptions o;
+  o.time_unit = "ns";
+  // A double holds 1.7e18 to 256 ns: over 7 steps the mean step is off by up to 256/7 ns.
+  EXPECT_NEAR(read_record(ros, o).series.sample_interval_s, 0.01, 256e-9 / 7);
+  EXPECT_NEAR(read_record(temp_file("epoch_s.csv", s), {}).series.sample_interval_s, 0.01, 1e-6);
+  // --time-unit overrides the unit the name states.
+  const auto named = temp_file("t_ms.csv", ms);
+  EXPECT_NEAR(read_record(named, {}).series.sample_interval_s, 0.01, 1e-12);
+  o.time_unit = "s";
+  EXPECT_NEAR(read_record(named, o).series.sample_interval_s, 10.0, 1e-9);
+  o.time_unit = "fortnight";
+  try {
+    o.validate();
+    ADD_FAILURE() << "--time-unit fortnight accepted";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(std::string(e.what()), AllOf(HasSubstr("--time-unit"), HasSubstr("'fortnight'")));
+  }
+}
+
 }  // namespace
 }  // namespace gyronoise::io
