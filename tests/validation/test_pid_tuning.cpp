@@ -244,3 +244,32 @@ TEST(PidTuningSearch, TunePidIsTheSameTwiceAndForAnyThreadCount) {
   EXPECT_LE(runs[0].evaluations, 31);  // the budget and the start's own evaluation
   EXPECT_EQ(runs[0].parameters.size(), 4u);
 }
+
+// The training scenarios say they are for training only and share no name and no burst
+// or step time with a scored scenario (scenarios/*.yaml): the tuned gains are scored on
+// schedules they were not fitted to.
+TEST(PidTuningTruth, TrainingScenariosAreNotScoredOnes) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(GYRONOISE_SOURCE_DIR) / "scenarios";
+  std::vector<simulator::Scenario> scored, training;
+  for (const auto& e : fs::directory_iterator(root))
+    if (e.path().extension() == ".yaml") scored.push_back(io::read_scenario_file(e.path()));
+  for (const auto& e : fs::directory_iterator(root / "training"))
+    if (e.path().extension() == ".yaml") training.push_back(io::read_scenario_file(e.path()));
+  ASSERT_GE(training.size(), 3u);
+  auto event_times = [](const simulator::Scenario& s) {
+    std::vector<double> t;
+    for (const auto& b : s.bursts) t.push_back(b.start_s);
+    for (const auto& st : s.steps) t.push_back(st.time_s);
+    return t;
+  };
+  for (const simulator::Scenario& t : training) {
+    EXPECT_EQ(t.description.rfind("TRAINING ONLY", 0), 0u) << t.name;
+    EXPECT_FALSE(event_times(t).empty()) << t.name;
+    for (const simulator::Scenario& s : scored) {
+      EXPECT_NE(t.name, s.name);
+      for (double a : event_times(t))
+        for (double b : event_times(s)) EXPECT_NE(a, b) << t.name << " and " << s.name;
+    }
+  }
+}
