@@ -29,7 +29,7 @@ timeline:
       N: {factor: 1.5}
       B: {factor: 1.5}
   - type: burst
-    start_s: 300
+    start_s: 305
     duration_s: 5
     frequency_hz: 75
     amplitude: 2 deg/s

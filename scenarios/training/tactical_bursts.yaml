@@ -40,7 +40,7 @@ timeline:
       N: {factor: 1.5}
       B: {factor: 2}
   - type: burst
-    start_s: 230
+    start_s: 225
     duration_s: 10
     frequency_hz: 24
     amplitude: 0.12 deg/s
