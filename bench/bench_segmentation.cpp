@@ -1,18 +1,24 @@
-// Penalised segmentation of 60,000 rate samples (10 min at 100 Hz) with three bursts
-// (white noise whose standard deviation doubles for 30, 50 and 50 s, the schedule of
-// the seed paper's vibration record): segment_record with PELT and with binary
-// segmentation at the defaults (blocks of 10 samples, MBIC), against optimal
-// partitioning (the O(n^2) recursion PELT prunes) on the same block sequence and cost
-// as the in-process reference. Target: under 10 ms per method (issue 11).
+// Penalised segmentation of 60,000 rate samples (10 min at 100 Hz) at the defaults
+// (blocks of 10 samples, MBIC): segment_record with PELT and with binary segmentation,
+// against optimal partitioning (the O(n^2) recursion PELT prunes) on the same block
+// sequence and cost as the in-process reference. Target: under 10 ms per method
+// (issue 11). Two records:
+//  * vibration-like: white noise whose standard deviation doubles for 30, 50 and 50 s
+//    (the schedule of the seed paper's vibration record);
+//  * static: the seed paper's gyro at rest (N = 1.72 deg/sqrt(h), B = 18.89 deg/h,
+//    K = 102.28 deg/h/sqrt(h), in deg/s): white + flicker (a sum of five first-order
+//    Markov processes, time constants 0.1-1000 s, a rough 1/f) + random walk. No change:
+//    PELT's plain pruning removes nothing there, the worst case of the search.
 //
 //   bench_segmentation [--benchmark_repetitions=5]   (5 is the default here)
 //
-// After the table it prints the medians, the speed-ups, and whether the three
-// searches found the same change points (PELT and OP must: PELT is exact).
+// After the table it prints the medians, the speed-ups, and whether the searches found
+// the same change points (PELT and OP must: PELT is exact).
 #include <benchmark/benchmark.h>
 
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -30,7 +36,7 @@ constexpr long kSamples = 60'000;
 constexpr double kTau0 = 0.01;  // s (100 Hz)
 
 /// White noise of 1 unit rms, 2 units on [40, 70), [230, 280) and [460, 510) s.
-const std::vector<double>& record() {
+const std::vector<double>& vibration_record() {
   static const std::vector<double> y = [] {
     boost::random::mt19937 gen(20261222u);
     boost::random::normal_distribution<double> normal;
@@ -45,47 +51,84 @@ const std::vector<double>& record() {
   return y;
 }
 
+/// The seed's gyro at rest in deg/s: white of N / sqrt(tau0) per sample, flicker of
+/// about B (five Markov processes of equal variance whose sum has variance B^2), and a
+/// random walk of K sqrt(tau0) per step.
+const std::vector<double>& static_record() {
+  static const std::vector<double> y = [] {
+    boost::random::mt19937 gen(20230792u);
+    boost::random::normal_distribution<double> normal;
+    const double n_white = 1.72 / 60.0, b_flicker = 18.89 / 3600.0, k_walk = 102.28 / 3600.0 / 60.0;
+    const double white = n_white / std::sqrt(kTau0), walk_step = k_walk * std::sqrt(kTau0);
+    constexpr int kMarkov = 5;
+    double markov[kMarkov] = {}, rho[kMarkov], drive[kMarkov];
+    for (int j = 0; j < kMarkov; ++j) {
+      rho[j] = std::exp(-kTau0 / (0.1 * std::pow(10.0, j)));
+      drive[j] = b_flicker / std::sqrt(kMarkov) * std::sqrt(1.0 - rho[j] * rho[j]);
+    }
+    double walk = 0.0;
+    std::vector<double> v(static_cast<std::size_t>(kSamples));
+    for (auto& x : v) {
+      double flicker = 0.0;
+      for (int j = 0; j < kMarkov; ++j) flicker += markov[j] = rho[j] * markov[j] + drive[j] * normal(gen);
+      walk += walk_step * normal(gen);
+      x = white * normal(gen) + flicker + walk;
+    }
+    return v;
+  }();
+  return y;
+}
+
 ga::SegmentationOptions options(ga::SegmentationMethod method) {
   ga::SegmentationOptions o;
   o.method = method;
   return o;
 }
 
-std::vector<long> g_pelt, g_binseg, g_op;
+std::map<std::string, std::vector<long>> g_changes;  // per benchmark name
 
-void BM_Segmentation_Pelt(benchmark::State& state) {
-  const auto o = options(ga::SegmentationMethod::pelt);
+using Record = const std::vector<double>& (*)();
+
+void run_method(benchmark::State& state, const std::string& name, Record record,
+                ga::SegmentationMethod method) {
+  const auto o = options(method);
   for (auto _ : state) {
     auto s = ga::segment_record(record(), kTau0, 0.0, o);
     benchmark::DoNotOptimize(s.edges.data());
-    g_pelt = s.change_samples;
+    g_changes[name] = s.change_samples;
   }
 }
-BENCHMARK(BM_Segmentation_Pelt)->Unit(benchmark::kMillisecond);
-
-void BM_Segmentation_Binseg(benchmark::State& state) {
-  const auto o = options(ga::SegmentationMethod::binseg);
-  for (auto _ : state) {
-    auto s = ga::segment_record(record(), kTau0, 0.0, o);
-    benchmark::DoNotOptimize(s.edges.data());
-    g_binseg = s.change_samples;
-  }
-}
-BENCHMARK(BM_Segmentation_Binseg)->Unit(benchmark::kMillisecond);
 
 /// The reference: the units and cost prepared as segment_record does, then optimal
 /// partitioning (no pruning) over the 6,000 blocks. Edges' intervals are not included.
-void BM_Segmentation_OptimalPartitioningReference(benchmark::State& state) {
+void run_reference(benchmark::State& state, const std::string& name, Record record) {
   const auto o = options(ga::SegmentationMethod::pelt);
   for (auto _ : state) {
     const auto p = ga::detail::prepare_segmentation(record(), o);
     auto part = ga::detail::optimal_partitioning(p.cost, p.units, p.min_segment, p.penalty);
     benchmark::DoNotOptimize(part.changes.data());
-    g_op.clear();
-    for (long c : part.changes) g_op.push_back(c * p.block);
+    std::vector<long> c;
+    for (long x : part.changes) c.push_back(x * p.block);
+    g_changes[name] = c;
   }
 }
-BENCHMARK(BM_Segmentation_OptimalPartitioningReference)->Unit(benchmark::kMillisecond);
+
+void register_benchmarks() {
+  for (const auto& [label, record] : {std::pair<std::string, Record>{"vibration", vibration_record},
+                                      std::pair<std::string, Record>{"static", static_record}}) {
+    const std::string pelt = "Pelt/" + label, binseg = "Binseg/" + label,
+                      op = "OptimalPartitioningReference/" + label;
+    benchmark::RegisterBenchmark(pelt.c_str(), [=](benchmark::State& st) {
+      run_method(st, pelt, record, ga::SegmentationMethod::pelt);
+    })->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(binseg.c_str(), [=](benchmark::State& st) {
+      run_method(st, binseg, record, ga::SegmentationMethod::binseg);
+    })->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(op.c_str(), [=](benchmark::State& st) {
+      run_reference(st, op, record);
+    })->Unit(benchmark::kMillisecond);
+  }
+}
 
 class SummaryReporter : public benchmark::ConsoleReporter {
  public:
@@ -108,20 +151,24 @@ std::string joined(const std::vector<long>& v) {
 }
 
 void print_summary(const SummaryReporter& r) {
-  const auto ms = [&](const char* name) {
+  const auto ms = [&](const std::string& name) {
     const auto it = r.seconds.find(name);
     return it == r.seconds.end() ? 0.0 : 1e3 * it->second;
   };
-  const double pelt = ms("BM_Segmentation_Pelt"), binseg = ms("BM_Segmentation_Binseg"),
-               op = ms("BM_Segmentation_OptimalPartitioningReference");
   std::printf("\nSegmentation of %ld samples (6000 blocks of 10), medians:\n", kSamples);
-  std::printf("  PELT   %8.3f ms   (target < 10 ms)\n", pelt);
-  std::printf("  binseg %8.3f ms\n", binseg);
-  std::printf("  OP reference %8.3f ms: PELT %.1fx faster\n", op, pelt > 0 ? op / pelt : 0.0);
-  std::printf("  change samples PELT:   %s\n", joined(g_pelt).c_str());
-  std::printf("  change samples binseg: %s\n", joined(g_binseg).c_str());
-  std::printf("  change samples OP:     %s\n", joined(g_op).c_str());
-  std::printf("  PELT equals OP: %s\n", g_pelt == g_op ? "yes" : "NO");
+  for (const char* rec : {"vibration", "static"}) {
+    const std::string pelt = std::string("Pelt/") + rec, binseg = std::string("Binseg/") + rec,
+                      op = std::string("OptimalPartitioningReference/") + rec;
+    std::printf(" %s record:\n", rec);
+    std::printf("  PELT   %8.3f ms   (target < 10 ms)\n", ms(pelt));
+    std::printf("  binseg %8.3f ms\n", ms(binseg));
+    std::printf("  OP reference %8.3f ms: PELT %.1fx faster\n", ms(op),
+                ms(pelt) > 0 ? ms(op) / ms(pelt) : 0.0);
+    std::printf("  change samples PELT:   %s\n", joined(g_changes[pelt]).c_str());
+    std::printf("  change samples binseg: %s\n", joined(g_changes[binseg]).c_str());
+    std::printf("  change samples OP:     %s\n", joined(g_changes[op]).c_str());
+    std::printf("  PELT equals OP: %s\n", g_changes[pelt] == g_changes[op] ? "yes" : "NO");
+  }
 }
 
 }  // namespace
@@ -134,6 +181,7 @@ int main(int argc, char** argv) {
     has_reps |= std::string(argv[i]).starts_with("--benchmark_repetitions");
   if (!has_reps) args.insert(args.begin() + 1, reps.data());
   int n = static_cast<int>(args.size());
+  register_benchmarks();
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   SummaryReporter reporter;
