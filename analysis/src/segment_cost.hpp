@@ -193,6 +193,17 @@ class SegmentCosts {
                          first_.between(a, b), second_.between(a, b));
   }
 
+  /// -2 log-likelihood of [a, b) at its maximum without MBIC's log(b - a): the part of
+  /// the cost that is superadditive, C0(a, b) >= C0(a, u) + C0(u, b) for a < u < b (one
+  /// variance fitted to the union is no better than two), which PELT's parked bound uses
+  /// (segmentation_search.hpp).
+  double unpenalised(long a, long b) const {
+    CostShape k = shape_;
+    k.mbic = false;
+    return segment_value(k, static_cast<double>(b) - static_cast<double>(a),
+                         first_.between(a, b), second_.between(a, b));
+  }
+
   /// The vector kernel's candidate set (segmentation_search.hpp uses it when a cost
   /// has one): add(s, F(s)), values(t, out) = F(s) + cost(s, t) for each.
   class Candidates {

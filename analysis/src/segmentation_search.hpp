@@ -95,31 +95,134 @@ auto candidate_set(const Cost& cost) {
     return ScalarCandidates<Cost>(cost);
 }
 
+/// PELT's parked candidates (docs/changes.md, "Parked candidates"): starts far above
+/// the minimum, not evaluated at every t but held with a lower bound w such that
+/// F(s) + C(s, T) >= w + C0(anchor, T) for every T > anchor, C0 the cost without MBIC's
+/// log(n_i) (superadditive). The bound follows from C(s, T) >= C(s, u) + C0(u, T) for
+/// s < u < T (C0 superadditive, log(T - s) > log(u - s)); moving the anchor from A to
+/// A' adds C0(A, A') to every w, since C0(A, T) >= C0(A, A') + C0(A', T).
+struct ParkedCandidates {
+  std::vector<long> s, leaves_at;
+  std::vector<double> base, w;
+  long anchor = 0;
+  double min_w = std::numeric_limits<double>::infinity();
+
+  std::size_t size() const { return s.size(); }
+  void add(long start, double f, double bound, long leave) {
+    s.push_back(start);
+    base.push_back(f);
+    w.push_back(bound);
+    leaves_at.push_back(leave);
+    min_w = std::min(min_w, bound);
+  }
+  /// Keeps the entries whose flag is set, in order, and refreshes min_w.
+  void compact(const std::vector<char>& keep) {
+    std::size_t kept = 0;
+    min_w = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (keep[i]) {
+        s[kept] = s[i];
+        base[kept] = base[i];
+        w[kept] = w[i];
+        leaves_at[kept++] = leaves_at[i];
+        min_w = std::min(min_w, w[i]);
+      }
+    s.resize(kept);
+    base.resize(kept);
+    w.resize(kept);
+    leaves_at.resize(kept);
+  }
+};
+
+/// Steps between two parkings, and how far above the minimum (as a fraction of beta,
+/// and at least 1) a candidate must be to be parked: tuning only, the result does not
+/// depend on them (docs/performance.md, "Segmentation").
+inline constexpr long kParkEvery = 32;
+inline constexpr double kParkGapOfBeta = 0.5;
+
 /// prune_constant: K of the pruning rule (0 for a cost with C(s,t) + C(t,T) <= C(s,T)).
+/// Besides pruning, candidates far above the minimum are parked (ParkedCandidates) when
+/// the cost has unpenalised(); a parked one comes back when its bound reaches the
+/// minimum of the evaluated ones (within a rounding margin), so the minimum, its
+/// argument and the ties are those of the full recursion.
 template <class Cost>
 Partition pelt(const Cost& cost, long n, long min_segment, double beta, double prune_constant) {
+  constexpr bool can_park = requires { cost.unpenalised(0L, 1L); };
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> best(static_cast<std::size_t>(n + 1), inf);
   std::vector<long> last(static_cast<std::size_t>(n + 1), 0);
   const long never = std::numeric_limits<long>::max();
-  // The candidates, ascending; the first T each cannot be optimal for.
+  // The live candidates (evaluated at every t); the first T each cannot be optimal for.
   auto candidates = candidate_set(cost);
   std::vector<long> starts{0}, leaves_at{never};
+  ParkedCandidates parked;
   std::vector<char> keep;
   long next_leave = never;  // the smallest leaves_at
-  std::vector<double> values;  // F(s) + C(s, t) of each candidate
-  best[0] = -beta;
-  candidates.add(0, best[0]);
-  for (long t = min_segment; t <= n; ++t) {
-    const long newcomer = t - min_segment;
-    if (newcomer >= min_segment) {
-      starts.push_back(newcomer);
-      leaves_at.push_back(never);
-      candidates.add(newcomer, best[static_cast<std::size_t>(newcomer)]);
+  std::vector<double> values;  // F(s) + C(s, t) of each live candidate
+  const auto remove_leaving = [&](long t) {
+    keep.assign(starts.size(), 1);
+    for (std::size_t k = 0; k < starts.size(); ++k) keep[k] = leaves_at[k] > t;
+    candidates.compact(keep);
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < starts.size(); ++k)
+      if (keep[k]) {
+        starts[kept] = starts[k];
+        leaves_at[kept++] = leaves_at[k];
+      }
+    starts.resize(kept);
+    leaves_at.resize(kept);
+    next_leave = never;
+    for (long l : leaves_at) next_leave = std::min(next_leave, l);
+  };
+  const auto make_live = [&](long s, double f, long leave) {
+    starts.push_back(s);
+    leaves_at.push_back(leave);
+    candidates.add(s, f);
+    next_leave = std::min(next_leave, leave);
+  };
+  // Parked candidates whose bound at t reaches `level` become live again.
+  const auto unpark_below = [&](long t, double level) {
+    if constexpr (can_park) {
+      if (parked.size() == 0) return false;
+      const double offset = cost.unpenalised(parked.anchor, t);
+      // Rounding margin on the bound (the costs are sums of many terms).
+      const double bar = level + 1e-8 * (std::abs(level) + std::abs(offset) + 1.0) - offset;
+      if (!(parked.min_w <= bar)) return false;
+      keep.assign(parked.size(), 1);
+      for (std::size_t k = 0; k < parked.size(); ++k)
+        if (parked.w[k] <= bar) {
+          keep[k] = 0;
+          make_live(parked.s[k], parked.base[k], parked.leaves_at[k]);
+        }
+      parked.compact(keep);
+      return true;
     }
-    if (t >= next_leave) {  // some candidates leave now: compact the three arrays
+    return false;
+  };
+  // Live candidates far above the minimum at t (values known) are parked with w = their
+  // value, after the parked ones are moved to the anchor t. A parked one whose bound at
+  // t passes the pruning bar is pruned as a live one would be (it leaves at t + L).
+  const auto park = [&](long t, double value_best, double prune_bar) {
+    if constexpr (can_park) {
+      const double gap = std::max(kParkGapOfBeta * beta, 1.0);
+      if (parked.size() > 0) {
+        const double step = cost.unpenalised(parked.anchor, t);
+        keep.assign(parked.size(), 1);
+        for (std::size_t k = 0; k < parked.size(); ++k) {
+          parked.w[k] += step;
+          keep[k] = parked.leaves_at[k] > t;
+          if (parked.leaves_at[k] == never && parked.w[k] + prune_constant > prune_bar)
+            parked.leaves_at[k] = t + min_segment;
+        }
+        parked.compact(keep);
+      }
+      parked.anchor = t;
       keep.assign(starts.size(), 1);
-      for (std::size_t k = 0; k < starts.size(); ++k) keep[k] = leaves_at[k] > t;
+      for (std::size_t k = 0; k < starts.size(); ++k)
+        if (values[k] > value_best + gap && leaves_at[k] == never) {
+          keep[k] = 0;
+          parked.add(starts[k], best[static_cast<std::size_t>(starts[k])], values[k], never);
+        }
       candidates.compact(keep);
       std::size_t kept = 0;
       for (std::size_t k = 0; k < starts.size(); ++k)
@@ -129,15 +232,24 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
         }
       starts.resize(kept);
       leaves_at.resize(kept);
-      next_leave = never;
-      for (long l : leaves_at) next_leave = std::min(next_leave, l);
     }
+  };
+  best[0] = -beta;
+  candidates.add(0, best[0]);
+  for (long t = min_segment; t <= n; ++t) {
+    const long newcomer = t - min_segment;
+    if (newcomer >= min_segment) make_live(newcomer, best[static_cast<std::size_t>(newcomer)], never);
+    if (t >= next_leave) remove_leaving(t);  // some candidates leave now
     candidates.values(t, values);
+    double value_min = inf;
+    for (double v : values) value_min = std::min(value_min, v);
+    if (unpark_below(t, value_min)) candidates.values(t, values);
+    // The minimum of F(s) + C(s, t) + beta, the first s of equal values.
     double f_best = inf;
     long s_best = 0;
     for (std::size_t k = 0; k < starts.size(); ++k) {
       const double f = values[k] + beta;
-      if (f < f_best) {
+      if (f < f_best || (f == f_best && starts[k] < s_best)) {
         f_best = f;
         s_best = starts[k];
       }
@@ -151,6 +263,7 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
         leaves_at[k] = t + min_segment;
         next_leave = std::min(next_leave, leaves_at[k]);
       }
+    if (t % kParkEvery == 0) park(t, f_best - beta, bar);
   }
   return backtrack(last, best, n);
 }
