@@ -156,7 +156,8 @@ void print_summary(const SummaryReporter& r) {
     return it == r.seconds.end() ? 0.0 : 1e3 * it->second;
   };
   std::printf("\nSegmentation of %ld samples (6000 blocks of 10), medians:\n", kSamples);
-  for (const char* rec : {"vibration", "static"}) {
+  for (const auto& [rec, record] : {std::pair<const char*, Record>{"vibration", vibration_record},
+                                    std::pair<const char*, Record>{"static", static_record}}) {
     const std::string pelt = std::string("Pelt/") + rec, binseg = std::string("Binseg/") + rec,
                       op = std::string("OptimalPartitioningReference/") + rec;
     std::printf(" %s record:\n", rec);
@@ -168,6 +169,12 @@ void print_summary(const SummaryReporter& r) {
     std::printf("  change samples binseg: %s\n", joined(g_changes[binseg]).c_str());
     std::printf("  change samples OP:     %s\n", joined(g_changes[op]).c_str());
     std::printf("  PELT equals OP: %s\n", g_changes[pelt] == g_changes[op] ? "yes" : "NO");
+    const auto p = ga::detail::prepare_segmentation(record(), options(ga::SegmentationMethod::pelt));
+    ga::detail::PeltStats st;
+    ga::detail::pelt(p.cost, p.units, p.min_segment, p.penalty, p.prune_constant, &st);
+    const double op_evaluations = 0.5 * static_cast<double>(p.units) * static_cast<double>(p.units);
+    std::printf("  PELT cost evaluations %ld (OP about %.0f), parked %ld, unparked %ld\n",
+                st.evaluations, op_evaluations, st.parked, st.unparked);
   }
 }
 

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
 #include <vector>
 
 namespace gyronoise::analysis::detail {
@@ -100,45 +101,56 @@ auto candidate_set(const Cost& cost) {
 /// F(s) + C(s, T) >= w + C0(anchor, T) for every T > anchor, C0 the cost without MBIC's
 /// log(n_i) (superadditive). The bound follows from C(s, T) >= C(s, u) + C0(u, T) for
 /// s < u < T (C0 superadditive, log(T - s) > log(u - s)); moving the anchor from A to
-/// A' adds C0(A, A') to every w, since C0(A, T) >= C0(A, A') + C0(A', T).
-struct ParkedCandidates {
-  std::vector<long> s, leaves_at;
-  std::vector<double> base, w;
-  long anchor = 0;
-  double min_w = std::numeric_limits<double>::infinity();
+/// A' adds C0(A, A') to every w, since C0(A, T) >= C0(A, A') + C0(A', T). That common
+/// term is kept once (offset), so a move costs O(1); a min-heap on w gives the ones to
+/// wake first.
+class ParkedCandidates {
+ public:
+  struct Entry {
+    double stored_w;  ///< w - offset at the time of parking
+    long s;
+    double f;         ///< F(s)
+    bool operator<(const Entry& o) const { return stored_w > o.stored_w; }  // min-heap
+  };
+  bool empty() const { return heap_.empty(); }
+  long anchor() const { return anchor_; }
+  double offset() const { return offset_; }
+  /// The smallest w (infinite when empty).
+  double min_w() const {
+    return heap_.empty() ? std::numeric_limits<double>::infinity() : heap_.top().stored_w + offset_;
+  }
+  /// Moves the anchor to t, c0 = C0(anchor, t).
+  void move_anchor(long t, double c0) {
+    offset_ += c0;
+    anchor_ = t;
+  }
+  void add(long s, double f, double w) { heap_.push({w - offset_, s, f}); }
+  Entry pop() {
+    Entry e = heap_.top();
+    heap_.pop();
+    return e;
+  }
 
-  std::size_t size() const { return s.size(); }
-  void add(long start, double f, double bound, long leave) {
-    s.push_back(start);
-    base.push_back(f);
-    w.push_back(bound);
-    leaves_at.push_back(leave);
-    min_w = std::min(min_w, bound);
-  }
-  /// Keeps the entries whose flag is set, in order, and refreshes min_w.
-  void compact(const std::vector<char>& keep) {
-    std::size_t kept = 0;
-    min_w = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < s.size(); ++i)
-      if (keep[i]) {
-        s[kept] = s[i];
-        base[kept] = base[i];
-        w[kept] = w[i];
-        leaves_at[kept++] = leaves_at[i];
-        min_w = std::min(min_w, w[i]);
-      }
-    s.resize(kept);
-    base.resize(kept);
-    w.resize(kept);
-    leaves_at.resize(kept);
-  }
+ private:
+  std::priority_queue<Entry> heap_;
+  long anchor_ = 0;
+  double offset_ = 0.0;
 };
 
-/// Steps between two parkings, and how far above the minimum (as a fraction of beta,
-/// and at least 1) a candidate must be to be parked: tuning only, the result does not
+/// Steps between two parkings, how far above the minimum (as a fraction of beta, and at
+/// least 1) a candidate must be to be parked, and how far above the bar (as a fraction
+/// of that gap) a scan of the parked ones wakes them: tuning only, the result does not
 /// depend on them (docs/performance.md, "Segmentation").
 inline constexpr long kParkEvery = 32;
 inline constexpr double kParkGapOfBeta = 0.5;
+inline constexpr double kUnparkSlackOfGap = 0.5;
+
+/// What a PELT search did (for tests and the benchmark).
+struct PeltStats {
+  long evaluations = 0;  ///< cost evaluations of live candidates
+  long parked = 0;       ///< candidates parked (each time)
+  long unparked = 0;     ///< parked candidates made live again
+};
 
 /// prune_constant: K of the pruning rule (0 for a cost with C(s,t) + C(t,T) <= C(s,T)).
 /// Besides pruning, candidates far above the minimum are parked (ParkedCandidates) when
@@ -146,8 +158,11 @@ inline constexpr double kParkGapOfBeta = 0.5;
 /// minimum of the evaluated ones (within a rounding margin), so the minimum, its
 /// argument and the ties are those of the full recursion.
 template <class Cost>
-Partition pelt(const Cost& cost, long n, long min_segment, double beta, double prune_constant) {
+Partition pelt(const Cost& cost, long n, long min_segment, double beta, double prune_constant,
+               PeltStats* stats = nullptr) {
+  PeltStats counted;
   constexpr bool can_park = requires { cost.unpenalised(0L, 1L); };
+  const double park_gap = std::max(kParkGapOfBeta * beta, 1.0);
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> best(static_cast<std::size_t>(n + 1), inf);
   std::vector<long> last(static_cast<std::size_t>(n + 1), 0);
@@ -183,45 +198,35 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
   // Parked candidates whose bound at t reaches `level` become live again.
   const auto unpark_below = [&](long t, double level) {
     if constexpr (can_park) {
-      if (parked.size() == 0) return false;
-      const double offset = cost.unpenalised(parked.anchor, t);
-      // Rounding margin on the bound (the costs are sums of many terms).
-      const double bar = level + 1e-8 * (std::abs(level) + std::abs(offset) + 1.0) - offset;
-      if (!(parked.min_w <= bar)) return false;
-      keep.assign(parked.size(), 1);
-      for (std::size_t k = 0; k < parked.size(); ++k)
-        if (parked.w[k] <= bar) {
-          keep[k] = 0;
-          make_live(parked.s[k], parked.base[k], parked.leaves_at[k]);
-        }
-      parked.compact(keep);
+      if (parked.empty()) return false;
+      const double offset = cost.unpenalised(parked.anchor(), t);
+      // Rounding margin on the bound (the costs and the offsets are sums of many terms).
+      const double bar = level + 1e-8 * (std::abs(level) + std::abs(offset) +
+                                         std::abs(parked.offset()) + 1.0) - offset;
+      if (!(parked.min_w() <= bar)) return false;
+      // Those within a slack of the bar wake too, so that the next wake is not due at
+      // the next t (waking more is always safe).
+      const double wake = bar + kUnparkSlackOfGap * park_gap;
+      while (parked.min_w() <= wake) {
+        const auto e = parked.pop();
+        make_live(e.s, e.f, never);
+        ++counted.unparked;
+      }
       return true;
     }
     return false;
   };
-  // Live candidates far above the minimum at t (values known) are parked with w = their
-  // value, after the parked ones are moved to the anchor t. A parked one whose bound at
-  // t passes the pruning bar is pruned as a live one would be (it leaves at t + L).
-  const auto park = [&](long t, double value_best, double prune_bar) {
+  // Live candidates far above the minimum at t (values known, none marked to leave) are
+  // parked with w = their value, after the parked ones' anchor is moved to t.
+  const auto park = [&](long t, double value_best) {
     if constexpr (can_park) {
-      const double gap = std::max(kParkGapOfBeta * beta, 1.0);
-      if (parked.size() > 0) {
-        const double step = cost.unpenalised(parked.anchor, t);
-        keep.assign(parked.size(), 1);
-        for (std::size_t k = 0; k < parked.size(); ++k) {
-          parked.w[k] += step;
-          keep[k] = parked.leaves_at[k] > t;
-          if (parked.leaves_at[k] == never && parked.w[k] + prune_constant > prune_bar)
-            parked.leaves_at[k] = t + min_segment;
-        }
-        parked.compact(keep);
-      }
-      parked.anchor = t;
+      parked.move_anchor(t, parked.anchor() < t ? cost.unpenalised(parked.anchor(), t) : 0.0);
       keep.assign(starts.size(), 1);
       for (std::size_t k = 0; k < starts.size(); ++k)
-        if (values[k] > value_best + gap && leaves_at[k] == never) {
+        if (values[k] > value_best + park_gap && leaves_at[k] == never) {
           keep[k] = 0;
-          parked.add(starts[k], best[static_cast<std::size_t>(starts[k])], values[k], never);
+          ++counted.parked;
+          parked.add(starts[k], best[static_cast<std::size_t>(starts[k])], values[k]);
         }
       candidates.compact(keep);
       std::size_t kept = 0;
@@ -241,9 +246,13 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
     if (newcomer >= min_segment) make_live(newcomer, best[static_cast<std::size_t>(newcomer)], never);
     if (t >= next_leave) remove_leaving(t);  // some candidates leave now
     candidates.values(t, values);
+    counted.evaluations += static_cast<long>(values.size());
     double value_min = inf;
     for (double v : values) value_min = std::min(value_min, v);
-    if (unpark_below(t, value_min)) candidates.values(t, values);
+    if (unpark_below(t, value_min)) {
+      candidates.values(t, values);
+      counted.evaluations += static_cast<long>(values.size());
+    }
     // The minimum of F(s) + C(s, t) + beta, the first s of equal values.
     double f_best = inf;
     long s_best = 0;
@@ -263,8 +272,9 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
         leaves_at[k] = t + min_segment;
         next_leave = std::min(next_leave, leaves_at[k]);
       }
-    if (t % kParkEvery == 0) park(t, f_best - beta, bar);
+    if (t % kParkEvery == 0) park(t, f_best - beta);
   }
+  if (stats) *stats = counted;
   return backtrack(last, best, n);
 }
 
