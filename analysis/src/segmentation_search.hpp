@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <vector>
 
 namespace gyronoise::analysis::detail {
@@ -97,44 +96,61 @@ auto candidate_set(const Cost& cost) {
 }
 
 /// PELT's parked candidates (docs/changes.md, "Parked candidates"): starts far above
-/// the minimum, not evaluated at every t but held with a lower bound w such that
-/// F(s) + C(s, T) >= w + C0(anchor, T) for every T > anchor, C0 the cost without MBIC's
-/// log(n_i) (superadditive). The bound follows from C(s, T) >= C(s, u) + C0(u, T) for
-/// s < u < T (C0 superadditive, log(T - s) > log(u - s)); moving the anchor from A to
-/// A' adds C0(A, A') to every w, since C0(A, T) >= C0(A, A') + C0(A', T). That common
-/// term is kept once (offset), so a move costs O(1); a min-heap on w gives the ones to
-/// wake first.
-class ParkedCandidates {
+/// the minimum, not evaluated at every t but held with a lower bound: a start parked
+/// at u with w = F(s) + C(s, u) has F(s) + C(s, T) >= w + C0(u, T) for every T > u,
+/// C0 the cost without MBIC's log(n_i) (superadditive), since C(s, T) >= C(s, u) +
+/// C0(u, T) for s < u < T (C0 superadditive, log(T - s) > log(u - s)). The starts
+/// parked together form a group with that anchor u, sorted by w. Groups merge like a
+/// binary counter (two of one level into one of the next), the older moved to the
+/// younger anchor u' by w += C0(u, u'), valid since C0(u, T) >= C0(u, u') + C0(u', T):
+/// a logarithmic number of groups, each start moved a logarithmic number of times
+/// (every move loosens its bound by one split's likelihood gain).
+class ParkedGroups {
  public:
   struct Entry {
-    double stored_w;  ///< w - offset at the time of parking
+    double w;
     long s;
-    double f;         ///< F(s)
-    bool operator<(const Entry& o) const { return stored_w > o.stored_w; }  // min-heap
+    double f;  ///< F(s)
   };
-  bool empty() const { return heap_.empty(); }
-  long anchor() const { return anchor_; }
-  double offset() const { return offset_; }
-  /// The smallest w (infinite when empty).
-  double min_w() const {
-    return heap_.empty() ? std::numeric_limits<double>::infinity() : heap_.top().stored_w + offset_;
-  }
-  /// Moves the anchor to t, c0 = C0(anchor, t).
-  void move_anchor(long t, double c0) {
-    offset_ += c0;
-    anchor_ = t;
-  }
-  void add(long s, double f, double w) { heap_.push({w - offset_, s, f}); }
-  Entry pop() {
-    Entry e = heap_.top();
-    heap_.pop();
-    return e;
+  struct Group {
+    long anchor;
+    int level;
+    std::vector<Entry> entries;  ///< ascending w; [next, end) still parked
+    std::size_t next = 0;
+    bool empty() const { return next == entries.size(); }
+  };
+
+  std::vector<Group>& groups() { return groups_; }
+
+  /// A new group at anchor t; then merges while the two youngest share a level.
+  template <class C0>
+  void add_group(long t, std::vector<Entry> entries, const C0& c0) {
+    std::sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) { return x.w < y.w; });
+    groups_.push_back({t, 0, std::move(entries), 0});
+    while (groups_.size() >= 2 && groups_[groups_.size() - 2].level == groups_.back().level) {
+      Group& older = groups_[groups_.size() - 2];
+      Group& younger = groups_.back();
+      const double move = c0(older.anchor, younger.anchor);
+      std::vector<Entry> merged;
+      merged.reserve(older.entries.size() - older.next + younger.entries.size() - younger.next);
+      for (std::size_t k = older.next; k < older.entries.size(); ++k) {
+        Entry e = older.entries[k];
+        e.w += move;
+        merged.push_back(e);
+      }
+      const auto middle = merged.size();
+      merged.insert(merged.end(), younger.entries.begin() + static_cast<std::ptrdiff_t>(younger.next),
+                    younger.entries.end());
+      std::inplace_merge(merged.begin(), merged.begin() + static_cast<std::ptrdiff_t>(middle), merged.end(),
+                         [](const Entry& x, const Entry& y) { return x.w < y.w; });
+      Group joined{younger.anchor, younger.level + 1, std::move(merged), 0};
+      groups_.pop_back();
+      groups_.back() = std::move(joined);
+    }
   }
 
  private:
-  std::priority_queue<Entry> heap_;
-  long anchor_ = 0;
-  double offset_ = 0.0;
+  std::vector<Group> groups_;  ///< ascending anchors
 };
 
 /// Steps between two parkings, how far above the minimum (as a fraction of beta, and at
@@ -153,7 +169,7 @@ struct PeltStats {
 };
 
 /// prune_constant: K of the pruning rule (0 for a cost with C(s,t) + C(t,T) <= C(s,T)).
-/// Besides pruning, candidates far above the minimum are parked (ParkedCandidates) when
+/// Besides pruning, candidates far above the minimum are parked (ParkedGroups) when
 /// the cost has unpenalised(); a parked one comes back when its bound reaches the
 /// minimum of the evaluated ones (within a rounding margin), so the minimum, its
 /// argument and the ties are those of the full recursion.
@@ -170,7 +186,7 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
   // The live candidates (evaluated at every t); the first T each cannot be optimal for.
   auto candidates = candidate_set(cost);
   std::vector<long> starts{0}, leaves_at{never};
-  ParkedCandidates parked;
+  ParkedGroups parked;
   std::vector<char> keep;
   long next_leave = never;  // the smallest leaves_at
   std::vector<double> values;  // F(s) + C(s, t) of each live candidate
@@ -195,39 +211,45 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
     candidates.add(s, f);
     next_leave = std::min(next_leave, leave);
   };
+  const auto c0 = [&](long a, long b) {
+    if constexpr (can_park) return cost.unpenalised(a, b);
+    return 0.0;
+  };
   // Parked candidates whose bound at t reaches `level` become live again.
   const auto unpark_below = [&](long t, double level) {
-    if constexpr (can_park) {
-      if (parked.empty()) return false;
-      const double offset = cost.unpenalised(parked.anchor(), t);
-      // Rounding margin on the bound (the costs and the offsets are sums of many terms).
-      const double bar = level + 1e-8 * (std::abs(level) + std::abs(offset) +
-                                         std::abs(parked.offset()) + 1.0) - offset;
-      if (!(parked.min_w() <= bar)) return false;
-      // Those within a slack of the bar wake too, so that the next wake is not due at
+    bool woke = false;
+    for (auto& g : parked.groups()) {
+      if (g.empty()) continue;
+      const double offset = c0(g.anchor, t);
+      // Rounding margin on the bound (the costs are sums of many terms).
+      const double bar = level + 1e-8 * (std::abs(level) + std::abs(offset) + 1.0) - offset;
+      if (!(g.entries[g.next].w <= bar)) continue;
+      // Those within a slack of the bar wake too, so that the group is not due again at
       // the next t (waking more is always safe).
       const double wake = bar + kUnparkSlackOfGap * park_gap;
-      while (parked.min_w() <= wake) {
-        const auto e = parked.pop();
-        make_live(e.s, e.f, never);
+      for (; !g.empty() && g.entries[g.next].w <= wake; ++g.next) {
+        make_live(g.entries[g.next].s, g.entries[g.next].f, never);
         ++counted.unparked;
       }
-      return true;
+      woke = true;
     }
-    return false;
+    return woke;
   };
   // Live candidates far above the minimum at t (values known, none marked to leave) are
-  // parked with w = their value, after the parked ones' anchor is moved to t.
+  // parked in a new group anchored at t, w = their value.
+  std::vector<ParkedGroups::Entry> leaving;
   const auto park = [&](long t, double value_best) {
     if constexpr (can_park) {
-      parked.move_anchor(t, parked.anchor() < t ? cost.unpenalised(parked.anchor(), t) : 0.0);
+      leaving.clear();
       keep.assign(starts.size(), 1);
       for (std::size_t k = 0; k < starts.size(); ++k)
         if (values[k] > value_best + park_gap && leaves_at[k] == never) {
           keep[k] = 0;
-          ++counted.parked;
-          parked.add(starts[k], best[static_cast<std::size_t>(starts[k])], values[k]);
+          leaving.push_back({values[k], starts[k], best[static_cast<std::size_t>(starts[k])]});
         }
+      if (leaving.empty()) return;
+      counted.parked += static_cast<long>(leaving.size());
+      parked.add_group(t, leaving, c0);
       candidates.compact(keep);
       std::size_t kept = 0;
       for (std::size_t k = 0; k < starts.size(); ++k)
