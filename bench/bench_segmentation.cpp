@@ -114,8 +114,10 @@ void run_reference(benchmark::State& state, const std::string& name, Record reco
 }
 
 void register_benchmarks() {
-  for (const auto& [label, record] : {std::pair<std::string, Record>{"vibration", vibration_record},
-                                      std::pair<std::string, Record>{"static", static_record}}) {
+  for (const auto& entry : {std::pair<std::string, Record>{"vibration", vibration_record},
+                            std::pair<std::string, Record>{"static", static_record}}) {
+    const std::string& label = entry.first;
+    const Record record = entry.second;  // a plain variable: lambdas capture it everywhere
     const std::string pelt = "Pelt/" + label, binseg = "Binseg/" + label,
                       op = "OptimalPartitioningReference/" + label;
     benchmark::RegisterBenchmark(pelt.c_str(), [=](benchmark::State& st) {
