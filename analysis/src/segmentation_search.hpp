@@ -8,6 +8,9 @@
 //    C(s, t) + C(t, T) + K <= C(s, T)). With a minimum segment length L the argument
 //    needs t itself to be a possible change before T, i.e. T >= t + L, so a candidate
 //    found prunable at t leaves the set only at t + L: the result stays exact.
+//    Candidates far above the minimum are parked behind a lower bound and evaluated
+//    again only when it reaches the minimum (ParkedGroups; docs/changes.md "Parked
+//    candidates"): the same result, without the m^2/2 work of a stationary stretch.
 //  * binary_segmentation: Scott & Knott (1974), the split of largest cost reduction
 //    first, while the reduction exceeds beta (and at most max_changes).
 // Every minimum takes the first of equal values in ascending s, so that the searches
@@ -190,9 +193,8 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
   std::vector<char> keep;
   long next_leave = never;  // the smallest leaves_at
   std::vector<double> values;  // F(s) + C(s, t) of each live candidate
-  const auto remove_leaving = [&](long t) {
-    keep.assign(starts.size(), 1);
-    for (std::size_t k = 0; k < starts.size(); ++k) keep[k] = leaves_at[k] > t;
+  // Keeps the live candidates whose flag in `keep` is set, in order.
+  const auto compact_live = [&] {
     candidates.compact(keep);
     std::size_t kept = 0;
     for (std::size_t k = 0; k < starts.size(); ++k)
@@ -202,6 +204,11 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
       }
     starts.resize(kept);
     leaves_at.resize(kept);
+  };
+  const auto remove_leaving = [&](long t) {
+    keep.assign(starts.size(), 1);
+    for (std::size_t k = 0; k < starts.size(); ++k) keep[k] = leaves_at[k] > t;
+    compact_live();
     next_leave = never;
     for (long l : leaves_at) next_leave = std::min(next_leave, l);
   };
@@ -250,15 +257,7 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
       if (leaving.empty()) return;
       counted.parked += static_cast<long>(leaving.size());
       parked.add_group(t, leaving, c0);
-      candidates.compact(keep);
-      std::size_t kept = 0;
-      for (std::size_t k = 0; k < starts.size(); ++k)
-        if (keep[k]) {
-          starts[kept] = starts[k];
-          leaves_at[kept++] = leaves_at[k];
-        }
-      starts.resize(kept);
-      leaves_at.resize(kept);
+      compact_live();
     }
   };
   best[0] = -beta;
