@@ -64,9 +64,11 @@ struct Segmentation {
 
 /// Segments rate samples y (tau0 s apart, the first at t0_s). Throws InputError for
 /// invalid options, a non-finite sample, a constant record, or a record too short for
-/// two segments of min_segment. PELT is exact (equal to optimal partitioning); its
-/// work grows with the square of each stationary stretch's length in units, so
-/// block = 1 suits short records only (docs/changes.md, "PELT, exact").
+/// two segments of min_segment. PELT is exact (equal to optimal partitioning); where no
+/// change prunes its candidates (a stationary stretch) the ones far above the minimum
+/// are parked under a lower bound and woken only when it nears the minimum, which keeps
+/// the work near linear on the records measured (docs/changes.md, "PELT, exact" and
+/// "Parked candidates"); block = 1 on long records is untimed.
 Segmentation segment_record(std::span<const double> y, double tau0, double t0_s,
                             const SegmentationOptions& options);
 
