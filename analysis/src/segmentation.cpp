@@ -11,6 +11,7 @@
 #include "gyronoise/core/text.hpp"
 #include "segment_cost.hpp"
 #include "segmentation_problem.hpp"
+#include "segmentation_refine.hpp"
 #include "segmentation_search.hpp"
 
 namespace gyronoise::analysis {
@@ -51,6 +52,9 @@ void SegmentationOptions::validate() const {
   if (max_changes > 0 && method != SegmentationMethod::binseg)
     throw option_error("max_changes", std::to_string(max_changes),
                        "applies to binary segmentation only");
+  if (!(max_transition_s > 0.0 && std::isfinite(max_transition_s)))
+    throw option_error("max_transition_s", text::number(max_transition_s),
+                       "must be a finite number of seconds > 0");
 }
 
 namespace detail {
@@ -78,6 +82,12 @@ double penalty_per_change(const SegmentationOptions& options, long n_units) {
 }
 
 double interval_threshold(double confidence) { return -2.0 * std::log1p(-std::sqrt(confidence)); }
+
+// The joint 2-parameter cut, -2 log(1 - confidence) (chi^2(2), 5.99 at 95 %), for the
+// pair (midpoint, width) projected onto the midpoint: the abrupt cut (7.35) over-covers
+// here, because the free width already absorbs part of the profile's rise, and chi^2(1)
+// under-covers abrupt changes (measured in docs/changes.md, "Ramped edges").
+double transition_threshold(double confidence) { return -2.0 * std::log1p(-confidence); }
 
 namespace {
 
@@ -150,6 +160,10 @@ SegmentationProblem prepare_segmentation(std::span<const double> y,
                                : "the record is constant: there is no variance to segment",
                      {.key = "samples", .value = text::number(y.empty() ? 0.0 : y[0])});
   const long n = static_cast<long>(units.size());
+  std::vector<double> levels;
+  if (model == CostModel::block_variance) levels = units;
+  if (model == CostModel::variance)
+    for (double x : units) levels.push_back(x * x);
   const bool mbic = options.penalty == PenaltyKind::mbic;
   return SegmentationProblem{
       .block = block,
@@ -158,7 +172,8 @@ SegmentationProblem prepare_segmentation(std::span<const double> y,
       .penalty = penalty_per_change(options, n),
       // MBIC's log(n_i) terms: log a + log b - log(a + b) <= log(n / 4) for a + b <= n.
       .prune_constant = mbic ? -std::log(static_cast<double>(n) / 4.0) : 0.0,
-      .cost = SegmentCosts(units, model, static_cast<double>(block - 1), 1e-12 * scale, mbic)};
+      .cost = SegmentCosts(units, model, static_cast<double>(block - 1), 1e-12 * scale, mbic),
+      .unit_levels = std::move(levels)};
 }
 
 }  // namespace detail
@@ -188,8 +203,23 @@ std::pair<long, long> change_interval(const SegmentationProblem& p, long lo, lon
   return {low, high};
 }
 
+/// The transition search of a change (docs/changes.md, "Ramped edges"), in samples.
+detail::TransitionSearch transition_search(const SegmentationProblem& p, double tau0,
+                                           const SegmentationOptions& options) {
+  const double max_width = std::max(1.0, std::round(options.max_transition_s / tau0));
+  return {.block = p.block,
+          .dof = p.block > 1 ? static_cast<double>(p.block - 1) : 1.0,
+          .min_units = p.min_segment,
+          .max_width = max_width,
+          .step = std::max(1.0, std::round(max_width / 60.0)),
+          .threshold = detail::transition_threshold(options.confidence)};
+}
+
 Segmentation describe(const SegmentationProblem& p, const detail::Partition& part, double tau0,
-                      double t0_s, double confidence) {
+                      double t0_s, const SegmentationOptions& options) {
+  const double confidence = options.confidence;
+  const bool refine = options.refine_transitions && !p.unit_levels.empty();
+  const detail::TransitionSearch search = transition_search(p, tau0, options);
   Segmentation out;
   out.penalty = p.penalty;
   out.cost = part.cost;
@@ -206,11 +236,21 @@ Segmentation describe(const SegmentationProblem& p, const detail::Partition& par
     const long sample = at * p.block;
     out.change_samples.push_back(sample);
     const double contrast = p.cost.level(at, hi) / p.cost.level(lo, at);
+    const auto direction = contrast > 1.0 ? EdgeDirection::onset : EdgeDirection::rest;
+    if (refine) {
+      const auto fit = detail::fit_transition(p.unit_levels, lo, at, hi, search);
+      out.edges.push_back(DetectedEdge{.time_s = time_of(fit.centre),
+                                       .ci_low_s = time_of(fit.low),
+                                       .ci_high_s = time_of(fit.high),
+                                       .direction = direction,
+                                       .contrast = contrast});
+      continue;
+    }
     out.edges.push_back(DetectedEdge{
         .time_s = time_of(static_cast<double>(sample)),
         .ci_low_s = time_of(static_cast<double>(low * p.block) - half_block),
         .ci_high_s = time_of(static_cast<double>(high * p.block) + half_block),
-        .direction = contrast > 1.0 ? EdgeDirection::onset : EdgeDirection::rest,
+        .direction = direction,
         .contrast = contrast});
   }
   return out;
@@ -231,7 +271,7 @@ Segmentation segment_record(std::span<const double> y, double tau0, double t0_s,
           ? detail::pelt(p.cost, p.units, p.min_segment, p.penalty, p.prune_constant)
           : detail::binary_segmentation(p.cost, p.units, p.min_segment, p.penalty,
                                         options.max_changes);
-  return describe(p, part, tau0, t0_s, options.confidence);
+  return describe(p, part, tau0, t0_s, options);
 }
 
 }  // namespace gyronoise::analysis

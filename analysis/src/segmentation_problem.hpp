@@ -21,6 +21,9 @@ struct SegmentationProblem {
   double penalty = 0.0;  ///< beta per change
   double prune_constant = 0.0;
   SegmentCosts cost;
+  /// Variance-like value of each unit (block variances, or squared centred samples for
+  /// the variance cost): the transition refinement's data; empty for mean_variance.
+  std::vector<double> unit_levels;
 };
 
 long effective_block(const SegmentationOptions& options);
@@ -38,5 +41,8 @@ SegmentationProblem prepare_segmentation(std::span<const double> y,
 /// The threshold of the change's likelihood-ratio interval at `confidence`:
 /// -2 log(1 - sqrt(confidence)) (docs/changes.md, "Intervals").
 double interval_threshold(double confidence);
+/// The threshold of the transition midpoint's profile interval (docs/changes.md,
+/// "Ramped edges").
+double transition_threshold(double confidence);
 
 }  // namespace gyronoise::analysis::detail

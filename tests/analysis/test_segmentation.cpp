@@ -430,7 +430,14 @@ TEST(SegmentationStatistics, EdgesOnTheRecordTimeAxis) {
   ASSERT_EQ(s.edges.size(), 2U);
   EXPECT_NEAR(s.edges[0].time_s, 120.0, 0.1);
   EXPECT_NEAR(s.edges[1].time_s, 140.0, 0.1);
-  EXPECT_DOUBLE_EQ(s.edges[0].time_s, 100.0 + 0.01 * static_cast<double>(s.change_samples[0]));
+  // The refined edge is the transition's midpoint near the boundary found; without the
+  // refinement the edge is the boundary itself (first sample of the new segment).
+  EXPECT_NEAR(s.edges[0].time_s, 100.0 + 0.01 * static_cast<double>(s.change_samples[0]), 0.1);
+  SegmentationOptions abrupt;
+  abrupt.refine_transitions = false;
+  const auto b = segment_record(y, 0.01, 100.0, abrupt);
+  ASSERT_EQ(b.edges.size(), 2U);
+  EXPECT_DOUBLE_EQ(b.edges[0].time_s, 100.0 + 0.01 * static_cast<double>(b.change_samples[0]));
   EXPECT_EQ(s.edges[0].direction, EdgeDirection::onset);
   EXPECT_EQ(s.edges[1].direction, EdgeDirection::rest);
   // Variance ratio 9; the estimate's relative error is about sqrt(2/dof) ~ 5 %.

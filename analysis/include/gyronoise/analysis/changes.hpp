@@ -49,6 +49,12 @@ struct SegmentationOptions {
   long block = 0;
   double confidence = 0.95;     ///< of each edge's interval
   int max_changes = 0;          ///< binseg only: at most this many (0 = penalty alone)
+  /// Refine each change with a transition model (two levels joined by a ramp of unknown
+  /// width in [0, max_transition_s], linear in the standard deviation): the edge is the
+  /// ramp's midpoint and the interval the midpoint's profile (docs/changes.md, "Ramped
+  /// edges"). Variance cost only; false = the abrupt change's boundary and profile.
+  bool refine_transitions = true;
+  double max_transition_s = 3.0;  ///< the widest transition tried, s, > 0
   void validate() const;        ///< throws InputError naming the option
 };
 
