@@ -422,6 +422,58 @@ TEST(SegmentationStatistics, IntervalCoverage) {
   }
 }
 
+// White noise whose standard deviation ramps linearly from 1 to sd_after over `ramp`
+// samples centred on sample `centre` (the reference edge: the ramp's midpoint).
+std::vector<double> ramped_white(boost::random::mt19937& rng, long n, double centre, double ramp,
+                                 double sd_after) {
+  boost::random::normal_distribution<double> normal;
+  std::vector<double> y(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) {
+    const double r = ramp > 0.0 ? std::clamp((static_cast<double>(i) - centre) / ramp + 0.5, 0.0, 1.0)
+                                : (static_cast<double>(i) >= centre ? 1.0 : 0.0);
+    y[static_cast<std::size_t>(i)] = (1.0 + (sd_after - 1.0) * r) * normal(rng);
+  }
+  return y;
+}
+
+// Coverage of the 95 % intervals on one change ramped over 1 s (100 samples), variance
+// ratios 4 and 10 (the vibration scenario's bursts raise the variance about tenfold), in
+// 20 s records at 100 Hz, 200 trials per cell. The binomial standard error at 0.95 is
+// 0.015, so a correct interval lies in [0.90, 0.99] (3 standard errors) but for a
+// 1-in-300 chance. The abrupt model's interval on the same records covers far less
+// (measured 0.72 and 0.26): the test fails if the refinement is switched off. At ratio
+// 10 PELT splits the ramp into two changes in a quarter of the records (recorded 144 of
+// 200 single; docs/changes.md "Ramped edges"), which are not scored here.
+TEST(SegmentationStatistics, RampedEdgeCoverage) {
+  boost::random::mt19937 rng(17);
+  boost::random::uniform_int_distribution<long> place(600, 1400);
+  for (double ratio : {4.0, 10.0}) {
+    SegmentationOptions abrupt;
+    abrupt.refine_transitions = false;
+    int single = 0, covered = 0, covered_abrupt = 0;
+    double error = 0.0;
+    for (int trial = 0; trial < 200; ++trial) {
+      const double centre = static_cast<double>(place(rng)) + 0.5;
+      const auto y = ramped_white(rng, 2000, centre, 100.0, std::sqrt(ratio));
+      const auto s = segment_record(y, 0.01, 0.0, SegmentationOptions{});
+      const auto a = segment_record(y, 0.01, 0.0, abrupt);
+      if (s.edges.size() != 1 || a.edges.size() != 1) continue;
+      ++single;
+      const double truth = centre * 0.01;
+      covered += s.edges[0].ci_low_s <= truth && truth <= s.edges[0].ci_high_s;
+      covered_abrupt += a.edges[0].ci_low_s <= truth && truth <= a.edges[0].ci_high_s;
+      error += std::abs(s.edges[0].time_s - truth);
+    }
+    const double coverage = static_cast<double>(covered) / single;
+    std::printf("ramp 1 s, ratio %g: %d single, coverage %.3f (abrupt model %.3f), mean abs error %.3f s\n",
+                ratio, single, coverage, static_cast<double>(covered_abrupt) / single, error / single);
+    ASSERT_GE(single, ratio < 5.0 ? 190 : 120) << "ratio " << ratio;
+    EXPECT_GE(coverage, 0.90) << "ratio " << ratio;
+    EXPECT_LE(coverage, 0.99) << "ratio " << ratio;
+    EXPECT_LT(static_cast<double>(covered_abrupt) / single, 0.80) << "ratio " << ratio;
+  }
+}
+
 // Times, direction and contrast on the record's own time axis.
 TEST(SegmentationStatistics, EdgesOnTheRecordTimeAxis) {
   boost::random::mt19937 rng(13);
