@@ -36,7 +36,7 @@ struct Baseline {
 constexpr Baseline kBaseline[] = {
     {"davar:1001", 0.1876, 0.0219, 0.967, 0.015},
     {"davar:adaptive", 0.1905, 0.0315, 0.975, 0.014},
-    {"pelt", 0.100, 0.0308, 0.992, 0.005},
+    {"pelt", 0.055, 0.0064, 0.992, 0.005},  // re-recorded with the ramp refinement (was 0.100, 0.0308)
 };
 
 }  // namespace
