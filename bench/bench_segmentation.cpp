@@ -63,6 +63,18 @@ void BM_Segmentation_Pelt(benchmark::State& state) {
 }
 BENCHMARK(BM_Segmentation_Pelt)->Unit(benchmark::kMillisecond);
 
+/// PELT without the ramp refinement (docs/changes.md "Ramped edges"): the difference
+/// to BM_Segmentation_Pelt is what the refinement of the six edges costs.
+void BM_Segmentation_PeltAbruptEdges(benchmark::State& state) {
+  auto o = options(ga::SegmentationMethod::pelt);
+  o.refine_transitions = false;
+  for (auto _ : state) {
+    auto s = ga::segment_record(record(), kTau0, 0.0, o);
+    benchmark::DoNotOptimize(s.edges.data());
+  }
+}
+BENCHMARK(BM_Segmentation_PeltAbruptEdges)->Unit(benchmark::kMillisecond);
+
 void BM_Segmentation_Binseg(benchmark::State& state) {
   const auto o = options(ga::SegmentationMethod::binseg);
   for (auto _ : state) {
