@@ -89,9 +89,12 @@ std::map<std::string, std::vector<long>> g_changes;  // per benchmark name
 
 using Record = const std::vector<double>& (*)();
 
+/// refine = false: PELT without the ramp refinement of each edge (docs/changes.md "Ramped
+/// edges"); the difference to the default is what refining the edges costs.
 void run_method(benchmark::State& state, const std::string& name, Record record,
-                ga::SegmentationMethod method) {
-  const auto o = options(method);
+                ga::SegmentationMethod method, bool refine = true) {
+  auto o = options(method);
+  o.refine_transitions = refine;
   for (auto _ : state) {
     auto s = ga::segment_record(record(), kTau0, 0.0, o);
     benchmark::DoNotOptimize(s.edges.data());
@@ -119,9 +122,13 @@ void register_benchmarks() {
     const std::string& label = entry.first;
     const Record record = entry.second;  // a plain variable: lambdas capture it everywhere
     const std::string pelt = "Pelt/" + label, binseg = "Binseg/" + label,
-                      op = "OptimalPartitioningReference/" + label;
+                      op = "OptimalPartitioningReference/" + label,
+                      abrupt = "PeltAbruptEdges/" + label;
     benchmark::RegisterBenchmark(pelt.c_str(), [=](benchmark::State& st) {
       run_method(st, pelt, record, ga::SegmentationMethod::pelt);
+    })->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(abrupt.c_str(), [=](benchmark::State& st) {
+      run_method(st, abrupt, record, ga::SegmentationMethod::pelt, false);
     })->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(binseg.c_str(), [=](benchmark::State& st) {
       run_method(st, binseg, record, ga::SegmentationMethod::binseg);
