@@ -16,6 +16,8 @@
 // the same change points (PELT and OP must: PELT is exact).
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
@@ -139,19 +141,7 @@ void register_benchmarks() {
   }
 }
 
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const auto& run : runs) {
-      const bool single = run.repetitions <= 1 && run.run_type == Run::RT_Iteration;
-      if (single || (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median"))
-        seconds[run.run_name.function_name] =
-            run.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
-    }
-  }
-  std::map<std::string, double> seconds;
-};
+using gyronoise::bench::SummaryReporter;
 
 std::string joined(const std::vector<long>& v) {
   std::string s;
@@ -190,19 +180,6 @@ void print_summary(const SummaryReporter& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
-  std::string reps = "--benchmark_repetitions=5";
-  bool has_reps = false;
-  for (int i = 1; i < argc; ++i)
-    has_reps |= std::string(argv[i]).starts_with("--benchmark_repetitions");
-  if (!has_reps) args.insert(args.begin() + 1, reps.data());
-  int n = static_cast<int>(args.size());
   register_benchmarks();
-  benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  SummaryReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  print_summary(reporter);
-  benchmark::Shutdown();
-  return 0;
+  return gyronoise::bench::run_benchmarks(argc, argv, 5, {}, print_summary);
 }
