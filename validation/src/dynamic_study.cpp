@@ -17,6 +17,7 @@
 #include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/validation/monte_carlo.hpp"
 #include "gyronoise/validation/seeds.hpp"
+#include "scenario_axis.hpp"
 #include "trial_pool.hpp"
 
 namespace gyronoise::validation {
@@ -234,17 +235,6 @@ DynamicMethodScore score_method(const StudyPlan& plan, const simulator::AxisTrut
   return score;
 }
 
-std::size_t find_axis(const simulator::Scenario& scenario, const std::string& axis_name) {
-  if (axis_name.empty()) return 0;
-  std::string names;
-  for (std::size_t i = 0; i < scenario.axes.size(); ++i) {
-    if (scenario.axes[i].name == axis_name) return i;
-    if (!names.empty()) names += ", ";
-    names += scenario.axes[i].name;
-  }
-  throw InputError("no such axis in scenario '" + scenario.name + "'; its axes are " + names,
-                   {.source = kOptionsSource, .key = "axis", .value = axis_name});
-}
 
 long samples_of(double seconds, double tau0) { return std::max<long>(1, std::lround(seconds / tau0)); }
 
@@ -341,7 +331,7 @@ DynamicStudyResult run_dynamic_study(const simulator::Scenario& scenario, const 
   if (options.duration_s) as_run.duration_s = *options.duration_s;
   as_run.validate();
   simulator::check_memory(as_run, trial_memory_plan(options.trials, options.threads));
-  const std::size_t axis_index = find_axis(as_run, options.axis);
+  const std::size_t axis_index = detail::find_axis(as_run, options.axis, kOptionsSource);
 
   DynamicStudyResult result;
   result.options = options;

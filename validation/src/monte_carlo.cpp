@@ -12,6 +12,7 @@
 #include "gyronoise/simulator/simulate.hpp"
 #include "gyronoise/validation/seeds.hpp"
 #include "gyronoise/core/text.hpp"
+#include "scenario_axis.hpp"
 #include "trial_pool.hpp"
 
 namespace gyronoise::validation {
@@ -155,17 +156,6 @@ MethodScore score_method(const ValidationResult& result, const std::vector<Trial
 
 // ---- the scenario ----------------------------------------------------------------
 
-std::size_t find_axis(const simulator::Scenario& scenario, const std::string& axis_name) {
-  if (axis_name.empty()) return 0;
-  std::string names;
-  for (std::size_t i = 0; i < scenario.axes.size(); ++i) {
-    if (scenario.axes[i].name == axis_name) return i;
-    if (!names.empty()) names += ", ";
-    names += scenario.axes[i].name;
-  }
-  throw InputError("no such axis in scenario '" + scenario.name + "'; its axes are " + names,
-                   {.source = kOptionsSource, .key = "axis", .value = axis_name});
-}
 
 std::vector<std::string> model_notes(const simulator::AxisSpec& axis) {
   std::vector<std::string> notes;
@@ -295,7 +285,7 @@ ValidationResult run_validation(const simulator::Scenario& scenario, const Valid
     as_run.validate();
     simulator::check_memory(as_run, trial_memory_plan(options.trials, options.threads));
   }
-  const std::size_t axis_index = find_axis(scenario, options.axis);
+  const std::size_t axis_index = detail::find_axis(scenario, options.axis, kOptionsSource);
   simulator::SimulateOptions truth_options;
   truth_options.duration_s = options.duration_s;
   const simulator::Truth truth = simulator::make_truth(scenario, truth_options);
