@@ -261,7 +261,8 @@ TEST_F(DavarCli, WholeRecordWindowEqualsAllanOadev) {
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const auto dj = nlohmann::json::parse(d.out);
   const auto& s = dj.at("surface");
-  const auto& points = nlohmann::json::parse(a.out).at("estimators").at("oadev").at("points");
+  const auto aj = nlohmann::json::parse(a.out);  // held: a reference into a temporary dangles
+  const auto& points = aj.at("estimators").at("oadev").at("points");
   ASSERT_EQ(dj.at("windows").at("t_s").size(), 1u);
   // davar's octave grid stops at floor(L / 3) = 667 samples (m <= 512); allan's at
   // Stable32's floor((N - 2) / 5) = 399 (m <= 256): the common taus are allan's.
