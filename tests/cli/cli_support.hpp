@@ -66,6 +66,14 @@ inline CliRun run_shell(const std::string& command, const std::filesystem::path&
   return r;
 }
 
+/// A fresh, empty directory <tmp>/gyronoise_<suite>_<name>_<pid> for one test's files.
+inline std::filesystem::path fresh_scratch(const std::string& suite, const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("gyronoise_" + suite + "_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 /// A fixture with a fresh scratch directory per test (dir_), removed afterwards.
 class ScratchDirTest : public ::testing::Test {
  protected:

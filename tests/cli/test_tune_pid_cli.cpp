@@ -20,12 +20,7 @@ const std::filesystem::path kScenarios = std::filesystem::path(GYRONOISE_SOURCE_
 const std::string kTraining = (kScenarios / "training" / "seed_gyro_short_bursts.yaml").string();
 const std::string kPaper = (kScenarios / "pid_davar_paper_vibration.yaml").string();
 
-std::filesystem::path scratch(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("gyronoise_tune_pid_cli_" + name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path scratch(const std::string& name) { return gyronoise::test::fresh_scratch("tune_pid_cli", name); }
 
 CliRun tune(const std::string& args) {
   const auto dir = scratch("io");

@@ -23,12 +23,7 @@ using gyronoise::test::slurp;
 const std::string kCli = GYRONOISE_CLI;
 const std::filesystem::path kScenarios = std::filesystem::path(GYRONOISE_SOURCE_DIR) / "scenarios";
 
-std::filesystem::path scratch(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("gyronoise_validate_cli_" + name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path scratch(const std::string& name) { return gyronoise::test::fresh_scratch("validate_cli", name); }
 
 /// Runs the CLI with `args` (shell words), stdin closed, capturing stdout and stderr.
 CliRun validate(const std::string& args) {

@@ -44,11 +44,7 @@ std::string short_vibration(const std::filesystem::path& dir) {
 }
 
 std::filesystem::path scratch(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("gyronoise_validate_dynamic_cli_" + name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return gyronoise::test::fresh_scratch("validate_dynamic_cli", name);
 }
 
 CliRun validate(const std::string& args) {
