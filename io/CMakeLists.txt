@@ -4,8 +4,14 @@ set(_io_deps gyronoise::core gyronoise::analysis gyronoise::simulator)
 if(TARGET gyronoise::validation)
   list(APPEND _io_deps gyronoise::validation)
 endif()
+# IMU bags (docs/bags.md): ROS 1 through rosbag_storage (and the sensor_msgs/Imu type),
+# ROS 2 sqlite3 storage through sqlite3 and Fast-CDR, MCAP chunks through zstd and lz4.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GYRONOISE_BAGS REQUIRED IMPORTED_TARGET
+  rosbag_storage roscpp_serialization sqlite3 libzstd liblz4)
+find_package(fastcdr REQUIRED)
 gyronoise_library(io
   SOURCES ${GYRONOISE_IO_SOURCES}
   PUBLIC_DEPS ${_io_deps}
-  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::GYRONOISE_BAGS fastcdr)
 target_include_directories(gyronoise_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

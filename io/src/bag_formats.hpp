@@ -1,0 +1,38 @@
+#pragma once
+// The per-format readers behind io/imu_bag.hpp (internal). Each lists the
+// sensor_msgs/Imu topics of a bag file and streams one topic's messages, in storage
+// order, to a visitor; the common layer (imu_bag.cpp) picks the topic, keeps the axes
+// and the time asked for, and applies the header-stamp fallback.
+//
+// Every reader throws InputError naming the file, the topic and the message index on
+// a broken rule (truncated file, corrupt or CRC-failing chunk, a message that does not
+// decode as sensor_msgs/Imu, an unknown topic or one of another type).
+// `path` is a file; for a ROS 2 bag directory the common layer passes its storage file.
+#include <string>
+#include <vector>
+
+#include "gyronoise/io/imu_bag.hpp"
+
+namespace gyronoise::io::bags {
+
+// ROS 1 `.bag` (rosbag_storage; the payload decoded as sensor_msgs/Imu).
+std::vector<ImuTopic> ros1_imu_topics(const std::string& path);
+void read_ros1_imu(const std::string& path, const std::string& topic, const ImuVisitor& visit);
+
+// ROS 2 sqlite3 `.db3` (sqlite3; the CDR payload decoded with Fast-CDR).
+std::vector<ImuTopic> ros2_sqlite3_imu_topics(const std::string& path);
+void read_ros2_sqlite3_imu(const std::string& path, const std::string& topic,
+                           const ImuVisitor& visit);
+
+// MCAP (ROS 2's default storage since Iron): chunked or not, chunks uncompressed, zstd
+// or lz4; the channel's schema must be ros2msg sensor_msgs/msg/Imu with a CDR payload.
+std::vector<ImuTopic> mcap_imu_topics(const std::string& path);
+void read_mcap_imu(const std::string& path, const std::string& topic, const ImuVisitor& visit);
+
+/// Decodes the CDR payload of a ROS 2 sensor_msgs/msg/Imu (encapsulation header
+/// included), shared by the sqlite3 and MCAP readers. Throws InputError (with `where`
+/// naming file, topic and message index) when it does not decode.
+ImuMessage decode_ros2_imu_cdr(const unsigned char* data, std::size_t size,
+                               const std::string& where);
+
+}  // namespace gyronoise::io::bags
