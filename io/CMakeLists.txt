@@ -7,11 +7,19 @@ endif()
 # IMU bags (docs/bags.md): ROS 1 through rosbag_storage (and the sensor_msgs/Imu type),
 # ROS 2 sqlite3 storage through sqlite3 and Fast-CDR, MCAP chunks through zstd and lz4.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(GYRONOISE_BAGS REQUIRED IMPORTED_TARGET
-  rosbag_storage roscpp_serialization sqlite3 libzstd liblz4)
+pkg_check_modules(GYRONOISE_BAGS REQUIRED IMPORTED_TARGET sqlite3 libzstd liblz4)
 find_package(fastcdr REQUIRED)
+# rosbag_storage ships catkin's CMake files and a .pc that needs ROS 2's pluginlib.pc,
+# neither usable here: its libraries are linked by path (exported as such).
+set(GYRONOISE_ROS1_LIBRARIES "")
+foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge)
+  find_library(GYRONOISE_ROS1_${lib} ${lib} REQUIRED)
+  list(APPEND GYRONOISE_ROS1_LIBRARIES ${GYRONOISE_ROS1_${lib}})
+endforeach()
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 gyronoise_library(io
   SOURCES ${GYRONOISE_IO_SOURCES}
   PUBLIC_DEPS ${_io_deps}
-  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::GYRONOISE_BAGS fastcdr)
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::GYRONOISE_BAGS fastcdr
+                 ${GYRONOISE_ROS1_LIBRARIES} Boost::filesystem)
 target_include_directories(gyronoise_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
