@@ -42,6 +42,10 @@ struct RecordOptions {
   std::string output_units;        ///< --output-units; "" = the record's own units
   std::optional<double> start_s;   ///< --start: first sample analysed, s from the record's start
   std::optional<double> end_s;     ///< --end: end of the analysed stretch, s; none = the record's end
+  // Bags (ROS 1 .bag, ROS 2 .db3 / .mcap or bag directory; io/imu_bag.hpp, docs/bags.md):
+  std::string topic;               ///< --topic: sensor_msgs/Imu topic; "" = the only one
+  std::string axis;                ///< --axis: gx|gy|gz|ax|ay|az|gyro|accel|all; "" = gyro's default (see --help)
+  std::string bag_time = "header"; ///< --time: header (header.stamp) or receive (the bag's record time)
 
   /// The reader options these values stand for (throws InputError on a bad value).
   io::RecordReadOptions read_options() const;
@@ -92,6 +96,21 @@ struct LoadedRecord {
 /// a constant record included; UsageError when the reader finds --units unfit for
 /// --input-kind, which needs no file either).
 LoadedRecord load_record(const RecordOptions& options);
+
+/// One analysed stream of what FILE holds: a CSV / text / f64 record is one stream
+/// (axis empty); a bag gives one per axis asked with --axis, in gx gy gz ax ay az order.
+struct LoadedAxis {
+  std::string axis;            ///< "gx" ... "az"; empty for a record that is not a bag
+  std::string topic;           ///< the bag's topic; empty for a record that is not a bag
+  bool accelerometer = false;  ///< ax, ay, az: values in m/s^2 (the fit's N/B/K are VRW, B, ARW of acceleration)
+  LoadedRecord record;
+};
+
+/// Reads FILE as a bag when its content is one (io::detect_bag_format), else as a record
+/// (load_record). The bag's stamps are analysed (rate, jitter, gaps; docs/bags.md states
+/// the rule for gaps and reordered messages) and each axis becomes a LoadedRecord.
+/// --topic, --axis and --time on a record that is not a bag are a usage error.
+std::vector<LoadedAxis> load_axes(const RecordOptions& options);
 
 /// Units results are reported in, and the factors from the record's own units.
 struct ResultUnits {
