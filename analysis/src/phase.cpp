@@ -52,21 +52,47 @@ double mean_of(std::span<const double> y) {
 }
 
 // The largest |d[i]| of the k-th differences (k = 1 or 2) of v, and the largest |v[i]|,
-// in one pass (a 1e7-sample record: a few ms).
+// in one pass. The maxima are kept in kLanes independent lanes without a branch, so
+// the loop vectorises (a maximum does not depend on the order it is taken in: the
+// result is the same as a plain loop's). A 1e7-sample record: a few ms.
 struct Spread {
   double difference = 0.0;
   double magnitude = 0.0;
 };
 
+double largest_of(const detail::Lanes& lanes) {
+  return *std::max_element(lanes.begin(), lanes.end());
+}
+
 Spread spread_of(std::span<const double> v, int k) {
-  Spread s;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    s.magnitude = std::max(s.magnitude, std::fabs(v[i]));
-    if (i < static_cast<std::size_t>(k)) continue;
-    const double d = k == 1 ? v[i] - v[i - 1] : (v[i] - v[i - 1]) - (v[i - 1] - v[i - 2]);
-    s.difference = std::max(s.difference, std::fabs(d));
+  const std::size_t n = v.size();
+  const double* p = v.data();
+  detail::Lanes magnitude{}, difference{};
+  const auto difference_at = [p, k](std::size_t i) {
+    return k == 1 ? p[i] - p[i - 1] : (p[i] - p[i - 1]) - (p[i - 1] - p[i - 2]);
+  };
+  const auto lanes = static_cast<std::size_t>(detail::kLanes);
+  std::size_t i = 0;
+  for (; i < n && i < static_cast<std::size_t>(k); ++i) magnitude[0] = std::max(magnitude[0], std::fabs(p[i]));
+  if (k == 1) {
+    for (; i + lanes <= n; i += lanes)
+      for (std::size_t l = 0; l < lanes; ++l) {
+        magnitude[l] = std::max(magnitude[l], std::fabs(p[i + l]));
+        difference[l] = std::max(difference[l], std::fabs(p[i + l] - p[i + l - 1]));
+      }
+  } else {
+    for (; i + lanes <= n; i += lanes)
+      for (std::size_t l = 0; l < lanes; ++l) {
+        magnitude[l] = std::max(magnitude[l], std::fabs(p[i + l]));
+        const double d = (p[i + l] - p[i + l - 1]) - (p[i + l - 1] - p[i + l - 2]);
+        difference[l] = std::max(difference[l], std::fabs(d));
+      }
   }
-  return s;
+  for (; i < n; ++i) {
+    magnitude[0] = std::max(magnitude[0], std::fabs(p[i]));
+    difference[0] = std::max(difference[0], std::fabs(difference_at(i)));
+  }
+  return {largest_of(difference), largest_of(magnitude)};
 }
 
 constexpr double kRelativeVariation = 1e-13;
