@@ -75,13 +75,18 @@ constexpr double kSmallestVariation = 1e-150;
 }  // namespace
 
 void check_record_varies(const TimeSeries& record, const std::string& source) {
-  const bool rate = record.kind == SampleKind::rate;
-  const auto [variation, magnitude] = spread_of(record.values, rate ? 1 : 2);
+  check_record_varies(record.values, record.kind, source, record.name);
+}
+
+void check_record_varies(std::span<const double> values, SampleKind kind, const std::string& source,
+                         const std::string& key) {
+  const bool rate = kind == SampleKind::rate;
+  const auto [variation, magnitude] = spread_of(values, rate ? 1 : 2);
   if (variation > kRelativeVariation * magnitude && variation > kSmallestVariation) return;
   const std::string what = rate ? "rate" : "angle";
   const std::string difference = rate ? "first difference" : "second difference";
-  const bool all_equal = spread_of(record.values, 1).difference == 0.0;
-  const std::string first = text::number(record.values.empty() ? 0.0 : record.values.front(), 3);
+  const bool all_equal = spread_of(values, 1).difference == 0.0;
+  const std::string first = text::number(values.empty() ? 0.0 : values.front(), 3);
   throw InputError(
       variation > 0.0 ? "the " + what + " varies by at most " + text::number(variation, 3) + " (largest " + difference +
                             ") against samples up to " + text::number(magnitude, 3) +
@@ -90,7 +95,7 @@ void check_record_varies(const TimeSeries& record, const std::string& source) {
       : all_equal ? "a constant " + what + " signal (every sample " + first + "): there is no noise to analyse"
                   : "an angle growing at a constant rate (every second difference is 0): there is no noise "
                     "to analyse",
-      {.source = source, .key = record.name});
+      {.source = source, .key = key});
 }
 
 std::vector<double> record_phase(const TimeSeries& record, const std::string& source) {

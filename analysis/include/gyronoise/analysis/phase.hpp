@@ -28,6 +28,11 @@ std::vector<double> phase_from_angle(std::span<const double> angle);
 /// that the squares underflow).
 void check_record_varies(const TimeSeries& record, const std::string& source);
 
+/// As above, for samples of the given kind held by the caller (a NumPy array read in
+/// place by the Python module, python/); `key` names them in the error.
+void check_record_varies(std::span<const double> values, SampleKind kind, const std::string& source,
+                         const std::string& key = {});
+
 /// check_record_varies, then the phase: phase_from_rate or phase_from_angle by kind.
 std::vector<double> record_phase(const TimeSeries& record, const std::string& source);
 
