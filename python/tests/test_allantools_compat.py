@@ -183,15 +183,15 @@ def test_error_column_is_not_stable32s_interval():
 def test_totdev_error_ignores_tau():
     # allantools' TOTDEV error is dev / sqrt(N - 2) at every tau (ns = N - 2 = 999 on
     # PHASE.DAT, the same "#" Stable32 prints), 3.16 % of the deviation; Stable32's
-    # half-width grows from 2.56 % at 1 s to 24.0 % at 256 s (TOTDEV's EDF falls as
+    # half-width grows from 1.82 % at 1 s to 34.4 % at 256 s (TOTDEV's EDF falls as
     # N / m).
     table = stable32("phase_dat_totdev_octave.txt")
     taus, devs, errors, ns = allantools.totdev(phase_dat(), taus="octave")
     assert np.all(ns == 999.0) and np.all(table[:, 2] == 999.0)
     np.testing.assert_allclose(errors / devs, 1.0 / np.sqrt(999.0), rtol=1e-14)
     relative = half_width(table) / table[:, 5]
-    assert relative[0] == pytest.approx(0.0256, rel=1e-2)
-    assert relative[-1] == pytest.approx(0.240, rel=1e-2)
+    assert relative[0] == pytest.approx(0.0182, rel=1e-2)
+    assert relative[-1] == pytest.approx(0.344, rel=1e-2)
 
 
 def test_totdev_defined_to_m_n_minus_1():
