@@ -27,7 +27,8 @@ allantools and Stable32 disagree: docs/allantools-compat.md.
 """
 from __future__ import annotations
 
-from typing import Any, Optional, Union
+import os
+from typing import Any, Union
 
 import numpy as np
 
@@ -41,6 +42,11 @@ Result = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 # The engine's EDF needs a noise type; with none identified it takes white FM. The
 # value changes nothing returned here (devs, errors and ns do not depend on it).
 _FIXED_ALPHA = 0
+
+# Worker threads of the engine's sums: the CPUs this process may run on, at most 8. The
+# engine's results are bit-identical for any thread count (fixed-order chunked sums).
+_THREADS = max(1, min(8, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                      else (os.cpu_count() or 1)))
 
 
 def _input_error(rule: str, key: str, value: Any) -> Exception:
@@ -131,7 +137,8 @@ def _engine(values: np.ndarray, rate: float, data_type: str, function: str,
     """The deviations of gyronoise.allan at factors m (dimensionless, phase in s)."""
     kind, unit = ("angle", "s") if data_type == "phase" else ("rate", "1")
     curve = _allan(values, rate=rate, input_kind=kind, estimators=(function,),
-                   taus=list(m / rate), noise_id=_FIXED_ALPHA, units=unit)[function]
+                   taus=list(m / rate), noise_id=_FIXED_ALPHA, units=unit,
+                   threads=_THREADS)[function]
     return np.asarray(curve.deviation, dtype=np.float64)
 
 
