@@ -3,6 +3,11 @@
 Functions (SI inside: rad, s; each docstring states its units):
 
 * :func:`allan` -- Allan-family deviations with confidence intervals (``gyronoise allan``).
+* :func:`fit` -- noise coefficients Q, N, B, K, R with intervals, of a record or a curve
+  (``gyronoise fit``).
+* :func:`simulate` -- a scenario's record and its truth (``gyronoise simulate``).
+* :func:`validate` -- a Monte Carlo study of the fit methods against the truth
+  (``gyronoise validate``), with a progress callback.
 
 Errors: every rule an input breaks raises :class:`InputError` (a ``ValueError``) with
 ``key`` (the argument) and ``value``; no result holds a NaN.
@@ -13,6 +18,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any, Optional, Union
 
+import json
+import os
+from collections.abc import Callable, Mapping
+
 import numpy as np
 
 from . import _gyronoise
@@ -20,7 +29,8 @@ from ._gyronoise import InputError
 
 __version__ = _gyronoise.__version__
 
-__all__ = ["AllanResult", "InputError", "allan", "__version__"]
+__all__ = ["AllanResult", "Coefficient", "FitResult", "InputError", "Simulation", "allan", "fit",
+           "simulate", "validate", "__version__"]
 
 Taus = Union[str, Sequence[float], np.ndarray]
 
@@ -93,3 +103,229 @@ def allan(data: Any, rate: float = 1.0, input_kind: str = "rate",
     curves = _gyronoise._allan(data, float(rate), input_kind, estimators, taus, float(confidence),
                                noise_id, edf_model, units or "", output_units or "", int(threads))
     return {c["estimator"]: AllanResult(c) for c in curves}
+
+
+# ---- fit ------------------------------------------------------------------------------
+
+class Coefficient:
+    """One noise coefficient of a fit (an entry of ``gyronoise fit --output json``).
+
+    term      "Q", "N", "B", "K" or "R"
+    fitted    False: the term is not in the model (every other field is then None)
+    value, ci_low, ci_high   in ``unit``, the conventional unit: Q arcsec, N deg/sqrt(h),
+              B deg/h, K deg/h/sqrt(h), R deg/h^2; ci_low/ci_high None when the method
+              gives no interval
+    si_value, si_ci_low, si_ci_high   the same in ``si_unit`` (rad, rad/sqrt(s), rad/s,
+              rad/s^1.5, rad/s^2)
+    resolved  False: an automatic term kept with z < 2; [ci_low, ci_high] is then the
+              one-sided bound [0, upper]
+    z_score   a / se(a) of the squared coefficient (weighted methods), else None
+    """
+
+    __slots__ = ("term", "fitted", "value", "unit", "ci_low", "ci_high", "resolved", "si_value", "si_unit",
+                 "si_ci_low", "si_ci_high", "z_score")
+
+    def __init__(self, term: str, entry: Mapping[str, Any]) -> None:
+        self.term = term
+        for name in self.__slots__[1:]:
+            setattr(self, name, entry.get(name))
+        self.fitted = bool(entry.get("fitted", False))
+
+    def __repr__(self) -> str:
+        if not self.fitted:
+            return f"Coefficient({self.term}: not fitted)"
+        interval = "" if self.ci_low is None else f" [{self.ci_low:.5g}, {self.ci_high:.5g}]"
+        return f"Coefficient({self.term} = {self.value:.5g}{interval} {self.unit})"
+
+
+class FitResult:
+    """A fit: ``coefficients`` maps each of "Q", "N", "B", "K", "R" to a :class:`Coefficient`;
+    ``method``, ``confidence`` (of the intervals), ``quality`` (chi2, p_value, residuals, ...),
+    ``warnings`` (text) and ``report`` (the whole ``gyronoise fit --output json`` dict)."""
+
+    __slots__ = ("report", "coefficients", "method", "confidence", "quality", "warnings")
+
+    def __init__(self, report: dict[str, Any]) -> None:
+        self.report = report
+        self.coefficients = {t: Coefficient(t, e) for t, e in report["coefficients"].items()}
+        self.method = report["method"]
+        self.confidence = report["confidence"]
+        self.quality = report["quality"]
+        self.warnings = list(report.get("warnings", []))
+
+    def __getitem__(self, term: str) -> Coefficient:
+        return self.coefficients[term]
+
+    def __repr__(self) -> str:
+        fitted = ", ".join(repr(c) for c in self.coefficients.values() if c.fitted)
+        return f"FitResult(method={self.method!r}, {fitted})"
+
+
+def _number(value: Any) -> str:
+    """A float as text that reads back to the same double."""
+    return repr(float(value))
+
+
+def _curve_csv(tau: Any, deviation: Any, columns: Mapping[str, Any]) -> str:
+    """The CSV text the curve reader takes (io/curve_reader.hpp), every number exact."""
+    tau = np.asarray(tau, dtype=float).ravel()
+    deviation = np.asarray(deviation, dtype=float).ravel()
+    present = {k: np.asarray(v).ravel() for k, v in columns.items() if v is not None}
+    for name, values in [("deviation", deviation)] + list(present.items()):
+        if len(values) != len(tau):
+            raise InputError(f"'{name}': has {len(values)} values, tau has {len(tau)}: every column needs one per tau")
+    header = ["tau_s", "deviation"] + list(present)
+    lines = [",".join(header)]
+    for i in range(len(tau)):
+        row = [_number(tau[i]), _number(deviation[i])]
+        for name, values in present.items():
+            row.append(str(int(values[i])) if name in ("n", "m", "alpha") else _number(values[i]))
+        lines.append(",".join(row))
+    return "\n".join(lines) + "\n"
+
+
+def fit(data: Any = None, rate: float = 1.0, *, tau: Any = None, deviation: Any = None, n: Any = None,
+        edf: Any = None, m: Any = None, estimator: Optional[str] = None, input_kind: str = "rate",
+        units: Optional[str] = None, taus: Taus = "octave", noise_id: Union[str, int] = "auto",
+        method: str = "ceres", terms: Union[str, Sequence[str]] = "auto", confidence: float = 0.95,
+        selection_z: float = 1.0, ramp_model: str = "rw-fm", tau_correlation: str = "modelled",
+        cross_check: bool = False, duration: Optional[float] = None, tau0: Optional[float] = None,
+        threads: int = 1) -> FitResult:
+    """Noise coefficients Q, N, B, K, R with confidence intervals (``gyronoise fit``).
+
+    Three inputs:
+      * a record: ``fit(data, rate, ...)`` with data, rate, input_kind and units as in
+        :func:`allan`; the curve is ``estimator`` ("oadev" default, or "adev") at ``taus``
+        (at most 1000 points, log:K with K <= 100) with ``noise_id``; the weighted methods
+        then take R from the record's rate trend;
+      * an :class:`AllanResult` (of adev or oadev): ``fit(allan(y, 100)["oadev"])``;
+      * arrays: ``fit(tau=..., deviation=..., units="deg/h", ...)`` with optional ``n``
+        (terms per tau), ``edf``, ``m`` (averaging factors); the record length by ``n``
+        or ``duration`` (s), tau0 by ``m`` or ``tau0`` (s), else the smallest tau.
+    method: "ceres" (EDF-weighted LSQ in log-AVAR space, intervals; default), "nlopt"
+        (the same objective searched globally), "slopes" (IEEE Std 952 read-off), "paper"
+        (the seed paper's Eq. (9)), "unweighted" (log-AVAR LSQ); the last three give no
+        intervals.
+    terms: "auto" (a term is kept when z = a / se(a) of its squared coefficient reaches
+        ``selection_z``) or a list of "Q", "N", "B", "K", "R".
+    confidence: two-sided probability of each interval (and of the record's curve points).
+    ramp_model: "rw-fm" (conservative) or "deterministic"; tau_correlation: "modelled"
+        or "ignored"; cross_check: ceres also runs the NLopt search and warns on disagreement.
+
+    Returns a :class:`FitResult`; coefficients in conventional units and SI. The GIL is
+    released while fitting. Raises InputError for every broken rule.
+    """
+    terms_text = terms if isinstance(terms, str) else ",".join(terms)
+    fit_args = (method, terms_text, float(confidence), float(selection_z), ramp_model, tau_correlation,
+                bool(cross_check))
+    if isinstance(data, AllanResult):
+        if tau is not None or deviation is not None:
+            raise InputError("'tau': give a curve either as an AllanResult or as tau/deviation arrays, not both")
+        csv = _curve_csv(data.tau_s, data.deviation, {"n": data.n, "edf": data.edf, "m": data.m})
+        text = _gyronoise._fit_curve(csv, units or data.unit, estimator or data.estimator, duration,
+                                     data.tau0_s if tau0 is None else float(tau0), *fit_args)
+    elif tau is not None or deviation is not None:
+        if data is not None:
+            raise InputError("'data': give a record or a curve (tau, deviation), not both")
+        if tau is None or deviation is None:
+            raise InputError("'tau': a curve needs both tau and deviation")
+        csv = _curve_csv(tau, deviation, {"n": n, "edf": edf, "m": m})
+        text = _gyronoise._fit_curve(csv, units or "", estimator or "oadev", duration, tau0, *fit_args)
+    else:
+        if data is None:
+            raise InputError("'data': give a record (data, rate), an AllanResult, or tau and deviation arrays")
+        text = _gyronoise._fit_record(data, float(rate), input_kind, units or "", estimator or "oadev", taus,
+                                      noise_id, *fit_args, int(threads))
+    return FitResult(json.loads(text))
+
+
+# ---- simulate and validate ----------------------------------------------------------------
+
+ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+
+
+def _scenario_source(scenario: ScenarioLike) -> tuple[str, str]:
+    """(kind, text) for the C++ reader: a path, YAML text, or a dict sent as JSON (which is YAML).
+
+    A str is a file name when it holds no newline and names an existing file or ends in
+    .yaml / .yml (a missing file is then reported as such); otherwise it is YAML text.
+    """
+    if isinstance(scenario, Mapping):
+        return "dict", json.dumps(scenario, indent=2)
+    if isinstance(scenario, os.PathLike):
+        return "path", os.fspath(scenario)
+    if isinstance(scenario, str):
+        looks_like_path = "\n" not in scenario and (os.path.isfile(scenario) or
+                                                    scenario.endswith((".yaml", ".yml")))
+        return ("path", scenario) if looks_like_path else ("yaml", scenario)
+    raise InputError(f"'scenario': expected a file path, YAML text or a dict, not {type(scenario).__name__}")
+
+
+class Simulation:
+    """A simulated record: ``samples`` maps each axis name to its rate samples (a float64
+    array in ``unit``, rad/s by default), ``rate`` is the sample rate (Hz), ``truth`` the
+    content of truth.json (docs/truth-format.md; its "record" entry, which describes files,
+    is absent)."""
+
+    __slots__ = ("samples", "truth", "rate", "unit")
+
+    def __init__(self, fields: dict[str, Any]) -> None:
+        self.samples = dict(fields["samples"])
+        self.truth = json.loads(fields["truth_json"])
+        self.rate = fields["rate"]
+        self.unit = fields["unit"]
+
+    def __repr__(self) -> str:
+        axes = ", ".join(f"{k}: {len(v)}" for k, v in self.samples.items())
+        return f"Simulation(rate={self.rate:g} Hz, unit={self.unit!r}, samples={{{axes}}})"
+
+
+def simulate(scenario: ScenarioLike, seed: Optional[int] = None, duration: Optional[float] = None,
+             units: Optional[str] = None, threads: int = 1) -> Simulation:
+    """A scenario's record and its exact truth (``gyronoise simulate``), in memory.
+
+    scenario: a file path, YAML text, or a dict of the same schema (scenarios/README.md).
+    seed: overrides the scenario's seed (an int in [0, 2^64)); duration: overrides its
+        length, s. units: rate unit of the samples (rad/s default, deg/s, deg/h, ...).
+    threads: 1..256; the samples are bit-identical for any value and to the data
+        ``gyronoise simulate`` writes for the same scenario and seed (in rad/s, f64).
+    Returns a :class:`Simulation`. The GIL is released while generating.
+    """
+    kind, text = _scenario_source(scenario)
+    return Simulation(_gyronoise._simulate(kind, text, seed, None if duration is None else float(duration),
+                                           units or "", int(threads)))
+
+
+def validate(scenario: ScenarioLike, trials: int = 100, seed: Optional[int] = None,
+             methods: Union[str, Sequence[str]] = "all", duration: Optional[float] = None,
+             estimator: str = "oadev", taus: Taus = "octave", terms: Union[str, Sequence[str]] = "auto",
+             axis: Optional[str] = None, confidence: float = 0.95, reweight: int = 5,
+             selection_z: float = 1.0, misfit_p: float = 0.01, ramp_model: str = "rw-fm",
+             tau_correlation: str = "modelled", keep_trials: bool = True, step: float = 0.1,
+             track_step: float = 1.0, tracks: bool = True,
+             progress: Optional[Callable[[int, int], Any]] = None, threads: int = 1) -> dict[str, Any]:
+    """A Monte Carlo study against the simulator's truth (``gyronoise validate``).
+
+    scenario: as for :func:`simulate`. trials: 1..10^7; seed: the study's master seed
+    (default the scenario's); duration: record length, s. A stationary scenario scores the
+    fit ``methods`` ("all" or a list of ceres, nlopt, slopes, paper, unweighted) on the
+    ``estimator`` curve at ``taus`` with ``terms`` ("auto", "truth" or a list), at
+    ``confidence``, with ``reweight`` passes, ``selection_z``, ``misfit_p``, ``ramp_model``,
+    ``tau_correlation`` as ``gyronoise fit``. A scenario with bursts or steps (or methods
+    naming detectors: davar:L, davar:adaptive, pelt, binseg) runs the dynamic study with
+    ``step`` and ``track_step`` (s) and ``tracks``. keep_trials: keep each trial's
+    estimates. threads: 1..256, the result is the same for any value.
+    progress: called as progress(done, total) after each trial (from a worker thread,
+        never concurrently, holding the GIL only for the call); an exception it raises
+        (or Ctrl-C) stops the study and is raised here.
+    Returns the content of results.json (docs/validation.md, docs/dynamic-validation.md).
+    """
+    kind, text = _scenario_source(scenario)
+    methods_text = methods if isinstance(methods, str) else ",".join(methods)
+    terms_text = terms if isinstance(terms, str) else ",".join(terms)
+    results = _gyronoise._validate(kind, text, int(trials), int(threads), seed, methods_text,
+                                   None if duration is None else float(duration), estimator, taus, terms_text,
+                                   axis or "", float(confidence), int(reweight), float(selection_z),
+                                   float(misfit_p), ramp_model, tau_correlation, bool(keep_trials), float(step),
+                                   float(track_step), bool(tracks), progress)
+    return json.loads(results)

@@ -8,6 +8,9 @@ PYBIND11_MODULE(_gyronoise, m) {
   m.attr("__version__") = GYRONOISE_VERSION_STRING;
   gp::bind_errors(m);
   gp::bind_allan(m);
+  gp::bind_simulate(m);
+  gp::bind_fit(m);
+  gp::bind_validate(m);
 
 
 
