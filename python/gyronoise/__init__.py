@@ -35,6 +35,13 @@ __all__ = ["AllanResult", "Coefficient", "FitResult", "InputError", "Simulation"
 Taus = Union[str, Sequence[float], np.ndarray]
 
 
+def _input_error(key: str, rule: str, value: str = "") -> InputError:
+    """An InputError raised by the Python side, worded as the library words its own."""
+    error = InputError(f"'{key}': " + (f"value '{value}': " if value else "") + rule)
+    error.key, error.value, error.rule = key, value, rule
+    return error
+
+
 class AllanResult:
     """One estimator's curve, as ``gyronoise allan`` reports it.
 
@@ -81,7 +88,7 @@ def allan(data: Any, rate: float = 1.0, input_kind: str = "rate",
     input_kind: "rate" (rate or fractional-frequency samples, averages over each interval)
         or "angle" (integrated angle or phase samples).
     estimators: "adev", "oadev", "mdev", "tdev", "hdev", "ohdev", "totdev": one name, a
-        comma-separated string or a sequence, no duplicates.
+        comma-separated string or a sequence (a repeated name counts once).
     taus: "octave" (m = 1, 2, 4, ...), "decade" (1, 2, 4, 10, 20, ...), "all" (Stable32's
         thinned all-tau), "log:K" (K per decade), or a sequence of taus in s (multiples of
         tau0; a tau past the largest factor the estimator is defined at is refused).
@@ -173,7 +180,7 @@ def _curve_csv(tau: Any, deviation: Any, columns: Mapping[str, Any]) -> str:
     present = {k: np.asarray(v).ravel() for k, v in columns.items() if v is not None}
     for name, values in [("deviation", deviation)] + list(present.items()):
         if len(values) != len(tau):
-            raise InputError(f"'{name}': has {len(values)} values, tau has {len(tau)}: every column needs one per tau")
+            raise _input_error(name, f"has {len(values)} values, tau has {len(tau)}: every column needs one per tau")
     header = ["tau_s", "deviation"] + list(present)
     lines = [",".join(header)]
     for i in range(len(tau)):
@@ -220,20 +227,20 @@ def fit(data: Any = None, rate: float = 1.0, *, tau: Any = None, deviation: Any 
                 bool(cross_check))
     if isinstance(data, AllanResult):
         if tau is not None or deviation is not None:
-            raise InputError("'tau': give a curve either as an AllanResult or as tau/deviation arrays, not both")
+            raise _input_error("tau", "give a curve either as an AllanResult or as tau/deviation arrays, not both")
         csv = _curve_csv(data.tau_s, data.deviation, {"n": data.n, "edf": data.edf, "m": data.m})
         text = _gyronoise._fit_curve(csv, units or data.unit, estimator or data.estimator, duration,
                                      data.tau0_s if tau0 is None else float(tau0), *fit_args)
     elif tau is not None or deviation is not None:
         if data is not None:
-            raise InputError("'data': give a record or a curve (tau, deviation), not both")
+            raise _input_error("data", "give a record or a curve (tau, deviation), not both")
         if tau is None or deviation is None:
-            raise InputError("'tau': a curve needs both tau and deviation")
+            raise _input_error("tau" if tau is None else "deviation", "a curve needs both tau and deviation")
         csv = _curve_csv(tau, deviation, {"n": n, "edf": edf, "m": m})
         text = _gyronoise._fit_curve(csv, units or "", estimator or "oadev", duration, tau0, *fit_args)
     else:
         if data is None:
-            raise InputError("'data': give a record (data, rate), an AllanResult, or tau and deviation arrays")
+            raise _input_error("data", "give a record (data, rate), an AllanResult, or tau and deviation arrays")
         text = _gyronoise._fit_record(data, float(rate), input_kind, units or "", estimator or "oadev", taus,
                                       noise_id, *fit_args, int(threads))
     return FitResult(json.loads(text))
@@ -258,7 +265,7 @@ def _scenario_source(scenario: ScenarioLike) -> tuple[str, str]:
         looks_like_path = "\n" not in scenario and (os.path.isfile(scenario) or
                                                     scenario.endswith((".yaml", ".yml")))
         return ("path", scenario) if looks_like_path else ("yaml", scenario)
-    raise InputError(f"'scenario': expected a file path, YAML text or a dict, not {type(scenario).__name__}")
+    raise _input_error("scenario", f"expected a file path, YAML text or a dict, not {type(scenario).__name__}")
 
 
 class Simulation:

@@ -39,6 +39,7 @@ py::array as_ndarray(const py::handle& data, const std::string& key) {
 }  // namespace
 
 Samples samples_from(const py::handle& data, const std::string& key) {
+  const bool given_an_array = py::isinstance<py::array>(data);
   const py::array array = as_ndarray(data, key);
   const char kind = array.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')
@@ -53,7 +54,7 @@ Samples samples_from(const py::handle& data, const std::string& key) {
                         (array.flags() & py::array::c_style) != 0;
   s.owner = in_place ? py::reinterpret_borrow<Samples::Array>(array) : Samples::Array::ensure(array);
   if (!s.owner) throw InputError("cannot be read as float64", {.key = key});
-  s.converted = !in_place;
+  s.converted = !in_place || !given_an_array;
   s.values = {s.owner.data(), static_cast<std::size_t>(s.owner.size())};
   const std::size_t bad = first_non_finite(s.values);
   if (bad != s.values.size())

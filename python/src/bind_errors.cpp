@@ -36,6 +36,13 @@ void bind_errors(py::module_& m) {
       "be empty), line (1-based, 0 when none), rule (what was broken).",
       PyExc_ValueError, nullptr);
   if (g_input_error == nullptr) throw py::error_already_set();
+  // Class defaults, so that an InputError raised by the Python side has every attribute.
+  py::handle cls(g_input_error);
+  cls.attr("key") = "";
+  cls.attr("value") = "";
+  cls.attr("source") = "";
+  cls.attr("line") = 0;
+  cls.attr("rule") = "";
   m.add_object("InputError", py::handle(g_input_error));
   py::register_exception_translator([](std::exception_ptr p) {
     if (!p) return;
