@@ -22,6 +22,9 @@ import gyronoise  # noqa: E402
 
 SCENARIO = pathlib.Path(__file__).resolve().parent.parent / "scenarios" / "pid_davar_paper_static.yaml"
 RAD_S_TO_DEG_H = 180.0 / np.pi * 3600.0  # the truth's expected ADEV is in rad/s
+# truth.json's key of each coefficient in the fit's conventional unit
+TRUTH_KEY = {"Q": "Q_arcsec", "N": "N_deg_per_sqrt_h", "B": "B_deg_per_h",
+             "K": "K_deg_per_h_sqrt_h", "R": "R_deg_per_h2"}
 
 
 def main():
@@ -34,14 +37,16 @@ def main():
     # 1. One record of the paper's gyro (100 Hz, 600 s) and what was generated.
     sim = gyronoise.simulate(SCENARIO)
     rate = sim.samples["x"]  # rad/s
-    expected = sim.truth["axes"][0]["segments"][0]["expected_adev"]
+    segment = sim.truth["axes"][0]["segments"][0]  # one stationary segment
+    expected = segment["expected_adev"]
 
     # 2. Its overlapping ADEV with 68.3 % intervals, in deg/h, and the fitted N, B, K.
     curve = gyronoise.allan(rate, rate=sim.rate, estimators="oadev", output_units="deg/h")["oadev"]
     fit = gyronoise.fit(curve, confidence=0.95)
     for term, c in fit.coefficients.items():
         if c.fitted:
-            print(f"{term}: {c.value:.4g} {c.unit}  95 % interval [{c.ci_low:.4g}, {c.ci_high:.4g}]")
+            print(f"{term}: {c.value:.4g} {c.unit}  95 % interval [{c.ci_low:.4g}, {c.ci_high:.4g}]"
+                  f"  truth {segment[TRUTH_KEY[term]]:.4g}")
 
     # 3. How often do those 95 % intervals hold the truth? 200 records, ceres's fit.
     def progress(done, total):
@@ -71,7 +76,7 @@ def main():
     left.grid(True, which="both", alpha=0.3)
     left.legend()
 
-    terms = [c["term"] for c in scored]
+    terms = [f"{c['term']}\n{c['intervals']} intervals" for c in scored]
     coverage = np.array([c["coverage"] for c in scored])
     bounds = np.array([c["coverage_clopper_pearson_95"] for c in scored])
     right.errorbar(terms, 100 * coverage, yerr=[100 * (coverage - bounds[:, 0]),
