@@ -32,11 +32,12 @@ from typing import Any, Union
 
 import numpy as np
 
+from . import InputError
 from . import allan as _allan
 
 __all__ = ["adev", "oadev", "mdev", "tdev", "hdev", "ohdev", "totdev"]
 
-Taus = Union[None, str, list, np.ndarray]
+Taus = Union[None, str, list, tuple, np.ndarray]
 Result = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 # The engine's EDF needs a noise type; with none identified it takes white FM. The
@@ -50,9 +51,11 @@ _THREADS = max(1, min(8, len(os.sched_getaffinity(0)) if hasattr(os, "sched_geta
 
 
 def _input_error(rule: str, key: str, value: Any) -> Exception:
-    """gyronoise.InputError (a ValueError) with the attributes the engine's errors carry."""
-    from . import InputError
+    """gyronoise.InputError (a ValueError) with the attributes the engine's errors carry;
+    the value cut to 80 characters (with its length) as the engine shows values."""
     shown = str(value)
+    if len(shown) > 80:
+        shown = f"{shown[:77]}... ({len(shown)} characters)"
     error = InputError(f"key '{key}': value '{shown}': {rule}")
     error.key, error.value, error.source, error.line, error.rule = key, shown, "", 0, rule
     return error

@@ -249,13 +249,14 @@ def test_listed_taus_rounded_where_gyronoise_refuses():
 
 # ---- bad input: gyronoise.InputError where allantools returns NaN or zeros ----
 # (an empty array, NaN inside, 2-D, strings, a constant frequency or phase, a phase at a
-# constant rate: allantools returns NaN deviations, zeros or a numpy error)
+# constant rate, 5 phase points where the engine's OADEV needs 6: allantools returns NaN
+# deviations, zeros, a numpy error, or computes)
 
 @pytest.mark.parametrize("data,data_type", [
     ([], "phase"), ([1.0, np.nan, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0], "phase"),
     ([1.0, 2.0, np.nan, 4.0, 5.0, 6.0, 7.0, 8.0], "freq"), ([[1.0, 2.0], [3.0, 4.0]], "phase"),
     (["a", "b"], "phase"), (np.full(50, 3.0), "freq"), (np.full(50, 3.0), "phase"),
-    (np.arange(50.0), "phase")])
+    (np.arange(50.0), "phase"), ([0.0, 1.0, 3.0, 2.0, 5.0], "phase")])
 def test_bad_data_raise_input_error(data, data_type):
     with pytest.raises(gyronoise.InputError) as error:
         allantools.oadev(data, data_type=data_type)
