@@ -261,7 +261,7 @@ def test_bad_data_raise_input_error(data, data_type):
     with pytest.raises(gyronoise.InputError) as error:
         allantools.oadev(data, data_type=data_type)
     assert isinstance(error.value, ValueError)
-    assert error.value.key
+    assert error.value.key or error.value.source  # names the argument (or "array")
 
 
 def test_bad_arguments_raise_input_error():
