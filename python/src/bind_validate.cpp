@@ -75,8 +75,10 @@ validation::ValidationOptions static_options(const StudyArgs& a, const simulator
   o.threads = a.threads;
   o.seed = a.seed.value_or(scenario.seed);
   o.methods = fit_methods(a.methods);
-  o.estimator = analysis::parse_estimator(a.estimator);
+  // The two estimators the fit takes (the CLI's --estimator choices).
+  o.estimator = analysis::parse_estimator(choice(a.estimator, "estimator", {"oadev", "adev"}));
   o.allan.taus = tau_grid(a.taus);
+  check_fit_grid(o.allan.taus);
   o.fit.confidence = a.confidence;
   o.fit.max_reweight_iterations = a.reweight;
   o.fit.selection_z = a.selection_z;

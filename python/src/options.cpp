@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstdio>
 
+#include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
@@ -86,6 +87,20 @@ analysis::TauGrid tau_grid(const py::handle& taus) {
     text += buffer;
   }
   return analysis::TauGrid::parse(text);
+}
+
+void check_fit_grid(const analysis::TauGrid& grid) {
+  const bool too_dense = grid.kind == analysis::TauGrid::Kind::per_decade &&
+                         grid.points_per_decade > analysis::kMaxFitPointsPerDecade;
+  const bool too_many = grid.taus_s.size() > analysis::kMaxFitPoints;
+  if (too_dense || too_many)
+    throw InputError("a fit takes at most log:" + std::to_string(analysis::kMaxFitPointsPerDecade) + " or a list of " +
+                         std::to_string(analysis::kMaxFitPoints) +
+                         " taus (neighbouring taus are correlated: a denser grid adds no information but costs "
+                         "O(M^2) time and memory)",
+                     {.key = "taus",
+                      .value = too_dense ? "log:" + std::to_string(grid.points_per_decade)
+                                         : std::to_string(grid.taus_s.size()) + " taus"});
 }
 
 analysis::NoiseIdPolicy noise_id(const py::handle& value) {

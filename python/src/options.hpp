@@ -44,6 +44,10 @@ void check_length(analysis::Estimator e, const ArrayRecord& record);
 /// so both forms obey the one rule of `--taus`.
 analysis::TauGrid tau_grid(const py::handle& taus);
 
+/// The grids a fit takes (the CLI's rule for `fit --taus` and `validate --taus`): at most
+/// log:analysis::kMaxFitPointsPerDecade, at most analysis::kMaxFitPoints listed taus.
+void check_fit_grid(const analysis::TauGrid& grid);
+
 /// noise_id: "auto", "stable32" or an integer alpha in -4..2 (the CLI's --noise-id).
 analysis::NoiseIdPolicy noise_id(const py::handle& value);
 

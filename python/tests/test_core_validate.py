@@ -1,0 +1,64 @@
+"""gyronoise.validate: the CLI's results.json, for any thread count; the progress callback."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import gyronoise
+from core_support import SCENARIOS, cli
+
+PAPER = str(SCENARIOS / "pid_davar_paper_static.yaml")
+STUDY = {"trials": 6, "methods": "ceres,slopes", "duration": 300.0, "seed": 11}
+
+
+def test_a_study_is_the_cli_s_results_json(tmp_path):
+    cli("validate", PAPER, "--trials", "6", "--methods", "ceres,slopes", "--duration", "300", "--seed", "11",
+        "--no-progress", "--out", tmp_path)
+    expected = json.loads((tmp_path / "results.json").read_text())
+    results = gyronoise.validate(PAPER, **STUDY)
+    assert results == expected
+
+
+def test_threads_do_not_change_the_study_and_progress_counts_every_trial():
+    calls = []
+    one = gyronoise.validate(PAPER, **STUDY, progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(d, 6) for d in range(1, 7)]
+    two = gyronoise.validate(PAPER, **STUDY, threads=2)
+    assert one == two
+
+
+def test_an_exception_in_progress_stops_the_study_and_is_raised():
+    calls = []
+
+    def progress(done, total):
+        calls.append(done)
+        if done == 2:
+            raise KeyboardInterrupt("stop")
+
+    with pytest.raises(KeyboardInterrupt, match="stop"):
+        gyronoise.validate(PAPER, trials=50, methods="slopes", duration=60.0, progress=progress)
+    assert calls == [1, 2]
+
+
+def test_the_scores_are_those_of_the_methods_asked_for():
+    results = gyronoise.validate(PAPER, trials=3, methods=["slopes", "paper"], duration=120.0, keep_trials=False)
+    assert [m["method"] for m in results["methods"]] == ["slopes", "paper"]
+    assert "trials" not in results or not results["trials"]
+
+
+@pytest.mark.parametrize("kwargs, key", [
+    ({"trials": 0}, "trials"),
+    ({"threads": 300}, "threads"),
+    ({"methods": "magic"}, None),
+    ({"terms": "X"}, "terms"),
+    ({"taus": "log:200"}, "taus"),
+    ({"estimator": "mdev"}, "estimator"),
+    ({"seed": -3}, "seed"),
+    ({"progress": 5}, "progress"),
+])
+def test_bad_study_options(kwargs, key):
+    with pytest.raises(gyronoise.InputError) as error:
+        gyronoise.validate(PAPER, **{"trials": 2, "duration": 60.0, **kwargs})
+    if key:
+        assert error.value.key == key
