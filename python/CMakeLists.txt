@@ -60,8 +60,9 @@ execute_process(
   OUTPUT_VARIABLE _platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(GYRONOISE_PYTHON_INSTALL_DIR "${_platlib}" CACHE STRING
     "Directory, relative to CMAKE_INSTALL_PREFIX, the gyronoise Python package is installed in")
-install(TARGETS gyronoise_python LIBRARY DESTINATION ${GYRONOISE_PYTHON_INSTALL_DIR}/gyronoise)
-install(FILES ${_py_files} DESTINATION ${GYRONOISE_PYTHON_INSTALL_DIR}/gyronoise)
+# Component "python": `cmake --install build --component python` installs the package alone.
+install(TARGETS gyronoise_python LIBRARY DESTINATION ${GYRONOISE_PYTHON_INSTALL_DIR}/gyronoise COMPONENT python)
+install(FILES ${_py_files} DESTINATION ${GYRONOISE_PYTHON_INSTALL_DIR}/gyronoise COMPONENT python)
 
 # The pytest suite, one ctest test (scripts/test runs it in the Release and the
 # sanitizer pass). Under ASan the interpreter is not instrumented: the runtimes are

@@ -219,8 +219,9 @@ def fit(data: Any = None, rate: float = 1.0, *, tau: Any = None, deviation: Any 
     ramp_model: "rw-fm" (conservative) or "deterministic"; tau_correlation: "modelled"
         or "ignored"; cross_check: ceres also runs the NLopt search and warns on disagreement.
 
-    Returns a :class:`FitResult`; coefficients in conventional units and SI. The GIL is
-    released while fitting. Raises InputError for every broken rule.
+    Returns a :class:`FitResult`: each coefficient in its conventional unit (Q arcsec,
+    N deg/sqrt(h), B deg/h, K deg/h/sqrt(h), R deg/h^2) and in SI (rad, rad/sqrt(s), rad/s,
+    rad/s^1.5, rad/s^2). The GIL is released while fitting. Raises InputError for every broken rule.
     """
     terms_text = terms if isinstance(terms, str) else ",".join(terms)
     fit_args = (method, terms_text, float(confidence), float(selection_z), ramp_model, tau_correlation,
