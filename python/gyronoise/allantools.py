@@ -219,41 +219,58 @@ def adev(data: Any, rate: float = 1.0, data_type: str = "phase", taus: Taus = No
 def oadev(data: Any, rate: float = 1.0, data_type: str = "phase", taus: Taus = None) -> Result:
     """Overlapping Allan deviation, allantools' ``oadev``.
 
-    Arguments and return value as :func:`adev`. NIST SP 1065 eq. 11."""
+    data: phase in s (data_type "phase") or fractional frequency (data_type "freq").
+    rate: sample rate, Hz. taus: None/"octave", "decade", "all", "log10" or taus in s.
+    Returns (taus s, devs dimensionless, errors = devs / sqrt(ns), ns terms averaged).
+    NIST SP 1065 eq. 11."""
     return _compute("oadev", data, rate, data_type, taus)
 
 
 def mdev(data: Any, rate: float = 1.0, data_type: str = "phase", taus: Taus = None) -> Result:
     """Modified Allan deviation, allantools' ``mdev``.
 
-    Arguments and return value as :func:`adev`. NIST SP 1065 eq. 14."""
+    data: phase in s (data_type "phase") or fractional frequency (data_type "freq").
+    rate: sample rate, Hz. taus: None/"octave", "decade", "all", "log10" or taus in s.
+    Returns (taus s, devs dimensionless, errors = devs / sqrt(ns), ns terms averaged).
+    NIST SP 1065 eq. 14."""
     return _compute("mdev", data, rate, data_type, taus)
 
 
 def tdev(data: Any, rate: float = 1.0, data_type: str = "phase", taus: Taus = None) -> Result:
     """Time deviation tau MDEV / sqrt(3), allantools' ``tdev``.
 
-    Arguments as :func:`adev`; devs and errors in s. NIST SP 1065 eq. 15."""
+    data: phase in s (data_type "phase") or fractional frequency (data_type "freq").
+    rate: sample rate, Hz. taus: None/"octave", "decade", "all", "log10" or taus in s.
+    Returns (taus s, devs s, errors = devs / sqrt(ns) s, ns terms averaged).
+    NIST SP 1065 eq. 15."""
     return _compute("tdev", data, rate, data_type, taus)
 
 
 def hdev(data: Any, rate: float = 1.0, data_type: str = "phase", taus: Taus = None) -> Result:
     """Hadamard deviation (non-overlapping), allantools' ``hdev``.
 
-    Arguments and return value as :func:`adev`. NIST SP 1065 eq. 17-18."""
+    data: phase in s (data_type "phase") or fractional frequency (data_type "freq").
+    rate: sample rate, Hz. taus: None/"octave", "decade", "all", "log10" or taus in s.
+    Returns (taus s, devs dimensionless, errors = devs / sqrt(ns), ns terms averaged).
+    NIST SP 1065 eq. 17-18."""
     return _compute("hdev", data, rate, data_type, taus)
 
 
 def ohdev(data: Any, rate: float = 1.0, data_type: str = "phase", taus: Taus = None) -> Result:
     """Overlapping Hadamard deviation, allantools' ``ohdev``.
 
-    Arguments and return value as :func:`adev`. NIST SP 1065 eq. 20."""
+    data: phase in s (data_type "phase") or fractional frequency (data_type "freq").
+    rate: sample rate, Hz. taus: None/"octave", "decade", "all", "log10" or taus in s.
+    Returns (taus s, devs dimensionless, errors = devs / sqrt(ns), ns terms averaged).
+    NIST SP 1065 eq. 20."""
     return _compute("ohdev", data, rate, data_type, taus)
 
 
 def totdev(data: Any, rate: float = 1.0, data_type: str = "phase", taus: Taus = None) -> Result:
     """Total deviation, allantools' ``totdev`` (no bias correction, as allantools).
 
-    Arguments and return value as :func:`adev`; ns = N - 2 at every tau, every m < N.
-    NIST SP 1065 eq. 25."""
+    data: phase in s (data_type "phase") or fractional frequency (data_type "freq").
+    rate: sample rate, Hz. taus: None/"octave", "decade", "all", "log10" or taus in s.
+    Returns (taus s, devs dimensionless, errors = devs / sqrt(ns), ns terms averaged).
+    ns = N - 2 at every tau, for every m < N. NIST SP 1065 eq. 25."""
     return _compute("totdev", data, rate, data_type, taus)

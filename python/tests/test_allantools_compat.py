@@ -277,3 +277,10 @@ def test_freq_nan_at_the_ends_trimmed_as_allantools():
     padded = np.concatenate(([np.nan, np.nan], y, [np.nan]))
     for a, b in zip(allantools.mdev(padded, data_type="freq"), allantools.mdev(y, data_type="freq")):
         np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("function", FUNCTIONS)
+def test_docstrings_state_units(function):
+    doc = getattr(allantools, function).__doc__
+    for unit in ("phase in s", "Hz", "taus in s", "taus s"):
+        assert unit in doc, (function, unit)
