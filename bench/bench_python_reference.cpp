@@ -1,0 +1,77 @@
+// The C++ side of bench/python_vs_cpp.py: the work the Python module's allan() and
+// simulate() do, called from C++, so that the script can time both in one run and
+// print the module's overhead (README.md "Python module", docs/performance.md "Python
+// module"). Run alone it prints the Google Benchmark table:
+//
+//   bench_python_reference [--benchmark_filter=...] [--benchmark_format=json]
+//
+// BM_AllanOadevOctave: 1e7 white rate samples in memory (0.1 rad/s rms on a 0.02 rad/s
+// bias, as bench_allan), then what gyronoise.allan(y, rate=100) runs: the variation
+// check, the phase, and the Allan engine (estimates, noise identification, EDF and
+// intervals) for OADEV at octave taus, one thread.
+// BM_SimulatePaper: what gyronoise.simulate("scenarios/pid_davar_paper_static.yaml")
+// runs: the scenario file read, the 600 s record simulated, the truth as JSON text.
+// The scenario is read relative to the working directory (run it from the source tree,
+// as the script does), or from the path in GYRONOISE_BENCH_SCENARIO.
+#include <benchmark/benchmark.h>
+
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/normal_distribution.hpp>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/analysis/phase.hpp"
+#include "gyronoise/core/units.hpp"
+#include "gyronoise/io/scenario_yaml.hpp"
+#include "gyronoise/io/truth_json.hpp"
+#include "gyronoise/simulator/simulate.hpp"
+
+namespace ga = gyronoise::analysis;
+
+namespace {
+
+constexpr std::size_t kSamples = 10'000'000;
+constexpr double kTau0 = 0.01;  // s (100 Hz)
+
+const std::vector<double>& rate() {
+  static const std::vector<double> y = [] {
+    boost::random::mt19937 gen(20240611u);
+    boost::random::normal_distribution<double> normal(0.02, 0.1);
+    std::vector<double> v(kSamples);
+    for (auto& s : v) s = normal(gen);
+    return v;
+  }();
+  return y;
+}
+
+void BM_AllanOadevOctave(benchmark::State& state) {
+  const auto& y = rate();
+  const ga::AllanOptions options;  // octave, 0.683, automatic noise id, one thread
+  const auto& unit = gyronoise::units::find_unit("rad/s");
+  for (auto _ : state) {
+    ga::check_record_varies(y, gyronoise::SampleKind::rate, "array", "data");
+    const auto x = ga::phase_from_rate(y, kTau0);
+    auto curve = ga::allan(ga::Estimator::oadev, x, kTau0, unit, options);
+    benchmark::DoNotOptimize(curve.points.data());
+  }
+}
+
+void BM_SimulatePaper(benchmark::State& state) {
+  const char* chosen = std::getenv("GYRONOISE_BENCH_SCENARIO");
+  const std::string path = chosen ? chosen : "scenarios/pid_davar_paper_static.yaml";
+  for (auto _ : state) {
+    const auto scenario = gyronoise::io::read_scenario_file(path);
+    auto run = gyronoise::simulator::simulate(scenario);
+    auto truth = gyronoise::io::truth_to_json(run.truth);
+    benchmark::DoNotOptimize(run.axes.data());
+    benchmark::DoNotOptimize(truth.data());
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_AllanOadevOctave)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimulatePaper)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
