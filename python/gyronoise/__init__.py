@@ -8,6 +8,8 @@ Functions (SI inside: rad, s; each docstring states its units):
 * :func:`simulate` -- a scenario's record and its truth (``gyronoise simulate``).
 * :func:`validate` -- a Monte Carlo study of the fit methods against the truth
   (``gyronoise validate``), with a progress callback.
+* :func:`davar` -- the dynamic Allan variance over fixed windows (``gyronoise davar``).
+* :func:`changes` -- where a record's noise changes, by penalised segmentation (PELT).
 
 Errors: every rule an input breaks raises :class:`InputError` (a ``ValueError``) with
 ``key`` (the argument) and ``value``; no result holds a NaN.
@@ -29,8 +31,8 @@ from ._gyronoise import InputError
 
 __version__ = _gyronoise.__version__
 
-__all__ = ["AllanResult", "Coefficient", "FitResult", "InputError", "Simulation", "allan", "fit",
-           "simulate", "validate", "__version__"]
+__all__ = ["AllanResult", "Changes", "Coefficient", "DavarResult", "FitResult", "InputError", "Simulation",
+           "allan", "changes", "davar", "fit", "simulate", "validate", "__version__"]
 
 Taus = Union[str, Sequence[float], np.ndarray]
 
@@ -337,3 +339,98 @@ def validate(scenario: ScenarioLike, trials: int = 100, seed: Optional[int] = No
                                    float(misfit_p), ramp_model, tau_correlation, bool(keep_trials), float(step),
                                    float(track_step), bool(tracks), progress)
     return json.loads(results)
+
+
+# ---- davar and changes --------------------------------------------------------------------
+
+class DavarResult:
+    """A DAVAR surface over fixed windows, in long form (one entry per window and tau).
+
+    Per point (NumPy arrays): ``window`` (index of its window), ``t_s`` (its window's
+    analysis time, s from the first sample), ``tau_s`` (s), ``m``, ``n`` (terms),
+    ``deviation``, ``ci_low``, ``ci_high`` (in ``unit``), ``edf``, ``alpha``.
+    Per window: ``window_t_s`` (s), ``window_start`` (first phase point), ``window_samples``
+    (L). And ``estimator``, ``unit``, ``tau0_s`` (s), ``step_samples``.
+    :meth:`grid` gives a field as a 2-D array (windows x taus).
+    """
+
+    __slots__ = ("estimator", "unit", "tau0_s", "step_samples", "window_t_s", "window_start", "window_samples",
+                 "window", "t_s", "tau_s", "m", "n", "deviation", "ci_low", "ci_high", "edf", "alpha")
+
+    def __init__(self, fields: dict[str, Any]) -> None:
+        for name in self.__slots__:
+            setattr(self, name, fields[name])
+
+    def grid(self, field: str = "deviation") -> np.ndarray:
+        """``field`` as a (windows, taus) array: fixed windows share one tau grid."""
+        windows = len(self.window_t_s)
+        return np.asarray(getattr(self, field)).reshape(windows, -1)
+
+    def __repr__(self) -> str:
+        return (f"DavarResult(estimator={self.estimator!r}, unit={self.unit!r}, windows={len(self.window_t_s)}, "
+                f"points={len(self.tau_s)})")
+
+
+def davar(data: Any, rate: float = 1.0, window: Union[int, str] = 1001, step: Union[int, str] = "auto",
+          placement: str = "inside", input_kind: str = "rate", estimator: str = "oadev", taus: Taus = "octave",
+          confidence: float = 0.683, noise_id: Union[str, int] = "auto", edf_model: str = "sampled",
+          units: Optional[str] = None, output_units: Optional[str] = None, threads: int = 1) -> DavarResult:
+    """The dynamic Allan variance of a record over fixed windows (``gyronoise davar``).
+
+    data, rate (Hz), input_kind, units, output_units, taus, confidence, noise_id,
+    edf_model, threads: as for :func:`allan` (each window's generated grid stops at
+    floor(L / 3) samples; a listed tau must fit the window).
+    window: an odd sample count (>= 5) or seconds as text ("30s": the nearest odd count,
+        2 floor(T / (2 tau0)) + 1).
+    step: samples (10) or seconds as text ("0.1s") between analysis times; "auto" gives
+        about 1000 analysis times over the record.
+    placement: "inside" (analysis times where the centred window fits) or "shifted"
+        (the whole record, end windows moved inwards).
+    estimator: "oadev" or "ohdev" (insensitive to a rate drift).
+    The adaptive window (PID-DAVAR) and coefficient tracks are those of the CLI for now.
+    Returns a :class:`DavarResult`. The GIL is released while computing.
+    """
+    return DavarResult(_gyronoise._davar(data, float(rate), window, step, placement, input_kind, estimator, taus,
+                                         float(confidence), noise_id, edf_model, units or "", output_units or "",
+                                         int(threads)))
+
+
+class Changes:
+    """Changes found by :func:`changes`: ``change_samples`` (index of each new segment's
+    first sample), per edge ``time_s``, ``ci_low_s``, ``ci_high_s`` (s on the record's time
+    axis), ``direction`` ("onset": the noise rises, "rest": it falls) and ``contrast``
+    (variance ratio after / before); ``penalty`` per change and the partition's ``cost``."""
+
+    __slots__ = ("change_samples", "time_s", "ci_low_s", "ci_high_s", "direction", "contrast", "penalty", "cost")
+
+    def __init__(self, fields: dict[str, Any]) -> None:
+        for name in self.__slots__:
+            setattr(self, name, fields[name])
+
+    def __len__(self) -> int:
+        return len(self.change_samples)
+
+    def __repr__(self) -> str:
+        edges = ", ".join(f"{d} at {t:.4g} s" for d, t in zip(self.direction, self.time_s))
+        return f"Changes([{edges}])"
+
+
+def changes(data: Any, rate: float = 1.0, method: str = "pelt", cost: str = "variance",
+            penalty: Union[str, float] = "mbic", min_segment: int = 0, block: int = 0, confidence: float = 0.95,
+            max_changes: int = 0, refine_transitions: bool = True, max_transition: float = 3.0,
+            t0: float = 0.0) -> Changes:
+    """Where the noise of a rate record changes: penalised segmentation (docs/changes.md).
+
+    data: 1-D rate samples (as for :func:`allan`), rate: Hz; t0: time of the first sample, s.
+    method: "pelt" (exact) or "binseg"; cost: "variance" (change in variance) or
+        "mean_variance"; penalty: "mbic", "bic" or a number (per change).
+    min_segment: shortest segment, analysed units (0 = 2); block: samples per block of
+        short-block variances (0 = 10 for the variance cost, 1 for mean_variance).
+    confidence: of each edge's interval; max_changes: binseg's limit (0 = none).
+    refine_transitions: fit a ramp of width up to ``max_transition`` s at each change
+        (the edge is its midpoint).
+    Returns :class:`Changes`. The GIL is released while computing.
+    """
+    return Changes(_gyronoise._changes(data, float(rate), float(t0), method, cost, penalty, int(min_segment),
+                                       int(block), float(confidence), int(max_changes), bool(refine_transitions),
+                                       float(max_transition)))

@@ -53,3 +53,16 @@ def _validate(kind: str, text: str, trials: int, threads: int, seed: Optional[in
               ramp_model: str, tau_correlation: str, keep_trials: bool, step: float, track_step: float,
               tracks: bool, progress: Optional[Callable[[int, int], Any]]) -> str:
     """The results.json text of a Monte Carlo study (static or dynamic)."""
+
+def _davar(data: npt.ArrayLike, rate: float, window: Union[int, str], step: Union[int, str], placement: str,
+           input_kind: str, estimator: str, taus: Union[str, Sequence[float]], confidence: float,
+           noise_id: Union[str, int], edf_model: str, units: str, output_units: str, threads: int) -> dict[str, Any]:
+    """A fixed-window DAVAR surface: estimator, unit, tau0_s (s), step_samples; per window
+    window_t_s (s), window_start, window_samples; per point window, t_s (s), tau_s (s), m, n,
+    deviation, ci_low, ci_high (in unit), edf, alpha."""
+
+def _changes(data: npt.ArrayLike, rate: float, t0: float, method: str, cost: str, penalty: Union[str, float],
+             min_segment: int, block: int, confidence: float, max_changes: int, refine_transitions: bool,
+             max_transition: float) -> dict[str, Any]:
+    """Penalised segmentation: change_samples; per edge time_s, ci_low_s, ci_high_s (s),
+    direction ("onset" | "rest"), contrast; penalty, cost."""

@@ -14,5 +14,7 @@ void bind_allan(py::module_& m);     ///< _allan: Allan-family curves of an arra
 void bind_fit(py::module_& m);       ///< _fit_record, _fit_curve: noise coefficients
 void bind_simulate(py::module_& m);  ///< _simulate: a scenario's record and truth
 void bind_validate(py::module_& m);  ///< _validate: a Monte Carlo study's results.json
+void bind_davar(py::module_& m);     ///< _davar: a fixed-window DAVAR surface
+void bind_changes(py::module_& m);   ///< _changes: changes of a record by penalised segmentation
 
 }  // namespace gyronoise::python

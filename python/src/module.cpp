@@ -11,7 +11,6 @@ PYBIND11_MODULE(_gyronoise, m) {
   gp::bind_simulate(m);
   gp::bind_fit(m);
   gp::bind_validate(m);
-
-
-
+  gp::bind_davar(m);
+  gp::bind_changes(m);
 }
