@@ -275,3 +275,9 @@ Segmentation segment_record(std::span<const double> y, double tau0, double t0_s,
 }
 
 }  // namespace gyronoise::analysis
+
+namespace gyronoise::analysis {
+
+long segmentation_block(const SegmentationOptions& options) { return detail::effective_block(options); }
+
+}  // namespace gyronoise::analysis

@@ -78,6 +78,11 @@ struct Segmentation {
 Segmentation segment_record(std::span<const double> y, double tau0, double t0_s,
                             const SegmentationOptions& options);
 
+/// The samples per analysed unit the options give (`block`, its default filled in: 10 for
+/// the variance cost, 1 for mean_variance), e.g. to turn a minimum segment in seconds
+/// into units.
+long segmentation_block(const SegmentationOptions& options);
+
 // ---- edges on a DAVAR output ----------------------------------------------------------
 
 struct TraceEdgeOptions {
