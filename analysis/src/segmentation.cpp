@@ -232,7 +232,6 @@ Segmentation describe(const SegmentationProblem& p, const detail::Partition& par
     const long lo = k == 0 ? 0 : part.changes[k - 1];
     const long at = part.changes[k];
     const long hi = k + 1 == part.changes.size() ? p.units : part.changes[k + 1];
-    const auto [low, high] = change_interval(p, lo, at, hi, threshold);
     const long sample = at * p.block;
     out.change_samples.push_back(sample);
     const double contrast = p.cost.level(at, hi) / p.cost.level(lo, at);
@@ -246,6 +245,8 @@ Segmentation describe(const SegmentationProblem& p, const detail::Partition& par
                                        .contrast = contrast});
       continue;
     }
+    // The abrupt change's profile interval, needed only without the refinement.
+    const auto [low, high] = change_interval(p, lo, at, hi, threshold);
     out.edges.push_back(DetectedEdge{
         .time_s = time_of(static_cast<double>(sample)),
         .ci_low_s = time_of(static_cast<double>(low * p.block) - half_block),

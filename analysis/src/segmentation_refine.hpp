@@ -26,7 +26,24 @@ struct TransitionFit {
 /// units: variance-like values (block variances, or squared centred samples), each with
 /// expectation the model's variance averaged over its samples. Fits the change between
 /// units [lo, at) and [at, hi) with midpoints within max_width of sample at * block.
+/// The grid is searched with an exact lower bound that skips the (midpoint, width)
+/// points which can change neither the optimum nor any midpoint's side of the interval
+/// cut (docs/changes.md, "Ramped edges", "The search's bound"): the result is
+/// fit_transition_reference's, bit for bit.
 TransitionFit fit_transition(std::span<const double> units, long lo, long at, long hi,
                              const TransitionSearch& search);
+
+/// Every point of the grid evaluated (the plain search; the tests' and the benchmark's
+/// reference).
+TransitionFit fit_transition_reference(std::span<const double> units, long lo, long at, long hi,
+                                       const TransitionSearch& search);
+
+/// How many grid points fit_transition evaluated in full and skipped by the bound, over
+/// every call of the process so far (the benchmark prints them).
+struct TransitionSearchStats {
+  long evaluated = 0;
+  long skipped = 0;
+};
+TransitionSearchStats transition_search_stats();
 
 }  // namespace gyronoise::analysis::detail

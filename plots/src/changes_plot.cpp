@@ -43,11 +43,11 @@ void draw_edges(std::ostream& gp, const ChangesPicture& p) {
     for (const analysis::DetectedEdge& e : p.methods[m].edges) {
       gp << "set object " << ++object << " rect from " << e.ci_low_s << ", graph 0 to " << e.ci_high_s
          << ", graph 1 behind fillcolor rgb " << quote(method_colour(m)) << " fillstyle transparent solid 0.25 noborder\n";
-      gp << "set arrow from " << e.time_s << ", graph 0 to " << e.time_s << ", graph 1 nohead lw 1.5 lc rgb "
+      gp << "set arrow from " << e.time_s << ", graph 0 to " << e.time_s << ", graph 1 nohead front lw 1.5 lc rgb "
          << quote(method_colour(m)) << "\n";
     }
   for (double t : p.true_edges_s)
-    gp << "set arrow from " << t << ", graph 0 to " << t << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#000000'\n";
+    gp << "set arrow from " << t << ", graph 0 to " << t << ", graph 1 nohead front dt 2 lw 1.5 lc rgb '#000000'\n";
 }
 
 }  // namespace
