@@ -13,7 +13,10 @@
 //   bench_segmentation [--benchmark_repetitions=5]   (5 is the default here)
 //
 // After the table it prints the medians, the speed-ups, and whether the searches found
-// the same change points (PELT and OP must: PELT is exact).
+// the same change points (PELT and OP must: PELT is exact). RefineEdges times the ramp
+// refinement of PELT's changes alone (the bounded grid search of segment_record) against
+// RefineEdgesReference, the plain search over every grid point, on the same changes; the
+// two must give the same fits bit for bit (printed).
 #include <benchmark/benchmark.h>
 
 #include "bench_support.hpp"
@@ -28,6 +31,7 @@
 
 #include "gyronoise/analysis/changes.hpp"
 #include "segmentation_problem.hpp"
+#include "segmentation_refine.hpp"
 #include "segmentation_search.hpp"
 
 namespace ga = gyronoise::analysis;
@@ -118,6 +122,35 @@ void run_reference(benchmark::State& state, const std::string& name, Record reco
   }
 }
 
+/// The transition search segment_record uses at the defaults (docs/changes.md "Ramped
+/// edges"): 3 s widest ramp at 100 Hz, a grid step of 5 samples, the 95 % cut.
+ga::detail::TransitionSearch default_search(const ga::detail::SegmentationProblem& p) {
+  return {.block = p.block, .dof = static_cast<double>(p.block - 1), .min_units = p.min_segment,
+          .max_width = 300.0, .step = 5.0, .threshold = -2.0 * std::log1p(-0.95)};
+}
+
+using Refiner = ga::detail::TransitionFit (*)(std::span<const double>, long, long, long,
+                                              const ga::detail::TransitionSearch&);
+std::map<std::string, std::vector<double>> g_fits;  // per benchmark name: centre, width, low, high
+
+/// The refinement of each of PELT's changes (found once, outside the timing).
+void run_refinement(benchmark::State& state, const std::string& name, Record record, Refiner refine) {
+  const auto p = ga::detail::prepare_segmentation(record(), options(ga::SegmentationMethod::pelt));
+  const auto part = ga::detail::pelt(p.cost, p.units, p.min_segment, p.penalty, p.prune_constant);
+  const auto search = default_search(p);
+  for (auto _ : state) {
+    std::vector<double> fits;
+    for (std::size_t k = 0; k < part.changes.size(); ++k) {
+      const long lo = k == 0 ? 0 : part.changes[k - 1], at = part.changes[k];
+      const long hi = k + 1 == part.changes.size() ? p.units : part.changes[k + 1];
+      const auto f = refine(p.unit_levels, lo, at, hi, search);
+      fits.insert(fits.end(), {f.centre, f.width, f.low, f.high});
+    }
+    benchmark::DoNotOptimize(fits.data());
+    g_fits[name] = fits;
+  }
+}
+
 void register_benchmarks() {
   for (const auto& entry : {std::pair<std::string, Record>{"vibration", vibration_record},
                             std::pair<std::string, Record>{"static", static_record}}) {
@@ -139,6 +172,12 @@ void register_benchmarks() {
       run_reference(st, op, record);
     })->Unit(benchmark::kMillisecond);
   }
+  benchmark::RegisterBenchmark("RefineEdges/vibration", [](benchmark::State& st) {
+    run_refinement(st, "RefineEdges/vibration", vibration_record, ga::detail::fit_transition);
+  })->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("RefineEdgesReference/vibration", [](benchmark::State& st) {
+    run_refinement(st, "RefineEdgesReference/vibration", vibration_record, ga::detail::fit_transition_reference);
+  })->Unit(benchmark::kMillisecond);
 }
 
 using gyronoise::bench::SummaryReporter;
@@ -154,14 +193,15 @@ void print_summary(const SummaryReporter& r) {
     const auto it = r.seconds.find(name);
     return it == r.seconds.end() ? 0.0 : 1e3 * it->second;
   };
+  const auto cpu_ms = [&](const std::string& name) { return 1e3 * r.cpu(name); };
   std::printf("\nSegmentation of %ld samples (6000 blocks of 10), medians:\n", kSamples);
   for (const auto& [rec, record] : {std::pair<const char*, Record>{"vibration", vibration_record},
                                     std::pair<const char*, Record>{"static", static_record}}) {
     const std::string pelt = std::string("Pelt/") + rec, binseg = std::string("Binseg/") + rec,
                       op = std::string("OptimalPartitioningReference/") + rec;
     std::printf(" %s record:\n", rec);
-    std::printf("  PELT   %8.3f ms   (target < 10 ms)\n", ms(pelt));
-    std::printf("  binseg %8.3f ms\n", ms(binseg));
+    std::printf("  PELT   %8.3f ms wall, %8.3f ms CPU   (target < 10 ms)\n", ms(pelt), cpu_ms(pelt));
+    std::printf("  binseg %8.3f ms wall, %8.3f ms CPU\n", ms(binseg), cpu_ms(binseg));
     std::printf("  OP reference %8.3f ms: PELT %.1fx faster\n", ms(op),
                 ms(pelt) > 0 ? ms(op) / ms(pelt) : 0.0);
     std::printf("  change samples PELT:   %s\n", joined(g_changes[pelt]).c_str());
@@ -174,6 +214,21 @@ void print_summary(const SummaryReporter& r) {
     const double op_evaluations = 0.5 * static_cast<double>(p.units) * static_cast<double>(p.units);
     std::printf("  PELT cost evaluations %ld (OP about %.0f), parked %ld, unparked %ld\n",
                 st.evaluations, op_evaluations, st.parked, st.unparked);
+  }
+  const double fast = ms("RefineEdges/vibration"), plain = ms("RefineEdgesReference/vibration");
+  if (fast > 0 && plain > 0) {
+    const auto stats = ga::detail::transition_search_stats();
+    std::printf(" ramp refinement of PELT's changes (vibration record):\n");
+    std::printf("  bounded grid search %8.3f ms wall (%.3f CPU), plain search (reference) %8.3f ms wall (%.3f CPU): "
+                "%.1fx faster in CPU\n", fast, cpu_ms("RefineEdges/vibration"), plain, cpu_ms("RefineEdgesReference/vibration"),
+                cpu_ms("RefineEdges/vibration") > 0 ? cpu_ms("RefineEdgesReference/vibration") / cpu_ms("RefineEdges/vibration") : 0.0);
+    std::printf("  same fits bit for bit: %s; grid points evaluated %ld, skipped %ld (all runs)\n",
+                g_fits["RefineEdges/vibration"] == g_fits["RefineEdgesReference/vibration"] ? "yes" : "NO",
+                stats.evaluated, stats.skipped);
+    std::printf("  edges (s): ");
+    const auto& f = g_fits["RefineEdges/vibration"];
+    for (std::size_t i = 0; i + 3 < f.size(); i += 4)
+      std::printf("%.2f [%.2f, %.2f]%s", f[i] * kTau0, f[i + 2] * kTau0, f[i + 3] * kTau0, i + 4 < f.size() ? ", " : "\n");
   }
 }
 

@@ -197,9 +197,9 @@ TransitionFit fit_transition_reference(std::span<const double> units, long lo, l
 // exceeds min(profile(c) so far, best so far + threshold): then it can lower neither its
 // midpoint's profile (already below it) nor the best (profile(c) >= best), and where it
 // would have been its midpoint's minimum, that minimum lies above best + threshold
-// either way, so the midpoint stays outside the interval. The column c = origin (PELT's
-// boundary, near the optimum) goes first to make the bound tight early; the best is the
-// reference's first minimum in (i, k) order, so ties are broken by that order.
+// either way, so the midpoint stays outside the interval. The columns go outwards from
+// c = origin (PELT's boundary, near the optimum) to make the bound tight early; the best
+// is the reference's first minimum in (i, k) order, so ties are broken by that order.
 TransitionFit fit_transition(std::span<const double> units, long lo, long at, long hi,
                              const TransitionSearch& search) {
   const Grid g(units, lo, at, hi, search);
@@ -224,9 +224,10 @@ TransitionFit fit_transition(std::span<const double> units, long lo, long at, lo
       }
     }
   };
-  column(0);
-  for (long i = -g.steps; i <= g.steps; ++i)
-    if (i != 0) column(i);
+  for (long r = 0; r <= g.steps; ++r) {  // outwards from PELT's boundary
+    column(r);
+    if (r > 0) column(-r);
+  }
   if (std::isfinite(best_cost)) {
     best.centre = g.centre(best_i);
     best.width = g.width(best_k);
