@@ -404,10 +404,20 @@ void draw_picture(const ChangesArgs& a, const LoadedRecord& r, std::span<const d
   plots::ChangesPicture p;
   const std::string name = r.source() == "-" ? "standard input" : std::filesystem::path(r.source()).filename().string();
   p.title = "gyronoise changes: " + name + ", " + r.record.info.data_column;
-  p.samples = rate;
+  // In --output-units when given, else deg/h as every picture of the tool
+  // (plots::default_deviation_unit); dimensionless data in its own unit.
+  const units::Unit native = r.series().rate_unit();
+  const units::Unit& standard = plots::default_deviation_unit();
+  const units::Unit unit = !a.record.output_units.empty() ? result_units(r.series(), a.record.output_units).rate
+                           : standard.dimension == native.dimension ? standard
+                                                                    : native;
+  const double factor = units::convert(1.0, native, unit);
+  std::vector<double> drawn(rate.begin(), rate.end());
+  for (double& v : drawn) v *= factor;
+  p.samples = drawn;
   p.tau0 = report.sample_interval_s;
   p.t0_s = report.time_offset_s;
-  p.y_label = "rate [" + std::string(r.series().rate_unit().symbol) + "]";
+  p.y_label = "rate [" + std::string(unit.symbol) + "]";
   for (const io::ChangesMethodResult& m : report.methods) p.methods.push_back({m.method, m.edges});
   if (truth)
     for (const auto& e : report.methods.front().reference) p.true_edges_s.push_back(e.time_s);
