@@ -211,6 +211,11 @@ std::optional<analysis::DavarWindow> fit_window(const io::ChangesSegment& s, dou
 }
 
 void fit_segments(const ChangesArgs& a, const LoadedRecord& r, std::vector<io::ChangesSegment>& segments) {
+  if (r.series().rate_unit().dimension != units::Dimension::rate) {
+    // Fractional-frequency data can be segmented, but N, B, K are a gyro's coefficients.
+    for (io::ChangesSegment& s : segments) s.failure = "dimensionless data: no gyro coefficients to fit";
+    return;
+  }
   const double tau0 = r.series().sample_interval_s, t0 = time_offset_s(r);
   const long n = static_cast<long>(r.phase.size()) - 1;
   std::vector<analysis::DavarWindow> windows;

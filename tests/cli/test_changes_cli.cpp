@@ -184,6 +184,19 @@ TEST_F(ChangesCli, SameBytesForAnyThreadCount) {
   EXPECT_EQ(one.out, two.out);
 }
 
+TEST_F(ChangesCli, DimensionlessDataIsSegmentedWithoutCoefficients) {
+  const CliRun r = changes("--units 1 --output json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& m = j["methods"][0];
+  EXPECT_EQ(m["edges"].size(), 2u);
+  for (const auto& s : m["segments"]) {
+    EXPECT_FALSE(s["fit_ok"].get<bool>());
+    EXPECT_TRUE(s["N_deg_per_sqrt_h"].is_null());
+    EXPECT_THAT(s["failure"].get<std::string>(), HasSubstr("dimensionless"));
+  }
+}
+
 TEST_F(ChangesCli, DrawsThePicture) {
   const CliRun r = changes("--method pelt,binseg --truth " + truth() + " --plot " + path("changes.png"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
