@@ -31,6 +31,13 @@ RampIntegrals ramp_integrals(double x, double begin, double w) {
   return {0.5 * w * f * f, w * f * f * f / 3.0};
 }
 
+/// The ramp's fraction r at position x (0 before begin, 1 after begin + w; a step at
+/// begin when w = 0).
+double ramp_fraction(double x, double begin, double w) {
+  if (w <= 0.0) return x > begin ? 1.0 : 0.0;
+  return std::clamp((x - begin) / w, 0.0, 1.0);
+}
+
 /// Sample n stands for positions [n - 1/2, n + 1/2): unit j covers [j b - 1/2, (j+1) b - 1/2).
 struct UnitSpan {
   double from, to;
@@ -84,7 +91,8 @@ class LocalModel {
     if (bounded_ && bound < kInfinity) {
       const double ramp_floor = between(log_prefix_, left, right) + static_cast<double>(right - left);
       const double magnitude = std::abs(outside) + between(abs_log_prefix_, left, right) + static_cast<double>(right - left);
-      if (s_.dof * (outside + ramp_floor - 1e-9 * magnitude) > bound) {
+      if (s_.dof * (outside + ramp_floor - 1e-9 * magnitude) > bound ||
+          grouped_floor_above(outside, left, right, begin, w, a, b, bound)) {
         *skipped = true;
         return kInfinity;
       }
@@ -94,6 +102,30 @@ class LocalModel {
 
  private:
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  static constexpr long kGroupUnits = 2;
+
+  /// The second bound, from the model's own levels: over a group of consecutive units
+  /// the model's standard deviation runs monotonically from its value at the group's
+  /// first edge to its value at the last, so every s_j of the group lies in [m, M] (the
+  /// two squared) and log s_j + v_j / s_j >= log m + v_j / M: the group adds at least
+  /// G log m + V / M (V the sum of its v_j, from the prefix sums). One logarithm per
+  /// kGroupUnits units; loose only by the spread of the levels within a group, so it
+  /// also skips wide ramps whose levels misfit the units.
+  bool grouped_floor_above(double outside, long left, long right, double begin, double w, double a, double b,
+                           double bound) const {
+    const double sa = std::sqrt(a), d = std::sqrt(b) - sa;
+    double floor = outside, magnitude = std::abs(outside);
+    for (long g0 = left; g0 < right; g0 += kGroupUnits) {
+      const long g1 = std::min(right, g0 + kGroupUnits);
+      const double first = sa + d * ramp_fraction(unit_span(g0, s_.block).from, begin, w);
+      const double last = sa + d * ramp_fraction(unit_span(g1 - 1, s_.block).to, begin, w);
+      const double lo = std::min(first, last), hi = std::max(first, last);
+      const double term = static_cast<double>(g1 - g0) * std::log(lo * lo) + between(prefix_, g0, g1) / (hi * hi);
+      floor += term;
+      magnitude += std::abs(term);
+    }
+    return s_.dof * (floor - 1e-9 * magnitude) > bound;
+  }
 
   /// `total` plus, unit by unit, log s_j + v_j / s_j over units [left, right). A unit's
   /// lower edge is the upper edge of the unit before (the same double), so each edge's
