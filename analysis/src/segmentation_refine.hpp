@@ -26,7 +26,7 @@ struct TransitionFit {
 /// units: variance-like values (block variances, or squared centred samples), each with
 /// expectation the model's variance averaged over its samples. Fits the change between
 /// units [lo, at) and [at, hi) with midpoints within max_width of sample at * block.
-/// The grid is searched with an exact lower bound that skips the (midpoint, width)
+/// The grid is searched with exact lower bounds that skip the (midpoint, width)
 /// points which can change neither the optimum nor any midpoint's side of the interval
 /// cut (docs/changes.md, "Ramped edges", "The search's bound"): the result is
 /// fit_transition_reference's, bit for bit.

@@ -3,7 +3,7 @@
 // windows of every kind the segmentation hands it: block variances (dof 9) and squared
 // samples (dof 1), weak and strong changes, rises and falls, abrupt and ramped, exact
 // zeros (where the bound is off), neighbouring changes near and far. And the bound does
-// skip part of the grid, which is the point of it (docs/changes.md, "The search's bound").
+// skip much of the grid, which is the point of it (docs/changes.md, "The search's bound").
 #include <gtest/gtest.h>
 
 #include <boost/random/chi_squared_distribution.hpp>
@@ -87,10 +87,11 @@ TEST(RefineTransition, BoundedSearchEqualsThePlainSearch) {
         }
   const gd::TransitionSearchStats after = gd::transition_search_stats();
   const long evaluated = after.evaluated - before.evaluated, skipped = after.skipped - before.skipped;
-  // The bound's purpose: part of the grid is skipped, mostly its dearest points (wide
-  // ramps far from the optimum): 26 % of the points here, half the time on the
-  // benchmark's record. Below 15 % would mean the bound has gone loose.
-  EXPECT_GT(static_cast<double>(skipped), 0.15 * static_cast<double>(evaluated + skipped))
+  // The bounds' purpose: much of the grid is skipped, mostly its dearest points (wide
+  // ramps far from the optimum): 58 % of the points here (weak changes leave more near
+  // the optimum), 87 % on the benchmark's record. Below 40 % would mean the bounds have
+  // gone loose.
+  EXPECT_GT(static_cast<double>(skipped), 0.4 * static_cast<double>(evaluated + skipped))
       << cases << " windows, " << evaluated << " evaluated, " << skipped << " skipped";
 }
 
