@@ -197,6 +197,7 @@ std::vector<io::ChangesSegment> segments_between(std::span<const analysis::Detec
     s.end_s = k == edges.size() ? t_end : edges[k].time_s;
     s.fit_start_s = k == 0 ? t0 : std::max(edges[k - 1].ci_high_s, s.start_s);
     s.fit_end_s = k == edges.size() ? t_end : std::min(edges[k].ci_low_s, s.end_s);
+    s.fit_end_s = std::max(s.fit_end_s, s.fit_start_s);  // overlapping intervals: nothing to fit
   }
   return segments;
 }

@@ -138,6 +138,27 @@ TEST_F(ChangesCli, EdgesAreFoundAndTheirIntervalsCoverTheTruth) {
   }
 }
 
+TEST_F(ChangesCli, AStretchIsScoredOnTheRecordsTimeAxis) {
+  // --start / --end: times stay the file's, the truth's edges inside the stretch count.
+  const CliRun whole = changes("--output json");
+  const CliRun cut = changes("--start 30 --end 100 --output json --truth " + truth());
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  const auto w = nlohmann::json::parse(whole.out)["methods"][0];
+  const auto c = nlohmann::json::parse(cut.out)["methods"][0];
+  ASSERT_EQ(c["edges"].size(), 2u);
+  for (int k : {0, 1})
+    EXPECT_NEAR(c["edges"][k]["time_s"].get<double>(), w["edges"][k]["time_s"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(c["segments"][0]["start_s"].get<double>(), 30.0);
+  EXPECT_DOUBLE_EQ(c["segments"][2]["end_s"].get<double>(), 100.0);
+  EXPECT_EQ(c["score"]["reference_edges"], 2);
+  EXPECT_EQ(c["score"]["matches"].size(), 2u);
+  // A stretch holding only the onset: one reference edge.
+  const CliRun early = changes("--end 60 --output json --truth " + truth());
+  ASSERT_EQ(early.exit_code, 0) << early.err;
+  EXPECT_EQ(nlohmann::json::parse(early.out)["methods"][0]["score"]["reference_edges"], 1);
+}
+
 TEST_F(ChangesCli, StaticSegmentsGiveTheTruthsN) {
   const CliRun r = changes("--output json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
