@@ -159,6 +159,41 @@ TEST_F(ChangesCli, AStretchIsScoredOnTheRecordsTimeAxis) {
   EXPECT_EQ(nlohmann::json::parse(early.out)["methods"][0]["score"]["reference_edges"], 1);
 }
 
+TEST_F(ChangesCli, StepsOfATruthAreReferenceEdges) {
+  // A ramped step up (40-42 s: its reference at 41 s) and an abrupt step down at 80 s.
+  std::ofstream(dir_ / "steps.yaml") << R"(name: steps
+sample_rate_hz: 100
+duration_s: 120
+seed: 5
+axes:
+  - name: x
+    noise:
+      N: 1.72 deg/sqrt(h)
+timeline:
+  - type: step
+    time_s: 40
+    ramp_s: 2
+    noise:
+      N: {factor: 2}
+  - type: step
+    time_s: 80
+    noise:
+      N: {factor: 0.5}
+)";
+  const CliRun sim = tool("simulate " + path("steps.yaml") + " --out " + path("steps"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const CliRun r = tool("changes " + path("steps/data.csv") + " --output json --truth " + path("steps/truth.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto score = nlohmann::json::parse(r.out)["methods"][0]["score"];
+  ASSERT_EQ(score["reference_edges"], 2);
+  ASSERT_EQ(score["matches"].size(), 2u);
+  EXPECT_DOUBLE_EQ(score["matches"][0]["reference_s"].get<double>(), 41.0);
+  EXPECT_EQ(score["matches"][0]["direction"], "onset");
+  EXPECT_DOUBLE_EQ(score["matches"][1]["reference_s"].get<double>(), 80.0);
+  EXPECT_EQ(score["matches"][1]["direction"], "rest");
+  for (const auto& m : score["matches"]) EXPECT_LT(std::abs(m["error_s"].get<double>()), 0.5);
+}
+
 TEST_F(ChangesCli, StaticSegmentsGiveTheTruthsN) {
   const CliRun r = changes("--output json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
