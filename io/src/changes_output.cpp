@@ -116,8 +116,10 @@ std::string segment_block(const ChangesReport& r, const ChangesMethodResult& m) 
   for (NoiseTerm t : r.terms) header += pad_left(std::string(symbol(t)) + unit_suffix(t), 32);
   out += header + "\n";
   for (const ChangesSegment& s : m.segments) {
-    std::string row = " " + pad_left(text::fixed(s.start_s, 3), 11) + pad_left(text::fixed(s.end_s, 3), 11) +
-                      pad_left(text::fixed(s.fit_start_s, 2) + " .. " + text::fixed(s.fit_end_s, 2), 20);
+    // Built by appending: GCC 12's -Wrestrict misfires on `" " + std::string&&` here.
+    std::string row(1, ' ');
+    row += pad_left(text::fixed(s.start_s, 3), 11) + pad_left(text::fixed(s.end_s, 3), 11) +
+           pad_left(text::fixed(s.fit_start_s, 2) + " .. " + text::fixed(s.fit_end_s, 2), 20);
     if (!s.fit_ok) {
       out += row + "  not fitted: " + s.failure + "\n";
       continue;
