@@ -751,26 +751,47 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
 }
 
 /// identify_noise(window's phase, m, e, fallback) with the lag-1 readings at hand.
+/// The position of a factor in the ascending `factors` whose readings were taken: a
+/// table for the powers of two (the octave ladder, read by every window), a binary
+/// search for the others; factors.size() where m is not among them.
+class FactorIndex {
+ public:
+  explicit FactorIndex(std::span<const long> factors) : factors_(factors) {
+    octave_.fill(factors.size());
+    for (std::size_t f = 0; f < factors.size(); ++f)
+      if ((factors[f] & (factors[f] - 1)) == 0)
+        octave_[static_cast<std::size_t>(std::countr_zero(static_cast<unsigned long>(factors[f])))] = f;
+  }
+  std::size_t of(long m) const {
+    if ((m & (m - 1)) == 0) return octave_[static_cast<std::size_t>(std::countr_zero(static_cast<unsigned long>(m)))];
+    const auto f = static_cast<std::size_t>(std::lower_bound(factors_.begin(), factors_.end(), m) - factors_.begin());
+    return f < factors_.size() && factors_[f] == m ? f : factors_.size();
+  }
+
+ private:
+  std::span<const long> factors_;
+  std::array<std::size_t, 64> octave_{};
+};
+
 class WindowIdentifier {
  public:
-  WindowIdentifier(std::span<const double> x, std::span<const long> factors,
+  WindowIdentifier(std::span<const double> x, const FactorIndex& factors,
                    const std::vector<std::vector<Reading>>& readings, std::size_t window, Estimator e)
       : x_(x), factors_(factors), readings_(readings), window_(window), e_(e) {}
 
   int identify(long m, int fallback) const {
-    const auto f = static_cast<std::size_t>(
-        std::lower_bound(factors_.begin(), factors_.end(), m) - factors_.begin());
-    if (f < factors_.size() && factors_[f] == m) {
+    const std::size_t f = factors_.of(m);
+    if (f < readings_.size()) {
       const Reading r = readings_[f][window_];
       if (r != kAskReference) return r;
     }
-    return identify_noise(x_, m, e_, fallback).alpha;  // B1 / R(n), too short, or unsure
+    return identify_noise(x_, m, e_, fallback).alpha;  // too short, or unsure
   }
   bool trusted(long m) const { return static_cast<long>(x_.size() - 1) / m >= kTrustedAverages; }
 
  private:
   std::span<const double> x_;
-  std::span<const long> factors_;
+  const FactorIndex& factors_;
   const std::vector<std::vector<Reading>>& readings_;
   std::size_t window_;
   Estimator e_;
@@ -830,6 +851,7 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
   const bool automatic = policy.mode == NoiseIdPolicy::Mode::automatic;
   const std::vector<long> factors = factors_to_read(ms, used, automatic);
   const auto readings = lag1_readings(phase, windows, ms, first_point, factors, e, threads);
+  const FactorIndex factor_index(factors);
   // Per window (B1 readings, where fewer than 30 averages remain, come from the reference).
   constexpr std::size_t kWindowsPerTask = 256;
   const std::size_t tasks = (windows.size() + kWindowsPerTask - 1) / kWindowsPerTask;
@@ -837,7 +859,7 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
     const std::size_t end = std::min(windows.size(), (task + 1) * kWindowsPerTask);
     for (std::size_t k = task * kWindowsPerTask; k < end; ++k) {
       const std::span<const long> own = ms.first(first_point[k + 1] - first_point[k]);
-      const WindowIdentifier id(window_phase(phase, windows[k]), factors, readings, k, e);
+      const WindowIdentifier id(window_phase(phase, windows[k]), factor_index, readings, k, e);
       const std::span<int> slots = std::span<int>(out).subspan(first_point[k], own.size());
       if (automatic) carried_alphas(id, own, slots);
       else stable32_alphas(id, own, slots);
