@@ -723,11 +723,18 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
     // over 6.7e7 points at m = 1), this factor's readings come from the reference.
     if ((static_cast<long>(x.size()) - 1) / m >= (1L << 26)) return;
     std::vector<std::size_t> lag1, b1;
+    enum class Rule { lag1_rule, b1_rule, none };
+    long last_length = -1;  // the rule depends on the length alone: once per run of one length
+    Rule rule = Rule::none;
     for (std::size_t k = 0; k < windows.size(); ++k) {
       const std::size_t used = first_point[k + 1] - first_point[k];
       if (used == 0 || m > ms[used - 1]) continue;
-      if (lag1_applies(windows[k].length, m)) lag1.push_back(k);
-      else if (b1_applies(windows[k].length, m, e)) b1.push_back(k);
+      if (windows[k].length != last_length) {
+        last_length = windows[k].length;
+        rule = lag1_applies(last_length, m) ? Rule::lag1_rule : b1_applies(last_length, m, e) ? Rule::b1_rule : Rule::none;
+      }
+      if (rule == Rule::lag1_rule) lag1.push_back(k);
+      else if (rule == Rule::b1_rule) b1.push_back(k);
     }
     if (!lag1.empty()) {
       Reader read(traits(e), floor);
