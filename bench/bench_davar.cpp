@@ -251,8 +251,21 @@ void print_summary(const SummaryReporter& r) {
               g_memory["engine_over_record"]);
 }
 
+
+/// `bench_davar --once L 0|1`: one surface of BM_Fast_60k (L, noise fixed 0 or identified
+/// 1) and nothing else, for an instruction count that the machine's load does not change:
+/// `valgrind --tool=callgrind build/release/bench/bench_davar --once 1001 1`.
+int run_once(long length, bool identify) {
+  const auto windows = ga::fixed_windows(kSeedSamples, length, 1, ga::WindowPlacement::inside);
+  const ga::DavarSurface s = ga::davar(seed_phase(), kTau0, rad_s(), windows, options_with(identify));
+  std::printf("%zu points\n", s.points.size());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--once")
+    return run_once(std::stol(argv[2]), std::string(argv[3]) == "1");
   return gyronoise::bench::run_benchmarks(argc, argv, 0, {}, print_summary);
 }

@@ -146,5 +146,15 @@ void check_agreement() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // `bench_davar_adaptive --once`: one BM_PidDavar run (kurtosis) and nothing else, for an
+  // instruction count the load does not change (valgrind --tool=callgrind).
+  if (argc == 2 && std::string(argv[1]) == "--once") {
+    const auto o = options(kKurtosis);
+    const auto trace = ga::adaptive_windows(rate(), kTau0, o);
+    const auto x = ga::phase_from_rate(rate(), kTau0);
+    const auto surface = ga::davar(x, kTau0, gyronoise::units::find_unit("rad/s"), trace.windows, ga::DavarOptions{});
+    std::printf("%zu points\n", surface.points.size());
+    return 0;
+  }
   return gyronoise::bench::run_benchmarks(argc, argv, 5, [] { check_agreement(); }, print_summary);
 }
