@@ -10,6 +10,8 @@
 //   bench_davar                               (all; the step-1 references take seconds)
 //   bench_davar --benchmark_filter='Fast|Floor' --benchmark_repetitions=5
 //                                             (the fast engine only, medians)
+//   valgrind --tool=callgrind bench_davar --once 1001 1
+//                                             (one surface: L, noise identified 1 / fixed 0)
 //
 // The 10^7 benchmark is registered first so that the process's peak resident size after
 // it is its own (the later ones use far less).
