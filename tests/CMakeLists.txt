@@ -41,6 +41,18 @@ gyronoise_test_area(simulator gyronoise::simulator gyronoise::analysis)
 # tested directly; they are not installed, so their directory is this test's alone.
 target_include_directories(test_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulator/src)
 gyronoise_test_area(io gyronoise::io)
+# The bag readers' internals (io/src/bag_formats.hpp) are tested directly, and the bag
+# tests write their bags through the formats' own libraries (tests/io/ros_bag_writers.hpp).
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GYRONOISE_TEST_SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+find_package(fastcdr REQUIRED)
+foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge)
+  find_library(GYRONOISE_TEST_ROS1_${lib} ${lib} REQUIRED)
+  target_link_libraries(test_io PRIVATE ${GYRONOISE_TEST_ROS1_${lib}})
+endforeach()
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+target_link_libraries(test_io PRIVATE PkgConfig::GYRONOISE_TEST_SQLITE fastcdr Boost::filesystem)
 if(TARGET gyronoise::validation)
   gyronoise_test_area(validation gyronoise::validation gyronoise::io)
   # Fixed-seed Monte Carlo regression guards on shipped scenarios (seconds each in Release).

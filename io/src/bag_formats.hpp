@@ -8,9 +8,12 @@
 // a broken rule (truncated file, corrupt or CRC-failing chunk, a message that does not
 // decode as sensor_msgs/Imu, an unknown topic or one of another type).
 // `path` is a file; for a ROS 2 bag directory the common layer passes its storage file.
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "gyronoise/core/error.hpp"
 #include "gyronoise/io/imu_bag.hpp"
 
 namespace gyronoise::io::bags {
@@ -29,10 +32,26 @@ void read_ros2_sqlite3_imu(const std::string& path, const std::string& topic,
 std::vector<ImuTopic> mcap_imu_topics(const std::string& path);
 void read_mcap_imu(const std::string& path, const std::string& topic, const ImuVisitor& visit);
 
+/// A place in a bag, for an error message: the file, the topic (empty: none yet) and
+/// the message index (0-based, in the topic's storage order) when there is one.
+struct BagPlace {
+  const std::string& file;
+  const std::string& topic;
+  std::optional<std::uint64_t> message{};
+};
+/// The InputError of `rule` broken at `place`: "FILE: 'topic /imu0': message 17: rule"
+/// (ErrorContext: source = the file, key = "topic NAME", the message in the rule).
+InputError bag_error(const BagPlace& place, const std::string& rule);
+
 /// Decodes the CDR payload of a ROS 2 sensor_msgs/msg/Imu (encapsulation header
 /// included), shared by the sqlite3 and MCAP readers. Throws InputError (with `where`
-/// naming file, topic and message index) when it does not decode.
+/// naming file, topic and message index) when it does not decode, or when an angular
+/// velocity or linear acceleration is NaN or infinite. The returned message has its
+/// header stamp and values; index and receive time are the caller's.
 ImuMessage decode_ros2_imu_cdr(const unsigned char* data, std::size_t size,
                                const std::string& where);
+/// The same, the error naming `place` (no string built per message: the readers' form).
+ImuMessage decode_ros2_imu_cdr(const unsigned char* data, std::size_t size,
+                               const BagPlace& place);
 
 }  // namespace gyronoise::io::bags
