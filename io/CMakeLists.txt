@@ -16,6 +16,18 @@ foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common consol
   find_library(GYRONOISE_ROS1_${lib} ${lib} REQUIRED)
   list(APPEND GYRONOISE_ROS1_LIBRARIES ${GYRONOISE_ROS1_${lib}})
 endforeach()
+# rosbag/bag.h includes ROS 2's pluginlib, whose headers Debian keeps one directory
+# deeper (/usr/include/pluginlib/pluginlib/...), with those of its own dependencies.
+set(GYRONOISE_ROS1_INCLUDE_DIRS "")
+foreach(pair pluginlib:pluginlib/class_loader.hpp class_loader:class_loader/class_loader.hpp
+             rcutils:rcutils/types.h rcpputils:rcpputils/filesystem_helper.hpp
+             ament_index_cpp:ament_index_cpp/get_package_prefix.hpp)
+  string(REPLACE ":" ";" pair "${pair}")
+  list(GET pair 0 dir)
+  list(GET pair 1 header)
+  find_path(GYRONOISE_ROS1_INCLUDE_${dir} ${header} PATH_SUFFIXES ${dir} REQUIRED)
+  list(APPEND GYRONOISE_ROS1_INCLUDE_DIRS ${GYRONOISE_ROS1_INCLUDE_${dir}})
+endforeach()
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 gyronoise_library(io
   SOURCES ${GYRONOISE_IO_SOURCES}
@@ -23,3 +35,4 @@ gyronoise_library(io
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::GYRONOISE_BAGS fastcdr
                  ${GYRONOISE_ROS1_LIBRARIES} Boost::filesystem)
 target_include_directories(gyronoise_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(gyronoise_io SYSTEM PRIVATE ${GYRONOISE_ROS1_INCLUDE_DIRS})

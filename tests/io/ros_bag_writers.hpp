@@ -6,12 +6,38 @@
 // benchmark writes the same record in every format.
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
+#include <sqlite3.h>
+
+#include <memory>
+
+namespace gyronoise::test {
+/// ROS 1's generated messages name `ContainerAllocator::template rebind<char>::other`,
+/// which C++20 removed from std::allocator: their types are used with this one, which
+/// has it back (the messages' MD5, definition and serialisation are the same).
+template <class T>
+struct Ros1Allocator : std::allocator<T> {
+  Ros1Allocator() = default;
+  template <class U>
+  Ros1Allocator(const Ros1Allocator<U>&) noexcept {}
+  template <class U>
+  struct rebind {
+    using other = Ros1Allocator<U>;
+  };
+};
+}  // namespace gyronoise::test
+
+#include <rosbag/bag.h>
+#include <sensor_msgs/Imu.h>
 
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -76,6 +102,156 @@ inline std::vector<unsigned char> imu_cdr(
   cdr.serializeArray(covariance.data(), covariance.size());
   const auto* bytes = reinterpret_cast<const unsigned char*>(buffer.getBuffer());
   return {bytes, bytes + cdr.getSerializedDataLength()};
+}
+
+// ---- ROS 1 ---------------------------------------------------------------------------
+
+using Ros1Imu = sensor_msgs::Imu_<Ros1Allocator<void>>;
+
+/// Message i of `series` as a ROS 1 sensor_msgs/Imu, with the same filler values as imu_cdr.
+inline Ros1Imu imu_ros1(const ImuSeries& series, std::size_t i) {
+  Ros1Imu m;
+  m.header.seq = static_cast<std::uint32_t>(i);
+  m.header.stamp.fromNSec(static_cast<std::uint64_t>(series.stamp_ns[i]));
+  m.header.frame_id = series.frame_id;
+  m.orientation.w = 1.0;
+  const std::array<double, 9> covariance{-1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0};
+  for (std::size_t k = 0; k < 9; ++k)
+    m.orientation_covariance[k] = m.angular_velocity_covariance[k] =
+        m.linear_acceleration_covariance[k] = covariance[k];
+  m.angular_velocity.x = series.values[0][i];
+  m.angular_velocity.y = series.values[1][i];
+  m.angular_velocity.z = series.values[2][i];
+  m.linear_acceleration.x = series.values[3][i];
+  m.linear_acceleration.y = series.values[4][i];
+  m.linear_acceleration.z = series.values[5][i];
+  return m;
+}
+
+struct Ros1BagOptions {
+  std::string topic = "/imu0";
+  rosbag::compression::CompressionType compression = rosbag::compression::Uncompressed;
+  std::uint32_t chunk_threshold = 768 * 1024;  // rosbag's default
+  /// Writes more into the open bag after the series (other topics, other types).
+  std::function<void(rosbag::Bag&)> also;
+};
+
+/// A ROS 1 bag of `series` on one topic through rosbag::Bag; the record time of message
+/// i is series.receive_ns[i].
+inline void write_ros1_bag(const std::string& path, const ImuSeries& series,
+                           const Ros1BagOptions& options = {}) {
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  bag.setCompression(options.compression);
+  bag.setChunkThreshold(options.chunk_threshold);
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    ros::Time receive;
+    receive.fromNSec(static_cast<std::uint64_t>(series.receive_ns[i]));
+    bag.write(options.topic, receive, imu_ros1(series, i));
+  }
+  if (options.also) options.also(bag);
+  bag.close();
+}
+
+// ---- ROS 2 sqlite3 ---------------------------------------------------------------------
+
+struct Ros2BagOptions {
+  std::string topic = "/imu0";
+  std::string type = "sensor_msgs/msg/Imu";
+  std::string serialization_format = "cdr";
+  eprosima::fastcdr::Cdr::Endianness order = eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS;
+  /// Also write the bag directory's metadata.yaml (rosbag2's version 5 layout).
+  bool metadata = true;
+  /// Runs more SQL on the open database after the series (other topics, broken rows).
+  std::string also_sql;
+};
+
+namespace detail {
+inline void sql(sqlite3* db, const std::string& statement) {
+  char* message = nullptr;
+  if (sqlite3_exec(db, statement.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string text = message ? message : "?";
+    sqlite3_free(message);
+    throw std::runtime_error("test writer: " + text + " in: " + statement);
+  }
+}
+
+inline void write_metadata(const std::filesystem::path& dir, const std::string& file,
+                           const ImuSeries& series, const Ros2BagOptions& o) {
+  const std::int64_t start = series.size() ? series.receive_ns.front() : 0;
+  const std::int64_t duration = series.size() ? series.receive_ns.back() - start : 0;
+  std::ofstream out(dir / "metadata.yaml");
+  out << "rosbag2_bagfile_information:\n"
+      << "  version: 5\n  storage_identifier: sqlite3\n"
+      << "  duration:\n    nanoseconds: " << duration << "\n"
+      << "  starting_time:\n    nanoseconds_since_epoch: " << start << "\n"
+      << "  message_count: " << series.size() << "\n"
+      << "  topics_with_message_count:\n"
+      << "    - topic_metadata:\n"
+      << "        name: " << o.topic << "\n        type: " << o.type << "\n"
+      << "        serialization_format: " << o.serialization_format << "\n"
+      << "        offered_qos_profiles: \"\"\n"
+      << "      message_count: " << series.size() << "\n"
+      << "  compression_format: \"\"\n  compression_mode: \"\"\n"
+      << "  relative_file_paths:\n    - " << file << "\n"
+      << "  files:\n    - path: " << file << "\n"
+      << "      starting_time:\n        nanoseconds_since_epoch: " << start << "\n"
+      << "      duration:\n        nanoseconds: " << duration << "\n"
+      << "      message_count: " << series.size() << "\n";
+}
+}  // namespace detail
+
+/// A ROS 2 sqlite3 bag directory `dir` (created) holding `dir`/<name>_0.db3 with rosbag2's
+/// schema (topics, messages with the CDR payloads through Fast-CDR, the timestamp index)
+/// and its metadata.yaml; the record time of message i is series.receive_ns[i]. Returns the
+/// .db3 path.
+inline std::string write_ros2_sqlite3_bag(const std::string& dir, const ImuSeries& series,
+                                          const Ros2BagOptions& o = {}) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  const std::string file = fs::path(dir).filename().string() + "_0.db3";
+  const std::string db_path = (fs::path(dir) / file).string();
+  fs::remove(db_path);
+  sqlite3* db = nullptr;
+  if (sqlite3_open(db_path.c_str(), &db) != SQLITE_OK)
+    throw std::runtime_error("test writer: cannot create " + db_path);
+  try {
+    detail::sql(db,
+                "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY, ros_distro TEXT NOT NULL);"
+                "INSERT INTO schema VALUES (3, 'humble');"
+                "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL,"
+                " serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL);"
+                "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL,"
+                " timestamp INTEGER NOT NULL, data BLOB NOT NULL);"
+                "CREATE INDEX timestamp_idx ON messages (timestamp ASC);");
+    sqlite3_stmt* topic = nullptr;
+    sqlite3_prepare_v2(db, "INSERT INTO topics VALUES (1, ?, ?, ?, '')", -1, &topic, nullptr);
+    sqlite3_bind_text(topic, 1, o.topic.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(topic, 2, o.type.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(topic, 3, o.serialization_format.c_str(), -1, SQLITE_TRANSIENT);
+    const int topic_rc = sqlite3_step(topic);
+    sqlite3_finalize(topic);
+    if (topic_rc != SQLITE_DONE) throw std::runtime_error("test writer: topic row");
+    detail::sql(db, "BEGIN");
+    sqlite3_stmt* insert = nullptr;
+    sqlite3_prepare_v2(db, "INSERT INTO messages (topic_id, timestamp, data) VALUES (1, ?, ?)", -1,
+                       &insert, nullptr);
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      const auto bytes = imu_cdr(series, i, o.order);
+      sqlite3_bind_int64(insert, 1, series.receive_ns[i]);
+      sqlite3_bind_blob(insert, 2, bytes.data(), static_cast<int>(bytes.size()), SQLITE_TRANSIENT);
+      if (sqlite3_step(insert) != SQLITE_DONE) throw std::runtime_error("test writer: message row");
+      sqlite3_reset(insert);
+    }
+    sqlite3_finalize(insert);
+    detail::sql(db, "COMMIT");
+    if (!o.also_sql.empty()) detail::sql(db, o.also_sql);
+  } catch (...) {
+    sqlite3_close(db);
+    throw;
+  }
+  sqlite3_close(db);
+  if (o.metadata) detail::write_metadata(dir, file, series, o);
+  return db_path;
 }
 
 }  // namespace gyronoise::test
