@@ -115,9 +115,13 @@ auto guarded(const BagPlace& place, Body&& body) {
     return body();
   } catch (const InputError&) {
     throw;
-  } catch (const rosbag::BagException& e) {
-    throw bag_error(place, std::string("not a readable ROS 1 bag: ") + e.what());
-  } catch (const std::exception& e) {
+  } catch (const rosbag::BagUnindexedException&) {
+    throw bag_error(place, "the ROS 1 bag has no index (a recording cut off before its end; "
+                           "`rosbag reindex` writes one)");
+  } catch (const rosbag::BagIOException& e) {
+    throw bag_error(place, std::string("not a readable ROS 1 bag (truncated or corrupt): ") +
+                               e.what());
+  } catch (const std::exception& e) {  // rosbag::BagException and what its libraries throw
     throw bag_error(place, std::string("not a readable ROS 1 bag: ") + e.what());
   }
 }

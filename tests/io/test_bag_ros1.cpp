@@ -18,6 +18,40 @@
 #include "file_support.hpp"
 #include "io/ros_bag_writers.hpp"
 
+/// A message that calls itself sensor_msgs/Imu but has another definition (and MD5).
+struct OtherImu {
+  std::uint32_t value = 7;
+};
+
+namespace ros::message_traits {
+template <>
+struct MD5Sum<OtherImu> {
+  static const char* value() { return "0123456789abcdef0123456789abcdef"; }
+  static const char* value(const OtherImu&) { return value(); }
+};
+template <>
+struct DataType<OtherImu> {
+  static const char* value() { return "sensor_msgs/Imu"; }
+  static const char* value(const OtherImu&) { return value(); }
+};
+template <>
+struct Definition<OtherImu> {
+  static const char* value() { return "uint32 value\n"; }
+  static const char* value(const OtherImu&) { return value(); }
+};
+}  // namespace ros::message_traits
+
+namespace ros::serialization {
+template <>
+struct Serializer<OtherImu> {
+  template <typename Stream, typename T>
+  inline static void allInOne(Stream& stream, T m) {
+    stream.next(m.value);
+  }
+  ROS_DECLARE_ALLINONE_SERIALIZER
+};
+}  // namespace ros::serialization
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -150,6 +184,17 @@ TEST_F(Ros1Bag, AnotherTypeOnTheTopicIsRefused) {
   EXPECT_NE(message.find("sensor_msgs/MagneticField"), std::string::npos) << message;
 }
 
+TEST_F(Ros1Bag, AnImuOfAnotherDefinitionIsRefused) {
+  const auto bag = path("md5.bag");
+  write_ros1_bag(bag, seeded_series(3), Ros1BagOptions{.also = [](rosbag::Bag& b) {
+    b.write("/fake", ros::Time(1700000000, 0), OtherImu{});
+  }});
+  const auto message = input_error_of([&] { read_all(bag, "/fake"); });
+  EXPECT_NE(message.find(bag), std::string::npos) << message;
+  EXPECT_NE(message.find("topic /fake"), std::string::npos) << message;
+  EXPECT_NE(message.find("MD5 0123456789abcdef0123456789abcdef"), std::string::npos) << message;
+}
+
 TEST_F(Ros1Bag, AnUnknownTopicIsRefusedListingTheImuTopics) {
   const auto bag = several_topics(path("unknown.bag"));
   const auto message = input_error_of([&] { read_all(bag, "/imu9"); });
@@ -186,6 +231,7 @@ TEST_F(Ros1Bag, ATruncatedBagIsRefusedWhereverItIsCut) {
     SCOPED_TRACE("cut at " + std::to_string(cut) + " of " + std::to_string(size));
     const auto message = input_error_of([&] { read_all(cut_bag); });
     EXPECT_NE(message.find(cut_bag), std::string::npos) << message;
+    EXPECT_NE(message.find("not a readable ROS 1 bag"), std::string::npos) << message;
     EXPECT_NE(input_error_of([&] { bags::ros1_imu_topics(cut_bag); }), "");
   }
 }
@@ -236,6 +282,7 @@ TEST_F(Ros1Bag, ACorruptCompressedChunkIsRefused) {
     SCOPED_TRACE(bag);
     const auto message = input_error_of([&] { read_all(bag); });
     EXPECT_NE(message.find(bag), std::string::npos) << message;
+    EXPECT_NE(message.find("message 0:"), std::string::npos) << message;  // the first chunk
   }
 }
 
