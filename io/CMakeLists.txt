@@ -12,7 +12,7 @@ find_package(fastcdr REQUIRED)
 # rosbag_storage ships catkin's CMake files and a .pc that needs ROS 2's pluginlib.pc,
 # neither usable here: its libraries are linked by path (exported as such).
 set(GYRONOISE_ROS1_LIBRARIES "")
-foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge)
+foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge bz2)
   find_library(GYRONOISE_ROS1_${lib} ${lib} REQUIRED)
   list(APPEND GYRONOISE_ROS1_LIBRARIES ${GYRONOISE_ROS1_${lib}})
 endforeach()

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bag_formats.hpp"
+#include "bag_ros1_check.hpp"
 #include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io::bags {
@@ -179,6 +180,7 @@ void check_topic(const rosbag::Bag& bag, const std::map<std::string, TopicConnec
 }
 
 void open_for_reading(rosbag::Bag& bag, const std::string& path, const BagPlace& place) {
+  check_ros1_bag_structure(place);  // rosbag_storage would crash on a corrupt length
   guarded(place, [&] { bag.open(path, rosbag::bagmode::Read); });
 }
 

@@ -282,7 +282,39 @@ TEST_F(Ros1Bag, ACorruptCompressedChunkIsRefused) {
     SCOPED_TRACE(bag);
     const auto message = input_error_of([&] { read_all(bag); });
     EXPECT_NE(message.find(bag), std::string::npos) << message;
-    EXPECT_NE(message.find("message 0:"), std::string::npos) << message;  // the first chunk
+    EXPECT_NE(message.find("the record at byte 4117: a"), std::string::npos) << message;
+    EXPECT_NE(message.find("chunk does not decompress"), std::string::npos) << message;
+  }
+}
+
+TEST_F(Ros1Bag, GarbageAnywhereIsRefusedOrReadWithoutACrash) {
+  // rosbag_storage trusts the lengths and index offsets of a bag and crashes on corrupt
+  // ones; the structure check before it must stop each. 16 bytes of garbage at 150
+  // places spread over the file, in every compression: an InputError naming the file,
+  // or (garbage over a payload's unread fields, which no checksum covers) a read.
+  const auto series = seeded_series(2000);
+  for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::BZ2,
+                                 rosbag::compression::LZ4}) {
+    const auto bag = path("garbage.bag");
+    write_ros1_bag(bag, series, Ros1BagOptions{.compression = compression, .chunk_threshold = 32768});
+    const auto clean = gyronoise::test::slurp(bag);
+    std::size_t refused = 0;
+    for (std::size_t k = 0; k < 150; ++k) {
+      auto bytes = clean;
+      const std::size_t at = (k * 7919 * 131) % (bytes.size() - 16);  // spread, fixed
+      for (std::size_t i = 0; i < 16; ++i) bytes[at + i] = static_cast<char>(0xFF - 13 * i);
+      std::ofstream(bag, std::ios::binary) << bytes;
+      SCOPED_TRACE("compression " + std::to_string(static_cast<int>(compression)) +
+                   ", garbage at " + std::to_string(at));
+      const auto message = input_error_of([&] { read_all(bag); });
+      if (!message.empty()) {
+        ++refused;
+        EXPECT_NE(message.find(bag), std::string::npos) << message;
+      }
+    }
+    // Compressed, almost every place is inside a chunk and breaks it; uncompressed, the
+    // lengths, index entries and the six values are a fair share of the bytes.
+    EXPECT_GT(refused, compression == rosbag::compression::Uncompressed ? 10U : 100U);
   }
 }
 
