@@ -12,13 +12,18 @@
 #include <roslz4/lz4s.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
+#include <optional>
+#include <set>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 namespace gyronoise::io::bags {
@@ -62,10 +67,21 @@ class MappedFile {
   MappedFile& operator=(const MappedFile&) = delete;
   const std::uint8_t* data() const { return data_; }
   std::size_t size() const { return size_; }
+  /// The walk never goes back: the pages before `offset` leave this process's memory
+  /// (they stay in the page cache), so it holds a window of the file, not all of it.
+  void release_before(std::size_t offset) {
+    static const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    const std::size_t end = offset / page * page;
+    if (!data_ || end <= released_ + kReleaseStep) return;
+    ::madvise(const_cast<std::uint8_t*>(data_) + released_, end - released_, MADV_DONTNEED);
+    released_ = end;
+  }
 
  private:
+  static constexpr std::size_t kReleaseStep = std::size_t{64} << 20;
   const std::uint8_t* data_ = nullptr;
   std::size_t size_ = 0;
+  std::size_t released_ = 0;
 };
 
 std::uint32_t u32(const std::uint8_t* p) {
@@ -170,7 +186,6 @@ void chunk_record_starts(const std::uint8_t* bytes, std::size_t size,
   starts.clear();
   for (std::size_t at = 0; at < size;) {
     const Record r = record_at(bytes, size, at);
-    op_of(bytes, r);
     starts.push_back(static_cast<std::uint32_t>(at));
     at = r.end;
   }
@@ -193,7 +208,9 @@ void check_index(const std::uint8_t* file, const Record& r,
   }
 }
 
-void walk(const std::uint8_t* file, std::size_t size) {
+void walk(MappedFile& mapped) {
+  const std::uint8_t* file = mapped.data();
+  const std::size_t size = mapped.size();
   if (size < kMagic.size() || std::memcmp(file, kMagic.data(), kMagic.size()) != 0)
     throw Broken{"does not start with \"#ROSBAG V2.0\""};
   std::vector<std::uint64_t> chunk_positions, record_positions;
@@ -233,6 +250,7 @@ void walk(const std::uint8_t* file, std::size_t size) {
           throw Broken{"a chunk info points at " + std::to_string(chunk) + ", no chunk"};
       }
       at = r.end;
+      mapped.release_before(at);
     } catch (const Broken& b) {
       throw Broken{"the record at byte " + std::to_string(at) + ": " + b.rule};
     }
@@ -243,14 +261,45 @@ void walk(const std::uint8_t* file, std::size_t size) {
     throw Broken{"the bag header's index_pos " + std::to_string(index_pos) + " is no record"};
 }
 
+/// A file as it was checked: device, inode, size and modification time. Listing a
+/// bag's topics and then reading one walks it once, not twice.
+using FileIdentity = std::tuple<dev_t, ino_t, off_t, std::int64_t, std::int64_t>;
+
+std::optional<FileIdentity> identity(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+  return FileIdentity{st.st_dev, st.st_ino, st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec};
+}
+
+bool changed_long_ago(const FileIdentity& file) {
+  timespec now{};
+  ::clock_gettime(CLOCK_REALTIME, &now);
+  return std::get<3>(file) + 1 < static_cast<std::int64_t>(now.tv_sec);
+}
+
+std::mutex checked_mutex;
+std::set<FileIdentity> checked_files;  // guarded by checked_mutex
+
 }  // namespace
 
 void check_ros1_bag_structure(const BagPlace& place) {
-  const MappedFile file(place);
+  const auto before = identity(place.file);
+  if (before) {
+    const std::scoped_lock lock(checked_mutex);
+    if (checked_files.count(*before)) return;
+  }
+  MappedFile file(place);
   try {
-    walk(file.data(), file.size());
+    walk(file);
   } catch (const Broken& b) {
     throw bag_error(place, "not a readable ROS 1 bag (truncated or corrupt): " + b.rule);
+  }
+  // Remembered only when the file did not change while it was walked and its last
+  // change is a second old: file times advance in coarse steps (milliseconds), so a
+  // file rewritten just now at the same size could keep its identity.
+  if (before && identity(place.file) == before && changed_long_ago(*before)) {
+    const std::scoped_lock lock(checked_mutex);
+    checked_files.insert(*before);
   }
 }
 
