@@ -18,11 +18,14 @@
 
 namespace gyronoise::io::bags {
 
-// ROS 1 `.bag` (rosbag_storage; the payload decoded as sensor_msgs/Imu).
+// ROS 1 `.bag` (rosbag_storage, after the bag's structure is checked within bounds; the
+// payload decoded as sensor_msgs/Imu). "Storage order" is rosbag's View order here: the
+// bag's record time, ties in index order (docs/bags.md, "ROS 1 bags").
 std::vector<ImuTopic> ros1_imu_topics(const std::string& path);
 void read_ros1_imu(const std::string& path, const std::string& topic, const ImuVisitor& visit);
 
-// ROS 2 sqlite3 `.db3` (sqlite3; the CDR payload decoded with Fast-CDR).
+// ROS 2 sqlite3 `.db3` (sqlite3, read-only; the CDR payload decoded with Fast-CDR), in
+// the order rosbag2 plays it: by timestamp, then id (docs/bags.md, "ROS 2 sqlite3 bags").
 std::vector<ImuTopic> ros2_sqlite3_imu_topics(const std::string& path);
 void read_ros2_sqlite3_imu(const std::string& path, const std::string& topic,
                            const ImuVisitor& visit);
