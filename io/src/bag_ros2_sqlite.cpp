@@ -5,6 +5,7 @@
 // reads them in (rosbag2's sqlite3 storage plugin), each CDR payload decoded with
 // decode_ros2_imu_cdr. The database is opened read-only and never written.
 #include <sqlite3.h>
+#include <zstd.h>
 
 #include <array>
 #include <cstdint>
@@ -178,8 +179,36 @@ TopicRow chosen_topic(sqlite3* db, const BagPlace& place) {
   return *chosen;
 }
 
-/// Message `index` of the current row: its timestamp (the record time) and its payload.
-ImuMessage decoded_row(sqlite3_stmt* s, const BagPlace& place) {
+// rosbag2's per-message compression (metadata.yaml: compression_mode message,
+// compression_format zstd) stores each payload as one zstd frame; it starts with the
+// frame's magic number 0xFD2FB528 (little-endian). A CDR payload never does: its
+// first byte is 0.
+constexpr std::array<unsigned char, 4> kZstdMagic{0x28, 0xB5, 0x2F, 0xFD};
+// A decompressed Imu is a few hundred bytes; a frame stating more is refused unread.
+constexpr unsigned long long kMaxImuPayloadBytes = 1U << 20;
+
+bool is_zstd(const unsigned char* data, std::size_t size) {
+  return size >= kZstdMagic.size() && std::memcmp(data, kZstdMagic.data(), kZstdMagic.size()) == 0;
+}
+
+/// The zstd frame of one message decompressed into `out` (reused across messages).
+void decompress_message(const unsigned char* data, std::size_t size,
+                        std::vector<unsigned char>& out, const BagPlace& place) {
+  const unsigned long long stated = ZSTD_getFrameContentSize(data, size);
+  if (stated == ZSTD_CONTENTSIZE_ERROR || stated == ZSTD_CONTENTSIZE_UNKNOWN ||
+      stated > kMaxImuPayloadBytes)
+    throw bag_error(place, "its zstd-compressed payload states no usable size");
+  out.resize(static_cast<std::size_t>(stated));
+  const std::size_t got = ZSTD_decompress(out.data(), out.size(), data, size);
+  if (ZSTD_isError(got) || got != out.size())
+    throw bag_error(place, std::string("its zstd-compressed payload does not decompress: ") +
+                               (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short"));
+}
+
+/// Message `index` of the current row: its timestamp (the record time) and its payload
+/// (decompressed first when rosbag2 compressed it per message).
+ImuMessage decoded_row(sqlite3_stmt* s, std::vector<unsigned char>& scratch,
+                       const BagPlace& place) {
   if (sqlite3_column_type(s, 0) != SQLITE_INTEGER)
     throw bag_error(place, "its timestamp is not an integer");
   const int type = sqlite3_column_type(s, 1);
@@ -187,7 +216,13 @@ ImuMessage decoded_row(sqlite3_stmt* s, const BagPlace& place) {
     throw bag_error(place, "its data is not a blob");
   const auto* data = static_cast<const unsigned char*>(sqlite3_column_blob(s, 1));
   const auto size = static_cast<std::size_t>(sqlite3_column_bytes(s, 1));
-  ImuMessage message = decode_ros2_imu_cdr(data, size, place);
+  ImuMessage message;
+  if (data && is_zstd(data, size)) {
+    decompress_message(data, size, scratch, place);
+    message = decode_ros2_imu_cdr(scratch.data(), scratch.size(), place);
+  } else {
+    message = decode_ros2_imu_cdr(data, size, place);
+  }
   message.index = *place.message;
   message.receive_time_ns = sqlite3_column_int64(s, 0);
   return message;
@@ -214,10 +249,11 @@ void read_ros2_sqlite3_imu(const std::string& path, const std::string& topic,
                            place);
   sqlite3_bind_int64(statement.get(), 1, row.id);
   std::uint64_t index = 0;
+  std::vector<unsigned char> scratch;
   for (;; ++index) {
     place.message = index;
     if (!step(db.get(), statement.get(), place)) break;
-    visit(decoded_row(statement.get(), place));
+    visit(decoded_row(statement.get(), scratch, place));
   }
   if (index == 0) {
     place.message.reset();

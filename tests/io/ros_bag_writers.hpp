@@ -7,6 +7,7 @@
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 #include <sqlite3.h>
+#include <zstd.h>
 
 #include <memory>
 
@@ -161,6 +162,8 @@ struct Ros2BagOptions {
   eprosima::fastcdr::Cdr::Endianness order = eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS;
   /// Also write the bag directory's metadata.yaml (rosbag2's version 5 layout).
   bool metadata = true;
+  /// rosbag2's per-message compression: each payload one zstd frame.
+  bool zstd_messages = false;
   /// Runs more SQL on the open database after the series (other topics, broken rows).
   std::string also_sql;
 };
@@ -191,7 +194,8 @@ inline void write_metadata(const std::filesystem::path& dir, const std::string& 
       << "        serialization_format: " << o.serialization_format << "\n"
       << "        offered_qos_profiles: \"\"\n"
       << "      message_count: " << series.size() << "\n"
-      << "  compression_format: \"\"\n  compression_mode: \"\"\n"
+      << "  compression_format: " << (o.zstd_messages ? "zstd" : "\"\"")
+      << "\n  compression_mode: " << (o.zstd_messages ? "MESSAGE" : "\"\"") << "\n"
       << "  relative_file_paths:\n    - " << file << "\n"
       << "  files:\n    - path: " << file << "\n"
       << "      starting_time:\n        nanoseconds_since_epoch: " << start << "\n"
@@ -236,7 +240,14 @@ inline std::string write_ros2_sqlite3_bag(const std::string& dir, const ImuSerie
     sqlite3_prepare_v2(db, "INSERT INTO messages (topic_id, timestamp, data) VALUES (1, ?, ?)", -1,
                        &insert, nullptr);
     for (std::size_t i = 0; i < series.size(); ++i) {
-      const auto bytes = imu_cdr(series, i, o.order);
+      auto bytes = imu_cdr(series, i, o.order);
+      if (o.zstd_messages) {
+        std::vector<unsigned char> frame(ZSTD_compressBound(bytes.size()));
+        const std::size_t n = ZSTD_compress(frame.data(), frame.size(), bytes.data(), bytes.size(), 3);
+        if (ZSTD_isError(n)) throw std::runtime_error("test writer: zstd");
+        frame.resize(n);
+        bytes = std::move(frame);
+      }
       sqlite3_bind_int64(insert, 1, series.receive_ns[i]);
       sqlite3_bind_blob(insert, 2, bytes.data(), static_cast<int>(bytes.size()), SQLITE_TRANSIENT);
       if (sqlite3_step(insert) != SQLITE_DONE) throw std::runtime_error("test writer: message row");

@@ -60,6 +60,13 @@ void expect_equals_series(const std::vector<ImuMessage>& read, const ImuSeries& 
   }
 }
 
+void expect_names(const std::string& message, const std::string& file, const std::string& topic,
+                  const std::string& rule) {
+  EXPECT_NE(message.find(file), std::string::npos) << message;
+  EXPECT_NE(message.find("topic " + topic), std::string::npos) << message;
+  EXPECT_NE(message.find(rule), std::string::npos) << message;
+}
+
 TEST_F(Ros2SqliteBag, BothByteOrdersReadBackToTheLastBit) {
   const auto series = seeded_series(5000);
   for (const auto order : {fcdr::Cdr::LITTLE_ENDIANNESS, fcdr::Cdr::BIG_ENDIANNESS}) {
@@ -68,6 +75,22 @@ TEST_F(Ros2SqliteBag, BothByteOrdersReadBackToTheLastBit) {
     SCOPED_TRACE(db3);
     expect_equals_series(read_all(db3), series);
   }
+}
+
+TEST_F(Ros2SqliteBag, PerMessageZstdCompressionReadsBackToTheLastBit) {
+  const auto series = seeded_series(2000);
+  const auto db3 = write_ros2_sqlite3_bag(path("zstd"), series, Ros2BagOptions{.zstd_messages = true});
+  expect_equals_series(read_all(db3), series);
+}
+
+TEST_F(Ros2SqliteBag, ABrokenZstdPayloadIsRefusedNamingTheMessage) {
+  // Message 9's frame cut after its header: it states its size but does not decompress.
+  const auto db3 = write_ros2_sqlite3_bag(
+      path("zstd_cut"), seeded_series(20),
+      Ros2BagOptions{.zstd_messages = true,
+                     .also_sql = "UPDATE messages SET data = substr(data, 1, 12) WHERE id = 10;"});
+  expect_names(input_error_of([&] { read_all(db3); }), db3, "/imu0",
+               "message 9: its zstd-compressed payload does not decompress");
 }
 
 TEST_F(Ros2SqliteBag, MessagesComeOrderedByTimestampThenId) {
@@ -119,12 +142,6 @@ TEST_F(Ros2SqliteBag, TheImuTopicsAreListedWithTheirCounts) {
   EXPECT_EQ(read_all(db3, "/imu1").size(), 7U);
 }
 
-void expect_names(const std::string& message, const std::string& file, const std::string& topic,
-                  const std::string& rule) {
-  EXPECT_NE(message.find(file), std::string::npos) << message;
-  EXPECT_NE(message.find("topic " + topic), std::string::npos) << message;
-  EXPECT_NE(message.find(rule), std::string::npos) << message;
-}
 
 TEST_F(Ros2SqliteBag, AnotherTypeOrSerialisationOnTheTopicIsRefused) {
   const auto db3 = several_topics(path("type"));
