@@ -8,6 +8,7 @@
 #include <sensor_msgs/MagneticField.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -193,6 +194,74 @@ TEST_F(Ros1Bag, AnImuOfAnotherDefinitionIsRefused) {
   EXPECT_NE(message.find(bag), std::string::npos) << message;
   EXPECT_NE(message.find("topic /fake"), std::string::npos) << message;
   EXPECT_NE(message.find("MD5 0123456789abcdef0123456789abcdef"), std::string::npos) << message;
+}
+
+/// A ROS 1 record: uint32 header length, the fields (uint32 length, "name=value"), uint32
+/// data length, the data.
+std::string ros1_fields(const std::vector<std::string>& fields) {
+  std::string out;
+  for (const auto& f : fields) {
+    const auto n = static_cast<std::uint32_t>(f.size());
+    out.append(reinterpret_cast<const char*>(&n), 4).append(f);
+  }
+  return out;
+}
+std::string ros1_record(const std::string& header, const std::string& data) {
+  const auto h = static_cast<std::uint32_t>(header.size());
+  const auto d = static_cast<std::uint32_t>(data.size());
+  return std::string(reinterpret_cast<const char*>(&h), 4) + header +
+         std::string(reinterpret_cast<const char*>(&d), 4) + data;
+}
+
+/// The value bytes of the bag header's field `name` (little-endian) and where they are.
+std::size_t header_field_at(const std::string& bag, const std::string& name) {
+  const auto at = bag.find(name + "=");
+  EXPECT_NE(at, std::string::npos) << name;
+  return at + name.size() + 1;
+}
+
+/// `bag` with one more connection, on `topic`, of sensor_msgs/Imu and no message: rosbag
+/// writes a connection with its first message, so this is done by hand. The connection
+/// record goes first at index_pos (connections come before the chunk infos there) and
+/// the bag header's conn_count grows by one.
+std::string with_empty_imu_connection(std::string bag, const std::string& topic) {
+  std::uint64_t index_pos = 0;
+  std::memcpy(&index_pos, bag.data() + header_field_at(bag, "index_pos"), 8);
+  const std::size_t count_at = header_field_at(bag, "conn_count");
+  std::uint32_t conn_count = 0;
+  std::memcpy(&conn_count, bag.data() + count_at, 4);
+  const std::uint32_t id = conn_count;  // ids are 0 .. conn_count - 1
+  const std::string header =
+      ros1_fields({std::string("op=\x07", 4), "conn=" + std::string(reinterpret_cast<const char*>(&id), 4),
+                   "topic=" + topic});
+  const std::string data = ros1_fields(
+      {"topic=" + topic, "type=sensor_msgs/Imu",
+       "md5sum=" + std::string(ros::message_traits::MD5Sum<gyronoise::test::Ros1Imu>::value()),
+       "message_definition=" +
+           std::string(ros::message_traits::Definition<gyronoise::test::Ros1Imu>::value())});
+  bag.insert(static_cast<std::size_t>(index_pos), ros1_record(header, data));
+  ++conn_count;
+  std::memcpy(bag.data() + count_at, &conn_count, 4);
+  return bag;
+}
+
+TEST_F(Ros1Bag, AnImuTopicWithNoMessagesIsNotListedAndIsRefused) {
+  // rosbag_storage shows a bag's connections through their messages (View): a
+  // connection without any is not listed, and reading its topic is refused naming the
+  // file and the topic (as no such topic, listing the others).
+  const auto bag = path("empty.bag");
+  write_ros1_bag(bag, seeded_series(20));
+  const auto bytes = with_empty_imu_connection(gyronoise::test::slurp(bag), "/imu_empty");
+  std::ofstream(bag, std::ios::binary) << bytes;
+  const auto topics = bags::ros1_imu_topics(bag);
+  ASSERT_EQ(topics.size(), 1U);
+  EXPECT_EQ(topics[0].name, "/imu0");
+  EXPECT_EQ(topics[0].message_count, 20U);
+  EXPECT_EQ(read_all(bag).size(), 20U);  // the bag with the extra connection reads
+  const auto message = input_error_of([&] { read_all(bag, "/imu_empty"); });
+  EXPECT_NE(message.find(bag), std::string::npos) << message;
+  EXPECT_NE(message.find("topic /imu_empty"), std::string::npos) << message;
+  EXPECT_NE(message.find("its sensor_msgs/Imu topics are /imu0"), std::string::npos) << message;
 }
 
 TEST_F(Ros1Bag, AnUnknownTopicIsRefusedListingTheImuTopics) {
