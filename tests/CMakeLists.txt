@@ -41,6 +41,21 @@ gyronoise_test_area(simulator gyronoise::simulator gyronoise::analysis)
 # tested directly; they are not installed, so their directory is this test's alone.
 target_include_directories(test_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulator/src)
 gyronoise_test_area(io gyronoise::io)
+# The bag readers' internals (io/src/bag_formats.hpp) are tested directly, and the bag
+# tests write their bags through the formats' own libraries (tests/io/ros_bag_writers.hpp).
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GYRONOISE_TEST_SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+find_package(fastcdr REQUIRED)
+# The ROS 1 libraries and include directories io/CMakeLists.txt found (cached variables).
+foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge)
+  target_link_libraries(test_io PRIVATE ${GYRONOISE_ROS1_${lib}})
+endforeach()
+foreach(dir pluginlib class_loader rcutils rcpputils ament_index_cpp)
+  target_include_directories(test_io SYSTEM PRIVATE ${GYRONOISE_ROS1_INCLUDE_${dir}})
+endforeach()
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+target_link_libraries(test_io PRIVATE PkgConfig::GYRONOISE_TEST_SQLITE fastcdr Boost::filesystem)
 if(TARGET gyronoise::validation)
   gyronoise_test_area(validation gyronoise::validation gyronoise::io)
   # Fixed-seed Monte Carlo regression guards on shipped scenarios (seconds each in Release).
