@@ -41,6 +41,8 @@ gyronoise_test_area(simulator gyronoise::simulator gyronoise::analysis)
 # tested directly; they are not installed, so their directory is this test's alone.
 target_include_directories(test_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulator/src)
 gyronoise_test_area(io gyronoise::io)
+# The bag format readers (io/src/bag_formats.hpp) are tested directly, below the dispatch.
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
 if(TARGET gyronoise::validation)
   gyronoise_test_area(validation gyronoise::validation gyronoise::io)
   # Fixed-seed Monte Carlo regression guards on shipped scenarios (seconds each in Release).
