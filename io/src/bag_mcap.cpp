@@ -7,7 +7,6 @@
 // Statistics serve the topic list when present, never as a requirement.
 #include <zlib.h>
 
-#include <charconv>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -45,15 +44,14 @@ std::string quoted(std::string_view value) {
   return out;
 }
 
-/// The failure of one record: the file, the topic and message index where known, and
-/// where the record lies (ARCHITECTURE.md, "Errors": key names the place).
+/// The failure of one record, in the one form of a bag error (bag_error): the file, the
+/// topic and message index where known, then where the record lies and the rule.
 [[noreturn]] void fail_at(const std::string& path, const RecordSpot& spot, const std::string& rule,
                           const std::string* topic = nullptr,
                           std::optional<std::uint64_t> message = std::nullopt) {
-  std::string key;
-  if (topic != nullptr) key = "topic " + *topic + ", ";
-  if (message) key += "message " + std::to_string(*message) + ", ";
-  throw InputError(rule, {.source = path, .key = key + describe(spot)});
+  static const std::string kNoTopic;
+  throw bag_error({.file = path, .topic = topic != nullptr ? *topic : kNoTopic, .message = message},
+                  describe(spot) + ": " + rule);
 }
 
 [[noreturn]] void fail_file(const std::string& path, const std::string& rule) {
@@ -164,12 +162,6 @@ std::string imu_channel_problem(const ChannelInfo& channel) {
   return {};
 }
 
-void append_number(std::string& out, std::uint64_t value) {
-  char digits[24];
-  const auto end = std::to_chars(digits, digits + sizeof digits, value).ptr;
-  out.append(digits, end);
-}
-
 /// Walks one MCAP file: with a topic and a visitor, reads that topic's messages;
 /// without, counts the messages of every channel (for the topic list).
 class McapWalker {
@@ -180,7 +172,6 @@ class McapWalker {
     const std::string_view bytes = buffer_.view();
     data_ = reinterpret_cast<const unsigned char*>(bytes.data());
     size_ = bytes.size();
-    if (topic_ != nullptr) where_prefix_ = path_ + ": topic " + *topic_ + ", message ";
   }
 
   void walk() {
@@ -345,26 +336,16 @@ class McapWalker {
     if (message.log_time > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
       throw mcap::RecordProblem{"log_time " + std::to_string(message.log_time) +
                                 " ns is past the largest time gyronoise keeps (2^63 - 1 ns)"};
-    ImuMessage imu = decode_ros2_imu_cdr(message.data, message.size, where(spot));
+    ImuMessage imu;
+    try {
+      imu = decode_ros2_imu_cdr(message.data, message.size, path_);
+    } catch (const InputError& error) {  // its rule, with the topic, index and record added
+      fail_at(path_, spot, error.rule(), topic_, message_index_);
+    }
     imu.index = message_index_;
     imu.receive_time_ns = static_cast<std::int64_t>(message.log_time);
     (*visit_)(imu);
     on_topic_ = false;
-  }
-
-  // "<file>: topic /imu, message 12 (Message record at byte ...)", built in one
-  // reused string: it is made for every message.
-  const std::string& where(const RecordSpot& spot) {
-    where_.assign(where_prefix_);
-    append_number(where_, message_index_);
-    where_ += " (Message record at byte ";
-    append_number(where_, spot.offset);
-    if (spot.chunk_offset) {
-      where_ += " of the records of the Chunk at byte ";
-      append_number(where_, *spot.chunk_offset);
-    }
-    where_ += ')';
-    return where_;
   }
 
   const std::string& path_;
@@ -380,8 +361,6 @@ class McapWalker {
   bool on_topic_ = false;             // the record being read is a message of the topic
   std::uint64_t message_index_ = 0;   // its index
   std::uint64_t topic_messages_ = 0;
-  std::string where_prefix_;
-  std::string where_;
 };
 
 /// The topic list from the summary section: its Schema and Channel copies and the
@@ -465,11 +444,11 @@ void read_mcap_imu(const std::string& path, const std::string& topic, const ImuV
   McapWalker walker(path, &topic, &visit);
   walker.walk();
   if (!walker.topic_seen())
-    throw InputError("no channel of the file has this topic; " +
-                         topic_list(imu_topics_of(walker.registry().channels())),
-                     {.source = path, .key = "topic", .value = topic});
+    throw bag_error({.file = path, .topic = topic},
+                    "no channel of the file has this topic; " +
+                        topic_list(imu_topics_of(walker.registry().channels())));
   if (walker.topic_messages() == 0)
-    throw InputError("the topic has no messages", {.source = path, .key = "topic", .value = topic});
+    throw bag_error({.file = path, .topic = topic}, "the topic has no messages");
 }
 
 }  // namespace gyronoise::io::bags

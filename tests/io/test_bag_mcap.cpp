@@ -353,7 +353,7 @@ TEST(McapReader, AnEmptyTopicIsRefused) {
   const auto other = writer.add_channel(schema, "/imu_other");
   for (const auto& s : samples(5, 4)) writer.add_imu(other, s);
   const std::string message = read_error(writer.finish());
-  EXPECT_THAT(message, HasSubstr("'topic': value '/imu': the topic has no messages"));
+  EXPECT_THAT(message, HasSubstr("'topic /imu': the topic has no messages"));
 }
 
 TEST(McapReader, AnUnknownTopicListsTheImuTopics) {
@@ -378,7 +378,8 @@ TEST(McapReader, AMessageThatDoesNotDecodeNamesTopicAndIndex) {
   for (std::size_t i = 0; i < 3; ++i) writer.add_imu(imu, data[i]);
   writer.add_message(imu, 9, {0x00, 0x01, 0x00, 0x00, 1, 2});  // a CDR payload cut short
   const std::string message = read_error(writer.finish());
-  EXPECT_THAT(message, HasSubstr("topic /imu, message 3"));
+  EXPECT_THAT(message, HasSubstr("'topic /imu': message 3: Message record at byte"));
+  EXPECT_THAT(message, HasSubstr("does not decode as CDR sensor_msgs/msg/Imu"));
   EXPECT_THAT(message, HasSubstr("of the records of the Chunk at byte"));
 }
 
