@@ -23,3 +23,6 @@ gyronoise_library(io
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::GYRONOISE_BAGS fastcdr
                  ${GYRONOISE_ROS1_LIBRARIES} Boost::filesystem)
 target_include_directories(gyronoise_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The MCAP reader's CRC-32s through libdeflate (about 3x zlib's: docs/performance.md, "MCAP").
+pkg_check_modules(GYRONOISE_MCAP_CRC REQUIRED IMPORTED_TARGET libdeflate)
+target_link_libraries(gyronoise_io PRIVATE PkgConfig::GYRONOISE_MCAP_CRC)

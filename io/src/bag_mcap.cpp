@@ -5,7 +5,7 @@
 // mcap_chunk.cpp), messages handed over in file order. Index and summary records are
 // skipped, as the MCAP specification lets a sequential reader do; the summary's
 // Statistics serve the topic list when present, never as a requirement.
-#include <zlib.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <limits>
@@ -181,8 +181,6 @@ class McapWalker {
   const Registry& registry() const { return registry_; }
   std::uint64_t topic_messages() const { return topic_messages_; }
   bool topic_seen() const { return topic_seen_; }
-  const unsigned char* data() const { return data_; }
-  std::size_t size() const { return size_; }
 
   void check_magic() const {
     const std::size_t magic = mcap::kMagic.size();
@@ -307,7 +305,7 @@ class McapWalker {
     FieldReader fields(raw.content, raw.length);
     const std::uint32_t stored = mcap::parse_data_end_crc(fields);
     if (stored == 0) return;
-    const auto crc = static_cast<std::uint32_t>(crc32_z(0, data_, spot.offset));
+    const auto crc = mcap::crc32(data_, spot.offset);
     if (crc != stored)
       throw mcap::RecordProblem{"CRC mismatch in the data section: DataEnd says " + std::to_string(stored) +
                                 ", its " + std::to_string(spot.offset) + " bytes give " +
@@ -363,69 +361,102 @@ class McapWalker {
   std::uint64_t topic_messages_ = 0;
 };
 
-/// The topic list from the summary section: its Schema and Channel copies and the
-/// Statistics' per-channel message counts. nullopt when the file has no summary or no
-/// such counts (the caller then walks the data). The summary's CRC is checked.
-std::optional<std::vector<ImuTopic>> summary_topics(const std::string& path, const unsigned char* data,
-                                                    std::size_t size) {
-  const std::size_t footer_at = size - mcap::kMagic.size() - mcap::kRecordPrefix - mcap::kFooterContent;
-  FieldReader prefix(data + footer_at, mcap::kRecordPrefix);
-  if (!is_op(prefix.u8("opcode"), Opcode::footer) || prefix.u64("length") != mcap::kFooterContent)
-    return std::nullopt;  // no Footer where it belongs: the walk names the problem
-  FieldReader footer_fields(data + footer_at + mcap::kRecordPrefix, mcap::kFooterContent);
-  const mcap::FooterRecord footer = mcap::parse_footer(footer_fields);
-  const std::uint64_t start = footer.summary_start;
-  const std::uint64_t end = footer.summary_offset_start != 0 ? footer.summary_offset_start : footer_at;
-  if (start == 0) return std::nullopt;
-  const RecordSpot footer_spot{.opcode = static_cast<std::uint8_t>(Opcode::footer), .offset = footer_at};
-  if (start < mcap::kMagic.size() || start > end || end > footer_at)
-    fail_at(path, footer_spot, "summary_start " + std::to_string(start) + " and summary_offset_start " +
-                                   std::to_string(footer.summary_offset_start) +
-                                   " do not lie inside the file before the Footer");
-  if (footer.summary_crc != 0) {
-    // The summary's CRC-32 runs from its start through the Footer's summary_offset_start.
-    const std::size_t covered = footer_at + mcap::kRecordPrefix + 16 - static_cast<std::size_t>(start);
-    const auto crc = static_cast<std::uint32_t>(crc32_z(0, data + start, covered));
-    if (crc != footer.summary_crc)
-      fail_at(path, footer_spot, "CRC mismatch in the summary section: the Footer says " +
-                                     std::to_string(footer.summary_crc) + ", its bytes give " +
-                                     std::to_string(crc) + " (the file is corrupt)");
-  }
+/// Bytes [offset, offset + count) of an open regular file.
+std::vector<unsigned char> read_at(int fd, std::uint64_t offset, std::size_t count, const std::string& path) {
+  detail::check_memory_for(count, "the MCAP summary section", path);
+  std::vector<unsigned char> bytes(count);
+  if (::lseek(fd, static_cast<off_t>(offset), SEEK_SET) < 0)
+    fail_file(path, "cannot seek to byte " + std::to_string(offset));
+  detail::read_exactly(fd, reinterpret_cast<char*>(bytes.data()), count, path);
+  return bytes;
+}
+
+/// The records of the summary section (its Schema and Channel copies, its Statistics).
+struct Summary {
   std::vector<SchemaRecord> schemas;
   std::vector<ChannelRecord> channels;
   std::optional<mcap::StatisticsRecord> statistics;
-  std::size_t pos = static_cast<std::size_t>(start);
+};
+
+/// The summary's records from `bytes`, which hold the file from byte `base` on.
+Summary parse_summary(const std::string& path, const std::vector<unsigned char>& bytes, std::uint64_t base,
+                      std::size_t end) {
+  Summary summary;
+  std::size_t pos = 0;
   while (pos < end) {
-    RecordSpot spot{.offset = pos};
+    RecordSpot spot{.offset = base + pos};
     if (end - pos < mcap::kRecordPrefix) fail_at(path, spot, "the summary section ends inside a record");
-    FieldReader head(data + pos, mcap::kRecordPrefix);
+    FieldReader head(bytes.data() + pos, mcap::kRecordPrefix);
     spot.opcode = head.u8("opcode");
     const std::uint64_t length = head.u64("length");
     if (length > end - pos - mcap::kRecordPrefix)
       fail_at(path, spot, "the record's length runs past the end of the summary section");
-    FieldReader fields(data + pos + mcap::kRecordPrefix, static_cast<std::size_t>(length));
+    FieldReader fields(bytes.data() + pos + mcap::kRecordPrefix, static_cast<std::size_t>(length));
     try {
-      if (is_op(spot.opcode, Opcode::schema)) schemas.push_back(mcap::parse_schema(fields));
-      if (is_op(spot.opcode, Opcode::channel)) channels.push_back(mcap::parse_channel(fields));
-      if (is_op(spot.opcode, Opcode::statistics)) statistics = mcap::parse_statistics(fields);
+      if (is_op(spot.opcode, Opcode::schema)) summary.schemas.push_back(mcap::parse_schema(fields));
+      if (is_op(spot.opcode, Opcode::channel)) summary.channels.push_back(mcap::parse_channel(fields));
+      if (is_op(spot.opcode, Opcode::statistics)) summary.statistics = mcap::parse_statistics(fields);
     } catch (const mcap::FieldOverrun& overrun) {
       fail_at(path, spot, "field " + overrun.field + " runs past the end of the record");
     }
     pos += mcap::kRecordPrefix + static_cast<std::size_t>(length);
   }
-  if (!statistics || statistics->channel_message_counts.empty()) return std::nullopt;
+  return summary;
+}
+
+/// The topic list from the summary section: its Schema and Channel copies and the
+/// Statistics' per-channel message counts, read with a few reads at the end of the file
+/// rather than the file's mapping. nullopt when the path is no regular file, the file
+/// has no summary or no such counts (the caller then walks the data). The summary's
+/// CRC is checked.
+std::optional<std::vector<ImuTopic>> summary_topics(const std::string& path) {
+  long long file_size = -1;
+  const detail::FileDescriptor file = detail::open_input(path, file_size);
+  const std::size_t magic = mcap::kMagic.size();
+  const std::size_t trailer = mcap::kRecordPrefix + mcap::kFooterContent + magic;
+  if (file_size < static_cast<long long>(magic + trailer)) return std::nullopt;
+  const auto size = static_cast<std::uint64_t>(file_size);
+  const auto head = read_at(file.get(), 0, magic, path);
+  const auto tail = read_at(file.get(), size - trailer, trailer, path);
+  if (std::memcmp(head.data(), mcap::kMagic.data(), magic) != 0 ||
+      std::memcmp(tail.data() + trailer - magic, mcap::kMagic.data(), magic) != 0)
+    return std::nullopt;  // the walk names the problem
+  FieldReader prefix(tail.data(), mcap::kRecordPrefix);
+  if (!is_op(prefix.u8("opcode"), Opcode::footer) || prefix.u64("length") != mcap::kFooterContent)
+    return std::nullopt;
+  FieldReader footer_fields(tail.data() + mcap::kRecordPrefix, mcap::kFooterContent);
+  const mcap::FooterRecord footer = mcap::parse_footer(footer_fields);
+  const std::uint64_t footer_at = size - trailer;
+  const std::uint64_t start = footer.summary_start;
+  const std::uint64_t end = footer.summary_offset_start != 0 ? footer.summary_offset_start : footer_at;
+  if (start == 0) return std::nullopt;
+  const RecordSpot footer_spot{.opcode = static_cast<std::uint8_t>(Opcode::footer), .offset = footer_at};
+  if (start < magic || start > end || end > footer_at)
+    fail_at(path, footer_spot, "summary_start " + std::to_string(start) + " and summary_offset_start " +
+                                   std::to_string(footer.summary_offset_start) +
+                                   " do not lie inside the file before the Footer");
+  // From the summary's start through the Footer's summary_offset_start: what its CRC covers.
+  const auto covered = static_cast<std::size_t>(footer_at + mcap::kRecordPrefix + 16 - start);
+  const auto bytes = read_at(file.get(), start, covered, path);
+  const std::uint32_t crc = footer.summary_crc == 0 ? 0 : mcap::crc32(bytes.data(), bytes.size());
+  if (crc != footer.summary_crc)
+    fail_at(path, footer_spot, "CRC mismatch in the summary section: the Footer says " +
+                                   std::to_string(footer.summary_crc) + ", its bytes give " +
+                                   std::to_string(crc) + " (the file is corrupt)");
+  const Summary summary = parse_summary(path, bytes, start, static_cast<std::size_t>(end - start));
+  if (!summary.statistics || summary.statistics->channel_message_counts.empty()) return std::nullopt;
   // Schemas first, whatever the order of the groups: the summary is not read in time order.
   Registry registry;
   try {
-    for (const SchemaRecord& schema : schemas) registry.add_schema(schema);
+    for (const SchemaRecord& schema : summary.schemas) registry.add_schema(schema);
     bool added = false;
-    for (const ChannelRecord& channel : channels) registry.add_channel(channel, added);
+    for (const ChannelRecord& channel : summary.channels) registry.add_channel(channel, added);
   } catch (const mcap::RecordProblem& problem) {
     fail_at(path, footer_spot, "the summary section: " + problem.rule);
   }
   std::vector<ChannelInfo> counted = registry.channels();
   for (ChannelInfo& channel : counted)
-    for (const auto& [id, count] : statistics->channel_message_counts)
+    for (const auto& [id, count] : summary.statistics->channel_message_counts)
       if (id == channel.record.id) channel.messages = count;
   return imu_topics_of(counted);
 }
@@ -433,9 +464,8 @@ std::optional<std::vector<ImuTopic>> summary_topics(const std::string& path, con
 }  // namespace
 
 std::vector<ImuTopic> mcap_imu_topics(const std::string& path) {
+  if (auto topics = summary_topics(path)) return *topics;
   McapWalker walker(path, nullptr, nullptr);
-  walker.check_magic();
-  if (auto topics = summary_topics(path, walker.data(), walker.size())) return *topics;
   walker.walk();
   return imu_topics_of(walker.registry().channels());
 }

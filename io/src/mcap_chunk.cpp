@@ -2,7 +2,6 @@
 #include "mcap_chunk.hpp"
 
 #include <lz4frame.h>
-#include <zlib.h>
 #include <zstd.h>
 
 #include <new>
@@ -59,9 +58,9 @@ ChunkInflater::Records ChunkInflater::records(const ChunkRecord& chunk) {
     throw RecordProblem{"chunk compression '" + text::shown(chunk.compression) +
                         "' is not supported (MCAP's are none, zstd and lz4)"};
   }
-  // CRC-32 (zlib's, the one MCAP specifies) of the uncompressed records; 0 = not given.
+  // The CRC-32 of the uncompressed records; 0 = not given.
   if (chunk.uncompressed_crc != 0) {
-    const auto crc = static_cast<std::uint32_t>(crc32_z(0, out.data, out.size));
+    const auto crc = crc32(out.data, out.size);
     if (crc != chunk.uncompressed_crc)
       throw RecordProblem{"CRC mismatch in the chunk's records: the record says " +
                           std::to_string(chunk.uncompressed_crc) + ", its " +

@@ -1,9 +1,15 @@
 // The MCAP records the IMU reader parses (mcap_records.hpp; docs/bags.md, "MCAP").
 #include "mcap_records.hpp"
 
+#include <libdeflate.h>
+
 #include <cstdio>
 
 namespace gyronoise::io::mcap {
+
+std::uint32_t crc32(const unsigned char* data, std::size_t size) {
+  return libdeflate_crc32(0, data, size);
+}
 
 std::string record_name(std::uint8_t opcode) {
   static constexpr std::array<const char*, 16> kNames{

@@ -44,6 +44,11 @@ enum class Opcode : std::uint8_t {
   data_end = 0x0F,
 };
 
+/// The CRC-32 MCAP specifies (zlib's polynomial and conventions), through libdeflate's
+/// carry-less-multiply implementation: about 3x zlib's crc32 here, and an uncompressed
+/// 3 h bag has 800 MB to check twice (chunks, data section; docs/performance.md).
+std::uint32_t crc32(const unsigned char* data, std::size_t size);
+
 /// "Chunk", "Message", ...; "opcode 0x93" for one the specification does not define.
 std::string record_name(std::uint8_t opcode);
 
