@@ -16,3 +16,5 @@ target_include_directories(bench_simulator PRIVATE ${PROJECT_SOURCE_DIR}/simulat
 target_include_directories(bench_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/analysis/src)
 # bench_window_noise_id times the DAVAR engine's internal noise identification.
 target_include_directories(bench_window_noise_id PRIVATE ${PROJECT_SOURCE_DIR}/analysis/src)
+# bench_mcap times the internal MCAP reader (io/src) on bags of the tests' MCAP writer.
+target_include_directories(bench_mcap PRIVATE ${PROJECT_SOURCE_DIR}/io/src ${PROJECT_SOURCE_DIR}/tests)

@@ -22,6 +22,13 @@
 #include <string_view>
 #include <vector>
 
+// GCC 12 at -O3 warns falsely (-Wstringop-overflow, "writing 16 bytes into a region of
+// size 2") on the small byte vectors below once inlined; the writes are vector inserts.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-overflow"
+#endif
+
 namespace gyronoise::test::mcap {
 
 using Bytes = std::vector<unsigned char>;
@@ -325,3 +332,7 @@ inline void write_file(const std::string& path, const Bytes& bytes) {
 }
 
 }  // namespace gyronoise::test::mcap
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
