@@ -2,7 +2,7 @@
 # replay each target's seed corpus, its crash reproducers and its over-long-message
 # reproducers once (the last with GYRONOISE_FUZZ_MAX_MESSAGE set, see fuzz_support.hpp).
 # Only the libraries the readers need are built: `cmake --build build/fuzz --target fuzz`.
-set(GYRONOISE_FUZZ_TARGETS fuzz_record_csv fuzz_record_f64 fuzz_curve fuzz_scenario_yaml)
+set(GYRONOISE_FUZZ_TARGETS fuzz_record_csv fuzz_record_f64 fuzz_curve fuzz_scenario_yaml fuzz_bag_mcap)
 add_custom_target(fuzz)
 foreach(_target ${GYRONOISE_FUZZ_TARGETS})
   add_executable(${_target} ${_target}.cpp)
@@ -27,3 +27,5 @@ foreach(_target ${GYRONOISE_FUZZ_TARGETS})
     set_tests_properties(${_target}_messages PROPERTIES ENVIRONMENT GYRONOISE_FUZZ_MAX_MESSAGE=600)
   endif()
 endforeach()
+# The MCAP reader is internal to io (io/src/bag_formats.hpp).
+target_include_directories(fuzz_bag_mcap PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
