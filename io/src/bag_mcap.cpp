@@ -182,6 +182,7 @@ class McapWalker {
   std::uint64_t topic_messages() const { return topic_messages_; }
   bool topic_seen() const { return topic_seen_; }
 
+ private:
   void check_magic() const {
     const std::size_t magic = mcap::kMagic.size();
     if (size_ < magic || std::memcmp(data_, mcap::kMagic.data(), magic) != 0)
@@ -194,7 +195,6 @@ class McapWalker {
                        "being written), " + std::to_string(size_) + " bytes");
   }
 
- private:
   struct Raw {
     std::uint8_t opcode;
     const unsigned char* content;
