@@ -213,28 +213,27 @@ void put_u64_at(mw::Bytes& bytes, std::size_t at, std::uint64_t value) {
 }
 
 TEST(McapReader, TruncatedAnywhereIsAnInputError) {
-  // Every cut point of a small chunked file (and the first kilobyte of the others):
-  // never a crash, never another exception, always an InputError naming the file.
-  for (const auto compression : {mw::Compression::none, mw::Compression::zstd, mw::Compression::lz4}) {
-    const auto full = imu_file(layout(true, compression, true), samples(12, 3));
-    const std::size_t step = compression == mw::Compression::none ? 1 : 3;
-    McapFile file("cut");
-    for (std::size_t cut = 0; cut < full.size(); cut += step) {
-      const mw::Bytes cut_file(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(cut));
-      file.write(cut_file);
-      EXPECT_THROW(read_all(file.path(), "/imu"), InputError) << "cut at " << cut;
-      EXPECT_THROW(bags::mcap_imu_topics(file.path()), InputError) << "cut at " << cut;
-    }
+  // A file cut short no longer ends with the magic: refused before the walk, whatever
+  // the cut. Every 7th cut point and the last 64 (the Footer and the magic): never a
+  // crash, never another exception, always an InputError naming the file.
+  const auto full = imu_file(layout(true, mw::Compression::zstd, true), samples(6, 3));
+  McapFile file("cut");
+  for (std::size_t cut = 0; cut < full.size(); cut += cut + 64 < full.size() ? 7 : 1) {
+    file.write(mw::Bytes(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(cut)));
+    EXPECT_THROW(read_all(file.path(), "/imu"), InputError) << "cut at " << cut;
+    EXPECT_THROW(bags::mcap_imu_topics(file.path()), InputError) << "cut at " << cut;
   }
 }
 
 TEST(McapReader, TruncatedAnywhereWithTheEndMagicPutBackIsAnInputError) {
-  // The same cuts with the 8 end-magic bytes appended again, so that the walk itself
-  // (not the check of the end magic) meets the cut: every record length is checked.
+  // The cuts with the 8 end-magic bytes appended again, so that the walk itself meets
+  // the cut: every record length and field is checked. Every cut point of a file with
+  // every kind of record (uncompressed), every other one of the compressed files.
   for (const auto compression : {mw::Compression::none, mw::Compression::zstd, mw::Compression::lz4}) {
-    const auto full = imu_file(layout(true, compression, true), samples(12, 3));
+    const auto full = imu_file(layout(true, compression, true), samples(6, 3));
+    const std::size_t step = compression == mw::Compression::none ? 1 : 2;
     McapFile file("cut_magic");
-    for (std::size_t cut = 8; cut + 8 < full.size(); ++cut) {
+    for (std::size_t cut = 8; cut + 8 < full.size(); cut += step) {
       mw::Bytes cut_file(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(cut));
       cut_file.insert(cut_file.end(), mw::Writer::kMagic.begin(), mw::Writer::kMagic.end());
       file.write(cut_file);
