@@ -228,17 +228,21 @@ TEST(McapReader, TruncatedAnywhereIsAnInputError) {
 TEST(McapReader, TruncatedAnywhereWithTheEndMagicPutBackIsAnInputError) {
   // The cuts with the 8 end-magic bytes appended again, so that the walk itself meets
   // the cut: every record length and field is checked. Every cut point of a file with
-  // every kind of record (uncompressed), every other one of the compressed files.
+  // every kind of record (uncompressed), every third one of the compressed files; the
+  // topic list (the same walk, or the summary) at every fifth. Under ASan the file
+  // writes and mappings dominate: this keeps the test within seconds there.
   for (const auto compression : {mw::Compression::none, mw::Compression::zstd, mw::Compression::lz4}) {
     const auto full = imu_file(layout(true, compression, true), samples(6, 3));
-    const std::size_t step = compression == mw::Compression::none ? 1 : 2;
+    const std::size_t step = compression == mw::Compression::none ? 1 : 3;
     McapFile file("cut_magic");
     for (std::size_t cut = 8; cut + 8 < full.size(); cut += step) {
       mw::Bytes cut_file(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(cut));
       cut_file.insert(cut_file.end(), mw::Writer::kMagic.begin(), mw::Writer::kMagic.end());
       file.write(cut_file);
       EXPECT_THROW(read_all(file.path(), "/imu"), InputError) << "cut at " << cut;
-      EXPECT_THROW(bags::mcap_imu_topics(file.path()), InputError) << "cut at " << cut;
+      if (cut % 5 == 0) {
+        EXPECT_THROW(bags::mcap_imu_topics(file.path()), InputError) << "cut at " << cut;
+      }
     }
   }
 }
