@@ -36,3 +36,6 @@ gyronoise_library(io
                  ${GYRONOISE_ROS1_LIBRARIES} Boost::filesystem)
 target_include_directories(gyronoise_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(gyronoise_io SYSTEM PRIVATE ${GYRONOISE_ROS1_INCLUDE_DIRS})
+# The MCAP reader's CRC-32s through libdeflate (about 3x zlib's: docs/performance.md, "MCAP reader").
+pkg_check_modules(GYRONOISE_MCAP_CRC REQUIRED IMPORTED_TARGET libdeflate)
+target_link_libraries(gyronoise_io PRIVATE PkgConfig::GYRONOISE_MCAP_CRC)

@@ -56,6 +56,9 @@ foreach(dir pluginlib class_loader rcutils rcpputils ament_index_cpp)
 endforeach()
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 target_link_libraries(test_io PRIVATE PkgConfig::GYRONOISE_TEST_SQLITE fastcdr Boost::filesystem)
+# The MCAP test writer (tests/io/mcap_writer.hpp) compresses chunks and sums CRCs itself.
+pkg_check_modules(GYRONOISE_TEST_MCAP REQUIRED IMPORTED_TARGET libzstd liblz4)
+target_link_libraries(test_io PRIVATE PkgConfig::GYRONOISE_TEST_MCAP ZLIB::ZLIB)
 if(TARGET gyronoise::validation)
   gyronoise_test_area(validation gyronoise::validation gyronoise::io)
   # Fixed-seed Monte Carlo regression guards on shipped scenarios (seconds each in Release).
