@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <limits>
+#include <utility>
 
 #include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/error.hpp"
@@ -30,7 +32,38 @@ std::string join(const std::vector<std::string_view>& items) {
   return out;
 }
 
+/// --topic, --axis, --time: bags only (docs/bags.md "Options").
+void add_bag_options(CLI::App& app, RecordOptions& o) {
+  app.add_option("--topic", o.topic,
+                 "bags (ROS 1 .bag, ROS 2 .db3 / .mcap or bag directory): the sensor_msgs/Imu topic to "
+                 "read. Default: the bag's only Imu topic (several: an error listing them)")
+      ->check(non_empty())
+      ->type_name("NAME");
+  app.add_option("--axis", o.axis,
+                 "bags: the axes analysed, one result each: gx, gy, gz (angular velocity, rad/s), ax, ay, "
+                 "az (linear acceleration, m/s^2), gyro (gx,gy,gz), accel (ax,ay,az) or all. Default: gyro")
+      ->check(CLI::IsMember({"gx", "gy", "gz", "ax", "ay", "az", "gyro", "accel", "all"}))
+      ->type_name("AXIS");
+  app.add_option("--time", o.bag_time,
+                 "bags: the time of each message, header (its header.stamp; all zero: the bag's record "
+                 "time, with a warning) or receive (the bag's record time). Default: header. A gap "
+                 "(a step over 1.5 median steps) splits the messages, the longest stretch is analysed; "
+                 "a reordered stamp is refused")
+      ->check(CLI::IsMember({"header", "receive"}))
+      ->type_name("header|receive");
+}
+
 }  // namespace
+
+std::vector<io::ImuAxis> parse_axes(const std::string& text) {
+  using io::ImuAxis;
+  if (text.empty() || text == "gyro") return {ImuAxis::gx, ImuAxis::gy, ImuAxis::gz};
+  if (text == "accel") return {ImuAxis::ax, ImuAxis::ay, ImuAxis::az};
+  if (text == "all") return {ImuAxis::gx, ImuAxis::gy, ImuAxis::gz, ImuAxis::ax, ImuAxis::ay, ImuAxis::az};
+  for (std::size_t k = 0; k < io::kImuAxes; ++k)
+    if (text == io::name(static_cast<ImuAxis>(k))) return {static_cast<ImuAxis>(k)};
+  throw UsageError("--axis " + text::shown(text) + ": choose gx, gy, gz, ax, ay, az, gyro, accel or all");
+}
 
 io::RecordReadOptions RecordOptions::read_options() const {
   io::RecordReadOptions o;
@@ -124,6 +157,7 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
                  "deg). Default: the input's unit (the --plot picture: deg/h)")
       ->check(rate_unit_name())
       ->type_name("UNIT");
+  add_bag_options(app, o);
 }
 
 namespace {
@@ -176,6 +210,96 @@ LoadedRecord load_record(const RecordOptions& options) {
     throw;
   }
   loaded.phase = analysis::record_phase(loaded.record.series, loaded.source());
+  return loaded;
+}
+
+namespace {
+
+/// The options of text records that have no meaning for a bag (usage errors there).
+void check_no_record_options_on_bag(const RecordOptions& o, std::string_view format) {
+  const std::vector<std::pair<const char*, bool>> given{
+      {"--format", o.format != "auto"},      {"--rate", o.rate_hz != 0.0},
+      {"--column", !o.column.empty()},       {"--time-column", !o.time_column.empty()},
+      {"--time-unit", !o.time_unit.empty()}, {"--decimal-comma", o.decimal_comma},
+      {"--input-kind", o.input_kind != "rate"}, {"--units", !o.units.empty()}};
+  for (const auto& [option, is_given] : given)
+    if (is_given)
+      throw UsageError(std::string(option) + " applies to CSV, text and f64 records, but " + text::shown(o.path) +
+                       " is a " + std::string(format) +
+                       " bag (its messages name their axes, times and units; see --topic, --axis, --time)");
+}
+
+/// Accelerometer axes need the acceleration units of core/units.hpp (m/s^2).
+void check_axes_supported(const std::vector<io::ImuAxis>& axes) {
+  for (const auto axis : axes)
+    if (!io::is_gyro(axis))
+      throw UsageError("--axis " + std::string(io::name(axis)) +
+                       ": accelerometer axes are not analysed by this build (it has no m/s^2 units yet); "
+                       "use gx, gy, gz or gyro");
+}
+
+/// The messages of the analysed stretch of one axis as a rate record in rad/s.
+LoadedRecord axis_record(std::vector<double>&& values, io::ImuAxis axis, const io::StampReport& stamps,
+                         const RecordOptions& o) {
+  values.erase(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(stamps.first));
+  values.resize(stamps.count);
+  LoadedRecord loaded;
+  io::Record& record = loaded.record;
+  record.series.values = std::move(values);
+  record.series.sample_interval_s = stamps.sample_interval_s;
+  record.series.kind = SampleKind::rate;
+  record.series.unit = units::find_unit("rad/s", units::Dimension::rate);
+  record.series.name = std::string(io::name(axis));
+  record.info.source = o.path;
+  record.info.data_column = record.series.name;
+  record.info.unit_origin = io::RecordInfo::UnitOrigin::default_unit;
+  loaded.first_sample = select_stretch(record, o);
+  loaded.phase = analysis::record_phase(record.series, loaded.source());
+  return loaded;
+}
+
+std::vector<LoadedAxis> load_bag_axes(const RecordOptions& o, io::BagFormat format) {
+  check_no_record_options_on_bag(o, io::name(format));
+  const std::vector<io::ImuAxis> axes = parse_axes(o.axis);
+  check_axes_supported(axes);
+  io::BagReadOptions read;
+  read.topic = o.topic;
+  read.axes = axes;
+  read.time = o.bag_time == "receive" ? io::BagTime::receive : io::BagTime::header;
+  io::ImuSamples samples = io::read_imu_bag(o.path, read);
+  if (samples.fell_back_to_receive_time)
+    std::cerr << "gyronoise: warning: " << o.path << ", topic " << samples.topic
+              << ": every header.stamp is zero; the bag's record times are used (--time receive)\n";
+  io::StampReport stamps = io::analyse_stamps(samples.time_ns, o.path, samples.topic);
+  stamps.fell_back_to_receive_time = samples.fell_back_to_receive_time;
+  std::vector<std::int64_t>().swap(samples.time_ns);
+  std::cerr << "gyronoise: " << o.path << ", topic " << samples.topic << ": " << stamps.summary() << "\n";
+  std::vector<LoadedAxis> loaded;
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    LoadedAxis a;
+    a.axis = std::string(io::name(axes[k]));
+    a.topic = samples.topic;
+    a.accelerometer = !io::is_gyro(axes[k]);
+    a.record = axis_record(std::move(samples.values[k]), axes[k], stamps, o);
+    a.bag_format = std::string(io::name(format));
+    a.stamps = stamps;
+    loaded.push_back(std::move(a));
+  }
+  return loaded;
+}
+
+}  // namespace
+
+std::vector<LoadedAxis> load_axes(const RecordOptions& options) {
+  check_record_options(options);
+  const std::optional<io::BagFormat> format = options.path == "-" ? std::nullopt : io::detect_bag_format(options.path);
+  if (format) return load_bag_axes(options, *format);
+  if (options.bag_options_given())
+    throw UsageError(std::string(!options.topic.empty() ? "--topic" : !options.axis.empty() ? "--axis" : "--time") +
+                     " applies to bags (ROS 1 .bag, ROS 2 .db3 / .mcap or bag directory), but " +
+                     text::shown(options.path) + " is not one");
+  std::vector<LoadedAxis> loaded(1);
+  loaded.front().record = load_record(options);
   return loaded;
 }
 

@@ -23,6 +23,8 @@
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/time_series.hpp"
 #include "gyronoise/core/units.hpp"
+#include "gyronoise/io/bag_stamps.hpp"
+#include "gyronoise/io/imu_bag.hpp"
 #include "gyronoise/io/record_reader.hpp"
 
 namespace gyronoise::cli {
@@ -44,8 +46,11 @@ struct RecordOptions {
   std::optional<double> end_s;     ///< --end: end of the analysed stretch, s; none = the record's end
   // Bags (ROS 1 .bag, ROS 2 .db3 / .mcap or bag directory; io/imu_bag.hpp, docs/bags.md):
   std::string topic;               ///< --topic: sensor_msgs/Imu topic; "" = the only one
-  std::string axis;                ///< --axis: gx|gy|gz|ax|ay|az|gyro|accel|all; "" = gyro's default (see --help)
-  std::string bag_time = "header"; ///< --time: header (header.stamp) or receive (the bag's record time)
+  std::string axis;                ///< --axis: gx|gy|gz|ax|ay|az|gyro|accel|all; "" = gyro (the three angular rates)
+  std::string bag_time;            ///< --time: header (header.stamp) or receive (the bag's record time); "" = header
+
+  /// True when --topic, --axis or --time was given (they apply to bags only).
+  bool bag_options_given() const { return !topic.empty() || !axis.empty() || !bag_time.empty(); }
 
   /// The reader options these values stand for (throws InputError on a bad value).
   io::RecordReadOptions read_options() const;
@@ -104,12 +109,25 @@ struct LoadedAxis {
   std::string topic;           ///< the bag's topic; empty for a record that is not a bag
   bool accelerometer = false;  ///< ax, ay, az: values in m/s^2 (the fit's N/B/K are VRW, B, ARW of acceleration)
   LoadedRecord record;
+  /// A bag's storage format ("ros1", "ros2-sqlite3", "mcap") and the analysis of its
+  /// stamps (the rate, jitter, gaps and the stretch analysed; io/bag_stamps.hpp); the
+  /// same for every axis of one bag. Empty / nullopt for a record that is not a bag.
+  std::string bag_format;
+  std::optional<io::StampReport> stamps;
 };
+
+/// The axes --axis names, in gx gy gz ax ay az order: one axis, gyro (gx gy gz), accel
+/// (ax ay az) or all; "" is gyro. Throws UsageError for any other value.
+std::vector<io::ImuAxis> parse_axes(const std::string& text);
 
 /// Reads FILE as a bag when its content is one (io::detect_bag_format), else as a record
 /// (load_record). The bag's stamps are analysed (rate, jitter, gaps; docs/bags.md states
 /// the rule for gaps and reordered messages) and each axis becomes a LoadedRecord.
-/// --topic, --axis and --time on a record that is not a bag are a usage error.
+/// --topic, --axis and --time on a record that is not a bag are a usage error, and so
+/// are the options of text records on a bag (--column, --time-column, --time-unit,
+/// --rate, --units, --input-kind angle, --decimal-comma, --format other than auto).
+/// One line per bag on standard error states its stamps (StampReport::summary), and a
+/// warning when header stamps were all zero and the receive times were used instead.
 std::vector<LoadedAxis> load_axes(const RecordOptions& options);
 
 /// Units results are reported in, and the factors from the record's own units.

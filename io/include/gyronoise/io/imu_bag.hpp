@@ -18,6 +18,7 @@
 // the Imu topics found), several Imu topics and none chosen (listing them).
 // Sizes are checked before allocating (the message count against the memory).
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -33,7 +34,10 @@ std::string_view name(BagFormat format);
 
 /// The bag format of a path by its content (a directory: the storage its metadata.yaml
 /// names, else the one .db3 or .mcap file inside); nullopt when the path is none of
-/// them (a CSV record, say). Throws InputError only when the path cannot be read.
+/// them (a CSV record, "-", a FIFO, a path that does not exist or cannot be opened: the
+/// record reader reports those). Throws InputError for a directory that is not a usable
+/// ROS 2 bag (no storage file in it, several
+/// without a metadata.yaml to order them, a listed file missing or of another format).
 std::optional<BagFormat> detect_bag_format(const std::string& path);
 
 /// The six values of one Imu message, in this order.
@@ -79,7 +83,9 @@ struct ImuSamples {
   BagFormat format = BagFormat::ros1;
   std::string topic;
   std::vector<ImuAxis> axes;          ///< as BagReadOptions::axes
-  std::vector<double> time_s;         ///< chosen time of each message, s, storage order
+  /// Chosen time of each message, integer ns as stored (exact; storage order). Seconds
+  /// are formed by the caller where needed (analyse_stamps works on these integers).
+  std::vector<std::int64_t> time_ns;
   std::vector<std::vector<double>> values;  ///< values[k] is axis axes[k], SI
   /// True when BagTime::header was asked but every header stamp was zero, so the
   /// receive times were used instead (the caller warns).
