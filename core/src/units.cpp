@@ -15,6 +15,8 @@ struct Entry {
 };
 
 constexpr double kDegPerHour = degree / hour;
+constexpr double kMilliG = 1e-3 * standard_gravity;
+constexpr double kMicroG = 1e-6 * standard_gravity;
 
 // The one table. The first entry of each canonical symbol is the canonical one.
 const std::array kTable{
@@ -46,6 +48,32 @@ const std::array kTable{
     Entry{"rad/s^2", {"rad/s^2", Dimension::ramp, 1.0}},
     Entry{"deg/h^2", {"deg/h^2", Dimension::ramp, kDegPerHour / hour}},
     Entry{"deg/s^2", {"deg/s^2", Dimension::ramp, degree}},
+    // Accelerometers (docs/units.md, "Accelerometers"). A density in X/sqrt(Hz) is the
+    // same dimension as X*sqrt(s) and, in SI, the same number: m/s^2/sqrt(Hz) is the
+    // velocity random walk m/s/sqrt(s), m/s^3/sqrt(Hz) the acceleration random walk.
+    Entry{"m/s", {"m/s", Dimension::velocity, 1.0}},
+    Entry{"m/s^2", {"m/s^2", Dimension::acceleration, 1.0}},
+    Entry{"m/s2", {"m/s^2", Dimension::acceleration, 1.0}},
+    Entry{"m/s/s", {"m/s^2", Dimension::acceleration, 1.0}},
+    Entry{"mps2", {"m/s^2", Dimension::acceleration, 1.0}},
+    Entry{"g", {"g", Dimension::acceleration, standard_gravity}},
+    Entry{"mg", {"mg", Dimension::acceleration, kMilliG}},
+    Entry{"ug", {"ug", Dimension::acceleration, kMicroG}},
+    Entry{"m/s/h", {"m/s/h", Dimension::acceleration, 1.0 / hour}},
+    Entry{"m/s/sqrt(s)", {"m/s/sqrt(s)", Dimension::velocity_random_walk, 1.0}},
+    Entry{"m/s^1.5", {"m/s/sqrt(s)", Dimension::velocity_random_walk, 1.0}},
+    Entry{"m/s/sqrt(h)", {"m/s/sqrt(h)", Dimension::velocity_random_walk, 1.0 / sqrt_hour}},
+    Entry{"m/s/sqrt(hr)", {"m/s/sqrt(h)", Dimension::velocity_random_walk, 1.0 / sqrt_hour}},
+    Entry{"m/s^2/sqrt(Hz)", {"m/s^2/sqrt(Hz)", Dimension::velocity_random_walk, 1.0}},
+    Entry{"ug/sqrt(Hz)", {"ug/sqrt(Hz)", Dimension::velocity_random_walk, kMicroG}},
+    Entry{"mg/sqrt(Hz)", {"mg/sqrt(Hz)", Dimension::velocity_random_walk, kMilliG}},
+    Entry{"m/s^2.5", {"m/s^2.5", Dimension::acceleration_random_walk, 1.0}},
+    Entry{"m/s^2/sqrt(s)", {"m/s^2.5", Dimension::acceleration_random_walk, 1.0}},
+    Entry{"m/s^3/sqrt(Hz)", {"m/s^3/sqrt(Hz)", Dimension::acceleration_random_walk, 1.0}},
+    Entry{"m/s/h/sqrt(h)", {"m/s/h/sqrt(h)", Dimension::acceleration_random_walk, 1.0 / (hour * sqrt_hour)}},
+    Entry{"ug/sqrt(s)", {"ug/sqrt(s)", Dimension::acceleration_random_walk, kMicroG}},
+    Entry{"m/s^3", {"m/s^3", Dimension::acceleration_ramp, 1.0}},
+    Entry{"m/s/h^2", {"m/s/h^2", Dimension::acceleration_ramp, 1.0 / (hour * hour)}},
 };
 
 std::string_view dimension_name(Dimension d) {
@@ -57,6 +85,11 @@ std::string_view dimension_name(Dimension d) {
     case Dimension::arw: return "angle random walk";
     case Dimension::rrw: return "rate random walk";
     case Dimension::ramp: return "rate ramp";
+    case Dimension::velocity: return "velocity";
+    case Dimension::acceleration: return "acceleration";
+    case Dimension::velocity_random_walk: return "velocity random walk";
+    case Dimension::acceleration_random_walk: return "acceleration random walk";
+    case Dimension::acceleration_ramp: return "acceleration ramp";
   }
   return "?";
 }
@@ -76,6 +109,10 @@ const Unit* lookup(std::string_view symbol, const Dimension* dim) {
 
 }  // namespace
 
+bool is_sensor_rate(Dimension dimension) {
+  return dimension == Dimension::rate || dimension == Dimension::acceleration;
+}
+
 std::vector<std::string_view> symbols(Dimension dimension) {
   std::vector<std::string_view> out;
   for (const auto& e : kTable)
@@ -88,7 +125,8 @@ std::vector<std::string_view> symbols(Dimension dimension) {
 const Unit& find_unit(std::string_view symbol) {
   if (const Unit* u = lookup(symbol, nullptr)) return *u;
   std::vector<std::string_view> all;
-  for (auto d : {Dimension::dimensionless, Dimension::angle, Dimension::rate})
+  for (auto d : {Dimension::dimensionless, Dimension::angle, Dimension::rate, Dimension::velocity,
+                 Dimension::acceleration})
     for (auto s : symbols(d)) all.push_back(s);
   throw InputError("unknown unit; known: " + join(all), {.value = std::string(symbol)});
 }
@@ -103,6 +141,7 @@ const Unit& find_unit(std::string_view symbol, Dimension required) {
 Dimension integrated(Dimension rate_like) {
   switch (rate_like) {
     case Dimension::rate: return Dimension::angle;
+    case Dimension::acceleration: return Dimension::velocity;
     case Dimension::dimensionless: return Dimension::time;
     default: break;
   }
@@ -119,6 +158,7 @@ const Unit& si_unit(Dimension dimension) {
 
 const Unit& rate_unit_of_angle(const Unit& angle) {
   if (angle.dimension == Dimension::time) return find_unit("1");
+  if (angle.dimension == Dimension::velocity) return si_unit(Dimension::acceleration);
   GYRONOISE_EXPECTS(angle.dimension == Dimension::angle);
   const Dimension rate = Dimension::rate;
   if (const Unit* u = lookup(std::string(angle.symbol) + "/s", &rate)) return *u;
@@ -127,6 +167,7 @@ const Unit& rate_unit_of_angle(const Unit& angle) {
 
 const Unit& angle_unit_of_rate(const Unit& rate) {
   if (rate.dimension == Dimension::dimensionless) return find_unit("s");
+  if (rate.dimension == Dimension::acceleration) return si_unit(Dimension::velocity);
   GYRONOISE_EXPECTS(rate.dimension == Dimension::rate);
   const Dimension angle = Dimension::angle;
   if (const Unit* u = lookup(rate.symbol.substr(0, rate.symbol.find('/')), &angle)) return *u;
