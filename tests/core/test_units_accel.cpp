@@ -1,12 +1,13 @@
 // The accelerometer's units (docs/units.md, "Accelerometers"): each conventional unit
 // against its definition, every alias, the integrated (velocity) unit, and the gyro
-// table left as it was.
+// table left as it was; then the coefficients' units and names per sensor kind.
 #include <gtest/gtest.h>
 
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/units.hpp"
 
@@ -137,4 +138,60 @@ TEST(UnitsAccel, GyroSymbolsUnchanged) {
   const std::vector<std::string_view> arw{"rad/sqrt(s)", "deg/sqrt(h)", "deg/sqrt(s)", "deg/h/sqrt(Hz)",
                                           "rad/s/sqrt(Hz)"};
   EXPECT_EQ(symbols(Dimension::arw), arw);
+}
+
+// ---- Coefficients per sensor kind (core/coefficients.hpp) ----
+
+TEST(CoefficientsAccel, UnitsAndNamesPerKind) {
+  const struct {
+    NoiseTerm term;
+    std::string_view si, conventional, long_name;
+  } accel[] = {
+      {NoiseTerm::Q, "m/s", "m/s", "velocity quantization"},
+      {NoiseTerm::N, "m/s/sqrt(s)", "m/s/sqrt(h)", "velocity random walk"},
+      {NoiseTerm::B, "m/s^2", "mg", "bias instability"},
+      {NoiseTerm::K, "m/s^2.5", "m/s/h/sqrt(h)", "acceleration random walk"},
+      {NoiseTerm::R, "m/s^3", "m/s/h^2", "acceleration ramp"},
+  };
+  for (const auto& c : accel) {
+    EXPECT_EQ(si_unit_symbol(SensorKind::accelerometer, c.term), c.si);
+    EXPECT_EQ(conventional_unit_symbol(SensorKind::accelerometer, c.term), c.conventional);
+    EXPECT_EQ(long_name(SensorKind::accelerometer, c.term), c.long_name);
+    // Both units are of the term's dimension, the SI one with factor 1.
+    const Dimension d = dimension(SensorKind::accelerometer, c.term);
+    EXPECT_EQ(find_unit(c.si, d).to_si, 1.0);
+    EXPECT_NO_THROW((void)find_unit(c.conventional, d));
+  }
+  EXPECT_EQ(name(SensorKind::gyro), "gyro");
+  EXPECT_EQ(name(SensorKind::accelerometer), "accelerometer");
+  EXPECT_EQ(sensor_kind(Dimension::acceleration), SensorKind::accelerometer);
+  EXPECT_EQ(sensor_kind(Dimension::rate), SensorKind::gyro);
+  EXPECT_EQ(sensor_kind(Dimension::dimensionless), std::nullopt);
+  EXPECT_EQ(rate_dimension(SensorKind::accelerometer), Dimension::acceleration);
+}
+
+TEST(CoefficientsAccel, GyroIsTheDefault) {
+  for (auto t : kAllTerms) {
+    EXPECT_EQ(si_unit_symbol(t), si_unit_symbol(SensorKind::gyro, t));
+    EXPECT_EQ(conventional_unit_symbol(t), conventional_unit_symbol(SensorKind::gyro, t));
+    EXPECT_EQ(long_name(t), long_name(SensorKind::gyro, t));
+    EXPECT_EQ(dimension(t), dimension(SensorKind::gyro, t));
+    EXPECT_EQ(to_conventional(t, 1e-4), to_conventional(SensorKind::gyro, t, 1e-4));
+  }
+  EXPECT_EQ(conventional_unit_symbol(NoiseTerm::N), "deg/sqrt(h)");
+}
+
+TEST(CoefficientsAccel, ConversionsByHand) {
+  // N = 1e-3 m/s/sqrt(s) is 1e-3 * 60 = 0.06 m/s/sqrt(h) (102 ug/sqrt(Hz)).
+  EXPECT_DOUBLE_EQ(to_conventional(SensorKind::accelerometer, NoiseTerm::N, 1e-3), 0.06);
+  // B = 9.80665e-4 m/s^2 is 0.1 mg.
+  EXPECT_DOUBLE_EQ(to_conventional(SensorKind::accelerometer, NoiseTerm::B, 9.80665e-4), 0.1);
+  // K = 1e-5 m/s^2.5 is 1e-5 * 216000 = 2.16 m/s/h/sqrt(h).
+  EXPECT_DOUBLE_EQ(to_conventional(SensorKind::accelerometer, NoiseTerm::K, 1e-5), 2.16);
+  // R = 1e-7 m/s^3 is 1e-7 * 3600^2 = 1.296 m/s/h^2.
+  EXPECT_DOUBLE_EQ(to_conventional(SensorKind::accelerometer, NoiseTerm::R, 1e-7), 1.296);
+  for (auto t : kAllTerms)
+    EXPECT_DOUBLE_EQ(from_conventional(SensorKind::accelerometer, t,
+                                       to_conventional(SensorKind::accelerometer, t, 3.25e-4)),
+                     3.25e-4);
 }
