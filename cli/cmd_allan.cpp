@@ -1,7 +1,7 @@
 // gyronoise allan: Allan-family deviations of a record, with confidence intervals.
 //
-// Loads the record with its phase (record_options.hpp, LoadedRecord), runs every
-// estimator asked for over the tau grid (analysis/allan.hpp), converts the results to
+// Loads the record with its phase (record_options.hpp, load_axes: a bag gives one
+// LoadedRecord per --axis, docs/bags.md), runs every estimator asked for over the tau grid (analysis/allan.hpp), converts the results to
 // the output units (analysis::in_unit), and writes them as a table, CSV or JSON to standard
 // output or to -o FILE, and optionally a log-log plot. The outputs are checked first
 // (io/output_target.hpp: kinds, the same file twice); everything is computed before
@@ -96,6 +96,17 @@ void draw_plot(const AllanArgs& a, const LoadedRecord& record, const std::vector
   plots::plot_allan(a.plot_file, curves, options);
 }
 
+/// A bag: one report per axis, with the bag's topic and stamps (docs/bags.md "Outputs").
+io::BagAllanReport bag_report(const std::vector<LoadedAxis>& axes, const std::vector<io::AllanReport>& reports) {
+  io::BagAllanReport bag;
+  bag.source = axes.front().record.source();
+  bag.format = axes.front().bag_format;
+  bag.topic = axes.front().topic;
+  bag.stamps = *axes.front().stamps;
+  for (std::size_t k = 0; k < axes.size(); ++k) bag.axes.push_back({axes[k].axis, reports[k]});
+  return bag;
+}
+
 int run_allan(const AllanArgs& a) {
   check_record_options(a.record);
   // Outputs are checked before the work: the same file twice, or a directory, is refused.
@@ -103,17 +114,26 @@ int run_allan(const AllanArgs& a) {
   if (!a.out_file.empty()) io::check_output_target(a.out_file);
   if (!a.plot_file.empty()) io::check_output_target(a.plot_file);
   const analysis::AllanOptions options = allan_options(a);
-  const LoadedRecord record = load_record(a.record);
-  const std::vector<analysis::AllanCurve> curves = run_estimators(a, record, options);
-  const io::AllanReport report = build_report(a, record, options, curves);
-  const std::string text = io::format_allan(report, io::parse_allan_output_format(a.output));
+  const std::vector<LoadedAxis> axes = load_axes(a.record);
+  const bool bag = axes.front().stamps.has_value();
+  if (bag && axes.size() > 1 && !a.plot_file.empty())
+    throw UsageError("--plot draws the curves of one axis; choose it with --axis (gx, gy, ...)");
+  std::vector<std::vector<analysis::AllanCurve>> curves;
+  std::vector<io::AllanReport> reports;
+  for (const LoadedAxis& axis : axes) {
+    curves.push_back(run_estimators(a, axis.record, options));
+    reports.push_back(build_report(a, axis.record, options, curves.back()));
+  }
+  const io::AllanOutputFormat format = io::parse_allan_output_format(a.output);
+  const std::string text =
+      bag ? io::format_allan_bag(bag_report(axes, reports), format) : io::format_allan(reports.front(), format);
 
   std::unique_ptr<io::AtomicFile> out;
   if (!a.out_file.empty()) {
     out = std::make_unique<io::AtomicFile>(a.out_file);
     out->stream() << text;
   }
-  if (!a.plot_file.empty()) draw_plot(a, record, curves);
+  if (!a.plot_file.empty()) draw_plot(a, axes.front().record, curves.front());
   if (out) {
     out->commit();
   } else {

@@ -508,25 +508,68 @@ void draw_pictures(const DavarArgs& a, const Pictures& paths, const io::DavarRep
   if (!paths.tracks.empty()) plots::plot_davar_tracks(paths.tracks, p);
 }
 
+/// --out DIR: the files of the record; a bag of several axes, one directory DIR/<axis> each.
+template <class Runs>
+void write_out_dir(const DavarArgs& a, const std::vector<LoadedAxis>& axes, const Runs& runs) {
+  make_directory(a.out_dir);
+  if (axes.size() == 1) {
+    io::write_davar_directory(a.out_dir, runs.front().report);
+    return;
+  }
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    const std::string dir = (std::filesystem::path(a.out_dir) / axes[k].axis).string();
+    make_directory(dir);
+    io::write_davar_directory(dir, runs[k].report);
+  }
+}
+
+/// Everything of one analysed record: its surface, its report.
+struct AxisRun {
+  io::DavarReport report;
+  analysis::DavarSurface surface;
+};
+
+AxisRun run_axis(const DavarArgs& a, const analysis::DavarOptions& options, const LoadedRecord& record) {
+  const ChosenWindows windows = choose_windows(a, record);
+  analysis::DavarSurface surface = record.about(options.estimator, [&] {
+    return analysis::davar(record.phase, record.series().sample_interval_s, record.series().rate_unit(),
+                           windows.windows, options);
+  });
+  io::DavarReport report = build_report(a, record, windows, surface, fit_tracks(a, surface, record));
+  return {std::move(report), std::move(surface)};
+}
+
+/// A bag of several axes: pictures and a truth overlay are drawn for one axis only.
+void check_bag_axes(const DavarArgs& a, const Pictures& pictures, std::size_t axes) {
+  if (axes < 2) return;
+  if (!a.truth_file.empty()) throw UsageError("--truth describes one record; choose one axis with --axis");
+  if (!pictures.surface.empty() || !pictures.heatmap.empty() || !pictures.window.empty() || !pictures.tracks.empty())
+    throw UsageError("the pictures show one axis; choose it with --axis (gx, gy, ...)");
+}
+
 int run_davar(const DavarArgs& a) {
   check_usage(a);
   const Pictures pictures = picture_paths(a);
   check_outputs(a, pictures);
   const analysis::DavarOptions options = davar_options(a);
-  const LoadedRecord record = load_record(a.record);
-  const std::optional<TruthOverlay> truth = read_truth(a, record);
-  const ChosenWindows windows = choose_windows(a, record);
-  const analysis::DavarSurface surface = record.about(options.estimator, [&] {
-    return analysis::davar(record.phase, record.series().sample_interval_s, record.series().rate_unit(),
-                           windows.windows, options);
-  });
-  const io::DavarReport report = build_report(a, record, windows, surface, fit_tracks(a, surface, record));
-  const std::string text = io::format_davar(report, io::parse_davar_output_format(a.output));
-  draw_pictures(a, pictures, report, surface, record, truth);
-  if (!a.out_dir.empty()) {
-    make_directory(a.out_dir);
-    io::write_davar_directory(a.out_dir, report);
+  const std::vector<LoadedAxis> axes = load_axes(a.record);
+  const bool bag = axes.front().stamps.has_value();
+  check_bag_axes(a, pictures, axes.size());
+  const std::optional<TruthOverlay> truth = read_truth(a, axes.front().record);
+  std::vector<AxisRun> runs;
+  for (const LoadedAxis& axis : axes) runs.push_back(run_axis(a, options, axis.record));
+  const io::DavarOutputFormat format = io::parse_davar_output_format(a.output);
+  std::string text;
+  if (bag) {
+    io::BagDavarReport report{axes.front().record.source(), axes.front().bag_format, axes.front().topic,
+                              *axes.front().stamps, {}};
+    for (std::size_t k = 0; k < axes.size(); ++k) report.axes.push_back({axes[k].axis, runs[k].report});
+    text = io::format_davar_bag(report, format);
+  } else {
+    text = io::format_davar(runs.front().report, format);
   }
+  draw_pictures(a, pictures, runs.front().report, runs.front().surface, axes.front().record, truth);
+  if (!a.out_dir.empty()) write_out_dir(a, axes, runs);
   std::cout << text << std::flush;
   return 0;
 }

@@ -14,6 +14,7 @@
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
+#include "bag_stamps_json.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -161,7 +162,8 @@ std::string format_allan_csv(const AllanReport& report) {
   return out;
 }
 
-std::string format_allan_json(const AllanReport& report) {
+namespace {
+nlohmann::ordered_json allan_json(const AllanReport& report) {
   nlohmann::ordered_json root;
   root["source"] = report.source;
   root["data_column"] = report.data_column;
@@ -182,7 +184,60 @@ std::string format_allan_json(const AllanReport& report) {
     estimators[std::string(analysis::name(c.curve.estimator))] = std::move(entry);
   }
   root["estimators"] = std::move(estimators);
+  return root;
+}
+}  // namespace
+
+std::string format_allan_json(const AllanReport& report) { return allan_json(report).dump(2) + "\n"; }
+
+// -------- bags: one report per axis
+
+std::string format_allan_bag_table(const BagAllanReport& bag) {
+  std::string out = "# gyronoise allan: " + bag.source + " (" + bag.format + " bag), topic " + bag.topic + "\n";
+  out += "# stamps: " + bag.stamps.summary() + "\n";
+  for (const AxisAllanReport& a : bag.axes) out += "\n# ==== axis " + a.axis + "\n" + format_allan_table(a.report);
+  return out;
+}
+
+std::string format_allan_bag_csv(const BagAllanReport& bag) {
+  std::string out = "axis,estimator,unit,tau_s,m,n,deviation,ci_low,ci_high,edf,alpha\n";
+  for (const AxisAllanReport& a : bag.axes) {
+    const std::string rows = format_allan_csv(a.report);
+    // Each row of the single-axis CSV after its header, prefixed with the axis.
+    for (std::size_t begin = rows.find('\n') + 1; begin < rows.size();) {
+      const std::size_t end = rows.find('\n', begin);
+      out += a.axis + "," + rows.substr(begin, end - begin + 1);
+      begin = end + 1;
+    }
+  }
+  return out;
+}
+
+std::string format_allan_bag_json(const BagAllanReport& bag) {
+  nlohmann::ordered_json root;
+  root["source"] = bag.source;
+  root["format"] = bag.format;
+  root["topic"] = bag.topic;
+  root["stamps"] = detail::stamps_json(bag.stamps);
+  root["axes"] = nlohmann::ordered_json::array();
+  for (const AxisAllanReport& a : bag.axes) {
+    nlohmann::ordered_json entry;
+    entry["axis"] = a.axis;
+    entry["topic"] = bag.topic;
+    const nlohmann::ordered_json single = allan_json(a.report);
+    for (auto it = single.begin(); it != single.end(); ++it) entry[it.key()] = it.value();
+    root["axes"].push_back(std::move(entry));
+  }
   return root.dump(2) + "\n";
+}
+
+std::string format_allan_bag(const BagAllanReport& bag, AllanOutputFormat format) {
+  switch (format) {
+    case AllanOutputFormat::table: return format_allan_bag_table(bag);
+    case AllanOutputFormat::csv: return format_allan_bag_csv(bag);
+    case AllanOutputFormat::json: return format_allan_bag_json(bag);
+  }
+  return {};
 }
 
 std::string format_allan(const AllanReport& report, AllanOutputFormat format) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bag_formats.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 
@@ -19,12 +20,11 @@ std::int64_t step_ns(const std::vector<std::int64_t>& t, std::size_t i, const st
                      const std::string& topic) {
   std::int64_t step = 0;
   if (__builtin_sub_overflow(t[i], t[i - 1], &step) || step <= 0)
-    throw InputError("message " + std::to_string(i) + " (stamp " + text::number(seconds(t[i]), 15) +
-                         " s) is not after message " + std::to_string(i - 1) + " (stamp " +
-                         text::number(seconds(t[i - 1]), 15) +
-                         " s): reordered or repeated stamps are refused, the samples' order being unknown "
-                         "(--time receive uses the bag's record times)",
-                     {.source = source, .key = "topic", .value = topic});
+    throw bags::bag_error({source, topic, i}, "its stamp " + text::number(seconds(t[i]), 15) +
+                                                  " s is not after message " + std::to_string(i - 1) + "'s " +
+                                                  text::number(seconds(t[i - 1]), 15) +
+                                                  " s: reordered or repeated stamps are refused, the samples' "
+                                                  "order being unknown (--time receive uses the bag's record times)");
   return step;
 }
 
@@ -45,8 +45,8 @@ StampReport analyse_stamps(const std::vector<std::int64_t>& t, const std::string
                            double gap_factor) {
   GYRONOISE_EXPECTS(gap_factor > 1.0);
   if (t.size() < 2)
-    throw InputError("the topic has " + std::to_string(t.size()) + " message; a record needs at least 2",
-                     {.source = source, .key = "topic", .value = topic});
+    throw bags::bag_error({source, topic}, "the topic has " + std::to_string(t.size()) +
+                                               " message; a record needs at least 2");
   StampReport r;
   r.messages = t.size();
   const std::int64_t median = median_step(t, source, topic);
@@ -86,9 +86,9 @@ StampReport analyse_stamps(const std::vector<std::int64_t>& t, const std::string
   r.first = best_first;
   r.count = best_count;
   if (r.count < 2)
-    throw InputError("every stretch between gaps (steps over " + text::number(gap_factor, 3) +
-                         " times the median step " + text::number(r.median_step_s, 6) + " s) holds a single message",
-                     {.source = source, .key = "topic", .value = topic});
+    throw bags::bag_error({source, topic}, "every stretch between gaps (steps over " + text::number(gap_factor, 3) +
+                                               " times the median step " + text::number(r.median_step_s, 6) +
+                                               " s) holds a single message");
   r.start_s = seconds(t[r.first] - t[0]);
   // The mean step (integer span over steps, then to seconds: exact for uniform stamps).
   const auto span = static_cast<double>(t[r.first + r.count - 1] - t[r.first]);

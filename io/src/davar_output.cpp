@@ -12,6 +12,7 @@
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 #include "gyronoise/io/atomic_file.hpp"
+#include "bag_stamps_json.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -350,7 +351,8 @@ std::string davar_tracks_csv(const DavarReport& r) {
   return out;
 }
 
-std::string davar_json(const DavarReport& r) {
+namespace {
+Json davar_json_object(const DavarReport& r) {
   r.check();
   Json root;
   root["source"] = r.source;
@@ -372,8 +374,11 @@ std::string davar_json(const DavarReport& r) {
   root["windows"] = windows_json(r);
   root["surface"] = surface_json(r);
   if (r.tracks) root["tracks"] = tracks_json(*r.tracks);
-  return root.dump(1) + "\n";
+  return root;
 }
+}  // namespace
+
+std::string davar_json(const DavarReport& r) { return davar_json_object(r).dump(1) + "\n"; }
 
 std::string davar_table(const DavarReport& r) {
   r.check();
@@ -387,6 +392,64 @@ std::string format_davar(const DavarReport& report, DavarOutputFormat format) {
     case DavarOutputFormat::table: return davar_table(report);
     case DavarOutputFormat::csv: return davar_surface_csv(report);
     case DavarOutputFormat::json: return davar_json(report);
+  }
+  return {};
+}
+
+// -------- bags: one report per axis
+
+namespace {
+std::string bag_davar_table(const BagDavarReport& bag) {
+  std::string out = "# gyronoise davar: " + bag.source + " (" + bag.format + " bag), topic " + bag.topic + "\n";
+  out += "# stamps: " + bag.stamps.summary() + "\n";
+  for (const AxisDavarReport& a : bag.axes) out += "\n# ==== axis " + a.axis + "\n" + davar_table(a.report);
+  return out;
+}
+
+std::string bag_davar_csv(const BagDavarReport& bag) {
+  std::string out;
+  for (const AxisDavarReport& a : bag.axes) {
+    const std::string rows = davar_surface_csv(a.report);
+    std::size_t begin = rows.find('\n') + 1;
+    const std::string header = "axis," + rows.substr(0, begin);
+    if (out.empty()) out = header;
+    if (!out.starts_with(header))  // the header names the deviation unit: one for all rows
+      throw InputError("a CSV surface holds one deviation unit, but the axes' units differ (" + bag.axes.front().report.deviation_unit +
+                           ", " + a.report.deviation_unit + "); use --output json, or --axis gyro / accel",
+                       {.source = "--output", .value = "csv"});
+    for (; begin < rows.size();) {
+      const std::size_t end = rows.find('\n', begin);
+      out += a.axis + "," + rows.substr(begin, end - begin + 1);
+      begin = end + 1;
+    }
+  }
+  return out;
+}
+
+std::string bag_davar_json(const BagDavarReport& bag) {
+  Json root;
+  root["source"] = bag.source;
+  root["format"] = bag.format;
+  root["topic"] = bag.topic;
+  root["stamps"] = detail::stamps_json(bag.stamps);
+  root["axes"] = Json::array();
+  for (const AxisDavarReport& a : bag.axes) {
+    Json entry;
+    entry["axis"] = a.axis;
+    entry["topic"] = bag.topic;
+    const Json single = davar_json_object(a.report);
+    for (auto it = single.begin(); it != single.end(); ++it) entry[it.key()] = it.value();
+    root["axes"].push_back(std::move(entry));
+  }
+  return root.dump(1) + "\n";
+}
+}  // namespace
+
+std::string format_davar_bag(const BagDavarReport& bag, DavarOutputFormat format) {
+  switch (format) {
+    case DavarOutputFormat::table: return bag_davar_table(bag);
+    case DavarOutputFormat::csv: return bag_davar_csv(bag);
+    case DavarOutputFormat::json: return bag_davar_json(bag);
   }
   return {};
 }

@@ -234,9 +234,7 @@ const ImuTopic& choose_topic(const std::vector<ImuTopic>& topics, const std::str
                        {.source = source, .key = "--topic", .value = asked});
     chosen = &*it;
   }
-  if (chosen->message_count == 0)
-    throw InputError("the topic has no messages (message index 0 does not exist)",
-                     {.source = source, .key = "topic", .value = chosen->name});
+  if (chosen->message_count == 0) throw bag_error({source, chosen->name, 0}, "the topic has no messages");
   return *chosen;
 }
 
@@ -250,7 +248,7 @@ ImuSamples collect_imu_samples(const std::string& source, const BagStorage& stor
   const std::uint64_t count = topic.message_count;
   const std::uint64_t per_message = 8 * (options.axes.size() + 1);
   if (count > UINT64_MAX / per_message)
-    throw InputError("states an impossible message count", {.source = source, .key = "topic", .value = topic.name});
+    throw bag_error({source, topic.name}, "states an impossible message count");
   detail::check_memory_for(static_cast<std::size_t>(count * per_message),
                            "the " + std::to_string(count) + " messages' times and " +
                                std::to_string(options.axes.size()) + " axes",
@@ -278,9 +276,7 @@ ImuSamples collect_imu_samples(const std::string& source, const BagStorage& stor
         samples.values[k].push_back(m.values[static_cast<std::size_t>(options.axes[k])]);
     });
   }
-  if (times.chosen.empty())
-    throw InputError("the topic has no messages (message index 0 does not exist)",
-                     {.source = source, .key = "topic", .value = topic.name});
+  if (times.chosen.empty()) throw bag_error({source, topic.name, 0}, "the topic has no messages");
   samples.fell_back_to_receive_time = times.finish();
   samples.time_ns = std::move(times.chosen);
   return samples;

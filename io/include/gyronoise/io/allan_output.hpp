@@ -24,6 +24,7 @@
 
 #include "gyronoise/analysis/allan.hpp"
 #include "gyronoise/core/time_series.hpp"
+#include "gyronoise/io/bag_stamps.hpp"
 
 namespace gyronoise::io {
 
@@ -65,5 +66,23 @@ std::string format_allan_csv(const AllanReport& report);
 std::string format_allan_json(const AllanReport& report);
 /// Dispatch by format.
 std::string format_allan(const AllanReport& report, AllanOutputFormat format);
+
+// ---- Bags (docs/bags.md "Outputs"): one report per axis of one topic.
+struct AxisAllanReport {
+  std::string axis;     ///< "gx" ... "az"
+  AllanReport report;   ///< the single-axis report (data_column = the axis)
+};
+struct BagAllanReport {
+  std::string source;   ///< the bag's path
+  std::string format;   ///< "ros1", "ros2-sqlite3", "mcap"
+  std::string topic;
+  StampReport stamps;   ///< the same for every axis
+  std::vector<AxisAllanReport> axes;
+};
+/// JSON: { "source", "format", "topic", "stamps": {...} (bag_stamps_json.hpp's form),
+///         "axes": [ { "axis": "gx", "topic": ..., <the single-axis document> }, ... ] }
+/// CSV: the single-axis CSV with a first column `axis`. Table: a preamble naming the
+/// bag, its topic and stamps, then each axis's table under "# ==== axis gx".
+std::string format_allan_bag(const BagAllanReport& bag, AllanOutputFormat format);
 
 }  // namespace gyronoise::io

@@ -46,6 +46,7 @@
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/analysis/davar_tracks.hpp"
 #include "gyronoise/core/time_series.hpp"
+#include "gyronoise/io/bag_stamps.hpp"
 
 namespace gyronoise::io {
 
@@ -90,6 +91,23 @@ std::string davar_json(const DavarReport& report);
 std::string davar_table(const DavarReport& report);
 /// table: davar_table; csv: davar_surface_csv; json: davar_json.
 std::string format_davar(const DavarReport& report, DavarOutputFormat format);
+
+// ---- Bags (docs/bags.md "Outputs"): one report per axis of one topic.
+struct AxisDavarReport {
+  std::string axis;     ///< "gx" ... "az"
+  DavarReport report;
+};
+struct BagDavarReport {
+  std::string source;   ///< the bag's path
+  std::string format;   ///< "ros1", "ros2-sqlite3", "mcap"
+  std::string topic;
+  StampReport stamps;
+  std::vector<AxisDavarReport> axes;
+};
+/// table: a preamble (bag, topic, stamps), then each axis's davar_table under
+/// "# ==== axis gx"; csv: the surface CSV with a first column `axis`; json:
+/// { "source", "format", "topic", "stamps", "axes": [ { "axis", "topic", <davar.json> } ] }.
+std::string format_davar_bag(const BagDavarReport& bag, DavarOutputFormat format);
 
 /// The files of `--out DIR`, in the order they are written: surface.csv, windows.csv,
 /// tracks.csv (only with tracks) and davar.json.
