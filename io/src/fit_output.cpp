@@ -14,6 +14,7 @@
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
+#include "kalibr_common.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -28,16 +29,16 @@ std::string pad(std::string s, std::size_t width) {
   return s;
 }
 
-nlohmann::ordered_json term_json(const analysis::TermEstimate& e) {
+nlohmann::ordered_json term_json(SensorKind kind, const analysis::TermEstimate& e) {
   nlohmann::ordered_json j;
   j["fitted"] = e.fitted;
   if (!e.fitted) return j;
   const NoiseTerm t = e.term;
-  j["value"] = finite(to_conventional(t, e.value), "value");
-  j["unit"] = std::string(conventional_unit_symbol(t));
+  j["value"] = finite(to_conventional(kind, t, e.value), "value");
+  j["unit"] = std::string(conventional_unit_symbol(kind, t));
   if (e.has_interval) {
-    j["ci_low"] = finite(to_conventional(t, e.ci_low), "ci_low");
-    j["ci_high"] = finite(to_conventional(t, e.ci_high), "ci_high");
+    j["ci_low"] = finite(to_conventional(kind, t, e.ci_low), "ci_low");
+    j["ci_high"] = finite(to_conventional(kind, t, e.ci_high), "ci_high");
   } else {
     j["ci_low"] = nullptr;
     j["ci_high"] = nullptr;
@@ -46,7 +47,7 @@ nlohmann::ordered_json term_json(const analysis::TermEstimate& e) {
   // [0, ci_high] (analysis/fit.hpp, TermEstimate::resolved)
   j["resolved"] = e.resolved;
   j["si_value"] = finite(e.value, "value");
-  j["si_unit"] = std::string(si_unit_symbol(t));
+  j["si_unit"] = std::string(si_unit_symbol(kind, t));
   if (e.has_interval) {
     j["si_ci_low"] = finite(e.ci_low, "ci_low");
     j["si_ci_high"] = finite(e.ci_high, "ci_high");
@@ -96,11 +97,14 @@ FitOutputFormat parse_fit_output_format(std::string_view text) {
   throw InputError("unknown output format; choose table or json", {.key = "output", .value = std::string(text)});
 }
 
-std::string format_fit_json(const FitReport& report) {
+namespace {
+
+/// One fit's JSON object; `j` may already hold keys that come first (an axis's name).
+void add_fit_json(nlohmann::ordered_json& j, const FitReport& report) {
   const analysis::FitResult& r = report.result;
-  nlohmann::ordered_json j;
   j["source"] = report.source;
   j["input"] = report.input;
+  j["sensor"] = std::string(name(report.sensor));
   j["estimator"] = std::string(analysis::name(report.estimator));
   j["method"] = std::string(analysis::name(r.method));
   j["confidence"] = finite(r.confidence, "confidence");
@@ -110,7 +114,7 @@ std::string format_fit_json(const FitReport& report) {
   if (report.sample_interval_s > 0.0) j["sample_interval_s"] = report.sample_interval_s;
   else j["sample_interval_s"] = nullptr;
   nlohmann::ordered_json coefficients;
-  for (auto t : kAllTerms) coefficients[std::string(symbol(t))] = term_json(r[t]);
+  for (auto t : kAllTerms) coefficients[std::string(symbol(t))] = term_json(report.sensor, r[t]);
   j["coefficients"] = std::move(coefficients);
   j["quality"] = quality_json(report);
   nlohmann::ordered_json warnings = nlohmann::ordered_json::array();
@@ -126,6 +130,66 @@ std::string format_fit_json(const FitReport& report) {
   }
   j["warnings"] = std::move(warnings);
   j["notes"] = std::move(notes);
+}
+
+nlohmann::ordered_json kalibr_field_json(const KalibrField& f) {
+  nlohmann::ordered_json j;
+  j["axis"] = f.axis;
+  j["value"] = finite(f.written_si, "kalibr value");
+  j["unit"] = std::string(si_unit_symbol(f.sensor, f.term));
+  j["term"] = std::string(symbol(f.term));
+  j["estimate_si"] = finite(f.estimate_si, "kalibr estimate");
+  j["upper_bound"] = f.upper_bound;
+  j["inflation"] = finite(f.inflation, "inflation");
+  nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
+  for (const AxisFit* a : f.candidates) {
+    const analysis::TermEstimate& e = a->report.result[f.term];
+    nlohmann::ordered_json c;
+    c["axis"] = a->axis;
+    c["fitted"] = e.fitted;
+    if (e.fitted) {
+      c["value"] = finite(e.value, "value");
+      c["resolved"] = e.resolved;
+      if (e.has_interval) {
+        c["ci_low"] = finite(e.ci_low, "ci_low");
+        c["ci_high"] = finite(e.ci_high, "ci_high");
+      } else {
+        c["ci_low"] = nullptr;
+        c["ci_high"] = nullptr;
+      }
+    }
+    candidates.push_back(std::move(c));
+  }
+  j["candidates"] = std::move(candidates);
+  return j;
+}
+
+}  // namespace
+
+std::string format_fit_json(const FitReport& report) {
+  nlohmann::ordered_json j;
+  add_fit_json(j, report);
+  return j.dump(2) + "\n";
+}
+
+std::string format_axes_fit_json(std::span<const AxisFit> axes, const std::string& topic,
+                                 const std::vector<KalibrField>* kalibr) {
+  nlohmann::ordered_json j;
+  j["source"] = axes.empty() ? std::string() : axes.front().report.source;
+  j["topic"] = topic;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const AxisFit& a : axes) {
+    nlohmann::ordered_json one;
+    one["axis"] = a.axis;
+    add_fit_json(one, a.report);
+    list.push_back(std::move(one));
+  }
+  j["axes"] = std::move(list);
+  if (kalibr) {
+    nlohmann::ordered_json fields;
+    for (const KalibrField& f : *kalibr) fields[f.field] = kalibr_field_json(f);
+    j["kalibr"] = std::move(fields);
+  }
   return j.dump(2) + "\n";
 }
 
@@ -133,7 +197,7 @@ std::string format_fit_table(const FitReport& report) {
   const analysis::FitResult& r = report.result;
   std::ostringstream out;
   out << "# gyronoise fit: " << report.source << " (" << report.input << ", "
-      << analysis::name(report.estimator) << ", " << report.points << " taus)\n"
+      << (report.sensor == SensorKind::accelerometer ? "accelerometer, " : "") << analysis::name(report.estimator) << ", " << report.points << " taus)\n"
       << "# method " << analysis::name(r.method) << "; intervals at " << text::number(100.0 * r.confidence, 5)
       << " %\n";
   out << pad("term", 6) << pad("value", 13) << pad("unit", 15) << pad("ci_low", 13) << pad("ci_high", 13)
@@ -145,11 +209,12 @@ std::string format_fit_table(const FitReport& report) {
       out << "not fitted\n";
       continue;
     }
-    out << pad(text::number(finite(to_conventional(t, e.value), "value"), 5), 13)
-        << pad(std::string(conventional_unit_symbol(t)), 15)
-        << pad(e.has_interval ? text::number(to_conventional(t, e.ci_low), 5) : "-", 13)
-        << pad(e.has_interval ? text::number(to_conventional(t, e.ci_high), 5) : "-", 13)
-        << pad(text::number(e.value, 5), 13) << si_unit_symbol(t) << "\n";
+    const SensorKind k = report.sensor;
+    out << pad(text::number(finite(to_conventional(k, t, e.value), "value"), 5), 13)
+        << pad(std::string(conventional_unit_symbol(k, t)), 15)
+        << pad(e.has_interval ? text::number(to_conventional(k, t, e.ci_low), 5) : "-", 13)
+        << pad(e.has_interval ? text::number(to_conventional(k, t, e.ci_high), 5) : "-", 13)
+        << pad(text::number(e.value, 5), 13) << si_unit_symbol(k, t) << "\n";
   }
   out << "# fit quality: chi2 = " << text::number(r.chi2, 5) << " with " << r.degrees_of_freedom
       << " degrees of freedom (chi2/dof = " << text::number(r.chi2_per_dof, 5) << "; expected chi2 "
@@ -160,6 +225,15 @@ std::string format_fit_table(const FitReport& report) {
     out << "# intervals widened by " << text::number(r.interval_inflation, 5) << " (model misfit)\n";
   for (const auto& n : r.notes) out << "# warning: " << analysis::message(n) << "\n";
   return out.str();
+}
+
+std::string format_axes_fit_table(std::span<const AxisFit> axes) {
+  std::string out;
+  for (const AxisFit& a : axes) {
+    if (!out.empty()) out += "\n";
+    out += "# axis " + a.axis + " (" + std::string(name(a.report.sensor)) + ")\n" + format_fit_table(a.report);
+  }
+  return out;
 }
 
 std::string format_fit(const FitReport& report, FitOutputFormat format) {
@@ -212,10 +286,12 @@ std::string upper_bound_comment(const FitReport& report, NoiseTerm t, const char
 
 }  // namespace
 
-std::string kalibr_yaml(const FitReport& report, UnresolvedKalibr unresolved) {
+std::string kalibr_yaml(const FitReport& report, UnresolvedKalibr unresolved, double random_walk_inflation) {
+  check_random_walk_inflation(random_walk_inflation);
   const analysis::FitResult& r = report.result;
   const double n = kalibr_value(report, NoiseTerm::N, "gyroscope_noise_density", unresolved);
-  const double k = kalibr_value(report, NoiseTerm::K, "gyroscope_random_walk", unresolved);
+  const double measured_k = kalibr_value(report, NoiseTerm::K, "gyroscope_random_walk", unresolved);
+  const double k = random_walk_inflation * measured_k;
   YAML::Emitter y;
   y.SetDoublePrecision(10);
   y << YAML::Comment(
@@ -233,6 +309,9 @@ std::string kalibr_yaml(const FitReport& report, UnresolvedKalibr unresolved) {
   for (const auto& [t, field] : {std::pair{NoiseTerm::N, "gyroscope_noise_density"},
                                  std::pair{NoiseTerm::K, "gyroscope_random_walk"}})
     if (!resolved(r[t])) y << YAML::Newline << YAML::Comment(upper_bound_comment(report, t, field));
+  if (random_walk_inflation != 1.0)
+    y << YAML::Newline << YAML::Comment(inflation_comment(random_walk_inflation, "gyroscope_random_walk = " +
+                                                                                     text::number(measured_k, 10) + " rad/s^2/sqrt(Hz)"));
   y << YAML::Newline << YAML::BeginMap;
   y << YAML::Key << "gyroscope_noise_density" << YAML::Value << n;
   y << YAML::Key << "gyroscope_random_walk" << YAML::Value << k;

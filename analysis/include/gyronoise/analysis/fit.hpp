@@ -39,20 +39,24 @@ enum class FitMethod {
 std::string_view name(FitMethod m);
 FitMethod parse_fit_method(std::string_view text);  ///< throws InputError
 
-/// The curve to fit, in SI. Points need tau_s, m, deviation (rad/s) and edf (> 0); the
-/// record facts let the fit recompute each point's EDF for the model's local noise type.
-/// Made from an Allan curve by fit_input(), which converts its unit.
+/// The curve to fit, in SI. Points need tau_s, m, deviation (rad/s, or m/s^2 for an
+/// accelerometer) and edf (> 0); the record facts let the fit recompute each point's EDF
+/// for the model's local noise type. Made from an Allan curve by fit_input(), which
+/// converts its unit. The fit itself never looks at `sensor`: the model is the same in
+/// SI for both kinds; the reports use it for the coefficients' units.
 struct FitInput {
   std::vector<AllanPoint> points;
   Estimator estimator = Estimator::oadev;
   long n_phase_points = 0;     ///< N of the record (0: unknown, EDFs taken as given)
   double tau0 = 0.0;           ///< s (0: unknown)
+  SensorKind sensor = SensorKind::gyro;  ///< whose coefficients (core/coefficients.hpp)
 };
 
-/// The fit input of a curve from allan(): its points in rad/s (in_unit), its estimator
-/// and record facts. Throws InputError (source "curve", key "unit") when the curve's
-/// unit is unknown (allan() was not told the record's rate unit) or not an angular rate
-/// (dimensionless data: the coefficients are those of a gyro).
+/// The fit input of a curve from allan(): its points in SI (rad/s for an angular rate,
+/// m/s^2 for an acceleration; in_unit), its estimator, record facts and sensor kind.
+/// Throws InputError (source "curve", key "unit") when the curve's unit is unknown
+/// (allan() was not told the record's rate unit) or neither an angular rate nor an
+/// acceleration (dimensionless data has no gyro or accelerometer coefficients).
 FitInput fit_input(const AllanCurve& curve);
 
 /// How the correlation between the taus of one record enters the intervals.
