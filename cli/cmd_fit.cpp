@@ -10,6 +10,12 @@
 // JSON (io/fit_output.hpp), optionally as Kalibr YAML and as a plot. Everything is
 // computed before anything is written (the outputs are checked before the work, see
 // io/output_target.hpp); files go through io::AtomicFile.
+//
+// A bag (load_axes: --topic, --axis) gives one record per axis, each fitted on its own
+// in its sensor's units (gyro rad/s, accelerometer m/s^2); the result holds every axis
+// ({"axes": [...]} in JSON) and --kalibr writes the complete imu.yaml of Kalibr /
+// OpenVINS (io::kalibr_imu_yaml: the largest axis per field, docs/units.md). A record
+// that is not a bag keeps the one-record output and the gyroscope-only Kalibr file.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -59,6 +65,7 @@ struct FitArgs {
   std::string out_file;
   std::string kalibr_file;
   bool kalibr_allow_unresolved = false;
+  double random_walk_inflation = 1.0;
   std::string plot_file;
   CLI::App* app = nullptr;
 };
@@ -129,10 +136,9 @@ analysis::AllanOptions allan_options(const FitArgs& a) {
   return o;
 }
 
-Prepared from_record(const FitArgs& a) {
+Prepared from_record(const FitArgs& a, LoadedRecord record) {
   const analysis::Estimator e = analysis::parse_estimator(a.estimator.empty() ? "oadev" : a.estimator);
   const analysis::AllanOptions o = allan_options(a);
-  LoadedRecord record = load_record(a.record);
   record.about(e, [&] {
     check_fit_points(a.taus, o.taus, record.series(), e, static_cast<long>(record.phase.size()));
   });
@@ -140,7 +146,7 @@ Prepared from_record(const FitArgs& a) {
   Prepared p;
   p.kind = "record";
   try {
-    p.input = analysis::fit_input(curve);  // to rad/s; refuses dimensionless data
+    p.input = analysis::fit_input(curve);  // to rad/s or m/s^2; refuses dimensionless data
   } catch (const InputError& error) {      // about the record's unit: name the record
     ErrorContext c = error.context();
     c.source = record.source();
@@ -148,7 +154,7 @@ Prepared from_record(const FitArgs& a) {
   }
   if (!a.record.output_units.empty()) p.picture_unit = result_units(record.series(), a.record.output_units).rate;
   // The phase is not needed in the record's unit any more: moved, not copied (80 MB at
-  // 10^7 samples), and scaled to rad in place.
+  // 10^7 samples), and scaled to SI (rad, m/s) in place.
   const double to_si = record.series().unit.to_si;
   p.phase_si = std::move(record.phase);
   for (double& v : p.phase_si) v *= to_si;
@@ -190,6 +196,111 @@ analysis::FitResult run_fit(const Prepared& p, const analysis::FitOptions& o, co
   }
 }
 
+io::FitReport make_report(const Prepared& prepared, const analysis::FitOptions& options, const std::string& source) {
+  io::FitReport report;
+  report.source = source;
+  report.input = prepared.kind;
+  report.estimator = prepared.input.estimator;
+  report.sensor = prepared.input.sensor;
+  report.points = prepared.input.points.size();
+  report.n_phase_points = prepared.input.n_phase_points;
+  report.sample_interval_s = prepared.input.tau0;
+  for (const auto& pt : prepared.input.points) report.taus_s.push_back(pt.tau_s);
+  report.result = run_fit(prepared, options, source);
+  return report;
+}
+
+io::UnresolvedKalibr unresolved_rule(const FitArgs& a) {
+  return a.kalibr_allow_unresolved ? io::UnresolvedKalibr::upper_bound : io::UnresolvedKalibr::refuse;
+}
+
+/// What one run writes: the result text, the Kalibr YAML (empty: no --kalibr) and the
+/// one record the plot draws (none: several axes).
+struct FitOutputs {
+  std::string text;
+  std::string kalibr_yaml;
+  std::optional<Prepared> plotted;
+  analysis::FitResult plotted_result;
+};
+
+/// The outputs are written only when everything is computed: the Kalibr file, the
+/// result and the plot go to temporaries first and are committed together.
+int write_outputs(const FitArgs& a, const FitOutputs& outputs) {
+  std::unique_ptr<io::AtomicFile> out, kalibr;
+  if (!a.kalibr_file.empty()) {
+    kalibr = std::make_unique<io::AtomicFile>(a.kalibr_file);
+    kalibr->stream() << outputs.kalibr_yaml;
+  }
+  if (!a.out_file.empty()) {
+    out = std::make_unique<io::AtomicFile>(a.out_file);
+    out->stream() << outputs.text;
+  }
+  if (!a.plot_file.empty()) {
+    GYRONOISE_EXPECTS(outputs.plotted.has_value());
+    const Prepared& prepared = *outputs.plotted;
+    plots::FitPlotOptions po;
+    const std::string name = a.record.path == "-" ? "standard input"
+                                                   : std::filesystem::path(a.record.path).filename().string();
+    po.title = "gyronoise fit: " + name + " (" + std::string(analysis::name(outputs.plotted_result.method)) + ")";
+    if (prepared.picture_unit) po.unit = *prepared.picture_unit;
+    plots::plot_fit(a.plot_file, prepared.input.points, prepared.input.estimator, outputs.plotted_result, po);
+  }
+  if (kalibr) kalibr->commit();
+  if (out) out->commit();
+  else std::cout << outputs.text << std::flush;
+  return 0;
+}
+
+/// One record or curve: the result of one fit and the gyroscope-only Kalibr file.
+FitOutputs one_record_outputs(const FitArgs& a, Prepared prepared, const analysis::FitOptions& options) {
+  FitOutputs outputs;
+  const io::FitReport report = make_report(prepared, options, a.record.path);
+  outputs.text = io::format_fit(report, io::parse_fit_output_format(a.output));
+  if (prepared.input.sensor == SensorKind::accelerometer && !a.kalibr_file.empty())
+    throw InputError("--kalibr of one record writes the gyroscope fields, but this record is an accelerometer's; "
+                     "fit a bag with --axis all for the complete imu.yaml",
+                     {.source = a.record.path, .key = "--kalibr", .value = a.kalibr_file});
+  // Throws when N or K is missing, or unresolved and not allowed (nothing written then).
+  if (!a.kalibr_file.empty()) outputs.kalibr_yaml = io::kalibr_yaml(report, unresolved_rule(a), a.random_walk_inflation);
+  outputs.plotted_result = report.result;
+  outputs.plotted = std::move(prepared);
+  return outputs;
+}
+
+/// A bag's axes: each fitted on its own; every axis in the result, the complete imu.yaml.
+FitOutputs bag_outputs(const FitArgs& a, std::vector<LoadedAxis> axes, const analysis::FitOptions& options) {
+  if (!a.plot_file.empty() && axes.size() > 1)
+    throw InputError("--plot draws one axis, but " + std::to_string(axes.size()) + " are fitted; choose one with --axis",
+                     {.source = a.record.path, .key = "--plot", .value = a.plot_file});
+  std::vector<io::AxisFit> fits;
+  FitOutputs outputs;
+  const std::string topic = axes.front().topic;
+  const double rate_hz = axes.front().stamps ? axes.front().stamps->rate_hz : 0.0;
+  for (LoadedAxis& axis : axes) {
+    Prepared prepared = from_record(a, std::move(axis.record));
+    GYRONOISE_EXPECTS(axis.accelerometer == (prepared.input.sensor == SensorKind::accelerometer));
+    io::AxisFit fit{.axis = axis.axis, .report = make_report(prepared, options, a.record.path)};
+    if (axes.size() == 1) {
+      outputs.plotted_result = fit.report.result;
+      outputs.plotted = std::move(prepared);
+    }
+    fits.push_back(std::move(fit));
+  }
+  std::optional<std::vector<io::KalibrField>> fields;
+  if (!a.kalibr_file.empty()) {
+    const io::KalibrImuOptions o{.rostopic = topic,
+                                 .update_rate_hz = rate_hz,
+                                 .unresolved = unresolved_rule(a),
+                                 .random_walk_inflation = a.random_walk_inflation};
+    fields = io::kalibr_fields(fits, o);  // throws on a missing or unresolved number (nothing written)
+    outputs.kalibr_yaml = io::kalibr_imu_yaml(fits, o);
+  }
+  outputs.text = io::parse_fit_output_format(a.output) == io::FitOutputFormat::json
+                     ? io::format_axes_fit_json(fits, topic, fields ? &*fields : nullptr)
+                     : io::format_axes_fit_table(fits);
+  return outputs;
+}
+
 int run_fit_command(const FitArgs& a) {
   // Outputs are checked before the work: two naming one file (also through a symlink
   // or ./X) is a usage error; a directory or socket is refused.
@@ -199,43 +310,11 @@ int run_fit_command(const FitArgs& a) {
   const bool curve = is_curve(a);
   check_options_for_input(a, curve);
   const analysis::FitOptions options = fit_options(a);
-  const Prepared prepared = curve ? from_curve(a) : from_record(a);
-
-  io::FitReport report;
-  report.source = a.record.path;
-  report.input = prepared.kind;
-  report.estimator = prepared.input.estimator;
-  report.points = prepared.input.points.size();
-  report.n_phase_points = prepared.input.n_phase_points;
-  report.sample_interval_s = prepared.input.tau0;
-  for (const auto& pt : prepared.input.points) report.taus_s.push_back(pt.tau_s);
-  report.result = run_fit(prepared, options, a.record.path);
-
-  const std::string text = io::format_fit(report, io::parse_fit_output_format(a.output));
-  std::unique_ptr<io::AtomicFile> out, kalibr;
-  if (!a.kalibr_file.empty()) {
-    // Throws when N or K is missing, or unresolved and not allowed (nothing written then).
-    const std::string yaml = io::kalibr_yaml(report, a.kalibr_allow_unresolved ? io::UnresolvedKalibr::upper_bound
-                                                                                : io::UnresolvedKalibr::refuse);
-    kalibr = std::make_unique<io::AtomicFile>(a.kalibr_file);
-    kalibr->stream() << yaml;
-  }
-  if (!a.out_file.empty()) {
-    out = std::make_unique<io::AtomicFile>(a.out_file);
-    out->stream() << text;
-  }
-  if (!a.plot_file.empty()) {
-    plots::FitPlotOptions po;
-    const std::string name = a.record.path == "-" ? "standard input"
-                                                   : std::filesystem::path(a.record.path).filename().string();
-    po.title = "gyronoise fit: " + name + " (" + std::string(analysis::name(report.result.method)) + ")";
-    if (prepared.picture_unit) po.unit = *prepared.picture_unit;
-    plots::plot_fit(a.plot_file, prepared.input.points, prepared.input.estimator, report.result, po);
-  }
-  if (kalibr) kalibr->commit();
-  if (out) out->commit();
-  else std::cout << text << std::flush;
-  return 0;
+  if (curve) return write_outputs(a, one_record_outputs(a, from_curve(a), options));
+  std::vector<LoadedAxis> axes = load_axes(a.record);
+  const bool bag = !axes.front().axis.empty();
+  if (!bag) return write_outputs(a, one_record_outputs(a, from_record(a, std::move(axes.front().record)), options));
+  return write_outputs(a, bag_outputs(a, std::move(axes), options));
 }
 
 void add_fit_options(CLI::App& sub, FitArgs& a) {
@@ -324,9 +403,12 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
       ->type_name("FILE");
   CLI::Option* kalibr =
       sub.add_option("--kalibr", a.kalibr_file,
-                     "also write Kalibr / OpenVINS / VINS-Mono gyroscope noise YAML: "
+                     "also write Kalibr / OpenVINS / VINS-Mono noise YAML: "
                      "gyroscope_noise_density = N [rad/s/sqrt(Hz)] and gyroscope_random_walk = K "
-                     "[rad/s^2/sqrt(Hz)] (the RATE random walk, never B); both must be fitted and "
+                     "[rad/s^2/sqrt(Hz)] (the RATE random walk, never B); of a bag with --axis all the "
+                     "complete imu.yaml: also accelerometer_noise_density = N [m/s^2/sqrt(Hz)], "
+                     "accelerometer_random_walk = K [m/s^3/sqrt(Hz)], rostopic and update_rate, each "
+                     "number the largest of its sensor's axes. Every number must be fitted and "
                      "resolved: a weighted fit's coefficient with z < 2 (the table's \"weakly "
                      "supported\" term, or one at zero) is refused (exit 1, nothing written)")
           ->type_name("FILE.yaml");
@@ -335,15 +417,24 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
                "--confidence), with a YAML comment saying it is a bound, not an estimate; too much "
                "noise keeps a filter consistent, too little does not")
       ->needs(kalibr);
+  sub.add_option("--random-walk-inflation", a.random_walk_inflation,
+                 "--kalibr: multiply both random walks by F (>= 1, at most 1000) for what a static record "
+                 "does not show (temperature, vibration), as those tools' users often do; the file's "
+                 "comment names F and the measured values. Default 1: off")
+      ->check(real_in(io::kMinRandomWalkInflation, io::kMaxRandomWalkInflation))
+      ->needs(kalibr)
+      ->type_name("F");
   sub.add_option("--plot", a.plot_file,
                  "also draw the ADEV with its intervals, the fitted total and each fitted term "
                  "(dashed, labelled with its value) to FILE.png or FILE.svg with gnuplot; deviations "
-                 "in --output-units if given, else in deg/h, as allan --plot draws them")
+                 "in --output-units if given, else in deg/h, as allan --plot draws them; of a bag, "
+                 "one axis (--axis gx, say)")
       ->check(picture_name());
   sub.footer(
       "For a curve file, --units is the unit of its deviation column (required unless the "
       "file states it); coefficients are always reported in their conventional units "
-      "(arcsec, deg/sqrt(h), deg/h, deg/h/sqrt(h), deg/h^2) and in SI, and --output-units only "
+      "(gyro: arcsec, deg/sqrt(h), deg/h, deg/h/sqrt(h), deg/h^2; accelerometer: m/s, "
+      "m/s/sqrt(h), mg, m/s/h/sqrt(h), m/s/h^2) and in SI, and --output-units only "
       "sets the deviation unit of the plot.");
 }
 

@@ -209,7 +209,7 @@ std::string kalibr_imu_yaml(std::span<const AxisFit> axes, const KalibrImuOption
   }
   y << YAML::Newline
     << YAML::Comment("B (bias instability) is not one of these tools' parameters and is not written; update_rate is the "
-                     "record's sample rate, 1 / its sample interval, Hz.");
+                     "IMU's message rate, Hz (a bag's: 1 / the median step of its stamps).");
   y << YAML::Newline << YAML::BeginMap;
   for (const KalibrField& f : fields) y << YAML::Key << f.field << YAML::Value << f.written_si;
   if (!options.rostopic.empty()) y << YAML::Key << "rostopic" << YAML::Value << options.rostopic;
