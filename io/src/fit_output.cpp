@@ -266,7 +266,7 @@ double kalibr_value(const FitReport& report, NoiseTerm t, const char* field, Unr
                        std::string(long_name(t)) + "): z = " + text::number(e.z_score, 5) +
                        (e.value > 0.0 ? " < 2, one standard error is over 25 % of it" : ", it came out at zero") +
                        "; the tools that read " + field +
-                       " take it as measured, so nothing was written. --kalibr-allow-unresolved writes the "
+                       " take it as measured, so nothing was written. --kalibr-allow-unresolved writes "
                        "its " + text::number(100.0 * report.result.confidence, 5) + " % upper bound (" +
                        text::number(to_conventional(t, e.ci_high), 5) + " " + unit + ") instead, marked as a bound",
                    {.source = report.source,

@@ -134,6 +134,8 @@ std::string_view dimension_text(units::Dimension d) {
     case units::Dimension::time: return "time";
     case units::Dimension::angle: return "angle";
     case units::Dimension::rate: return "angular rate";
+    case units::Dimension::acceleration: return "acceleration";
+    case units::Dimension::velocity: return "velocity";
     default: return "coefficient";
   }
 }
@@ -148,16 +150,17 @@ units::Unit normalise_for_kind(const units::Unit& unit, SampleKind kind) {
 
 bool fits_kind(const units::Unit& unit, SampleKind kind) {
   using units::Dimension;
-  if (kind == SampleKind::rate)
-    return unit.dimension == Dimension::rate || unit.dimension == Dimension::dimensionless;
-  return unit.dimension == Dimension::angle || unit.dimension == Dimension::time;
+  // An accelerometer's record is rate-like too: acceleration integrates to velocity as
+  // an angular rate to angle (docs/units.md, "Accelerometers").
+  if (kind == SampleKind::rate) return units::is_sensor_rate(unit.dimension) || unit.dimension == Dimension::dimensionless;
+  return unit.dimension == Dimension::angle || unit.dimension == Dimension::time || unit.dimension == Dimension::velocity;
 }
 
 std::string accepted_units(SampleKind kind) {
   return kind == SampleKind::rate
-             ? "a rate record takes a rate unit (rad/s, deg/s, deg/h, arcsec/s, urad/s, mrad/s) "
-               "or 1 (dimensionless, e.g. fractional frequency)"
-             : "an angle record takes an angle unit (rad, deg, arcsec, urad) or s (phase of "
+             ? "a rate record takes a rate unit (rad/s, deg/s, deg/h, arcsec/s, urad/s, mrad/s), an "
+               "acceleration (m/s^2, g, mg, ug, m/s/h) or 1 (dimensionless, e.g. fractional frequency)"
+             : "an angle record takes an angle unit (rad, deg, arcsec, urad), a velocity (m/s) or s (phase of "
                "fractional-frequency data; 1 means the same)";
 }
 

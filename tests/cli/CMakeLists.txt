@@ -10,5 +10,18 @@ if(_srcs)
     GYRONOISE_TEST_DATA_DIR="${GYRONOISE_TEST_DATA_DIR}"
     GYRONOISE_SOURCE_DIR="${GYRONOISE_SOURCE_DIR}")
   add_dependencies(test_cli gyronoise)
+  # The bag tests (test_kalibr_bag_cli.cpp) write their bags with tests/io/ros_bag_writers.hpp,
+  # through rosbag, Fast-CDR and sqlite3: the libraries and include directories test_io uses.
+  foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge)
+    target_link_libraries(test_cli PRIVATE ${GYRONOISE_ROS1_${lib}})
+  endforeach()
+  foreach(dir pluginlib class_loader rcutils rcpputils ament_index_cpp)
+    target_include_directories(test_cli SYSTEM PRIVATE ${GYRONOISE_ROS1_INCLUDE_${dir}})
+  endforeach()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(GYRONOISE_TEST_CLI_SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+  find_package(fastcdr REQUIRED)
+  find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+  target_link_libraries(test_cli PRIVATE PkgConfig::GYRONOISE_TEST_CLI_SQLITE fastcdr Boost::filesystem)
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()
