@@ -229,16 +229,8 @@ void check_no_record_options_on_bag(const RecordOptions& o, std::string_view for
                        " bag (its messages name their axes, times and units; see --topic, --axis, --time)");
 }
 
-/// Accelerometer axes need the acceleration units of core/units.hpp (m/s^2).
-void check_axes_supported(const std::vector<io::ImuAxis>& axes) {
-  for (const auto axis : axes)
-    if (!io::is_gyro(axis))
-      throw UsageError("--axis " + std::string(io::name(axis)) +
-                       ": accelerometer axes are not analysed by this build (it has no m/s^2 units yet); "
-                       "use gx, gy, gz or gyro");
-}
-
-/// The messages of the analysed stretch of one axis as a rate record in rad/s.
+/// The messages of the analysed stretch of one axis as a rate record in the message's
+/// SI unit: rad/s for angular velocity, m/s^2 for linear acceleration.
 LoadedRecord axis_record(std::vector<double>&& values, io::ImuAxis axis, const io::StampReport& stamps,
                          const RecordOptions& o) {
   values.erase(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(stamps.first));
@@ -248,7 +240,8 @@ LoadedRecord axis_record(std::vector<double>&& values, io::ImuAxis axis, const i
   record.series.values = std::move(values);
   record.series.sample_interval_s = stamps.sample_interval_s;
   record.series.kind = SampleKind::rate;
-  record.series.unit = units::find_unit("rad/s", units::Dimension::rate);
+  record.series.unit = io::is_gyro(axis) ? units::find_unit("rad/s", units::Dimension::rate)
+                                         : units::find_unit("m/s^2", units::Dimension::acceleration);
   record.series.name = std::string(io::name(axis));
   record.info.source = o.path;
   record.info.data_column = record.series.name;
@@ -261,7 +254,6 @@ LoadedRecord axis_record(std::vector<double>&& values, io::ImuAxis axis, const i
 std::vector<LoadedAxis> load_bag_axes(const RecordOptions& o, io::BagFormat format) {
   check_no_record_options_on_bag(o, io::name(format));
   const std::vector<io::ImuAxis> axes = parse_axes(o.axis);
-  check_axes_supported(axes);
   io::BagReadOptions read;
   read.topic = o.topic;
   read.axes = axes;
