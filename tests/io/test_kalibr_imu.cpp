@@ -1,7 +1,7 @@
 // The complete Kalibr / OpenVINS imu.yaml of six axes (io/fit_output.hpp): the four
 // numbers in Kalibr's units, the largest axis chosen and named, the unresolved rule per
-// number, the random-walk inflation named in the comment; and the accelerometer's units
-// in the fit's JSON and table.
+// number, the random-walk inflation named in the comment; the accelerometer's units
+// in the fit's JSON and table; and the fit of a simulated acceleration record.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -10,9 +10,13 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/analysis/fit.hpp"
+#include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/fit_output.hpp"
+#include "gyronoise/simulator/simulate.hpp"
 
 using namespace gyronoise;
 
@@ -244,4 +248,68 @@ TEST(KalibrImu, OneGyroRecordKeepsItsFileAndInflationIsNamedThere) {
   EXPECT_DOUBLE_EQ(YAML::Load(inflated)["gyroscope_random_walk"].as<double>(), 2e-4);
   EXPECT_DOUBLE_EQ(YAML::Load(inflated)["gyroscope_noise_density"].as<double>(), 5e-4);
   EXPECT_NE(inflated.find("--random-walk-inflation 10"), std::string::npos) << inflated;
+}
+
+TEST(KalibrImu, SimulatedAccelerationRecordFitsInSiAndReportsAccelerometerUnits) {
+  // The simulator is unit-agnostic: its rate noise in SI, called m/s^2, is an
+  // accelerometer's record with N in m/s/sqrt(s), B in m/s^2, K in m/s^2.5. 4000 s at
+  // 100 Hz: the N/B/K crossovers (N^2/tau = (0.664 B)^2 at 36 s, K^2 tau/3 = (0.664 B)^2
+  // at 33 s... B's plateau spans roughly 10..300 s) all lie inside the record.
+  namespace sim = gyronoise::simulator;
+  sim::Scenario s;
+  s.sample_rate_hz = 100.0;
+  s.duration_s = 4000.0;
+  s.seed = 2026;
+  s.axes[0].name = "ax";
+  s.axes[0].coefficients = {.N = 2e-3, .B = 5e-4, .K = 3e-5};
+  const sim::SimulationResult run = sim::simulate(s);
+  TimeSeries accel = run.axes[0];
+  accel.unit = units::find_unit("m/s^2");
+  analysis::AllanOptions ao;
+  const auto fit_of = [&](const TimeSeries& series) {
+    const std::vector<double> phase = analysis::record_phase(series, "simulated");
+    const analysis::AllanCurve curve =
+        analysis::allan(analysis::Estimator::oadev, phase, series.sample_interval_s, series.rate_unit(), ao);
+    const analysis::FitInput input = analysis::fit_input(curve);
+    analysis::FitOptions fo;
+    fo.terms = std::vector{NoiseTerm::N, NoiseTerm::B, NoiseTerm::K};
+    return std::pair{input, analysis::fit_record(input, phase, fo)};
+  };
+  const auto [input, result] = fit_of(accel);
+  EXPECT_EQ(input.sensor, SensorKind::accelerometer);
+  // The same samples called rad/s fit to the same numbers, bit for bit: the fit is the
+  // one SI computation for both sensors.
+  const auto [gyro_input, gyro_result] = fit_of(run.axes[0]);
+  EXPECT_EQ(gyro_input.sensor, SensorKind::gyro);
+  for (auto t : {NoiseTerm::N, NoiseTerm::B, NoiseTerm::K}) {
+    EXPECT_EQ(result[t].value, gyro_result[t].value) << symbol(t);
+    EXPECT_EQ(result[t].ci_high, gyro_result[t].ci_high) << symbol(t);
+  }
+  // Recovered: each truth within 1.5 half-widths of its 95 % interval (about 2.9 of the
+  // fit's standard errors; three terms miss by chance with probability about 1 %, and
+  // the seed is fixed).
+  for (auto t : {NoiseTerm::N, NoiseTerm::B, NoiseTerm::K}) {
+    const auto& e = result[t];
+    ASSERT_TRUE(e.fitted && e.has_interval) << symbol(t);
+    const double half = 0.5 * (e.ci_high - e.ci_low);
+    EXPECT_NEAR(e.value, s.axes[0].coefficients[t], 1.5 * half) << symbol(t);
+  }
+  // The report names the accelerometer's units: N in m/s/sqrt(h) (x 60), B in mg.
+  io::FitReport report;
+  report.source = "simulated";
+  report.sensor = input.sensor;
+  report.result = result;
+  const auto j = nlohmann::json::parse(io::format_fit_json(report));
+  EXPECT_EQ(j["sensor"], "accelerometer");
+  EXPECT_EQ(j["coefficients"]["N"]["unit"], "m/s/sqrt(h)");
+  EXPECT_DOUBLE_EQ(j["coefficients"]["N"]["value"].get<double>(), 60.0 * result[NoiseTerm::N].value);
+  EXPECT_EQ(j["coefficients"]["B"]["unit"], "mg");
+  EXPECT_DOUBLE_EQ(j["coefficients"]["B"]["value"].get<double>(), result[NoiseTerm::B].value / 9.80665e-3);
+  EXPECT_EQ(j["coefficients"]["K"]["si_unit"], "m/s^2.5");
+  // Dimensionless data has no sensor: refused, naming the unit.
+  TimeSeries fractional = run.axes[0];
+  fractional.unit = units::find_unit("1");
+  const std::vector<double> phase = analysis::record_phase(fractional, "x");
+  EXPECT_THROW((void)analysis::fit_input(analysis::allan(analysis::Estimator::oadev, phase, 0.01, fractional.rate_unit(), ao)),
+               InputError);
 }
