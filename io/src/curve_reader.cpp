@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gyronoise/analysis/estimators.hpp"
+#include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 #include "gyronoise/core/units.hpp"
@@ -190,6 +191,23 @@ analysis::Estimator choose_estimator(std::vector<Row>& rows, const CurveReadOpti
   return e;
 }
 
+/// A deviation unit: an angular rate (a gyro's curve) or an acceleration (an
+/// accelerometer's, docs/units.md); the error of a unit that is neither names the rate
+/// units, the usual case.
+const units::Unit& angular_rate_or_acceleration(const std::string& symbol) {
+  try {
+    return units::find_unit(symbol, units::Dimension::rate);
+  } catch (const InputError&) {
+    const units::Unit* u = nullptr;
+    try {
+      u = &units::find_unit(symbol, units::Dimension::acceleration);
+    } catch (const InputError&) {
+    }
+    if (u == nullptr) throw;
+    return *u;
+  }
+}
+
 /// The stated deviation unit (option, unit column, header), all of which must agree.
 const units::Unit& deviation_unit(const std::vector<Row>& rows, const Header& h, const CurveReadOptions& o,
                                   const std::string& source, std::string& stated) {
@@ -206,7 +224,7 @@ const units::Unit& deviation_unit(const std::vector<Row>& rows, const Header& h,
   for (const auto& [symbol, context] : claims) {
     const units::Unit* u = nullptr;
     try {
-      u = &units::find_unit(symbol, units::Dimension::rate);
+      u = &angular_rate_or_acceleration(symbol);
     } catch (const InputError& e) {
       const std::string rule = e.rule() + " (the fit needs the deviation of a rate record)";
       // --units is the command line's: a unit wrong in itself is a usage error.
@@ -348,6 +366,7 @@ CurveFile parse_curve_text(std::string_view text, const std::string& source, con
     if (!(rows[i].tau > rows[i - 1].tau))
       throw InputError("taus must be strictly increasing", {source, rows[i].line, "tau_s", text::number(rows[i].tau)});
   const units::Unit& unit = deviation_unit(rows, header, options, source, out.unit);
+  out.input.sensor = *sensor_kind(unit.dimension);
   resolve_record(rows, header, options, source, out);
   for (const auto& r : rows) {
     analysis::AllanPoint p;

@@ -15,6 +15,7 @@
 #include "gyronoise/analysis/phase.hpp"
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/io/curve_reader.hpp"
 #include "gyronoise/io/fit_output.hpp"
 #include "gyronoise/simulator/simulate.hpp"
 
@@ -312,4 +313,21 @@ TEST(KalibrImu, SimulatedAccelerationRecordFitsInSiAndReportsAccelerometerUnits)
   const std::vector<double> phase = analysis::record_phase(fractional, "x");
   EXPECT_THROW((void)analysis::fit_input(analysis::allan(analysis::Estimator::oadev, phase, 0.01, fractional.rate_unit(), ao)),
                InputError);
+}
+
+TEST(KalibrImu, CurveFileInAccelerationUnitsIsAnAccelerometerCurve) {
+  // A curve file's deviation in mg: converted to m/s^2 (x 9.80665e-3) and marked as an
+  // accelerometer's; in deg/h it stays a gyro's; a velocity is not a deviation unit.
+  const std::string text = "tau_s,deviation,n\n0.01,2.0,1000\n0.02,1.5,998\n";
+  io::CurveReadOptions o;
+  o.unit = "mg";
+  const io::CurveFile accel = io::parse_curve_text(text, "curve.csv", o);
+  EXPECT_EQ(accel.input.sensor, SensorKind::accelerometer);
+  EXPECT_DOUBLE_EQ(accel.input.points[0].deviation, 2.0 * 9.80665e-3);
+  o.unit = "deg/h";
+  EXPECT_EQ(io::parse_curve_text(text, "curve.csv", o).input.sensor, SensorKind::gyro);
+  const std::string in_header = "tau_s,deviation [m/s^2],n\n0.01,2.0,1000\n0.02,1.5,998\n";
+  EXPECT_EQ(io::parse_curve_text(in_header, "curve.csv").input.sensor, SensorKind::accelerometer);
+  const std::string velocity = "tau_s,deviation [m/s],n\n0.01,2.0,1000\n0.02,1.5,998\n";
+  EXPECT_THROW((void)io::parse_curve_text(velocity, "curve.csv"), InputError);
 }
