@@ -275,7 +275,9 @@ FitOutputs bag_outputs(const FitArgs& a, std::vector<LoadedAxis> axes, const ana
   std::vector<io::AxisFit> fits;
   FitOutputs outputs;
   const std::string topic = axes.front().topic;
-  const double rate_hz = axes.front().stamps ? axes.front().stamps->rate_hz : 0.0;
+  const std::string bag_format = axes.front().bag_format;
+  const std::optional<io::StampReport> stamps = axes.front().stamps;
+  const double rate_hz = stamps ? stamps->rate_hz : 0.0;
   for (LoadedAxis& axis : axes) {
     Prepared prepared = from_record(a, std::move(axis.record));
     GYRONOISE_EXPECTS(axis.accelerometer == (prepared.input.sensor == SensorKind::accelerometer));
@@ -295,9 +297,10 @@ FitOutputs bag_outputs(const FitArgs& a, std::vector<LoadedAxis> axes, const ana
     fields = io::kalibr_fields(fits, o);  // throws on a missing or unresolved number (nothing written)
     outputs.kalibr_yaml = io::kalibr_imu_yaml(fits, o);
   }
+  const io::AxesSource from{.source = a.record.path, .format = bag_format, .topic = topic, .stamps = stamps};
   outputs.text = io::parse_fit_output_format(a.output) == io::FitOutputFormat::json
-                     ? io::format_axes_fit_json(fits, topic, fields ? &*fields : nullptr)
-                     : io::format_axes_fit_table(fits);
+                     ? io::format_axes_fit_json(fits, from, fields ? &*fields : nullptr)
+                     : io::format_axes_fit_table(fits, from);
   return outputs;
 }
 

@@ -14,6 +14,7 @@
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
+#include "bag_stamps_json.hpp"
 #include "kalibr_common.hpp"
 
 namespace gyronoise::io {
@@ -172,15 +173,18 @@ std::string format_fit_json(const FitReport& report) {
   return j.dump(2) + "\n";
 }
 
-std::string format_axes_fit_json(std::span<const AxisFit> axes, const std::string& topic,
+std::string format_axes_fit_json(std::span<const AxisFit> axes, const AxesSource& from,
                                  const std::vector<KalibrField>* kalibr) {
   nlohmann::ordered_json j;
-  j["source"] = axes.empty() ? std::string() : axes.front().report.source;
-  j["topic"] = topic;
+  j["source"] = from.source;
+  j["format"] = from.format;
+  j["topic"] = from.topic;
+  if (from.stamps) j["stamps"] = detail::stamps_json(*from.stamps);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const AxisFit& a : axes) {
     nlohmann::ordered_json one;
     one["axis"] = a.axis;
+    one["topic"] = from.topic;
     add_fit_json(one, a.report);
     list.push_back(std::move(one));
   }
@@ -227,12 +231,11 @@ std::string format_fit_table(const FitReport& report) {
   return out.str();
 }
 
-std::string format_axes_fit_table(std::span<const AxisFit> axes) {
-  std::string out;
-  for (const AxisFit& a : axes) {
-    if (!out.empty()) out += "\n";
-    out += "# axis " + a.axis + " (" + std::string(name(a.report.sensor)) + ")\n" + format_fit_table(a.report);
-  }
+std::string format_axes_fit_table(std::span<const AxisFit> axes, const AxesSource& from) {
+  std::string out = "# gyronoise fit: " + from.source + " (" + from.format + " bag), topic " + from.topic + "\n";
+  if (from.stamps) out += "# stamps: " + from.stamps->summary() + "\n";
+  for (const AxisFit& a : axes)
+    out += "\n# ==== axis " + a.axis + " (" + std::string(name(a.report.sensor)) + ")\n" + format_fit_table(a.report);
   return out;
 }
 

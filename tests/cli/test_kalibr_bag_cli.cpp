@@ -106,6 +106,8 @@ TEST_F(KalibrBagCli, CompleteImuYamlOfABag) {
   const YAML::Node y = YAML::Load(text);
   ASSERT_EQ(j["axes"].size(), 6u);
   EXPECT_EQ(j["topic"], "/imu0");
+  EXPECT_EQ(j["format"], "ros1");
+  EXPECT_EQ(j["stamps"]["messages"], 200'000);
 
   // Every axis: its sensor, its units, and N and K near the truth. The tolerance is 4
   // of the fit's own standard errors (se from its 95 % Wald interval, half-width / 1.96):
@@ -161,7 +163,7 @@ TEST_F(KalibrBagCli, CompleteImuYamlOfABag) {
   EXPECT_NE(text10.find("multiplied by --random-walk-inflation 10"), std::string::npos) << text10;
   // The table names every axis and the accelerometer's units.
   const std::string table = slurp(path("table.txt"));
-  EXPECT_NE(table.find("# axis az (accelerometer)"), std::string::npos) << table;
+  EXPECT_NE(table.find("# ==== axis az (accelerometer)"), std::string::npos) << table;
   EXPECT_NE(table.find("m/s/sqrt(h)"), std::string::npos) << table;
 }
 

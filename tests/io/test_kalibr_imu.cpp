@@ -208,9 +208,11 @@ TEST(KalibrImu, AxesJsonNamesAccelerometerUnitsAndTheChoice) {
   o.random_walk_inflation = 2.0;
   const auto axes = six_axes();
   const auto fields = io::kalibr_fields(axes, o);
-  const auto j = nlohmann::json::parse(io::format_axes_fit_json(axes, "/imu0", &fields));
+  const auto j = nlohmann::json::parse(io::format_axes_fit_json(axes, {.source = "static.bag", .format = "ros1", .topic = "/imu0"}, &fields));
   EXPECT_EQ(j["topic"], "/imu0");
+  EXPECT_EQ(j["format"], "ros1");
   ASSERT_EQ(j["axes"].size(), 6u);
+  EXPECT_EQ(j["axes"][2]["topic"], "/imu0");
   const auto& ax = j["axes"][3];
   EXPECT_EQ(ax["axis"], "ax");
   EXPECT_EQ(ax["sensor"], "accelerometer");
@@ -233,12 +235,13 @@ TEST(KalibrImu, AxesJsonNamesAccelerometerUnitsAndTheChoice) {
 
 TEST(KalibrImu, AccelerometerTableNamesItsUnits) {
   const auto axes = six_axes();
-  const std::string t = io::format_axes_fit_table(axes);
-  EXPECT_NE(t.find("# axis ay (accelerometer)"), std::string::npos) << t;
+  const std::string t = io::format_axes_fit_table(axes, {.source = "static.bag", .format = "ros1", .topic = "/imu0"});
+  EXPECT_NE(t.find("# ==== axis ay (accelerometer)"), std::string::npos) << t;
+  EXPECT_NE(t.find("# gyronoise fit: static.bag (ros1 bag), topic /imu0"), std::string::npos) << t;
   EXPECT_NE(t.find("m/s/sqrt(h)"), std::string::npos);
   EXPECT_NE(t.find("mg"), std::string::npos);
   EXPECT_NE(t.find("m/s^2.5"), std::string::npos);
-  EXPECT_NE(t.find("# axis gx (gyro)"), std::string::npos);
+  EXPECT_NE(t.find("# ==== axis gx (gyro)"), std::string::npos);
 }
 
 TEST(KalibrImu, OneGyroRecordKeepsItsFileAndInflationIsNamedThere) {

@@ -43,8 +43,9 @@
 // UnresolvedKalibr::upper_bound asks for the upper end of its interval, which is then
 // written with a comment saying it is a bound, not an estimate.
 //
-// Several axes (a bag's gx..az, format_axes_fit_json): { "source", "topic",
-//   "axes": [ { "axis": "gx", ...every key of one fit above... }, ... ],
+// Several axes (a bag's gx..az, format_axes_fit_json; the form of the allan and davar
+// bag documents, docs/bags.md "Outputs"): { "source", "format", "topic", "stamps": {...},
+//   "axes": [ { "axis": "gx", "topic", ...every key of one fit above... }, ... ],
 //   "kalibr": { "<field>": { "axis", "value", "unit", "estimate_si", "upper_bound",
 //                            "inflation", "candidates": [ { "axis", "value", "resolved",
 //                            "ci_low", "ci_high" } ] } } | absent without --kalibr }
@@ -69,6 +70,7 @@
 #include <vector>
 
 #include "gyronoise/analysis/fit.hpp"
+#include "gyronoise/io/bag_stamps.hpp"
 
 namespace gyronoise::io {
 
@@ -150,11 +152,19 @@ std::vector<KalibrField> kalibr_fields(std::span<const AxisFit> axes, const Kali
 /// fields of a sensor not among the axes are left out, and the comment says so.
 std::string kalibr_imu_yaml(std::span<const AxisFit> axes, const KalibrImuOptions& options);
 
+/// Where several axes came from: a bag, its storage format, topic and stamps.
+struct AxesSource {
+  std::string source;                ///< the bag's path
+  std::string format;                ///< "ros1", "ros2-sqlite3", "mcap"
+  std::string topic;
+  std::optional<StampReport> stamps; ///< the same for every axis
+};
+
 /// The JSON of several axes' fits (see the file comment); `kalibr` adds the choice of
 /// each imu.yaml field when given.
-std::string format_axes_fit_json(std::span<const AxisFit> axes, const std::string& topic,
+std::string format_axes_fit_json(std::span<const AxisFit> axes, const AxesSource& from,
                                  const std::vector<KalibrField>* kalibr = nullptr);
-/// The table of each axis one after the other, each headed by its axis.
-std::string format_axes_fit_table(std::span<const AxisFit> axes);
+/// A preamble (bag, topic, stamps), then each axis's table under "# ==== axis gx (gyro)".
+std::string format_axes_fit_table(std::span<const AxisFit> axes, const AxesSource& from);
 
 }  // namespace gyronoise::io
