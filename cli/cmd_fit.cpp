@@ -251,8 +251,18 @@ int write_outputs(const FitArgs& a, const FitOutputs& outputs) {
   return 0;
 }
 
+/// The fit picture (plots/fit_plot.hpp) draws angular rates and labels the terms in the
+/// gyro's units: an accelerometer's fit is not drawn (refused before the fit).
+void check_plot_sensor(const FitArgs& a, bool accelerometer) {
+  if (!a.plot_file.empty() && accelerometer)
+    throw InputError("--plot draws a gyro's fit (angular rates, the gyro's units); an accelerometer's is not "
+                     "drawn: choose a gyro axis, or leave --plot out",
+                     {.source = a.record.path, .key = "--plot", .value = a.plot_file});
+}
+
 /// One record or curve: the result of one fit and the gyroscope-only Kalibr file.
 FitOutputs one_record_outputs(const FitArgs& a, Prepared prepared, const analysis::FitOptions& options) {
+  check_plot_sensor(a, prepared.input.sensor == SensorKind::accelerometer);
   FitOutputs outputs;
   const io::FitReport report = make_report(prepared, options, a.record.path);
   outputs.text = io::format_fit(report, io::parse_fit_output_format(a.output));
@@ -272,6 +282,7 @@ FitOutputs bag_outputs(const FitArgs& a, std::vector<LoadedAxis> axes, const ana
   if (!a.plot_file.empty() && axes.size() > 1)
     throw InputError("--plot draws one axis, but " + std::to_string(axes.size()) + " are fitted; choose one with --axis",
                      {.source = a.record.path, .key = "--plot", .value = a.plot_file});
+  check_plot_sensor(a, axes.front().accelerometer);
   std::vector<io::AxisFit> fits;
   FitOutputs outputs;
   const std::string topic = axes.front().topic;

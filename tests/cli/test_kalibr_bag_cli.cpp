@@ -216,4 +216,9 @@ TEST_F(KalibrBagCli, OptionRules) {
   EXPECT_EQ(plot.exit_code, 1) << plot.err;
   EXPECT_NE(plot.err.find("--plot draws one axis"), std::string::npos) << plot.err;
   EXPECT_FALSE(fs::exists(path("p.png")));
+  // The fit picture draws a gyro's angular rates: an accelerometer axis is refused.
+  const CliRun accel = run("fit " + shell_quote(bag) + " --axis az --plot " + shell_quote(path("p.png")));
+  EXPECT_EQ(accel.exit_code, 1) << accel.err;
+  EXPECT_NE(accel.err.find("accelerometer's is not drawn"), std::string::npos) << accel.err;
+  EXPECT_FALSE(fs::exists(path("p.png")));
 }
