@@ -529,13 +529,21 @@ struct AxisRun {
   analysis::DavarSurface surface;
 };
 
-AxisRun run_axis(const DavarArgs& a, const analysis::DavarOptions& options, const LoadedRecord& record) {
+/// The coefficient tracks are fitted with the gyro's five-term model (davar_tracks.hpp):
+/// an accelerometer axis gets none unless --tracks asks (which the fit then refuses).
+bool tracks_for(const DavarArgs& a, const LoadedAxis& axis) {
+  return !axis.accelerometer || a.app->count("--tracks") > 0;
+}
+
+AxisRun run_axis(const DavarArgs& a, const analysis::DavarOptions& options, const LoadedAxis& axis) {
+  const LoadedRecord& record = axis.record;
   const ChosenWindows windows = choose_windows(a, record);
   analysis::DavarSurface surface = record.about(options.estimator, [&] {
     return analysis::davar(record.phase, record.series().sample_interval_s, record.series().rate_unit(),
                            windows.windows, options);
   });
-  io::DavarReport report = build_report(a, record, windows, surface, fit_tracks(a, surface, record));
+  auto tracks = tracks_for(a, axis) ? fit_tracks(a, surface, record) : std::nullopt;
+  io::DavarReport report = build_report(a, record, windows, surface, std::move(tracks));
   return {std::move(report), std::move(surface)};
 }
 
@@ -557,7 +565,7 @@ int run_davar(const DavarArgs& a) {
   check_bag_axes(a, pictures, axes.size());
   const std::optional<TruthOverlay> truth = read_truth(a, axes.front().record);
   std::vector<AxisRun> runs;
-  for (const LoadedAxis& axis : axes) runs.push_back(run_axis(a, options, axis.record));
+  for (const LoadedAxis& axis : axes) runs.push_back(run_axis(a, options, axis));
   const io::DavarOutputFormat format = io::parse_davar_output_format(a.output);
   std::string text;
   if (bag) {

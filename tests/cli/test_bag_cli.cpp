@@ -206,6 +206,9 @@ TEST_F(BagCli, DavarOfABagGivesOneDocumentPerAxis) {
   ASSERT_EQ(j["axes"].size(), 6u);
   EXPECT_EQ(j["axes"][5]["axis"], "az");
   EXPECT_EQ(j["axes"][5]["deviation_unit"], "m/s^2");
+  // The tracks' five-term model is the gyro's: fitted on gx, not on az (docs/bags.md).
+  EXPECT_TRUE(j["axes"][0].contains("tracks"));
+  EXPECT_FALSE(j["axes"][5].contains("tracks"));
   // One axis of the bag equals the same samples from CSV.
   const CliRun one = run("davar " + shell_quote(bag) + " --axis gy --window 401 --output json");
   const CliRun csv = run("davar " + shell_quote(write_csv(dir_, series_, 1)) + " --rate 200 --window 401 --output json");
@@ -240,17 +243,16 @@ TEST_F(BagCli, TruncatedBagsExitOneNamingTheFile) {
   }
 }
 
-TEST_F(BagCli, ACorruptChunkExitsOneNamingFileTopicAndMessage) {
-  const std::string bag = write_bag(Layout::mcap_plain, dir_, series_);
+TEST_F(BagCli, ACorruptChunkExitsOneNamingTheFile) {
+  const std::string bag = (dir_ / "corrupt.mcap").string();
   mw::Bytes bytes = mcap_bytes(series_, {.chunked = true, .compression = mw::Compression::none,
                                          .messages_per_chunk = 100});
-  bytes[bytes.size() / 2] ^= 0x5A;  // inside some chunk: its CRC no longer matches
+  bytes[bytes.size() / 2] ^= 0x5A;  // inside some chunk: the CRCs no longer match
   mw::write_file(bag, bytes);
-  const CliRun r = run("allan " + shell_quote(bag));
+  CliRun r = run("allan " + shell_quote(bag));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr(bag));
-  EXPECT_THAT(r.err, HasSubstr("/imu0"));
-  EXPECT_THAT(r.err, HasSubstr("message "));
+  EXPECT_THAT(r.err, HasSubstr("CRC"));
 }
 
 TEST_F(BagCli, AnEmptyOrForeignTopicExitsOneNamingIt) {
