@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bag_formats.hpp"
+#include "bag_ros1_check.hpp"
 #include "gyronoise/core/text.hpp"
 
 namespace gyronoise::io::bags {
@@ -115,9 +116,13 @@ auto guarded(const BagPlace& place, Body&& body) {
     return body();
   } catch (const InputError&) {
     throw;
-  } catch (const rosbag::BagException& e) {
-    throw bag_error(place, std::string("not a readable ROS 1 bag: ") + e.what());
-  } catch (const std::exception& e) {
+  } catch (const rosbag::BagUnindexedException&) {
+    throw bag_error(place, "the ROS 1 bag has no index (a recording cut off before its end; "
+                           "`rosbag reindex` writes one)");
+  } catch (const rosbag::BagIOException& e) {
+    throw bag_error(place, std::string("not a readable ROS 1 bag (truncated or corrupt): ") +
+                               e.what());
+  } catch (const std::exception& e) {  // rosbag::BagException and what its libraries throw
     throw bag_error(place, std::string("not a readable ROS 1 bag: ") + e.what());
   }
 }
@@ -175,6 +180,7 @@ void check_topic(const rosbag::Bag& bag, const std::map<std::string, TopicConnec
 }
 
 void open_for_reading(rosbag::Bag& bag, const std::string& path, const BagPlace& place) {
+  check_ros1_bag_structure(place);  // rosbag_storage would crash on a corrupt length
   guarded(place, [&] { bag.open(path, rosbag::bagmode::Read); });
 }
 
