@@ -17,6 +17,7 @@
 // (2.16e6 * 7 * 8 bytes = 121 MB).
 // Run: build/release/bench/bench_bags [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -173,6 +174,7 @@ long status_kib(const char* key) {
 
 /// VmHWM - VmRSS before, over one pipeline run; -1 where the peak cannot be reset.
 double peak_rss_delta_mb(const std::string& path) {
+  malloc_trim(0);
   const long before = status_kib("VmRSS:");
   if (!std::ofstream("/proc/self/clear_refs").write("5", 1)) return -1;  // resets VmHWM
   benchmark::DoNotOptimize(bag_pipeline(path).size());
@@ -182,6 +184,10 @@ double peak_rss_delta_mb(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A fixed mmap threshold (glibc raises it after a large free, keeping the next large
+  // vectors in the heap): each run's sample vectors are then fresh mappings, returned at
+  // their end, so that the peak RSS delta of a run measures that run.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   return bench::run_benchmarks(argc, argv, 0, [] { files(); }, [](const bench::SummaryReporter& r) {
     const double reference = r.get("BM_ReferenceF64AllAxes/iterations:1/real_time");
     const double samples_mb = static_cast<double>(kMessages) * 7 * 8 / 1e6;

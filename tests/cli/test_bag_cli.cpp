@@ -46,7 +46,10 @@ const char* layout_name(Layout l) {
   return "?";
 }
 
-mw::Bytes mcap_bytes(const ImuSeries& series, mw::WriterOptions options, const std::string& topic = "/imu0") {
+// noinline: inlined with constant options, GCC 12 warns falsely (-Wstringop-overflow)
+// about the writer's first insert into its empty buffer.
+[[gnu::noinline]] mw::Bytes mcap_bytes(const ImuSeries& series, const mw::WriterOptions& options,
+                                       const std::string& topic = "/imu0") {
   mw::Writer writer(options);
   const auto channel = writer.add_channel(writer.add_schema("sensor_msgs/msg/Imu"), topic);
   for (std::size_t i = 0; i < series.size(); ++i) {

@@ -224,12 +224,12 @@ TEST(ImuBagTopics, SplitBagReadsItsFilesInOrderAndAddsTheirCounts) {
 
 // ---- dispatch to the real readers
 
-TEST_F(ImuBag, ReadsEachFormatThroughItsReader) {
-  const auto series = gyronoise::test::seeded_series(50);
-  gyronoise::test::write_ros1_bag(path("r.bag"), series);
-  const std::string db3 = gyronoise::test::write_ros2_sqlite3_bag(path("ros2"), series);
+// noinline: inlined with constant options, GCC 12 warns falsely (-Wstringop-overflow)
+// about the writer's first insert into its empty buffer.
+[[gnu::noinline]] void write_mcap(const std::string& path, const gyronoise::test::ImuSeries& series,
+                                  const gyronoise::test::mcap::WriterOptions& options) {
   namespace mw = gyronoise::test::mcap;
-  mw::Writer writer({.chunked = true, .compression = mw::Compression::zstd});
+  mw::Writer writer(options);
   const auto channel = writer.add_channel(writer.add_schema("sensor_msgs/msg/Imu"), "/imu0");
   for (std::size_t i = 0; i < series.size(); ++i) {
     mw::ImuSample sample;
@@ -239,7 +239,14 @@ TEST_F(ImuBag, ReadsEachFormatThroughItsReader) {
     for (std::size_t k = 0; k < 6; ++k) sample.values[k] = series.values[k][i];
     writer.add_imu(channel, sample);
   }
-  mw::write_file(path("m.mcap"), writer.finish());
+  mw::write_file(path, writer.finish());
+}
+
+TEST_F(ImuBag, ReadsEachFormatThroughItsReader) {
+  const auto series = gyronoise::test::seeded_series(50);
+  gyronoise::test::write_ros1_bag(path("r.bag"), series);
+  const std::string db3 = gyronoise::test::write_ros2_sqlite3_bag(path("ros2"), series);
+  write_mcap(path("m.mcap"), series, {.chunked = true, .compression = gyronoise::test::mcap::Compression::zstd});
   for (const auto& [bag, format] : std::vector<std::pair<std::string, BagFormat>>{
            {path("r.bag"), BagFormat::ros1}, {path("ros2"), BagFormat::ros2_sqlite3},
            {db3, BagFormat::ros2_sqlite3}, {path("m.mcap"), BagFormat::mcap}}) {
