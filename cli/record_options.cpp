@@ -94,7 +94,9 @@ void add_record_options(CLI::App& app, RecordOptions& o) {
   app.add_option("FILE", o.path,
                  "record to analyse, or - for standard input. Formats: CSV with a header, "
                  "whitespace-separated text (one or more numeric columns, '#' comments "
-                 "skipped), raw little-endian float64 (.f64)")
+                 "skipped), raw little-endian float64 (.f64); or an IMU bag, recognised by its "
+                 "content: ROS 1 .bag, ROS 2 .db3 or .mcap, or a ROS 2 bag directory (see --topic, "
+                 "--axis, --time)")
       ->required()
       ->check(non_empty(Default::none));
   app.add_option("--format", o.format,

@@ -5,6 +5,11 @@
 // axis in one JSON (six for all, in SI units), CSV gains an axis column; a gap is
 // handled by the stated rule (the longest stretch); malformed bags exit 1 naming the
 // file, the topic and the message index; the bag options on a CSV exit 2.
+// GCC 12 warns falsely (-Wstringop-overflow, "writing 1 or more bytes into a region of
+// size 0") on the MCAP test writer's first insert into its empty buffer once inlined here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wstringop-overflow"
+#endif
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -46,9 +51,7 @@ const char* layout_name(Layout l) {
   return "?";
 }
 
-// noinline: inlined with constant options, GCC 12 warns falsely (-Wstringop-overflow)
-// about the writer's first insert into its empty buffer.
-[[gnu::noinline]] mw::Bytes mcap_bytes(const ImuSeries& series, const mw::WriterOptions& options,
+mw::Bytes mcap_bytes(const ImuSeries& series, const mw::WriterOptions& options,
                                        const std::string& topic = "/imu0") {
   mw::Writer writer(options);
   const auto channel = writer.add_channel(writer.add_schema("sensor_msgs/msg/Imu"), topic);

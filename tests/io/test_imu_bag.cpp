@@ -3,6 +3,11 @@
 // directories, the choice of the topic and its errors, the axes kept, the header-stamp
 // fallback (on a fake storage, so that each rule is met alone), dispatch to the real
 // readers (on bags of each format), and the stamps' rule (bag_stamps.hpp).
+// GCC 12 warns falsely (-Wstringop-overflow, "writing 1 or more bytes into a region of
+// size 0") on the MCAP test writer's first insert into its empty buffer once inlined here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wstringop-overflow"
+#endif
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -224,9 +229,7 @@ TEST(ImuBagTopics, SplitBagReadsItsFilesInOrderAndAddsTheirCounts) {
 
 // ---- dispatch to the real readers
 
-// noinline: inlined with constant options, GCC 12 warns falsely (-Wstringop-overflow)
-// about the writer's first insert into its empty buffer.
-[[gnu::noinline]] void write_mcap(const std::string& path, const gyronoise::test::ImuSeries& series,
+void write_mcap(const std::string& path, const gyronoise::test::ImuSeries& series,
                                   const gyronoise::test::mcap::WriterOptions& options) {
   namespace mw = gyronoise::test::mcap;
   mw::Writer writer(options);
