@@ -3,6 +3,11 @@
 // directories, the choice of the topic and its errors, the axes kept, the header-stamp
 // fallback (on a fake storage, so that each rule is met alone), dispatch to the real
 // readers (on bags of each format), and the stamps' rule (bag_stamps.hpp).
+// GCC 12 warns falsely (-Wstringop-overflow, "writing 1 or more bytes into a region of
+// size 0") on the MCAP test writer's first insert into its empty buffer once inlined here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wstringop-overflow"
+#endif
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -224,12 +229,10 @@ TEST(ImuBagTopics, SplitBagReadsItsFilesInOrderAndAddsTheirCounts) {
 
 // ---- dispatch to the real readers
 
-TEST_F(ImuBag, ReadsEachFormatThroughItsReader) {
-  const auto series = gyronoise::test::seeded_series(50);
-  gyronoise::test::write_ros1_bag(path("r.bag"), series);
-  const std::string db3 = gyronoise::test::write_ros2_sqlite3_bag(path("ros2"), series);
+void write_mcap(const std::string& path, const gyronoise::test::ImuSeries& series,
+                                  const gyronoise::test::mcap::WriterOptions& options) {
   namespace mw = gyronoise::test::mcap;
-  mw::Writer writer({.chunked = true, .compression = mw::Compression::zstd});
+  mw::Writer writer(options);
   const auto channel = writer.add_channel(writer.add_schema("sensor_msgs/msg/Imu"), "/imu0");
   for (std::size_t i = 0; i < series.size(); ++i) {
     mw::ImuSample sample;
@@ -239,7 +242,14 @@ TEST_F(ImuBag, ReadsEachFormatThroughItsReader) {
     for (std::size_t k = 0; k < 6; ++k) sample.values[k] = series.values[k][i];
     writer.add_imu(channel, sample);
   }
-  mw::write_file(path("m.mcap"), writer.finish());
+  mw::write_file(path, writer.finish());
+}
+
+TEST_F(ImuBag, ReadsEachFormatThroughItsReader) {
+  const auto series = gyronoise::test::seeded_series(50);
+  gyronoise::test::write_ros1_bag(path("r.bag"), series);
+  const std::string db3 = gyronoise::test::write_ros2_sqlite3_bag(path("ros2"), series);
+  write_mcap(path("m.mcap"), series, {.chunked = true, .compression = gyronoise::test::mcap::Compression::zstd});
   for (const auto& [bag, format] : std::vector<std::pair<std::string, BagFormat>>{
            {path("r.bag"), BagFormat::ros1}, {path("ros2"), BagFormat::ros2_sqlite3},
            {db3, BagFormat::ros2_sqlite3}, {path("m.mcap"), BagFormat::mcap}}) {
