@@ -369,7 +369,8 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
   sub.add_option("--terms", a.terms,
                  "terms to fit: auto (a term is kept only if its squared coefficient is at least "
                  "--selection-z standard errors above zero) or a list such as N,B,K of Q (quantization), N "
-                 "(angle random walk), B (bias instability), K (rate random walk), R (rate ramp)")
+                 "(angle random walk), B (bias instability), K (rate random walk), R (rate ramp); for an "
+                 "accelerometer N is the velocity random walk and K the acceleration random walk")
       ->check(parsed_by([](const std::string& t) { parse_terms(t); }, "auto|LIST"))
       ->capture_default_str();
   sub.add_option("--selection-z", a.selection_z,
