@@ -3,6 +3,7 @@
 Functions (SI inside: rad, s; each docstring states its units):
 
 * :func:`allan` -- Allan-family deviations with confidence intervals (``gyronoise allan``).
+* :func:`deviations` -- one estimator's deviations alone, without intervals (the fast path).
 * :func:`fit` -- noise coefficients Q, N, B, K, R with intervals, of a record or a curve
   (``gyronoise fit``).
 * :func:`simulate` -- a scenario's record and its truth (``gyronoise simulate``).
@@ -31,8 +32,8 @@ from ._gyronoise import InputError
 
 __version__ = _gyronoise.__version__
 
-__all__ = ["AllanResult", "Changes", "Coefficient", "DavarResult", "FitResult", "InputError", "Simulation",
-           "allan", "changes", "davar", "fit", "simulate", "validate", "__version__"]
+__all__ = ["AllanResult", "Changes", "Coefficient", "DavarResult", "Deviations", "FitResult", "InputError",
+           "Simulation", "allan", "changes", "davar", "deviations", "fit", "simulate", "validate", "__version__"]
 
 Taus = Union[str, Sequence[float], np.ndarray]
 
@@ -112,6 +113,39 @@ def allan(data: Any, rate: float = 1.0, input_kind: str = "rate",
     curves = _gyronoise._allan(data, float(rate), input_kind, estimators, taus, float(confidence),
                                noise_id, edf_model, units or "", output_units or "", int(threads))
     return {c["estimator"]: AllanResult(c) for c in curves}
+
+
+class Deviations:
+    """One estimator's deviations without intervals (:func:`deviations`): NumPy arrays
+    ``tau_s`` (s), ``m``, ``n`` (terms averaged), ``deviation`` (in ``unit``), and
+    ``estimator``, ``unit``."""
+
+    __slots__ = ("estimator", "unit", "tau_s", "m", "n", "deviation")
+
+    def __init__(self, fields: dict[str, Any]) -> None:
+        for name in self.__slots__:
+            setattr(self, name, fields[name])
+
+    def __len__(self) -> int:
+        return len(self.tau_s)
+
+    def __repr__(self) -> str:
+        return f"Deviations(estimator={self.estimator!r}, unit={self.unit!r}, points={len(self)})"
+
+
+def deviations(data: Any, rate: float = 1.0, input_kind: str = "rate", estimator: str = "oadev",
+               taus: Taus = "octave", units: Optional[str] = None, threads: int = 1) -> Deviations:
+    """One estimator's deviations at the grid's taus, without noise identification, EDF or
+    intervals: the fast path for callers that need none (e.g. allantools' functions).
+
+    data, rate (Hz), input_kind, taus (the same grids and rules), units, threads: as for
+    :func:`allan`; estimator: one name ("adev", "oadev", "mdev", "tdev", "hdev", "ohdev",
+    "totdev"). The values are bit-identical to :func:`allan`'s ``deviation`` for the same
+    call, in the record's own unit (TDEV in the angle unit it integrates to, e.g. rad for
+    rad/s, s for dimensionless data). Returns :class:`Deviations`; the GIL is released.
+    """
+    return Deviations(_gyronoise._deviations(data, float(rate), input_kind, estimator, taus, units or "",
+                                             int(threads)))
 
 
 # ---- fit ------------------------------------------------------------------------------

@@ -29,6 +29,12 @@ def _allan(data: npt.ArrayLike, rate: float, input_kind: str, estimators: Union[
     """Curves as dicts: estimator, unit, tau0_s (s), n_phase_points, and the arrays tau_s (s),
     m, n, deviation, ci_low, ci_high (in unit), edf, alpha."""
 
+def _deviations(data: npt.ArrayLike, rate: float, input_kind: str, estimator: str,
+                taus: Union[str, Sequence[float], npt.NDArray[np.float64]], units: str,
+                threads: int) -> dict[str, Any]:
+    """One estimator without intervals: estimator, unit, and the arrays tau_s (s), m, n,
+    deviation (in unit)."""
+
 def _fit_record(data: npt.ArrayLike, rate: float, input_kind: str, units: str, estimator: str,
                 taus: Union[str, Sequence[float]], noise_id: Union[str, int], method: str, terms: str,
                 confidence: float, selection_z: float, ramp_model: str, tau_correlation: str,

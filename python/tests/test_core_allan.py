@@ -143,3 +143,26 @@ def test_each_bad_option_names_itself(argument, value):
 def test_records_too_short_are_refused_in_the_record_s_terms():
     with pytest.raises(gyronoise.InputError, match="oadev needs at least 5 rate samples"):
         gyronoise.allan(white_rate(4))
+
+
+@pytest.mark.parametrize("kwargs", [
+    {},
+    {"input_kind": "angle", "units": "s", "taus": "all"},
+    {"units": "mrad/s", "taus": [0.01, 0.3, 1.0]},
+    {"units": "1", "taus": "log:5", "threads": 2},
+])
+def test_deviations_are_allan_s_without_the_intervals(kwargs):
+    y = white_rate(30_000)
+    full = gyronoise.allan(y, rate=100.0, estimators=ESTIMATORS, **kwargs)
+    for name in ESTIMATORS:
+        fast = gyronoise.deviations(y, rate=100.0, estimator=name, **kwargs)
+        assert (fast.estimator, fast.unit) == (name, full[name].unit)
+        for field in ("tau_s", "m", "n", "deviation"):
+            np.testing.assert_array_equal(getattr(fast, field), getattr(full[name], field), err_msg=f"{name}.{field}")
+
+
+def test_deviations_refuse_what_allan_refuses():
+    for kwargs, key in [({"estimator": "oadev,mdev"}, "estimator"), ({"taus": [1e6]}, "taus"), ({"threads": 0}, "threads")]:
+        with pytest.raises(gyronoise.InputError) as error:
+            gyronoise.deviations(white_rate(1000), **kwargs)
+        assert error.value.key == key
