@@ -9,6 +9,9 @@
 // bias, as bench_allan), then what gyronoise.allan(y, rate=100) runs: the variation
 // check, the phase, and the Allan engine (estimates, noise identification, EDF and
 // intervals) for OADEV at octave taus, one thread.
+// BM_DeviationsOadevOctave: what gyronoise.deviations(y, rate=100) runs on the same
+// samples: the variation check, the phase, the octave factors and the cache-blocked batch
+// (analysis::variances), no noise identification or intervals.
 // BM_SimulatePaper: what gyronoise.simulate("scenarios/pid_davar_paper_static.yaml")
 // runs: the scenario file read, the 600 s record simulated, the truth as JSON text.
 // The scenario is read relative to the working directory (run it from the source tree,
@@ -22,7 +25,9 @@
 #include <vector>
 
 #include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/phase.hpp"
+#include "gyronoise/analysis/tau_grid.hpp"
 #include "gyronoise/core/units.hpp"
 #include "gyronoise/io/scenario_yaml.hpp"
 #include "gyronoise/io/truth_json.hpp"
@@ -58,6 +63,18 @@ void BM_AllanOadevOctave(benchmark::State& state) {
   }
 }
 
+void BM_DeviationsOadevOctave(benchmark::State& state) {
+  const auto& y = rate();
+  ga::TauGrid octave;
+  for (auto _ : state) {
+    ga::check_record_varies(y, gyronoise::SampleKind::rate, "array", "data");
+    const auto x = ga::phase_from_rate(y, kTau0);
+    const auto ms = ga::averaging_factors(octave, kTau0, ga::Estimator::oadev, static_cast<long>(x.size()));
+    auto estimates = ga::variances(ga::Estimator::oadev, x, kTau0, ms);
+    benchmark::DoNotOptimize(estimates.data());
+  }
+}
+
 void BM_SimulatePaper(benchmark::State& state) {
   const char* chosen = std::getenv("GYRONOISE_BENCH_SCENARIO");
   const std::string path = chosen ? chosen : "scenarios/pid_davar_paper_static.yaml";
@@ -73,5 +90,6 @@ void BM_SimulatePaper(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_AllanOadevOctave)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DeviationsOadevOctave)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SimulatePaper)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

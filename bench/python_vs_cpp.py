@@ -6,12 +6,13 @@
         [--build build/release] [--rounds 3] [--repetitions 5]
 
 Times, in this Python process, gyronoise.allan(y, rate=100) (OADEV at octave taus, 1e7
-white rate samples, one thread) and gyronoise.simulate of scenarios/pid_davar_paper_static.yaml
+white rate samples, one thread), gyronoise.deviations(y, rate=100) (the same without
+intervals) and gyronoise.simulate of scenarios/pid_davar_paper_static.yaml
 (600 s at 100 Hz), and runs bench/bench_python_reference (the same calls from C++) between
 them, in alternating rounds so that both sides see the same machine load. Prints the
 medians of wall and CPU time (CPU time: of this process for Python, of the benchmark for
 C++; it is the fairer figure on a loaded machine), the ratios and the issue's targets:
-allan at most 5 % slower than C++, simulate at most 10 ms more than C++.
+allan (and deviations) at most 5 % slower than C++, simulate at most 10 ms more than C++.
 """
 from __future__ import annotations
 
@@ -65,6 +66,7 @@ def main() -> int:
     y = np.random.default_rng(20240611).normal(0.02, 0.1, 10_000_000)
     cases = {
         "allan": (lambda: gyronoise.allan(y, rate=100.0), "BM_AllanOadevOctave", args.repetitions),
+        "deviations": (lambda: gyronoise.deviations(y, rate=100.0), "BM_DeviationsOadevOctave", args.repetitions),
         "simulate": (lambda: gyronoise.simulate(SCENARIO), "BM_SimulatePaper", 4 * args.repetitions),
     }
     samples = {k: {"py_wall": [], "py_cpu": [], "cpp_wall": [], "cpp_cpu": []} for k in cases}
@@ -79,15 +81,15 @@ def main() -> int:
 
     print(f"gyronoise {gyronoise.__version__}: module against bench_python_reference, "
           f"{args.rounds} rounds x {args.repetitions} repetitions, medians")
-    print(f"{'work':<10}{'clock':<6}{'Python':>12}{'C++':>12}{'ratio':>8}{'diff':>11}  target")
+    print(f"{'work':<12}{'clock':<6}{'Python':>12}{'C++':>12}{'ratio':>8}{'diff':>11}  target")
     for key, s in samples.items():
         for clock in ("wall", "cpu"):
             py, cpp = statistics.median(s[f"py_{clock}"]), statistics.median(s[f"cpp_{clock}"])
-            if key == "allan":
+            if key in ("allan", "deviations"):
                 target = f"ratio <= 1.05: {'met' if py / cpp <= 1.05 else 'MISSED'}"
             else:
                 target = f"diff <= 10 ms: {'met' if py - cpp <= 0.010 else 'MISSED'}"
-            print(f"{key:<10}{clock:<6}{py * 1e3:>10.1f}ms{cpp * 1e3:>10.1f}ms{py / cpp:>8.3f}"
+            print(f"{key:<12}{clock:<6}{py * 1e3:>10.1f}ms{cpp * 1e3:>10.1f}ms{py / cpp:>8.3f}"
                   f"{(py - cpp) * 1e3:>9.1f}ms  {target}")
     return 0
 
