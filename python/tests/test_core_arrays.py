@@ -87,22 +87,50 @@ def test_the_input_error_carries_its_context():
     assert str(e).startswith("'estimator': value 'nope'")
 
 
-def test_the_gil_is_released_while_computing():
-    # With the GIL held for the whole call, the main thread could not run between the
-    # worker's start and its end: its longest pause would be the whole call. Released, the
-    # main thread keeps running; its longest pause is a scheduling slice (about 5 ms), far
-    # below half of the call (>= 50 ms here: 2e6 samples, all seven estimators).
-    y = np.random.default_rng(4).normal(size=2_000_000)
-    estimators = ("adev", "oadev", "mdev", "tdev", "hdev", "ohdev", "totdev")
-    start = time.perf_counter()
-    gyronoise.allan(y, estimators=estimators)
-    alone = time.perf_counter() - start
-    worker = threading.Thread(target=gyronoise.allan, args=(y,), kwargs={"estimators": estimators})
+def longest_pause_of_the_main_thread(work) -> float:
+    """The longest gap between two iterations of a busy loop in this thread while `work`
+    runs in another thread."""
+    worker = threading.Thread(target=work)
     worker.start()
     last, longest = time.perf_counter(), 0.0
     while worker.is_alive():
         now = time.perf_counter()
         longest, last = max(longest, now - last), now
     worker.join()
+    return longest
+
+
+def test_the_gil_is_released_while_computing():
+    # With the GIL held for the whole call, the main thread could not run between the
+    # worker's start and its end: its longest pause would be the whole call. Released, the
+    # main thread keeps running; its longest pause is a scheduling slice (about 5 ms), far
+    # below half of the call (>= 50 ms here: 2e6 samples, all seven estimators). A loaded
+    # machine can stall the main thread once; a held GIL fails every attempt, so three
+    # attempts keep the test able to fail and not flaky.
+    y = np.random.default_rng(4).normal(size=2_000_000)
+    estimators = ("adev", "oadev", "mdev", "tdev", "hdev", "ohdev", "totdev")
+    start = time.perf_counter()
+    gyronoise.allan(y, estimators=estimators)
+    alone = time.perf_counter() - start
     assert alone > 0.05
-    assert longest < alone / 2, (longest, alone)
+    pauses = []
+    for _ in range(3):
+        pauses.append(longest_pause_of_the_main_thread(lambda: gyronoise.allan(y, estimators=estimators)))
+        if pauses[-1] < alone / 2:
+            break
+    assert min(pauses) < alone / 2, (pauses, alone)
+
+
+def test_the_gil_is_released_while_simulating():
+    scenario = {"seed": 1, "sample_rate_hz": 1000, "duration_s": 2000,
+                "axes": [{"name": "x", "noise": {"N": "1 deg/sqrt(h)", "K": "10 deg/h/sqrt(h)"}}]}
+    start = time.perf_counter()
+    gyronoise.simulate(scenario)
+    alone = time.perf_counter() - start
+    assert alone > 0.05
+    pauses = []
+    for _ in range(3):
+        pauses.append(longest_pause_of_the_main_thread(lambda: gyronoise.simulate(scenario)))
+        if pauses[-1] < alone / 2:
+            break
+    assert min(pauses) < alone / 2, (pauses, alone)
