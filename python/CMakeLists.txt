@@ -70,7 +70,8 @@ install(FILES ${_py_files} DESTINATION ${GYRONOISE_PYTHON_INSTALL_DIR}/gyronoise
 if(GYRONOISE_BUILD_TESTS)
   set(_py_test_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
                    "GYRONOISE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                   "MPLBACKEND=Agg")
+                   "MPLBACKEND=Agg"
+                   "PYTHONDONTWRITEBYTECODE=1")  # no __pycache__ in the source tree
   if(TARGET gyronoise)  # the CLI, against which simulate's output is compared
     list(APPEND _py_test_env "GYRONOISE_EXECUTABLE=$<TARGET_FILE:gyronoise>")
   endif()
