@@ -20,6 +20,21 @@ def test_a_study_is_the_cli_s_results_json(tmp_path):
     assert results == expected
 
 
+def test_a_scenario_with_bursts_runs_the_dynamic_study_as_the_cli(tmp_path):
+    weak_burst = str(SCENARIOS / "weak_burst.yaml")
+    cli("validate", weak_burst, "--trials", "2", "--methods", "pelt,davar:1001", "--no-tracks", "--no-html",
+        "--no-progress", "--out", tmp_path)
+    expected = json.loads((tmp_path / "results.json").read_text())
+    calls = []
+    results = gyronoise.validate(weak_burst, trials=2, methods=("pelt", "davar:1001"), tracks=False,
+                                 progress=lambda done, total: calls.append(done))
+    assert results == expected
+    assert calls == [1, 2]
+    with pytest.raises(gyronoise.InputError) as error:
+        gyronoise.validate(weak_burst, trials=2, methods="ceres")  # fit methods score stationary scenarios
+    assert error.value.key == "methods"
+
+
 def test_threads_do_not_change_the_study_and_progress_counts_every_trial():
     calls = []
     one = gyronoise.validate(PAPER, **STUDY, progress=lambda done, total: calls.append((done, total)))
