@@ -184,11 +184,14 @@ class Coefficient:
 class FitResult:
     """A fit: ``coefficients`` maps each of "Q", "N", "B", "K", "R" to a :class:`Coefficient`;
     ``method``, ``confidence`` (of the intervals), ``quality`` (chi2, p_value, residuals, ...),
-    ``warnings`` (text) and ``report`` (the whole ``gyronoise fit --output json`` dict)."""
+    ``warnings`` (text) and ``report`` (the whole ``gyronoise fit --output json`` dict);
+    :meth:`kalibr_yaml` is ``gyronoise fit --kalibr``'s file."""
 
-    __slots__ = ("report", "coefficients", "method", "confidence", "quality", "warnings")
+    __slots__ = ("report", "coefficients", "method", "confidence", "quality", "warnings", "_kalibr")
 
-    def __init__(self, report: dict[str, Any]) -> None:
+    def __init__(self, texts: dict[str, Any]) -> None:
+        report = json.loads(texts["json"])
+        self._kalibr = texts
         self.report = report
         self.coefficients = {t: Coefficient(t, e) for t, e in report["coefficients"].items()}
         self.method = report["method"]
@@ -198,6 +201,17 @@ class FitResult:
 
     def __getitem__(self, term: str) -> Coefficient:
         return self.coefficients[term]
+
+    def kalibr_yaml(self, allow_unresolved: bool = False) -> str:
+        """The Kalibr / OpenVINS / VINS-Mono gyroscope noise YAML (``gyronoise fit --kalibr``):
+        gyroscope_noise_density = N in rad/s/sqrt(Hz) and gyroscope_random_walk = K in
+        rad/s^2/sqrt(Hz) (the rate random walk, never B). Raises InputError when N or K is
+        not fitted, or unresolved (z < 2) unless ``allow_unresolved`` (then its one-sided
+        upper bound is written, with a comment saying so)."""
+        text, error = (("kalibr_bound", "kalibr_bound_error") if allow_unresolved else ("kalibr", "kalibr_error"))
+        if self._kalibr[text] is None:
+            raise _input_error("kalibr", self._kalibr[error])
+        return self._kalibr[text]
 
     def __repr__(self) -> str:
         fitted = ", ".join(repr(c) for c in self.coefficients.values() if c.fitted)
@@ -280,7 +294,7 @@ def fit(data: Any = None, rate: float = 1.0, *, tau: Any = None, deviation: Any 
             raise _input_error("data", "give a record (data, rate), an AllanResult, or tau and deviation arrays")
         text = _gyronoise._fit_record(data, float(rate), input_kind, units or "", estimator or "oadev", taus,
                                       noise_id, *fit_args, int(threads))
-    return FitResult(json.loads(text))
+    return FitResult(text)
 
 
 # ---- simulate and validate ----------------------------------------------------------------

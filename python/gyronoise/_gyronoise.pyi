@@ -38,15 +38,16 @@ def _deviations(data: npt.ArrayLike, rate: float, input_kind: str, estimator: st
 def _fit_record(data: npt.ArrayLike, rate: float, input_kind: str, units: str, estimator: str,
                 taus: Union[str, Sequence[float]], noise_id: Union[str, int], method: str, terms: str,
                 confidence: float, selection_z: float, ramp_model: str, tau_correlation: str,
-                cross_check: bool, threads: int) -> str:
-    """The JSON text of `gyronoise fit --output json` for a record (coefficients in
-    conventional units and SI)."""
+                cross_check: bool, threads: int) -> dict[str, Optional[str]]:
+    """The texts of a record's fit: json (`gyronoise fit --output json`: coefficients in
+    conventional units and SI), kalibr / kalibr_bound (`--kalibr` without / with
+    --kalibr-allow-unresolved) or kalibr_error / kalibr_bound_error (why it is refused)."""
 
 def _fit_curve(csv: str, unit: str, estimator: str, duration: Optional[float], tau0: Optional[float],
                method: str, terms: str, confidence: float, selection_z: float, ramp_model: str,
-               tau_correlation: str, cross_check: bool) -> str:
-    """The JSON text of `gyronoise fit --output json` for a curve given as CSV text
-    (io/curve_reader.hpp's columns: tau_s, deviation, n, edf, m; deviation in `unit`)."""
+               tau_correlation: str, cross_check: bool) -> dict[str, Optional[str]]:
+    """As _fit_record, for a curve given as CSV text (io/curve_reader.hpp's columns: tau_s,
+    deviation, n, edf, m; deviation in `unit`)."""
 
 def _simulate(kind: str, text: str, seed: Optional[int], duration: Optional[float], units: str,
               threads: int) -> dict[str, Any]:

@@ -8,7 +8,8 @@
 // (written by the Python side with repr, which reads back exactly) and is read by the
 // io layer's curve reader (io/curve_reader.hpp), whose rules (units, inferred N and
 // tau0, every check) are the CLI's for a curve file. The result is the CLI's JSON
-// (io::format_fit_json), which the Python side loads. The GIL is released while fitting.
+// (io::format_fit_json), which the Python side loads, and its Kalibr YAML (--kalibr,
+// io::kalibr_yaml) or the reason it is refused. The GIL is released while fitting.
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,8 +68,17 @@ FitArgs fit_args(const std::string& method, const std::string& terms, double con
   return {method, terms, confidence, selection_z, ramp_model, tau_correlation, cross_check};
 }
 
-std::string report_json(const std::string& source, const std::string& kind, const analysis::FitInput& input,
-                        analysis::FitResult result) {
+/// The fit's report as the CLI writes it: "json" (io::format_fit_json) and, for each way of
+/// treating an unresolved coefficient, the Kalibr YAML (io::kalibr_yaml) or the InputError
+/// message that refuses it ("kalibr" / "kalibr_error": refuse; "kalibr_bound" /
+/// "kalibr_bound_error": upper_bound), so that FitResult.kalibr_yaml() needs no second fit.
+struct ReportTexts {
+  std::string json;
+  std::optional<std::string> kalibr, kalibr_error, kalibr_bound, kalibr_bound_error;
+};
+
+ReportTexts report_texts(const std::string& source, const std::string& kind, const analysis::FitInput& input,
+                         analysis::FitResult result) {
   io::FitReport report;
   report.source = source;
   report.input = kind;
@@ -78,7 +88,28 @@ std::string report_json(const std::string& source, const std::string& kind, cons
   report.sample_interval_s = input.tau0;
   for (const auto& p : input.points) report.taus_s.push_back(p.tau_s);
   report.result = std::move(result);
-  return io::format_fit_json(report);
+  ReportTexts texts;
+  texts.json = io::format_fit_json(report);
+  const auto kalibr = [&](io::UnresolvedKalibr mode, std::optional<std::string>& text, std::optional<std::string>& error) {
+    try {
+      text = io::kalibr_yaml(report, mode);
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+  };
+  kalibr(io::UnresolvedKalibr::refuse, texts.kalibr, texts.kalibr_error);
+  kalibr(io::UnresolvedKalibr::upper_bound, texts.kalibr_bound, texts.kalibr_bound_error);
+  return texts;
+}
+
+py::dict texts_dict(const ReportTexts& t) {
+  py::dict d;
+  d["json"] = t.json;
+  d["kalibr"] = t.kalibr;
+  d["kalibr_error"] = t.kalibr_error;
+  d["kalibr_bound"] = t.kalibr_bound;
+  d["kalibr_bound_error"] = t.kalibr_bound_error;
+  return d;
 }
 
 /// The grid's points on this record within the fit's limit (cmd_fit.cpp's check_fit_points).
@@ -91,7 +122,7 @@ void check_fit_points(const analysis::TauGrid& grid, double tau0, analysis::Esti
                      {.key = "taus"});
 }
 
-std::string fit_record(const py::handle& data, double rate_hz, const std::string& input_kind, const std::string& units,
+py::dict fit_record(const py::handle& data, double rate_hz, const std::string& input_kind, const std::string& units,
                        const std::string& estimator, const py::handle& taus, const py::handle& noise,
                        const std::string& method, const std::string& terms, double confidence, double selection_z,
                        const std::string& ramp_model, const std::string& tau_correlation, bool cross_check,
@@ -104,16 +135,20 @@ std::string fit_record(const py::handle& data, double rate_hz, const std::string
   const analysis::FitOptions options = fit_options(
       fit_args(method, terms, confidence, selection_z, ramp_model, tau_correlation, cross_check));
   check_length(e, record);
-  py::gil_scoped_release free_interpreter;
-  std::vector<double> phase = record_phase(record);
-  check_fit_points(allan.taus, record.tau0_s, e, static_cast<long>(phase.size()));
-  const analysis::AllanCurve curve = analysis::allan(e, phase, record.tau0_s, record.rate_unit(), allan);
-  const analysis::FitInput input = analysis::fit_input(curve);
-  for (double& v : phase) v *= record.unit.to_si;  // the record's phase in rad (fit_record's unit)
-  return report_json("array", "record", input, analysis::fit_record(input, phase, options));
+  ReportTexts texts;
+  {
+    py::gil_scoped_release free_interpreter;
+    std::vector<double> phase = record_phase(record);
+    check_fit_points(allan.taus, record.tau0_s, e, static_cast<long>(phase.size()));
+    const analysis::AllanCurve curve = analysis::allan(e, phase, record.tau0_s, record.rate_unit(), allan);
+    const analysis::FitInput input = analysis::fit_input(curve);
+    for (double& v : phase) v *= record.unit.to_si;  // the record's phase in rad (fit_record's unit)
+    texts = report_texts("array", "record", input, analysis::fit_record(input, phase, options));
+  }
+  return texts_dict(texts);
 }
 
-std::string fit_curve(const std::string& csv, const std::string& unit, const std::string& estimator,
+py::dict fit_curve(const std::string& csv, const std::string& unit, const std::string& estimator,
                       std::optional<double> duration_s, std::optional<double> tau0_s, const std::string& method,
                       const std::string& terms, double confidence, double selection_z, const std::string& ramp_model,
                       const std::string& tau_correlation, bool cross_check) {
@@ -125,9 +160,13 @@ std::string fit_curve(const std::string& csv, const std::string& unit, const std
   read.validate();
   const analysis::FitOptions options = fit_options(
       fit_args(method, terms, confidence, selection_z, ramp_model, tau_correlation, cross_check));
-  py::gil_scoped_release free_interpreter;
-  const io::CurveFile file = io::parse_curve_text(csv, "curve", read);
-  return report_json("curve", "curve", file.input, analysis::fit(file.input, options));
+  ReportTexts texts;
+  {
+    py::gil_scoped_release free_interpreter;
+    const io::CurveFile file = io::parse_curve_text(csv, "curve", read);
+    texts = report_texts("curve", "curve", file.input, analysis::fit(file.input, options));
+  }
+  return texts_dict(texts);
 }
 
 }  // namespace
@@ -137,11 +176,11 @@ void bind_fit(py::module_& m) {
         py::arg("estimator"), py::arg("taus"), py::arg("noise_id"), py::arg("method"), py::arg("terms"),
         py::arg("confidence"), py::arg("selection_z"), py::arg("ramp_model"), py::arg("tau_correlation"),
         py::arg("cross_check"), py::arg("threads"),
-        "Internal: the JSON text of `gyronoise fit --output json` for a record array; see gyronoise.fit.");
+        "Internal: the texts of `gyronoise fit --output json` and --kalibr for a record array; see gyronoise.fit.");
   m.def("_fit_curve", &fit_curve, py::arg("csv"), py::arg("unit"), py::arg("estimator"), py::arg("duration"),
         py::arg("tau0"), py::arg("method"), py::arg("terms"), py::arg("confidence"), py::arg("selection_z"),
         py::arg("ramp_model"), py::arg("tau_correlation"), py::arg("cross_check"),
-        "Internal: the JSON text of `gyronoise fit --output json` for a curve given as CSV text; see gyronoise.fit.");
+        "Internal: the texts of `gyronoise fit --output json` and --kalibr for a curve given as CSV text; see gyronoise.fit.");
 }
 
 }  // namespace gyronoise::python

@@ -108,3 +108,17 @@ def test_a_curve_and_a_record_at_once_is_refused():
     with pytest.raises(gyronoise.InputError) as error:
         gyronoise.fit(tau=[1.0, 2.0], deviation=[1.0])
     assert error.value.key == "deviation"
+
+
+def test_kalibr_yaml_is_the_cli_s_file(paper_record, tmp_path):
+    # 600 s do not resolve K (z < 2): refused unless the upper bound is allowed, as --kalibr.
+    run, path = paper_record
+    from core_support import cli
+    kalibr = tmp_path / "imu.yaml"
+    cli("fit", path, "--rate", "100", "--kalibr", kalibr, "--kalibr-allow-unresolved", "-o", tmp_path / "fit.txt")
+    result = gyronoise.fit(run.samples["x"], run.rate)
+    # The header names the source: the file for the CLI, "array" for the module.
+    assert result.kalibr_yaml(allow_unresolved=True) == kalibr.read_text().replace(str(path), "array")
+    with pytest.raises(gyronoise.InputError, match="K") as error:
+        result.kalibr_yaml()
+    assert error.value.key == "kalibr"
