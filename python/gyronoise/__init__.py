@@ -18,12 +18,10 @@ Build and install: README.md, "Python module".
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any, Optional, Union
-
 import json
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, Optional, Union
 
 import numpy as np
 
@@ -108,7 +106,9 @@ def allan(data: Any, rate: float = 1.0, input_kind: str = "rate",
     threads: worker threads of the estimator sums, 1..256; results are bit-identical.
 
     Returns {estimator name: AllanResult}, in the order asked. The GIL is released while
-    computing. Raises InputError (key, value) for every broken rule.
+    computing. Raises InputError (key, value) for every broken rule. Of the CLI's options,
+    the file's (--format, --column, --time-column, ...) have no meaning for an array,
+    --start/--end are a slice, and --plot is matplotlib's (tau_s, deviation, ci_low, ci_high).
     """
     curves = _gyronoise._allan(data, float(rate), input_kind, estimators, taus, float(confidence),
                                noise_id, edf_model, units or "", output_units or "", int(threads))
