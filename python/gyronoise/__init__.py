@@ -3,6 +3,7 @@
 Functions (SI inside: rad, s; each docstring states its units):
 
 * :func:`allan` -- Allan-family deviations with confidence intervals (``gyronoise allan``).
+* :func:`deviations` -- one estimator's deviations alone, without intervals (the fast path).
 * :func:`fit` -- noise coefficients Q, N, B, K, R with intervals, of a record or a curve
   (``gyronoise fit``).
 * :func:`simulate` -- a scenario's record and its truth (``gyronoise simulate``).
@@ -17,12 +18,10 @@ Build and install: README.md, "Python module".
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any, Optional, Union
-
 import json
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, Optional, Union
 
 import numpy as np
 
@@ -31,8 +30,8 @@ from ._gyronoise import InputError
 
 __version__ = _gyronoise.__version__
 
-__all__ = ["AllanResult", "Changes", "Coefficient", "DavarResult", "FitResult", "InputError", "Simulation",
-           "allan", "changes", "davar", "fit", "simulate", "validate", "__version__"]
+__all__ = ["AllanResult", "Changes", "Coefficient", "DavarResult", "Deviations", "FitResult", "InputError",
+           "Simulation", "allan", "changes", "davar", "deviations", "fit", "simulate", "validate", "__version__"]
 
 Taus = Union[str, Sequence[float], np.ndarray]
 
@@ -107,11 +106,46 @@ def allan(data: Any, rate: float = 1.0, input_kind: str = "rate",
     threads: worker threads of the estimator sums, 1..256; results are bit-identical.
 
     Returns {estimator name: AllanResult}, in the order asked. The GIL is released while
-    computing. Raises InputError (key, value) for every broken rule.
+    computing. Raises InputError (key, value) for every broken rule. Of the CLI's options,
+    the file's (--format, --column, --time-column, ...) have no meaning for an array,
+    --start/--end are a slice, and --plot is matplotlib's (tau_s, deviation, ci_low, ci_high).
     """
     curves = _gyronoise._allan(data, float(rate), input_kind, estimators, taus, float(confidence),
                                noise_id, edf_model, units or "", output_units or "", int(threads))
     return {c["estimator"]: AllanResult(c) for c in curves}
+
+
+class Deviations:
+    """One estimator's deviations without intervals (:func:`deviations`): NumPy arrays
+    ``tau_s`` (s), ``m``, ``n`` (terms averaged), ``deviation`` (in ``unit``), and
+    ``estimator``, ``unit``."""
+
+    __slots__ = ("estimator", "unit", "tau_s", "m", "n", "deviation")
+
+    def __init__(self, fields: dict[str, Any]) -> None:
+        for name in self.__slots__:
+            setattr(self, name, fields[name])
+
+    def __len__(self) -> int:
+        return len(self.tau_s)
+
+    def __repr__(self) -> str:
+        return f"Deviations(estimator={self.estimator!r}, unit={self.unit!r}, points={len(self)})"
+
+
+def deviations(data: Any, rate: float = 1.0, input_kind: str = "rate", estimator: str = "oadev",
+               taus: Taus = "octave", units: Optional[str] = None, threads: int = 1) -> Deviations:
+    """One estimator's deviations at the grid's taus, without noise identification, EDF or
+    intervals: the fast path for callers that need none (e.g. allantools' functions).
+
+    data, rate (Hz), input_kind, taus (the same grids and rules), units, threads: as for
+    :func:`allan`; estimator: one name ("adev", "oadev", "mdev", "tdev", "hdev", "ohdev",
+    "totdev"). The values are bit-identical to :func:`allan`'s ``deviation`` for the same
+    call, in the record's own unit (TDEV in the angle unit it integrates to, e.g. rad for
+    rad/s, s for dimensionless data). Returns :class:`Deviations`; the GIL is released.
+    """
+    return Deviations(_gyronoise._deviations(data, float(rate), input_kind, estimator, taus, units or "",
+                                             int(threads)))
 
 
 # ---- fit ------------------------------------------------------------------------------
@@ -150,11 +184,14 @@ class Coefficient:
 class FitResult:
     """A fit: ``coefficients`` maps each of "Q", "N", "B", "K", "R" to a :class:`Coefficient`;
     ``method``, ``confidence`` (of the intervals), ``quality`` (chi2, p_value, residuals, ...),
-    ``warnings`` (text) and ``report`` (the whole ``gyronoise fit --output json`` dict)."""
+    ``warnings`` (text) and ``report`` (the whole ``gyronoise fit --output json`` dict);
+    :meth:`kalibr_yaml` is ``gyronoise fit --kalibr``'s file."""
 
-    __slots__ = ("report", "coefficients", "method", "confidence", "quality", "warnings")
+    __slots__ = ("report", "coefficients", "method", "confidence", "quality", "warnings", "_kalibr")
 
-    def __init__(self, report: dict[str, Any]) -> None:
+    def __init__(self, texts: dict[str, Any]) -> None:
+        report = json.loads(texts["json"])
+        self._kalibr = texts
         self.report = report
         self.coefficients = {t: Coefficient(t, e) for t, e in report["coefficients"].items()}
         self.method = report["method"]
@@ -164,6 +201,17 @@ class FitResult:
 
     def __getitem__(self, term: str) -> Coefficient:
         return self.coefficients[term]
+
+    def kalibr_yaml(self, allow_unresolved: bool = False) -> str:
+        """The Kalibr / OpenVINS / VINS-Mono gyroscope noise YAML (``gyronoise fit --kalibr``):
+        gyroscope_noise_density = N in rad/s/sqrt(Hz) and gyroscope_random_walk = K in
+        rad/s^2/sqrt(Hz) (the rate random walk, never B). Raises InputError when N or K is
+        not fitted, or unresolved (z < 2) unless ``allow_unresolved`` (then its one-sided
+        upper bound is written, with a comment saying so)."""
+        text, error = (("kalibr_bound", "kalibr_bound_error") if allow_unresolved else ("kalibr", "kalibr_error"))
+        if self._kalibr[text] is None:
+            raise _input_error("kalibr", self._kalibr[error])
+        return self._kalibr[text]
 
     def __repr__(self) -> str:
         fitted = ", ".join(repr(c) for c in self.coefficients.values() if c.fitted)
@@ -246,7 +294,7 @@ def fit(data: Any = None, rate: float = 1.0, *, tau: Any = None, deviation: Any 
             raise _input_error("data", "give a record (data, rate), an AllanResult, or tau and deviation arrays")
         text = _gyronoise._fit_record(data, float(rate), input_kind, units or "", estimator or "oadev", taus,
                                       noise_id, *fit_args, int(threads))
-    return FitResult(json.loads(text))
+    return FitResult(text)
 
 
 # ---- simulate and validate ----------------------------------------------------------------
