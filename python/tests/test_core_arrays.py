@@ -122,7 +122,7 @@ def test_the_gil_is_released_while_computing():
 
 
 def test_the_gil_is_released_while_simulating():
-    scenario = {"seed": 1, "sample_rate_hz": 1000, "duration_s": 2000,
+    scenario = {"seed": 1, "sample_rate_hz": 1000, "duration_s": 10000,  # 1e7 samples, >= 0.1 s
                 "axes": [{"name": "x", "noise": {"N": "1 deg/sqrt(h)", "K": "10 deg/h/sqrt(h)"}}]}
     start = time.perf_counter()
     gyronoise.simulate(scenario)
