@@ -41,6 +41,7 @@
 #include "gyronoise/validation/dynamic_study.hpp"
 #include "gyronoise/validation/edge_scoring.hpp"
 #include "option_checks.hpp"
+#include "record_truth.hpp"
 #include "record_options.hpp"
 
 namespace gyronoise::cli {
@@ -261,38 +262,6 @@ struct TruthEdges {
   double duration_s = 0.0;
 };
 
-/// The truth's axis the record is: by the data file's column recorded in truth.json, else
-/// its only axis, else the axis named as the column (as `gyronoise davar --truth`).
-std::string truth_axis(const io::TruthFile& file, const LoadedRecord& r, const std::string& path) {
-  const std::string& column = r.record.info.data_column;
-  if (file.record)
-    for (const auto& f : file.record->files)
-      if (f.column == column) return f.axis;
-  if (file.truth.axes.size() == 1) return file.truth.axes.front().name;
-  for (const auto& x : file.truth.axes)
-    if (x.name == column) return x.name;
-  std::string names;
-  for (const auto& x : file.truth.axes) names += (names.empty() ? "" : ", ") + x.name;
-  throw InputError("no axis of the truth is the record's column '" + column + "' (axes: " + names + ")",
-                   {.source = path, .key = "axes"});
-}
-
-/// Refuses a truth of another sample rate or duration than the record's (the analysed
-/// stretch of --start / --end must lie inside the truth's).
-void check_truth_matches(const simulator::Truth& t, const LoadedRecord& r, const ChangesArgs& a) {
-  const double tau0 = r.series().sample_interval_s;
-  if (!(std::abs(t.sample_rate_hz * tau0 - 1.0) <= 1e-9))
-    throw InputError("does not match the record's sample rate " + text::number(1.0 / tau0, 10) + " Hz (" + r.source() +
-                         ")",
-                     {.source = a.truth_file, .key = "sample_rate_hz", .value = text::number(t.sample_rate_hz, 10)});
-  const double end = time_offset_s(r) + static_cast<double>(r.series().values.size()) * tau0;
-  const bool cut = a.record.start_s || a.record.end_s;
-  const bool matches = cut ? end <= t.duration_s + 1.01 * tau0 : std::abs(end - t.duration_s) <= 1.01 * tau0;
-  if (!matches)
-    throw InputError("does not match the record (" + r.source() + "), " + text::number(end, 10) + " s long" +
-                         (cut ? " up to the end of the analysed stretch" : ""),
-                     {.source = a.truth_file, .key = "duration_s", .value = text::number(t.duration_s, 10)});
-}
 
 bool acts_on(const simulator::TruthBurst& b, const std::string& axis) {
   return b.axes.empty() || std::find(b.axes.begin(), b.axes.end(), axis) != b.axes.end();
@@ -345,7 +314,7 @@ std::vector<validation::ReferenceEdge> truth_reference_edges(const simulator::Tr
 std::optional<TruthEdges> read_truth(const ChangesArgs& a, const LoadedRecord& r) {
   if (a.truth_file.empty()) return std::nullopt;
   const io::TruthFile file = io::read_truth_json(a.truth_file);
-  check_truth_matches(file.truth, r, a);
+  check_truth_matches(file.truth, r, a.record.start_s || a.record.end_s, a.truth_file);
   TruthEdges t;
   t.axis = truth_axis(file, r, a.truth_file);
   t.edges = truth_reference_edges(file.truth, t.axis);

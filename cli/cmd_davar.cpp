@@ -38,6 +38,7 @@
 #include "gyronoise/io/truth_json.hpp"
 #include "gyronoise/plots/davar_plot.hpp"
 #include "option_checks.hpp"
+#include "record_truth.hpp"
 #include "record_options.hpp"
 
 namespace gyronoise::cli {
@@ -404,43 +405,11 @@ struct TruthOverlay {
   std::string axis;
 };
 
-/// The truth's axis the record is: by the data file's column recorded in truth.json, else
-/// its only axis, else the axis named as the column.
-std::string truth_axis(const io::TruthFile& file, const LoadedRecord& r, const std::string& path) {
-  const std::string& column = r.record.info.data_column;
-  if (file.record)
-    for (const auto& f : file.record->files)
-      if (f.column == column) return f.axis;
-  if (file.truth.axes.size() == 1) return file.truth.axes.front().name;
-  for (const auto& a : file.truth.axes)
-    if (a.name == column) return a.name;
-  std::string names;
-  for (const auto& a : file.truth.axes) names += (names.empty() ? "" : ", ") + a.name;
-  throw InputError("no axis of the truth is the record's column '" + column + "' (axes: " + names + ")",
-                   {.source = path, .key = "axes"});
-}
-
-/// Refuses a truth of another sample rate or duration than the record's.
-void check_truth_matches(const simulator::Truth& t, const LoadedRecord& r, const DavarArgs& a) {
-  const double tau0 = r.series().sample_interval_s;
-  const double rate = 1.0 / tau0;
-  if (!(std::abs(t.sample_rate_hz * tau0 - 1.0) <= 1e-9))
-    throw InputError("does not match the record's sample rate " + text::number(rate, 10) + " Hz (" + r.source() + ")",
-                     {.source = a.truth_file, .key = "sample_rate_hz", .value = text::number(t.sample_rate_hz, 10)});
-  const double start = static_cast<double>(r.first_sample) * tau0;
-  const double end = start + static_cast<double>(r.series().values.size()) * tau0;
-  const bool cut = a.record.start_s || a.record.end_s;
-  const bool matches = cut ? end <= t.duration_s + 1.01 * tau0 : std::abs(end - t.duration_s) <= 1.01 * tau0;
-  if (!matches)
-    throw InputError("does not match the record (" + r.source() + "), " + text::number(end, 10) + " s long" +
-                         (cut ? " up to the end of the analysed stretch" : ""),
-                     {.source = a.truth_file, .key = "duration_s", .value = text::number(t.duration_s, 10)});
-}
 
 std::optional<TruthOverlay> read_truth(const DavarArgs& a, const LoadedRecord& r) {
   if (a.truth_file.empty()) return std::nullopt;
   io::TruthFile file = io::read_truth_json(a.truth_file);
-  check_truth_matches(file.truth, r, a);
+  check_truth_matches(file.truth, r, a.record.start_s || a.record.end_s, a.truth_file);
   TruthOverlay overlay{.truth = std::move(file.truth), .axis = {}};
   file.truth = overlay.truth;  // truth_axis reads the axes
   overlay.axis = truth_axis(file, r, a.truth_file);
