@@ -213,7 +213,7 @@ int run_dynamic_validate(const ValidateArgs& a, const simulator::Scenario& scena
             << io::dynamic_summary_markdown(result);
   if (!a.out_dir.empty()) {
     io::write_dynamic_outputs(a.out_dir, result, provenance);
-    if (!a.no_html) write_dynamic_html(a.out_dir, result, io::dynamic_report_markdown(result, provenance));
+    if (!a.no_html) write_dynamic_html(a.out_dir, scenario, result, io::dynamic_report_markdown(result, provenance));
   }
   std::string wrote;
   if (!a.out_dir.empty())

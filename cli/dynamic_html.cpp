@@ -11,7 +11,9 @@
 #include "gyronoise/core/units.hpp"
 #include "gyronoise/io/atomic_file.hpp"
 #include "gyronoise/io/output_target.hpp"
+#include "gyronoise/plots/davar_plot.hpp"
 #include "gyronoise/plots/dynamic_plot.hpp"
+#include "dynamic_surface.hpp"
 
 namespace gyronoise::cli {
 namespace {
@@ -141,12 +143,43 @@ std::string figure(const std::filesystem::path& png, const std::string& caption)
          "\"><figcaption>" + html_escaped(caption) + "</figcaption></figure>\n";
 }
 
-std::string figures(const validation::DynamicStudyResult& r) {
+/// Trial 0's DAVAR surface (heat map) and, for davar:adaptive, its window trace, the truth's
+/// bursts shaded (dynamic_surface.hpp).
+std::string surface_figures(const Scratch& scratch, const simulator::Scenario& scenario,
+                            const validation::DynamicStudyResult& r) {
+  const std::optional<FirstSurface> first = first_trial_surface(scenario, r);
+  if (!first) return {};
+  plots::DavarPicture p;
+  p.surface = &first->surface;
+  p.deviation_unit = std::string(first->surface.rate_unit->symbol);
+  p.times_s = first->times_s;
+  p.index = first->index;
+  p.index_name = first->index_name;
+  p.truth = &first->truth;
+  p.truth_axis = r.axis_name;
+  p.title = "Trial 0, " + first->method + ", axis " + r.axis_name;
+  plots::DavarPlotOptions options;
+  options.gnuplot.width_px = 1200;
+  options.gnuplot.height_px = 500;
+  std::string out;
+  plots::plot_davar_heatmap(scratch.file("surface.png"), p, options);
+  out += figure(scratch.file("surface.png"), "Trial 0: the DAVAR surface of " + first->method +
+                                                 " (overlapping deviation over time and tau, deg/h), the bursts of "
+                                                 "the truth shaded");
+  if (!first->adaptive) return out;  // a fixed window's length does not move
+  plots::plot_davar_window(scratch.file("window.png"), p, options);
+  out += figure(scratch.file("window.png"), "Trial 0: the adaptive window trace of " + first->method +
+                                                " (window length in samples and fluctuation index " +
+                                                first->index_name + " against time), the bursts of the truth shaded");
+  return out;
+}
+
+std::string figures(const simulator::Scenario& scenario, const validation::DynamicStudyResult& r) {
   const Scratch scratch;
   plots::GnuplotOptions wide;
   wide.width_px = 1200;
   wide.height_px = 500;
-  std::string out;
+  std::string out = surface_figures(scratch, scenario, r);
   const std::vector<double> edges = reference_times(r);
   const auto traces = trace_curves(r);
   if (!traces.empty()) {
@@ -173,14 +206,14 @@ std::string figures(const validation::DynamicStudyResult& r) {
 
 void check_dynamic_html(const std::filesystem::path& directory) { io::check_output_target(directory / "report.html"); }
 
-void write_dynamic_html(const std::filesystem::path& directory, const validation::DynamicStudyResult& result,
-                        const std::string& report_markdown) {
+void write_dynamic_html(const std::filesystem::path& directory, const simulator::Scenario& scenario,
+                        const validation::DynamicStudyResult& result, const std::string& report_markdown) {
   std::string html = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Dynamic validation: " +
                      html_escaped(result.scenario_name) +
                      "</title>\n<style>body{font-family:sans-serif;max-width:1300px;margin:auto}"
                      "pre{font-size:12px;overflow-x:auto}img{max-width:100%}</style></head><body>\n";
   html += "<h1>Dynamic validation: " + html_escaped(result.scenario_name) + "</h1>\n";
-  html += figures(result);
+  html += figures(scenario, result);
   html += "<h2>The report (report.md)</h2>\n<pre>" + html_escaped(report_markdown) + "</pre>\n</body></html>\n";
   io::write_file_atomically(directory / "report.html", html);
 }

@@ -80,15 +80,45 @@ TEST(ValidateDynamicCli, TheDocumentedCommandWritesReportAndResults) {
   EXPECT_NE(report.find("--methods davar:1001,davar:3001,davar:adaptive,pelt"), std::string::npos);
   const auto timing = nlohmann::json::parse(slurp(dir / "timing.json"));
   EXPECT_EQ(timing["methods"].size(), 4u);
-  // report.html: self-contained, the three pictures inline (trace, tracks, edge errors)
+  // report.html: self-contained, the five pictures inline (trial 0's surface of davar:adaptive
+  // and its window trace, the traces, the tracks, the edge errors), each a PNG data URI
+  // under its caption
   const std::string html = slurp(dir / "report.html");
   std::size_t pictures = 0;
   for (auto at = html.find("data:image/png;base64,"); at != std::string::npos;
        at = html.find("data:image/png;base64,", at + 1))
     ++pictures;
-  EXPECT_EQ(pictures, 3u);
+  EXPECT_EQ(pictures, 5u);
+  for (const std::string caption :
+       {"Trial 0: the DAVAR surface of davar:adaptive (overlapping deviation over time and tau, deg/h)",
+        "Trial 0: the adaptive window trace of davar:adaptive (window length in samples and fluctuation index "
+        "noise-ratio against time)"}) {
+    const auto at = html.find("<figcaption>" + caption);
+    ASSERT_NE(at, std::string::npos) << caption;
+    const auto image = html.rfind("<img alt=", at);  // the figure's own picture, before its caption
+    ASSERT_NE(image, std::string::npos) << caption;
+    EXPECT_EQ(html.compare(html.find("src=", image), 27, "src=\"data:image/png;base64,"), 0) << caption;
+    EXPECT_GT(at - image, 1000u) << caption << ": the data URI holds no picture";
+  }
   EXPECT_NE(html.find("Table 2: edges"), std::string::npos);
   std::filesystem::remove_all(dir);
+}
+
+// The pictures re-simulate trial 0 for the surface; results.json does not change with them:
+// the same bytes with and without --no-html. Without davar:adaptive the surface is the first
+// DAVAR method's and there is no window trace (a fixed window has no fluctuation index).
+TEST(ValidateDynamicCli, TheHtmlLeavesTheResultsUnchanged) {
+  const auto a = scratch("html"), b = scratch("nohtml");
+  const std::string common = short_vibration(a) + " --trials 2 --seed 5 --no-tracks --methods pelt,davar:1001";
+  ASSERT_EQ(validate(common + " --out " + a.string()).exit_code, 0);
+  ASSERT_EQ(validate(common + " --no-html --out " + b.string()).exit_code, 0);
+  EXPECT_EQ(slurp(a / "results.json"), slurp(b / "results.json"));
+  EXPECT_FALSE(std::filesystem::exists(b / "report.html"));
+  const std::string html = slurp(a / "report.html");
+  EXPECT_NE(html.find("<figcaption>Trial 0: the DAVAR surface of davar:1001"), std::string::npos);
+  EXPECT_EQ(html.find("adaptive window trace"), std::string::npos);
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
 }
 
 // Same bytes of results.json on one thread or two.
