@@ -67,6 +67,18 @@ ChosenWindows study_windows(const validation::DynamicStudyResult& r, const Dynam
   return c;
 }
 
+/// The record simulated again is trial 0's only if its windows are the study's: the same
+/// count and lengths as the trace the study kept (a defect otherwise, e.g. a changed seed rule).
+void check_same_windows(const validation::DynamicStudyResult& r, const DynamicMethod& m, const ChosenWindows& c,
+                        double tau0) {
+  for (const validation::FirstTrace& f : r.first_traces) {
+    if (f.method != m.name()) continue;
+    GYRONOISE_EXPECTS(f.trace.window_s.size() == c.windows.size());
+    for (std::size_t k = 0; k < c.windows.size(); ++k)
+      GYRONOISE_EXPECTS(f.trace.window_s[k] == static_cast<double>(c.windows[k].length) * tau0);
+  }
+}
+
 /// Every stride-th window (and its index), at most max_windows of them.
 void thin(ChosenWindows& c, std::size_t max_windows) {
   const std::size_t stride = std::max<std::size_t>(1, (c.windows.size() + max_windows - 1) / max_windows);
@@ -111,6 +123,7 @@ std::optional<FirstSurface> first_trial_surface(const simulator::Scenario& scena
   std::vector<double> rate = series.values;
   for (double& v : rate) v *= series.unit.to_si;
   ChosenWindows chosen = study_windows(result, *method, rate, tau0);
+  check_same_windows(result, *method, chosen, tau0);
   thin(chosen, max_windows);
   index_fixed_windows(chosen, result, rate, tau0);
   // The windows come from the SI rate, as in the study (the paper index is not scale
