@@ -2,9 +2,13 @@
 //
 // The file is mapped once and walked from its first record to its Footer: Schema,
 // Channel and Message records at the top level or inside Chunks (uncompressed by
-// mcap_chunk.cpp), messages handed over in file order. Index and summary records are
+// mcap_chunk.cpp), messages handed over in file order. The walk never goes back, so
+// the data section's CRC is taken as it goes and the pages behind it leave the
+// process (McapBytes): its memory is a window of the file, not the file
+// (docs/bags.md, "MCAP", memory). Index and summary records are
 // skipped, as the MCAP specification lets a sequential reader do; the summary's
 // Statistics serve the topic list when present, never as a requirement.
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <cstring>
@@ -18,6 +22,7 @@
 
 #include "bag_formats.hpp"
 #include "gyronoise/core/error.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "gyronoise/core/text.hpp"
 #include "input_text.hpp"
 #include "mcap_chunk.hpp"
@@ -162,17 +167,69 @@ std::string imu_channel_problem(const ChannelInfo& channel) {
   return {};
 }
 
+/// The bytes of an MCAP file: a mapping of its own when it is a regular file, not
+/// populated up front (the record reader's InputBuffer maps with MAP_POPULATE, which
+/// would bring the whole file into this process at once); otherwise (a pipe, or a file
+/// system without mmap) the InputBuffer's bytes. release_before() gives the pages of
+/// a file mapping back once walked; heap bytes are never released (MADV_DONTNEED would
+/// zero them).
+class McapBytes {
+ public:
+  explicit McapBytes(const std::string& path) {
+    long long size = -1;
+    const detail::FileDescriptor file = detail::open_input(path, size);
+    if (size > 0) {
+      void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE, file.get(), 0);
+      if (map != MAP_FAILED) {
+        system::advise_sequential(map, static_cast<std::size_t>(size));
+        map_ = map;
+        data_ = static_cast<const unsigned char*>(map);
+        size_ = static_cast<std::size_t>(size);
+        return;
+      }
+    }
+    if (size == 0) return;
+    fallback_.emplace(path, detail::StreamContent::binary);
+    const std::string_view bytes = fallback_->view();
+    data_ = reinterpret_cast<const unsigned char*>(bytes.data());
+    size_ = bytes.size();
+  }
+  McapBytes(const McapBytes&) = delete;
+  McapBytes& operator=(const McapBytes&) = delete;
+  ~McapBytes() {
+    if (map_ != nullptr) ::munmap(map_, size_);
+  }
+  const unsigned char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+  /// The pages wholly before `offset` leave this process's memory (they stay in the page
+  /// cache, and a later read of them would fault them back in from the file), in steps
+  /// of kReleaseStep so that a file of small records costs few madvise calls.
+  void release_before(std::size_t offset) {
+    if (map_ == nullptr) return;
+    static const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    const std::size_t end = offset / page * page;
+    if (end < released_ + kReleaseStep) return;
+    ::madvise(static_cast<unsigned char*>(map_) + released_, end - released_, MADV_DONTNEED);
+    released_ = end;
+  }
+
+ private:
+  static constexpr std::size_t kReleaseStep = std::size_t{4} << 20;  // 4 MiB: the window
+  void* map_ = nullptr;
+  std::optional<detail::InputBuffer> fallback_;
+  const unsigned char* data_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t released_ = 0;
+};
+
 /// Walks one MCAP file: with a topic and a visitor, reads that topic's messages;
 /// without, counts the messages of every channel (for the topic list).
 class McapWalker {
  public:
   McapWalker(const std::string& path, const std::string* topic, const ImuVisitor* visit)
-      : path_(path), buffer_(path, detail::StreamContent::binary), inflater_(path), topic_(topic),
-        visit_(visit) {
-    const std::string_view bytes = buffer_.view();
-    data_ = reinterpret_cast<const unsigned char*>(bytes.data());
-    size_ = bytes.size();
-  }
+      : path_(path), bytes_(path), data_(bytes_.data()), size_(bytes_.size()), inflater_(path),
+        topic_(topic), visit_(visit) {}
 
   void walk() {
     check_magic();
@@ -238,9 +295,20 @@ class McapWalker {
         return;
       }
       guarded(spot, [&] { top_level_record(raw, spot); });
+      walked_to(next);
       pos = next;
     }
     fail_file(path_, "the MCAP file ends without its Footer record: truncated");
+  }
+
+  // Every byte before `offset` is read: the data section's CRC goes on over them (until
+  // DataEnd; the summary is not covered) and their pages may leave the process.
+  void walked_to(std::size_t offset) {
+    if (!data_ended_) {
+      data_crc_ = mcap::crc32_continued(data_crc_, data_ + crc_end_, offset - crc_end_);
+      crc_end_ = offset;
+    }
+    bytes_.release_before(offset);
   }
 
   // Turns the format's own problems of one record into an InputError naming it.
@@ -300,12 +368,13 @@ class McapWalker {
   }
 
   // DataEnd's CRC-32 covers every byte before it, from the leading magic on (as the
-  // MCAP libraries compute it); 0 means no CRC was written.
+  // MCAP libraries compute it); 0 means no CRC was written. walked_to() has taken it
+  // over every record before this one, so it covers [0, spot.offset) already.
   void check_data_section(const Raw& raw, const RecordSpot& spot) const {
     FieldReader fields(raw.content, raw.length);
     const std::uint32_t stored = mcap::parse_data_end_crc(fields);
     if (stored == 0) return;
-    const auto crc = mcap::crc32(data_, spot.offset);
+    const std::uint32_t crc = data_crc_;  // crc_end_ == spot.offset: the walk is at this record
     if (crc != stored)
       throw mcap::RecordProblem{"CRC mismatch in the data section: DataEnd says " + std::to_string(stored) +
                                 ", its " + std::to_string(spot.offset) + " bytes give " +
@@ -347,9 +416,11 @@ class McapWalker {
   }
 
   const std::string& path_;
-  detail::InputBuffer buffer_;
+  McapBytes bytes_;
   const unsigned char* data_ = nullptr;
   std::size_t size_ = 0;
+  std::uint32_t data_crc_ = 0;  // the CRC-32 of the bytes [0, crc_end_)
+  std::size_t crc_end_ = 0;
   mcap::ChunkInflater inflater_;
   Registry registry_;
   const std::string* topic_;

@@ -11,6 +11,10 @@ std::uint32_t crc32(const unsigned char* data, std::size_t size) {
   return libdeflate_crc32(0, data, size);
 }
 
+std::uint32_t crc32_continued(std::uint32_t crc, const unsigned char* data, std::size_t size) {
+  return libdeflate_crc32(crc, data, size);
+}
+
 std::string record_name(std::uint8_t opcode) {
   static constexpr std::array<const char*, 16> kNames{
       nullptr,      "Header",      "Footer",          "Schema",     "Channel",        "Message",

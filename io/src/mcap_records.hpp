@@ -48,6 +48,10 @@ enum class Opcode : std::uint8_t {
 /// carry-less-multiply implementation: about 3x zlib's crc32 here, and an uncompressed
 /// 3 h bag has 800 MB to check twice (chunks, data section; docs/performance.md).
 std::uint32_t crc32(const unsigned char* data, std::size_t size);
+/// The CRC-32 of bytes that continue those whose CRC-32 is `crc` (CRC-32 is incremental:
+/// crc32_continued(crc32(a), b) == crc32(a followed by b)), for the data section's CRC
+/// taken as the walk goes rather than over the whole file at its end.
+std::uint32_t crc32_continued(std::uint32_t crc, const unsigned char* data, std::size_t size);
 
 /// "Chunk", "Message", ...; "opcode 0x93" for one the specification does not define.
 std::string record_name(std::uint8_t opcode);

@@ -297,6 +297,55 @@ TEST(McapReader, AFlippedByteInTheDataSectionIsACrcMismatch) {
   EXPECT_THAT(read_error(bytes), HasSubstr("CRC mismatch in the data section"));
 }
 
+/// The file offsets of the top-level records with this opcode (an unchunked file's
+/// messages), found by walking the record prefixes after the leading magic.
+std::vector<std::size_t> top_level_records(const mw::Bytes& bytes, std::uint8_t opcode) {
+  std::vector<std::size_t> found;
+  std::size_t pos = 8;
+  while (pos + 9 <= bytes.size() - 8) {
+    std::uint64_t length = 0;
+    std::memcpy(&length, bytes.data() + pos + 1, 8);  // little-endian, as the test machines
+    if (bytes[pos] == opcode) found.push_back(pos);
+    if (bytes[pos] == 0x02) break;  // the Footer
+    pos += 9 + static_cast<std::size_t>(length);
+  }
+  return found;
+}
+
+// The reader gives the pages it has walked back every 4 MiB (bag_mcap.cpp, McapBytes) and
+// takes the data section's CRC as it goes: 60000 messages (about 20 MB, five releases and
+// more) must still come back to the last bit, chunked or not.
+TEST(McapReader, ALargeFileReadPastItsReleasedPagesComesBackToTheLastBit) {
+  const auto data = samples(60000, 21);
+  for (const bool chunked : {false, true}) {
+    McapFile file(chunked ? "large_chunked" : "large_unchunked");
+    const auto bytes = imu_file(layout(chunked, mw::Compression::none), data);
+    ASSERT_GT(bytes.size(), std::size_t{16} << 20);
+    expect_same(data, read_all(file.write(bytes), "/imu"));
+  }
+}
+
+// The data-section CRC is taken as the walk goes, over pages released long before
+// DataEnd: a byte flipped in the 100th message of a 20 MB file (its last covariance's
+// top byte, which nothing but the CRC checks) must still be found at DataEnd.
+TEST(McapReader, AFlippedByteEarlyInALargeFileIsADataSectionCrcMismatch) {
+  mw::Writer writer(layout(false, mw::Compression::none));
+  const auto imu = writer.add_channel(writer.add_schema(kImu), "/imu");
+  for (const auto& s : samples(60000, 22)) writer.add_imu(imu, s);
+  auto bytes = writer.finish();
+  ASSERT_GT(bytes.size(), std::size_t{16} << 20);
+  const auto messages = top_level_records(bytes, 0x05);
+  ASSERT_EQ(messages.size(), 60000u);
+  std::uint64_t length = 0;
+  std::memcpy(&length, bytes.data() + messages.at(99) + 1, 8);
+  const std::size_t last_byte_of_100th = messages.at(99) + 9 + static_cast<std::size_t>(length) - 1;
+  ASSERT_LT(last_byte_of_100th, std::size_t{1} << 20);  // within the first MiB: released by DataEnd
+  bytes[last_byte_of_100th] ^= 0x01;
+  const std::string message = read_error(bytes);
+  EXPECT_THAT(message, HasSubstr("CRC mismatch in the data section"));
+  EXPECT_THAT(message, HasSubstr("DataEnd record"));
+}
+
 TEST(McapReader, AFlippedByteInTheSummaryIsACrcMismatch) {
   auto bytes = imu_file(layout(true, mw::Compression::none, true), samples(20, 4), false);
   bytes[bytes.size() - 8 - 29 - 5] ^= 0x01;  // in the Statistics record, before the Footer
