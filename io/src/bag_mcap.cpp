@@ -170,29 +170,34 @@ std::string imu_channel_problem(const ChannelInfo& channel) {
 /// The bytes of an MCAP file: a mapping of its own when it is a regular file, not
 /// populated up front (the record reader's InputBuffer maps with MAP_POPULATE, which
 /// would bring the whole file into this process at once); otherwise (a pipe, or a file
-/// system without mmap) the InputBuffer's bytes. release_before() gives the pages of
-/// a file mapping back once walked; heap bytes are never released (MADV_DONTNEED would
-/// zero them).
+/// system without mmap) its bytes read into memory from the descriptor already open, as
+/// InputBuffer does. release_before() gives the pages of a file mapping back once
+/// walked; heap bytes are never released (MADV_DONTNEED would zero them).
 class McapBytes {
  public:
   explicit McapBytes(const std::string& path) {
     long long size = -1;
     const detail::FileDescriptor file = detail::open_input(path, size);
-    if (size > 0) {
-      void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE, file.get(), 0);
-      if (map != MAP_FAILED) {
-        system::advise_sequential(map, static_cast<std::size_t>(size));
-        map_ = map;
-        data_ = static_cast<const unsigned char*>(map);
-        size_ = static_cast<std::size_t>(size);
-        return;
-      }
-    }
     if (size == 0) return;
-    fallback_.emplace(path, detail::StreamContent::binary);
-    const std::string_view bytes = fallback_->view();
-    data_ = reinterpret_cast<const unsigned char*>(bytes.data());
-    size_ = bytes.size();
+    if (size < 0) {
+      use(detail::read_stream(file.get(), path, detail::StreamContent::binary));
+      return;
+    }
+    const auto bytes = static_cast<std::size_t>(size);
+    void* map = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE, file.get(), 0);
+    if (map == MAP_FAILED) {
+      detail::check_memory_for(bytes, "the MCAP file's bytes", path);
+      detail::StreamBytes read;
+      read.reserve(bytes, path);
+      detail::read_exactly(file.get(), read.data(), bytes, path);
+      read.set_size(bytes);
+      use(std::move(read));
+      return;
+    }
+    system::advise_sequential(map, bytes);
+    map_ = map;
+    data_ = static_cast<const unsigned char*>(map);
+    size_ = bytes;
   }
   McapBytes(const McapBytes&) = delete;
   McapBytes& operator=(const McapBytes&) = delete;
@@ -215,9 +220,15 @@ class McapBytes {
   }
 
  private:
+  void use(detail::StreamBytes&& read) {
+    read_ = std::move(read);
+    data_ = reinterpret_cast<const unsigned char*>(read_.data());
+    size_ = read_.size();
+  }
+
   static constexpr std::size_t kReleaseStep = std::size_t{4} << 20;  // 4 MiB: the window
   void* map_ = nullptr;
-  std::optional<detail::InputBuffer> fallback_;
+  detail::StreamBytes read_;  // the bytes when they are not mapped
   const unsigned char* data_ = nullptr;
   std::size_t size_ = 0;
   std::size_t released_ = 0;

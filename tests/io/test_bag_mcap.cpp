@@ -5,6 +5,7 @@
 // each an InputError naming the file and the place.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <bit>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bag_formats.hpp"
@@ -323,6 +325,27 @@ TEST(McapReader, ALargeFileReadPastItsReleasedPagesComesBackToTheLastBit) {
     ASSERT_GT(bytes.size(), std::size_t{16} << 20);
     expect_same(data, read_all(file.write(bytes), "/imu"));
   }
+}
+
+// A pipe's bytes are read into memory (bag_mcap.cpp, McapBytes), and memory that is not
+// a file mapping is never released: MADV_DONTNEED would zero it, so a 20 MB file read
+// through a FIFO (five release steps) would come back as zeros or fail its CRCs.
+TEST(McapReader, ALargeFileThroughAPipeComesBackToTheLastBit) {
+  const auto data = samples(60000, 23);
+  const auto bytes = imu_file(layout(true, mw::Compression::none), data);
+  ASSERT_GT(bytes.size(), std::size_t{16} << 20);
+  McapFile fifo("fifo");
+  ASSERT_EQ(::mkfifo(fifo.path().c_str(), 0600), 0);
+  std::thread writer([&] { mw::write_file(fifo.path(), bytes); });  // blocks until the reader opens
+  std::vector<ImuMessage> got;
+  try {
+    got = read_all(fifo.path(), "/imu");
+  } catch (...) {
+    writer.join();
+    throw;
+  }
+  writer.join();
+  expect_same(data, got);
 }
 
 // The data-section CRC is taken as the walk goes, over pages released long before
