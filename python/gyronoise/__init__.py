@@ -9,7 +9,8 @@ Functions (SI inside: rad, s; each docstring states its units):
 * :func:`simulate` -- a scenario's record and its truth (``gyronoise simulate``).
 * :func:`validate` -- a Monte Carlo study of the fit methods against the truth
   (``gyronoise validate``), with a progress callback.
-* :func:`davar` -- the dynamic Allan variance over fixed windows (``gyronoise davar``).
+* :func:`davar` -- the dynamic Allan variance over fixed or PID-adaptive windows, with
+  coefficient tracks (``gyronoise davar``).
 * :func:`changes` -- where a record's noise changes, by penalised segmentation (PELT).
 
 Errors: every rule an input breaks raises :class:`InputError` (a ``ValueError``) with
@@ -30,8 +31,8 @@ from ._gyronoise import InputError
 
 __version__ = _gyronoise.__version__
 
-__all__ = ["AllanResult", "Changes", "Coefficient", "DavarResult", "Deviations", "FitResult", "InputError",
-           "Simulation", "allan", "changes", "davar", "deviations", "fit", "simulate", "validate", "__version__"]
+__all__ = ["AllanResult", "Changes", "Coefficient", "CoefficientTrack", "DavarResult", "Deviations", "FitResult", "InputError",
+           "Simulation", "allan", "changes", "davar", "deviations", "fit", "simulate", "validate", "Tracks", "__version__"]
 
 Taus = Union[str, Sequence[float], np.ndarray]
 
@@ -391,56 +392,155 @@ def validate(scenario: ScenarioLike, trials: int = 100, seed: Optional[int] = No
 
 # ---- davar and changes --------------------------------------------------------------------
 
+class CoefficientTrack:
+    """One coefficient's track, one entry per window, in its conventional ``unit``
+    (deg/sqrt(h) for N, deg/h for B, deg/h/sqrt(h) for K, ...; core/coefficients.hpp).
+
+    ``value``, ``ci_low``, ``ci_high``: NumPy masked arrays, masked where the window has no
+    estimate of the coefficient (outside its model, or the window's fit failed: the CLI's
+    empty cell / JSON null), never NaN. ``resolved``: bool array, False where masked or
+    where the window does not resolve the coefficient (z < 2: its interval is then the
+    one-sided bound [0, ci_high], docs/davar-tracks.md).
+    """
+
+    __slots__ = ("name", "unit", "value", "ci_low", "ci_high", "resolved")
+
+    def __init__(self, name: str, fields: dict[str, Any]) -> None:
+        absent = np.asarray(fields["present"]) == 0
+        self.name = name
+        self.unit = fields["unit"]
+        for key in ("value", "ci_low", "ci_high"):
+            setattr(self, key, np.ma.MaskedArray(fields[key], mask=absent.copy()))
+        self.resolved = np.asarray(fields["resolved"]) == 1
+
+    def __repr__(self) -> str:
+        return f"CoefficientTrack({self.name!r}, unit={self.unit!r}, resolved={int(self.resolved.sum())}/{len(self.resolved)})"
+
+
+class Tracks:
+    """Coefficient tracks of a :class:`DavarResult`: the weighted fit of each window's curve.
+
+    ``t_s`` (s, the windows' analysis times), ``window_s`` (each window's length, s),
+    ``confidence`` (two-sided probability of the intervals), ``fit_ok`` (bool per window),
+    ``chi2_per_dof`` (masked where the fit failed), ``terms`` (the coefficient names, e.g.
+    ["N", "B", "K"]); ``tracks["N"]`` (or ``tracks.N``) is a :class:`CoefficientTrack`.
+    """
+
+    __slots__ = ("t_s", "window_s", "confidence", "fit_ok", "chi2_per_dof", "terms", "_tracks")
+
+    def __init__(self, t_s: np.ndarray, fields: dict[str, Any]) -> None:
+        self.t_s = t_s
+        self.window_s = fields["window_s"]
+        self.confidence = fields["confidence"]
+        self.fit_ok = np.asarray(fields["fit_ok"]) == 1
+        self.chi2_per_dof = np.ma.MaskedArray(fields["chi2_per_dof"], mask=~self.fit_ok)
+        self._tracks = {name: CoefficientTrack(name, track) for name, track in fields["terms"].items()}
+        self.terms = list(self._tracks)
+
+    def __getitem__(self, name: str) -> CoefficientTrack:
+        return self._tracks[name]
+
+    def __getattr__(self, name: str) -> CoefficientTrack:
+        try:
+            return self._tracks[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __iter__(self):
+        return iter(self._tracks.values())
+
+    def __repr__(self) -> str:
+        return f"Tracks(terms={self.terms}, windows={len(self.t_s)})"
+
+
 class DavarResult:
-    """A DAVAR surface over fixed windows, in long form (one entry per window and tau).
+    """A DAVAR surface in long form (one entry per window and tau), its window trace and
+    its coefficient tracks.
 
     Per point (NumPy arrays): ``window`` (index of its window), ``t_s`` (its window's
     analysis time, s from the first sample), ``tau_s`` (s), ``m``, ``n`` (terms),
     ``deviation``, ``ci_low``, ``ci_high`` (in ``unit``), ``edf``, ``alpha``.
-    Per window: ``window_t_s`` (s), ``window_start`` (first phase point), ``window_samples``
-    (L). And ``estimator``, ``unit``, ``tau0_s`` (s), ``step_samples``.
-    :meth:`grid` gives a field as a 2-D array (windows x taus).
+    Per window (the window trace): ``window_t_s`` (s), ``window_start`` (first phase
+    point), ``window_samples`` (L), ``index`` (the fluctuation index ``index_name`` of the
+    window: the PID law's input for adaptive windows, the same index of each fixed window).
+    And ``estimator``, ``unit``, ``tau0_s`` (s), ``step_samples``, ``window_rule`` (how the
+    windows were chosen, the CLI's text, with the adaptive law's resolved defaults), and
+    ``tracks`` (a :class:`Tracks`, or None).
+    :meth:`grid` gives a field as a 2-D array (windows x taus) when every window has the
+    same taus (fixed windows; adaptive windows of different lengths have different grids).
     """
 
     __slots__ = ("estimator", "unit", "tau0_s", "step_samples", "window_t_s", "window_start", "window_samples",
-                 "window", "t_s", "tau_s", "m", "n", "deviation", "ci_low", "ci_high", "edf", "alpha")
+                 "window", "t_s", "tau_s", "m", "n", "deviation", "ci_low", "ci_high", "edf", "alpha",
+                 "index_name", "index", "window_rule", "tracks")
 
     def __init__(self, fields: dict[str, Any]) -> None:
         for name in self.__slots__:
-            setattr(self, name, fields[name])
+            if name != "tracks":
+                setattr(self, name, fields[name])
+        self.tracks = Tracks(self.window_t_s, fields["tracks"]) if fields["tracks"] is not None else None
 
     def grid(self, field: str = "deviation") -> np.ndarray:
-        """``field`` as a (windows, taus) array: fixed windows share one tau grid."""
+        """``field`` as a (windows, taus) array; raises ValueError unless the windows share one grid."""
         windows = len(self.window_t_s)
-        return np.asarray(getattr(self, field)).reshape(windows, -1)
+        values = np.asarray(getattr(self, field))
+        if windows == 0 or len(values) % windows or np.any(np.bincount(self.window) != len(values) // windows):
+            raise ValueError("the windows have different tau grids (adaptive windows); use the long form")
+        return values.reshape(windows, -1)
 
     def __repr__(self) -> str:
         return (f"DavarResult(estimator={self.estimator!r}, unit={self.unit!r}, windows={len(self.window_t_s)}, "
-                f"points={len(self.tau_s)})")
+                f"points={len(self.tau_s)}, tracks={None if self.tracks is None else self.tracks.terms})")
 
 
-def davar(data: Any, rate: float = 1.0, window: Union[int, str] = 1001, step: Union[int, str] = "auto",
+Length = Union[int, str]
+
+
+def davar(data: Any, rate: float = 1.0, window: Length = "adaptive", step: Length = "auto",
           placement: str = "inside", input_kind: str = "rate", estimator: str = "oadev", taus: Taus = "octave",
           confidence: float = 0.683, noise_id: Union[str, int] = "auto", edf_model: str = "sampled",
-          units: Optional[str] = None, output_units: Optional[str] = None, threads: int = 1) -> DavarResult:
-    """The dynamic Allan variance of a record over fixed windows (``gyronoise davar``).
+          units: Optional[str] = None, output_units: Optional[str] = None, threads: int = 1,
+          index: str = "noise-ratio", pid: Union[None, str, Sequence[float]] = None, set_point: Optional[float] = None,
+          window_bounds: Union[None, str, Sequence[Length]] = None, initial_window: Optional[Length] = None,
+          tracks: Optional[str] = None, track_confidence: float = 0.95) -> DavarResult:
+    """The dynamic Allan variance of a record, its window trace and its coefficient tracks
+    (``gyronoise davar``; every option named as the CLI's, with the CLI's defaults).
 
     data, rate (Hz), input_kind, units, output_units, taus, confidence, noise_id,
     edf_model, threads: as for :func:`allan` (each window's generated grid stops at
-    floor(L / 3) samples; a listed tau must fit the window).
-    window: an odd sample count (>= 5) or seconds as text ("30s": the nearest odd count,
+    floor(L / 3) samples; a listed tau must fit the shortest window).
+    window: "adaptive" (the default, the CLI's: the seed paper's PID-DAVAR, the window
+        shortens where the fluctuation index rises; docs/pid-davar.md), or a fixed window:
+        an odd sample count (>= 5) or seconds as text ("30s": the nearest odd count,
         2 floor(T / (2 tau0)) + 1).
-    step: samples (10) or seconds as text ("0.1s") between analysis times; "auto" gives
-        about 1000 analysis times over the record.
+    step: samples (10) or seconds as text ("0.1s") between analysis times; "auto": fixed
+        windows about 1000 analysis times over the record, adaptive windows the step the
+        PID gains were tuned for (0.1 s).
     placement: "inside" (analysis times where the centred window fits) or "shifted"
         (the whole record, end windows moved inwards).
     estimator: "oadev" or "ohdev" (insensitive to a rate drift).
-    The adaptive window (PID-DAVAR) and coefficient tracks are those of the CLI for now.
-    Returns a :class:`DavarResult`. The GIL is released while computing.
+    index (--index): the fluctuation index of each window, "noise-ratio" (invariant to the
+        gyro's bias and scale), "kurtosis" (the seed's Figure 6) or "paper" (its Eq. 26).
+    Adaptive windows only (an InputError otherwise), each None = the CLI's tuned default:
+    pid (--pid): gains (KP, KI, KD) or the text "KP,KI,KD", window samples per unit of the index;
+    set_point (--set-point): the index value the law holds the window at (index units);
+    window_bounds (--window-bounds): (MIN, MAX) lengths, or the text "MIN,MAX", each an odd
+        sample count or seconds ("10s"); initial_window (--initial-window): L0, a length.
+    tracks (--tracks): "N,B,K" (any list of Q, N, B, K, R), "auto" (terms chosen per
+        window) or "none". None is the CLI's default: "N,B,K" (the seed's Figure 7) for
+        oadev, "none" for ohdev (the five-term model is the Allan variance's; asking for
+        tracks with ohdev is an InputError). track_confidence (--track-confidence): the
+        two-sided probability of each coefficient's interval.
+    Returns a :class:`DavarResult`. The GIL is released while computing. Bad options raise
+    :class:`InputError` naming the argument (window, step, index, pid, set_point,
+    window_bounds, initial_window, tracks, ...).
     """
     return DavarResult(_gyronoise._davar(data, float(rate), window, step, placement, input_kind, estimator, taus,
                                          float(confidence), noise_id, edf_model, units or "", output_units or "",
-                                         int(threads)))
+                                         int(threads), index, pid,
+                                         None if set_point is None else float(set_point), window_bounds,
+                                         initial_window, "default" if tracks is None else str(tracks),
+                                         float(track_confidence)))
 
 
 class Changes:

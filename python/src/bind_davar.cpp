@@ -6,10 +6,21 @@
 // nearest odd count 2 floor(T / (2 tau0)) + 1; a step is a sample count >= 1 or seconds
 // (rounded to samples); step "auto" gives about 1000 analysis times over the record. The
 // surface is analysis::davar (the fast exact engine) on the record's phase, its
-// deviations in output_units by one factor as the CLI converts them. The adaptive window
-// (PID-DAVAR) and the coefficient tracks are not bound yet: `gyronoise davar` has them.
+// deviations in output_units by one factor as the CLI converts them.
+//
+// window "adaptive" is the CLI's PID-DAVAR (analysis/davar_adaptive.hpp, docs/pid-davar.md):
+// index, gains, set-point, bounds, L0 and step as `--index --pid --set-point
+// --window-bounds --initial-window --step`, each default the CLI's (the analysis layer's).
+// The index of fixed windows is the CLI's too (the zero-gain law, cmd_davar.cpp). Tracks
+// are analysis::coefficient_tracks of the native-unit surface, as `--tracks`, returned in
+// each coefficient's conventional unit as io/davar_output writes them (docs/davar-tracks.md).
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <span>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <pybind11/stl.h>
@@ -17,6 +28,9 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "gyronoise/analysis/davar.hpp"
+#include "gyronoise/analysis/davar_adaptive.hpp"
+#include "gyronoise/analysis/davar_tracks.hpp"
+#include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 #include "options.hpp"
@@ -55,17 +69,17 @@ Length length_of(const py::handle& value, const std::string& key) {
   return l;
 }
 
-long window_samples(const Length& l, double tau0) {
+long window_samples(const Length& l, double tau0, const std::string& key = "window") {
   double samples = l.value;
   if (l.seconds) {
-    if (!(l.value > 0)) throw InputError("a length in seconds must be > 0", {.key = "window", .value = l.text});
+    if (!(l.value > 0)) throw InputError("a length in seconds must be > 0", {.key = key, .value = l.text});
     samples = 2 * std::floor(l.value / tau0 / 2) + 1;
   }
   if (samples != std::floor(samples) || samples > 1e15 || samples < analysis::kMinWindowLength ||
       std::fmod(samples, 2.0) == 0.0)
     throw InputError("a window is an odd number of samples, at least " + std::to_string(analysis::kMinWindowLength) +
                          (l.seconds ? " (this one is " + text::number(samples) + " samples)" : std::string()),
-                     {.key = "window", .value = l.text});
+                     {.key = key, .value = l.text});
   return static_cast<long>(samples);
 }
 
@@ -126,10 +140,249 @@ py::dict surface_dict(const analysis::DavarSurface& s, double factor, const std:
   return d;
 }
 
+/// The adaptive law's options as given (an empty one takes the analysis layer's default).
+struct AdaptiveArgs {
+  py::object pid = py::none();
+  std::optional<double> set_point;
+  py::object window_bounds = py::none();
+  py::object initial_window = py::none();
+};
+
+/// pid: (KP, KI, KD) numbers, or the CLI's text "KP,KI,KD"; three finite numbers.
+analysis::PidGains gains_of(const py::handle& pid) {
+  std::vector<double> g;
+  const auto number = [&](const py::handle& item) {
+    if (py::isinstance<py::str>(item)) {
+      const std::string t(text::trim(item.cast<std::string>()));
+      char* end = nullptr;
+      const double x = std::strtod(t.c_str(), &end);
+      if (t.empty() || *end != '\0') throw InputError("a gain is not a number", {.key = "pid", .value = t});
+      return x;
+    }
+    if (!py::isinstance<py::float_>(item) && !(py::isinstance<py::int_>(item) && !py::isinstance<py::bool_>(item)))
+      throw InputError("a gain is not a number", {.key = "pid", .value = std::string(py::repr(item))});
+    return item.cast<double>();
+  };
+  if (py::isinstance<py::str>(pid)) {
+    for (const std::string& item : text::comma_list(pid.cast<std::string>(), {.key = "pid"})) g.push_back(number(py::str(item)));
+  } else if (py::isinstance<py::sequence>(pid)) {
+    for (const py::handle item : pid) g.push_back(number(item));
+  }
+  if (g.size() != 3)
+    throw InputError("give three gains, (KP, KI, KD)", {.key = "pid", .value = std::string(py::repr(pid))});
+  for (const double x : g)
+    if (!std::isfinite(x)) throw InputError("a gain is not a finite number", {.key = "pid", .value = text::number(x)});
+  return {.kp = g[0], .ki = g[1], .kd = g[2]};
+}
+
+/// window_bounds: (MIN, MAX) of lengths, or the CLI's text "MIN,MAX".
+std::pair<long, long> bounds_of(const py::handle& bounds, double tau0) {
+  std::vector<py::object> items;
+  if (py::isinstance<py::str>(bounds)) {
+    for (const std::string& item : text::comma_list(bounds.cast<std::string>(), {.key = "window_bounds"}))
+      items.push_back(py::str(item));
+  } else if (py::isinstance<py::sequence>(bounds)) {
+    for (const py::handle item : bounds) items.push_back(py::reinterpret_borrow<py::object>(item));
+  }
+  if (items.size() != 2)
+    throw InputError("give two lengths, (MIN, MAX)", {.key = "window_bounds", .value = std::string(py::repr(bounds))});
+  const long low = window_samples(length_of(items[0], "window_bounds"), tau0, "window_bounds");
+  const long high = window_samples(length_of(items[1], "window_bounds"), tau0, "window_bounds");
+  if (low > high)
+    throw InputError("MIN is longer than MAX", {.key = "window_bounds", .value = std::string(py::repr(bounds))});
+  return {low, high};
+}
+
+/// The library names the law's options by field; name them as the Python arguments.
+[[noreturn]] void rethrow_as_argument(const InputError& error) {
+  static const std::pair<const char*, const char*> kArguments[] = {{"gains", "pid"},
+                                                                   {"initial_length", "initial_window"}};
+  ErrorContext c = error.context();
+  for (const auto& [field, argument] : kArguments)
+    if (c.key == field) c.key = argument;
+  throw InputError(error.rule(), c);
+}
+
+/// The rate samples the index is computed on (cmd_davar.cpp's rate_samples): a rate
+/// record's samples, an angle record's first differences over tau0.
+std::vector<double> rate_samples(const ArrayRecord& r) {
+  const std::span<const double> v = r.samples.values;
+  if (r.kind == SampleKind::rate) return {v.begin(), v.end()};
+  if (v.size() < 2) return {};
+  std::vector<double> rate(v.size() - 1);
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) rate[i] = (v[i + 1] - v[i]) / r.tau0_s;
+  return rate;
+}
+
+struct ChosenWindows {
+  std::vector<analysis::DavarWindow> windows;
+  std::vector<double> index;
+  std::string rule;
+  long step = 1;
+};
+
+/// The index of fixed windows as the CLI computes it (cmd_davar.cpp, fixed_window_index):
+/// the zero-gain law where its windows are these, else each window's index directly.
+std::vector<double> fixed_window_index(std::span<const double> samples, double tau0,
+                                       const std::vector<analysis::DavarWindow>& windows,
+                                       const analysis::AdaptiveWindowOptions& o) {
+  const analysis::AdaptiveTrace trace = analysis::adaptive_windows(samples, tau0, o);
+  if (trace.windows == windows) return trace.index;
+  const double baseline =
+      o.index == analysis::FluctuationIndex::noise_ratio ? analysis::noise_baseline(samples, *o.min_length) : 1.0;
+  std::vector<double> index;
+  index.reserve(windows.size());
+  for (const auto& w : windows) {
+    const auto first = static_cast<std::size_t>(w.start);
+    const std::size_t count = std::min(static_cast<std::size_t>(w.length), samples.size() - first);
+    index.push_back(analysis::fluctuation_index(o.index, samples.subspan(first, count), baseline));
+  }
+  return index;
+}
+
+ChosenWindows choose_fixed(const ArrayRecord& record, const py::handle& window, const py::handle& step,
+                            analysis::WindowPlacement where, analysis::FluctuationIndex index, long intervals) {
+  ChosenWindows c;
+  const long length = window_samples(length_of(window, "window"), record.tau0_s);
+  if (length > intervals)
+    throw InputError("is longer than the record: " + std::to_string(length) + " samples, the record has " +
+                         std::to_string(intervals) + " sample intervals",
+                     {.key = "window", .value = std::to_string(length)});
+  c.step = step_samples(step, record.tau0_s, intervals);
+  c.windows = analysis::fixed_windows(intervals, length, c.step, where);
+  analysis::AdaptiveWindowOptions o;
+  o.index = index;
+  o.gains = analysis::PidGains{};  // zero gains: the window never moves
+  o.initial_length = o.min_length = o.max_length = length;
+  o.step = c.step;
+  o.placement = where;
+  {
+    py::gil_scoped_release free_interpreter;
+    c.index = fixed_window_index(rate_samples(record), record.tau0_s, c.windows, o);
+  }
+  c.rule = "fixed, " + std::to_string(length) + " samples (" +
+           text::number(static_cast<double>(length) * record.tau0_s, 6) + " s)";
+  return c;
+}
+
+ChosenWindows choose_adaptive(const ArrayRecord& record, const py::handle& step, analysis::WindowPlacement where,
+                               analysis::FluctuationIndex index, const AdaptiveArgs& a) {
+  analysis::AdaptiveWindowOptions o;
+  o.index = index;
+  if (!a.pid.is_none()) o.gains = gains_of(a.pid);
+  if (a.set_point && !std::isfinite(*a.set_point))
+    throw InputError("a set-point is a finite number", {.key = "set_point", .value = text::number(*a.set_point)});
+  o.set_point = a.set_point;
+  o.placement = where;
+  if (!a.initial_window.is_none())
+    o.initial_length = window_samples(length_of(a.initial_window, "initial_window"), record.tau0_s, "initial_window");
+  if (!a.window_bounds.is_none()) std::tie(o.min_length, o.max_length) = bounds_of(a.window_bounds, record.tau0_s);
+  if (!(py::isinstance<py::str>(step) && step.cast<std::string>() == "auto"))
+    o.step = step_samples(step, record.tau0_s, 0);
+  analysis::AdaptiveTrace trace;
+  {
+    py::gil_scoped_release free_interpreter;
+    trace = analysis::adaptive_windows(rate_samples(record), record.tau0_s, o);
+  }
+  const analysis::AdaptiveWindowOptions& r = trace.options;  // every default filled
+  ChosenWindows c;
+  c.windows = std::move(trace.windows);
+  c.index = std::move(trace.index);
+  c.step = r.step.value_or(1);
+  c.rule = "adaptive (PID-DAVAR, index " + std::string(analysis::name(index)) + ", gains " + text::number(r.gains->kp) +
+           ", " + text::number(r.gains->ki) + ", " + text::number(r.gains->kd) + ", set-point " +
+           text::number(r.set_point.value_or(0.0)) + ", L0 " + std::to_string(r.initial_length.value_or(0)) +
+           ", bounds " + std::to_string(r.min_length.value_or(0)) + " .. " + std::to_string(r.max_length.value_or(0)) +
+           " samples)";
+  return c;
+}
+
+/// tracks: "none", "auto" or a list of Q, N, B, K, R; nullopt: no tracks. The CLI's rule:
+/// the five-term model is the Allan variance's, so ohdev has none unless asked (refused).
+std::optional<analysis::TrackOptions> track_options(const std::string& tracks, analysis::Estimator estimator,
+                                                     double confidence, int threads) {
+  const bool asked = tracks != "default";
+  if (tracks == "none" || (!asked && estimator == analysis::Estimator::ohdev)) return std::nullopt;
+  if (estimator == analysis::Estimator::ohdev)
+    throw InputError("tracks fit the five-term model of the Allan variance, which ohdev does not estimate; use "
+                     "estimator='oadev' or tracks='none'",
+                     {.key = "tracks", .value = tracks});
+  analysis::TrackOptions o;
+  const std::string list = asked ? tracks : "N,B,K";
+  if (list != "auto") {
+    std::vector<NoiseTerm> terms;
+    for (const std::string& item : text::comma_list(list, {.key = "tracks"}, "Q, N, B, K, R")) {
+      NoiseTerm t{};
+      try {
+        t = parse_noise_term(item);
+      } catch (const InputError& e) {
+        throw InputError(e.rule(), {.key = "tracks", .value = item});
+      }
+      if (std::find(terms.begin(), terms.end(), t) != terms.end())
+        throw InputError("a term is listed twice", {.key = "tracks", .value = item});
+      terms.push_back(t);
+    }
+    o.terms = terms;
+  } else {
+    o.terms = std::nullopt;
+  }
+  o.fit.confidence = confidence;
+  o.threads = threads;
+  o.validate();
+  return o;
+}
+
+/// One coefficient's track in its conventional unit; `present` false where the window has
+/// no estimate of it (outside the window's model, or the fit failed): value 0 there.
+py::dict track_dict(const analysis::CoefficientTracks& tracks, NoiseTerm t) {
+  const std::size_t n = tracks.points.size();
+  std::vector<double> value(n, 0.0), low(n, 0.0), high(n, 0.0);
+  std::vector<std::int64_t> present(n, 0), resolved(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const analysis::TrackPoint& p = tracks.points[k];
+    const analysis::TermEstimate& e = p.terms[static_cast<std::size_t>(t)];
+    if (!p.ok || !e.fitted) continue;
+    present[k] = 1;
+    resolved[k] = e.resolved ? 1 : 0;
+    value[k] = to_conventional(t, e.value);
+    low[k] = to_conventional(t, e.ci_low);
+    high[k] = to_conventional(t, e.ci_high);
+  }
+  py::dict d;
+  d["unit"] = std::string(conventional_unit_symbol(t));
+  d["value"] = to_array(value);
+  d["ci_low"] = to_array(low);
+  d["ci_high"] = to_array(high);
+  d["present"] = to_int_array(present);
+  d["resolved"] = to_int_array(resolved);
+  return d;
+}
+
+py::dict tracks_dict(const analysis::CoefficientTracks& tracks, const analysis::DavarSurface& surface) {
+  const std::size_t n = tracks.points.size();
+  std::vector<double> window_s(n), chi2(n, 0.0);
+  std::vector<std::int64_t> ok(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    window_s[k] = static_cast<double>(surface.windows[k].length) * surface.tau0_s;
+    ok[k] = tracks.points[k].ok ? 1 : 0;
+    if (tracks.points[k].ok) chi2[k] = tracks.points[k].chi2_per_dof;
+  }
+  py::dict terms;
+  for (const NoiseTerm t : tracks.terms) terms[py::str(std::string(symbol(t)))] = track_dict(tracks, t);
+  py::dict d;
+  d["confidence"] = tracks.confidence;
+  d["window_s"] = to_array(window_s);
+  d["fit_ok"] = to_int_array(ok);
+  d["chi2_per_dof"] = to_array(chi2);
+  d["terms"] = terms;
+  return d;
+}
+
 py::dict davar(const py::handle& data, double rate_hz, const py::handle& window, const py::handle& step,
                const std::string& placement, const std::string& input_kind, const std::string& estimator,
                const py::handle& taus, double confidence, const py::handle& noise, const std::string& edf,
-               const std::string& units, const std::string& output_units, int threads) {
+               const std::string& units, const std::string& output_units, int threads, const std::string& index_name,
+               const AdaptiveArgs& adaptive, const std::string& tracks, double track_confidence) {
   const ArrayRecord record = array_record(data, rate_hz, input_kind, units);
   analysis::DavarOptions o;
   o.estimator = analysis::parse_estimator(estimator);
@@ -150,31 +403,66 @@ py::dict davar(const py::handle& data, double rate_hz, const py::handle& window,
     }
   }
   const analysis::WindowPlacement where = analysis::parse_window_placement(placement);
+  const analysis::FluctuationIndex index = [&] {
+    try {
+      return analysis::parse_fluctuation_index(index_name);
+    } catch (const InputError& e) {
+      throw InputError(e.rule(), {.key = "index", .value = index_name});
+    }
+  }();
+  const bool is_adaptive = py::isinstance<py::str>(window) && window.cast<std::string>() == "adaptive";
+  if (!is_adaptive && (!adaptive.pid.is_none() || adaptive.set_point || !adaptive.window_bounds.is_none() ||
+                       !adaptive.initial_window.is_none()))
+    throw InputError("pid, set_point, window_bounds and initial_window set the PID law; they need window='adaptive'",
+                     {.key = "window", .value = std::string(py::repr(window))});
+  const std::optional<analysis::TrackOptions> track = track_options(tracks, o.estimator, track_confidence, threads);
   // Sample intervals of the record: rate samples, or angle readings - 1 (the phase's).
   const long intervals = static_cast<long>(record.samples.values.size()) - (record.kind == SampleKind::angle ? 1 : 0);
-  const long length = window_samples(length_of(window, "window"), record.tau0_s);
-  if (length > intervals)
-    throw InputError("is longer than the record: " + std::to_string(length) + " samples, the record has " +
-                         std::to_string(intervals) + " sample intervals",
-                     {.key = "window", .value = std::to_string(length)});
-  const long every = step_samples(step, record.tau0_s, intervals);
-  const std::vector<analysis::DavarWindow> windows = analysis::fixed_windows(intervals, length, every, where);
+  ChosenWindows chosen;
+  try {
+    chosen = is_adaptive ? choose_adaptive(record, step, where, index, adaptive)
+                         : choose_fixed(record, window, step, where, index, intervals);
+  } catch (const InputError& e) {
+    rethrow_as_argument(e);
+  }
   analysis::DavarSurface surface;
+  std::optional<analysis::CoefficientTracks> fitted;
   {
     py::gil_scoped_release free_interpreter;
     const std::vector<double> phase = record_phase(record);
-    surface = analysis::davar(phase, record.tau0_s, native, windows, o);
+    surface = analysis::davar(phase, record.tau0_s, native, chosen.windows, o);
+    if (track) fitted = analysis::coefficient_tracks(surface, *track);
   }
-  return surface_dict(surface, units::convert(1.0, native, *shown), std::string(shown->symbol), every);
+  py::dict d = surface_dict(surface, units::convert(1.0, native, *shown), std::string(shown->symbol), chosen.step);
+  d["index_name"] = std::string(analysis::name(index));
+  d["index"] = to_array(chosen.index);
+  d["window_rule"] = chosen.rule;
+  d["tracks"] = fitted ? py::object(tracks_dict(*fitted, surface)) : py::object(py::none());
+  return d;
+}
+
+py::dict davar_entry(const py::handle& data, double rate_hz, const py::handle& window, const py::handle& step,
+                     const std::string& placement, const std::string& input_kind, const std::string& estimator,
+                     const py::handle& taus, double confidence, const py::handle& noise, const std::string& edf,
+                     const std::string& units, const std::string& output_units, int threads,
+                     const std::string& index_name, const py::object& pid,
+                     std::optional<double> set_point, const py::object& window_bounds,
+                     const py::object& initial_window, const std::string& tracks, double track_confidence) {
+  const AdaptiveArgs adaptive{pid, set_point, window_bounds, initial_window};
+  return davar(data, rate_hz, window, step, placement, input_kind, estimator, taus, confidence, noise, edf, units,
+               output_units, threads, index_name, adaptive, tracks, track_confidence);
 }
 
 }  // namespace
 
 void bind_davar(py::module_& m) {
-  m.def("_davar", &davar, py::arg("data"), py::arg("rate"), py::arg("window"), py::arg("step"), py::arg("placement"),
-        py::arg("input_kind"), py::arg("estimator"), py::arg("taus"), py::arg("confidence"), py::arg("noise_id"),
-        py::arg("edf_model"), py::arg("units"), py::arg("output_units"), py::arg("threads"),
-        "Internal: a fixed-window DAVAR surface as a dict of arrays; see gyronoise.davar.");
+  m.def("_davar", &davar_entry, py::arg("data"), py::arg("rate"), py::arg("window"), py::arg("step"),
+        py::arg("placement"), py::arg("input_kind"), py::arg("estimator"), py::arg("taus"), py::arg("confidence"),
+        py::arg("noise_id"), py::arg("edf_model"), py::arg("units"), py::arg("output_units"), py::arg("threads"),
+        py::arg("index"), py::arg("pid"), py::arg("set_point"), py::arg("window_bounds"), py::arg("initial_window"),
+        py::arg("tracks"), py::arg("track_confidence"),
+        "Internal: a DAVAR surface (fixed or adaptive windows), its index and tracks as a dict of arrays; see "
+        "gyronoise.davar.");
 }
 
 }  // namespace gyronoise::python
