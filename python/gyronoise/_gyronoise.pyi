@@ -63,10 +63,16 @@ def _validate(kind: str, text: str, trials: int, threads: int, seed: Optional[in
 
 def _davar(data: npt.ArrayLike, rate: float, window: Union[int, str], step: Union[int, str], placement: str,
            input_kind: str, estimator: str, taus: Union[str, Sequence[float]], confidence: float,
-           noise_id: Union[str, int], edf_model: str, units: str, output_units: str, threads: int) -> dict[str, Any]:
-    """A fixed-window DAVAR surface: estimator, unit, tau0_s (s), step_samples; per window
-    window_t_s (s), window_start, window_samples; per point window, t_s (s), tau_s (s), m, n,
-    deviation, ci_low, ci_high (in unit), edf, alpha."""
+           noise_id: Union[str, int], edf_model: str, units: str, output_units: str, threads: int,
+           index: str, pid: Union[None, str, Sequence[float]], set_point: Optional[float],
+           window_bounds: Union[None, str, Sequence[Union[int, str]]], initial_window: Union[None, int, str],
+           tracks: str, track_confidence: float) -> dict[str, Any]:
+    """A DAVAR surface over fixed windows or window="adaptive" (PID-DAVAR): estimator, unit,
+    tau0_s (s), step_samples, window_rule, index_name; per window window_t_s (s),
+    window_start, window_samples, index; per point window, t_s (s), tau_s (s), m, n,
+    deviation, ci_low, ci_high (in unit), edf, alpha; tracks (None, or confidence, window_s
+    (s), fit_ok, chi2_per_dof, terms: {name: {unit, value, ci_low, ci_high (conventional
+    unit), present, resolved}}). tracks "default" is the CLI's (N,B,K; none for ohdev)."""
 
 def _changes(data: npt.ArrayLike, rate: float, t0: float, method: str, cost: str, penalty: Union[str, float],
              min_segment: int, block: int, confidence: float, max_changes: int, refine_transitions: bool,

@@ -139,3 +139,13 @@ def test_bad_adaptive_and_track_options(kwargs, key):
         gyronoise.davar(np.random.default_rng(25).normal(size=50_000), rate=100.0, **kwargs)
     if key:
         assert error.value.key == key
+
+
+def test_an_angle_record_drives_the_law_by_its_first_differences(tmp_path):
+    # The index of an angle record is computed on its rate (first differences over tau0,
+    # as the CLI does); the degree unit is converted for the surface and the tracks.
+    angle = np.concatenate([[0.0], np.cumsum(_burst_record(26)) * 0.01])
+    expected = _cli(tmp_path, angle, "--input-kind", "angle", "--units", "deg", "--index", "paper")
+    result = gyronoise.davar(angle, rate=100.0, input_kind="angle", units="deg", index="paper")
+    _assert_trace_and_surface(result, expected)
+    _assert_tracks(result.tracks, expected)
