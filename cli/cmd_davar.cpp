@@ -247,10 +247,7 @@ long intervals(const LoadedRecord& r) { return static_cast<long>(r.phase.size())
 /// angle record's first differences over tau0.
 std::vector<double> rate_samples(const LoadedRecord& r) {
   const TimeSeries& s = r.series();
-  if (s.kind == SampleKind::rate) return s.values;
-  std::vector<double> rate(s.values.size() - 1);
-  for (std::size_t i = 0; i + 1 < s.values.size(); ++i) rate[i] = (s.values[i + 1] - s.values[i]) / s.sample_interval_s;
-  return rate;
+  return s.kind == SampleKind::rate ? s.values : analysis::angle_rate_samples(s.values, s.sample_interval_s);
 }
 
 /// An InputError of the adaptive law names its option by field: name the CLI option and the record.
@@ -275,26 +272,6 @@ struct ChosenWindows {
   long step = 1;
 };
 
-/// The index of fixed windows: the PID machinery with zero gains and L0 = min = max = L
-/// is exactly a fixed window and gives the index in O(1) per step; where its windows are
-/// not these (another placement rule), each window's index is computed directly.
-std::vector<double> fixed_window_index(std::span<const double> samples, double tau0,
-                                       const std::vector<analysis::DavarWindow>& windows,
-                                       analysis::AdaptiveWindowOptions o) {
-  const analysis::AdaptiveTrace trace = analysis::adaptive_windows(samples, tau0, o);
-  if (trace.windows == windows) return trace.index;
-  const double baseline =
-      o.index == analysis::FluctuationIndex::noise_ratio ? analysis::noise_baseline(samples, *o.min_length) : 1.0;
-  std::vector<double> index;
-  index.reserve(windows.size());
-  for (const auto& w : windows) {
-    const auto first = static_cast<std::size_t>(w.start);
-    const std::size_t count = std::min(static_cast<std::size_t>(w.length), samples.size() - first);
-    index.push_back(analysis::fluctuation_index(o.index, samples.subspan(first, count), baseline));
-  }
-  return index;
-}
-
 ChosenWindows fixed(const DavarArgs& a, const LoadedRecord& r, analysis::WindowPlacement placement,
                     analysis::FluctuationIndex index) {
   const double tau0 = r.series().sample_interval_s;
@@ -312,14 +289,8 @@ ChosenWindows fixed(const DavarArgs& a, const LoadedRecord& r, analysis::WindowP
   } catch (const InputError& e) {
     rethrow_as_option(e, r.source());
   }
-  analysis::AdaptiveWindowOptions o;
-  o.index = index;
-  o.gains = analysis::PidGains{};  // zero gains: the window never moves
-  o.initial_length = o.min_length = o.max_length = length;
-  o.step = c.step;
-  o.placement = placement;
   try {
-    c.index = fixed_window_index(rate_samples(r), tau0, c.windows, o);
+    c.index = analysis::fixed_window_index(rate_samples(r), tau0, c.windows, index, length, c.step, placement);
   } catch (const InputError& e) {  // a constant window has no kurtosis, ...
     rethrow_as_option(e, r.source());
   }

@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
@@ -421,6 +423,35 @@ AdaptiveTrace adaptive_windows(std::span<const double> samples, double tau0,
     if (last - c < step) break;  // (c + step would pass the end, or overflow for a huge step)
   }
   return trace;
+}
+
+std::vector<double> fixed_window_index(std::span<const double> samples, double tau0,
+                                       const std::vector<DavarWindow>& windows, FluctuationIndex index,
+                                       long length, long step, WindowPlacement placement) {
+  AdaptiveWindowOptions o;
+  o.index = index;
+  o.gains = PidGains{};  // zero gains: the window never moves
+  o.initial_length = o.min_length = o.max_length = length;
+  o.step = step;
+  o.placement = placement;
+  AdaptiveTrace trace = adaptive_windows(samples, tau0, o);
+  if (trace.windows == windows) return std::move(trace.index);
+  const double baseline = index == FluctuationIndex::noise_ratio ? noise_baseline(samples, length) : 1.0;
+  std::vector<double> values;
+  values.reserve(windows.size());
+  for (const DavarWindow& w : windows) {
+    const auto first = static_cast<std::size_t>(w.start);
+    const std::size_t count = std::min(static_cast<std::size_t>(w.length), samples.size() - first);
+    values.push_back(fluctuation_index(index, samples.subspan(first, count), baseline));
+  }
+  return values;
+}
+
+std::vector<double> angle_rate_samples(std::span<const double> angle, double tau0) {
+  if (angle.size() < 2) return {};
+  std::vector<double> rate(angle.size() - 1);
+  for (std::size_t i = 0; i + 1 < angle.size(); ++i) rate[i] = (angle[i + 1] - angle[i]) / tau0;
+  return rate;
 }
 
 }  // namespace gyronoise::analysis

@@ -203,15 +203,12 @@ std::pair<long, long> bounds_of(const py::handle& bounds, double tau0) {
   throw InputError(error.rule(), c);
 }
 
-/// The rate samples the index is computed on (cmd_davar.cpp's rate_samples): a rate
-/// record's samples, an angle record's first differences over tau0.
+/// The rate samples the index is computed on, as the CLI's: a rate record's samples, an
+/// angle record's first differences over tau0 (analysis::angle_rate_samples).
 std::vector<double> rate_samples(const ArrayRecord& r) {
   const std::span<const double> v = r.samples.values;
   if (r.kind == SampleKind::rate) return {v.begin(), v.end()};
-  if (v.size() < 2) return {};
-  std::vector<double> rate(v.size() - 1);
-  for (std::size_t i = 0; i + 1 < v.size(); ++i) rate[i] = (v[i + 1] - v[i]) / r.tau0_s;
-  return rate;
+  return analysis::angle_rate_samples(v, r.tau0_s);
 }
 
 struct ChosenWindows {
@@ -220,25 +217,6 @@ struct ChosenWindows {
   std::string rule;
   long step = 1;
 };
-
-/// The index of fixed windows as the CLI computes it (cmd_davar.cpp, fixed_window_index):
-/// the zero-gain law where its windows are these, else each window's index directly.
-std::vector<double> fixed_window_index(std::span<const double> samples, double tau0,
-                                       const std::vector<analysis::DavarWindow>& windows,
-                                       const analysis::AdaptiveWindowOptions& o) {
-  const analysis::AdaptiveTrace trace = analysis::adaptive_windows(samples, tau0, o);
-  if (trace.windows == windows) return trace.index;
-  const double baseline =
-      o.index == analysis::FluctuationIndex::noise_ratio ? analysis::noise_baseline(samples, *o.min_length) : 1.0;
-  std::vector<double> index;
-  index.reserve(windows.size());
-  for (const auto& w : windows) {
-    const auto first = static_cast<std::size_t>(w.start);
-    const std::size_t count = std::min(static_cast<std::size_t>(w.length), samples.size() - first);
-    index.push_back(analysis::fluctuation_index(o.index, samples.subspan(first, count), baseline));
-  }
-  return index;
-}
 
 ChosenWindows choose_fixed(const ArrayRecord& record, const py::handle& window, const py::handle& step,
                             analysis::WindowPlacement where, analysis::FluctuationIndex index, long intervals) {
@@ -250,15 +228,9 @@ ChosenWindows choose_fixed(const ArrayRecord& record, const py::handle& window, 
                      {.key = "window", .value = std::to_string(length)});
   c.step = step_samples(step, record.tau0_s, intervals);
   c.windows = analysis::fixed_windows(intervals, length, c.step, where);
-  analysis::AdaptiveWindowOptions o;
-  o.index = index;
-  o.gains = analysis::PidGains{};  // zero gains: the window never moves
-  o.initial_length = o.min_length = o.max_length = length;
-  o.step = c.step;
-  o.placement = where;
   {
     py::gil_scoped_release free_interpreter;
-    c.index = fixed_window_index(rate_samples(record), record.tau0_s, c.windows, o);
+    c.index = analysis::fixed_window_index(rate_samples(record), record.tau0_s, c.windows, index, length, c.step, where);
   }
   c.rule = "fixed, " + std::to_string(length) + " samples (" +
            text::number(static_cast<double>(length) * record.tau0_s, 6) + " s)";

@@ -106,6 +106,19 @@ struct AdaptiveTrace {
 AdaptiveTrace adaptive_windows(std::span<const double> samples, double tau0,
                                const AdaptiveWindowOptions& options);
 
+/// The index of fixed windows of one length (fixed_windows' output for that length, step
+/// and placement): the law with zero gains and L0 = min = max = length is exactly a fixed
+/// window and gives the index from running sums; where its windows are not these (another
+/// placement rule), each window's index is computed directly. The one home of the rule
+/// for `gyronoise davar` and the Python module. Throws InputError as adaptive_windows.
+std::vector<double> fixed_window_index(std::span<const double> samples, double tau0,
+                                       const std::vector<DavarWindow>& windows, FluctuationIndex index,
+                                       long length, long step, WindowPlacement placement);
+
+/// The rate samples an angle record's index is computed on: its first differences over
+/// tau0 (empty for fewer than two readings).
+std::vector<double> angle_rate_samples(std::span<const double> angle, double tau0);
+
 /// The noise_ratio baseline: the median, over the non-overlapping blocks of block_length
 /// samples (the remainder dropped), of each block's AVAR(tau0) = half its mean squared first
 /// difference. Throws InputError when the median is zero (the record mostly constant).
