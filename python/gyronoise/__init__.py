@@ -441,6 +441,8 @@ class Tracks:
         return self._tracks[name]
 
     def __getattr__(self, name: str) -> CoefficientTrack:
+        if name.startswith("_"):  # not set yet (copy, pickle): no recursion through _tracks
+            raise AttributeError(name)
         try:
             return self._tracks[name]
         except KeyError:
