@@ -77,3 +77,12 @@ if(TARGET fit_a_record)
   add_dependencies(test_examples fit_a_record)
 endif()
 add_subdirectory(consumer)
+
+# The one definition rule on the library objects (scripts/check-odr): Debug builds only,
+# where identical inline functions compile to identical code in every object.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  find_program(GYRONOISE_ODR_PYTHON NAMES python3 HINTS /usr/bin REQUIRED)
+  add_test(NAME odr.weak_symbols
+           COMMAND ${GYRONOISE_ODR_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check-odr ${PROJECT_BINARY_DIR})
+  set_tests_properties(odr.weak_symbols PROPERTIES LABELS odr TIMEOUT 120)
+endif()

@@ -299,14 +299,14 @@ Partition pelt(const Cost& cost, long n, long min_segment, double beta, double p
   return backtrack(last, best, n);
 }
 
-struct Split {
+struct BestSplit {
   long at = -1;        ///< -1: the segment cannot be split
   double gain = 0.0;   ///< C(a, b) - C(a, at) - C(at, b)
 };
 
 template <class Cost>
-Split best_split(const Cost& cost, long a, long b, long min_segment) {
-  Split best;
+BestSplit best_split(const Cost& cost, long a, long b, long min_segment) {
+  BestSplit best;
   const double whole = cost(a, b);
   for (long s = a + min_segment; s <= b - min_segment; ++s) {
     const double gain = whole - cost(a, s) - cost(s, b);
@@ -321,7 +321,7 @@ Partition binary_segmentation(const Cost& cost, long n, long min_segment, double
                               int max_changes) {
   struct Piece {
     long a, b;
-    Split split;
+    BestSplit split;
   };
   std::vector<Piece> pieces{{0, n, best_split(cost, 0, n, min_segment)}};
   Partition p;

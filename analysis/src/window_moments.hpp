@@ -12,24 +12,11 @@
 #include <array>
 #include <span>
 
+#include "double_double.hpp"
+
 namespace gyronoise::analysis::detail {
 
-/// A compensated accumulator (Ogita, Rump and Oishi 2005, "Sum2": Knuth's two-sum on every
-/// term, the rounding errors summed apart): the result is as accurate as a sum in twice
-/// the working precision, error <= eps |S| + (n eps)^2 sum |x_i|. Only the one addition
-/// to `sum` is on the dependency chain between terms, so it costs little more than a
-/// plain sum.
-struct CompensatedSum {
-  double sum = 0.0;
-  double compensation = 0.0;
-  void add(double x) {
-    const double s = sum + x;
-    const double bp = s - sum;
-    compensation += (sum - (s - bp)) + (x - bp);
-    sum = s;
-  }
-  double value() const { return sum + compensation; }
-};
+// CompensatedSum (double_double.hpp): Sum2, whose value().hi is the rounded sum.
 
 /// Sums of (y[i] - centre)^p, p = 1 .. order, over the samples i in [begin, end).
 class WindowMoments {
@@ -71,7 +58,7 @@ class WindowDifferenceSquares {
   explicit WindowDifferenceSquares(std::span<const double> y) : y_(y) {}
   void move_to(long begin, long end);
   long count() const { return end_ - begin_; }  ///< number of differences
-  double sum() const { return sum_.value(); }
+  double sum() const { return sum_.value().hi; }
 
  private:
   void add_range(long begin, long end, double sign);

@@ -363,15 +363,6 @@ void check_precision(const std::vector<double>& phase, long windows, long length
 }
 
 TEST(WindowNoiseId, PrecisionOnAMillionSamples) {
-#if defined(__SANITIZE_ADDRESS__)
-  // Open defect, found by CI's sanitizer build (Debug, -O0): there the double-double
-  // evaluation of the internal lag-1 statistic disagrees with the direct long-double one
-  // (NaN or ~1e-2 off) while the Release build agrees to 1e-11; valgrind finds no
-  // uninitialised read in Release. The product is not affected in either build: the fast
-  // path falls back to the reference wherever its statistic is NaN or near a boundary, and
-  // the alphas equal the reference on every point in both builds (the tests above).
-  GTEST_SKIP() << "double-double statistic differs in the -O0 sanitizer build (open defect)";
-#endif
   Rng rng(20);
   const long n = 1'000'000;
   check_precision(white_fm(n, rng), 10, 3001, 21);
@@ -391,15 +382,6 @@ std::vector<double> biased(long n, Rng& rng) {
 }
 
 TEST(WindowNoiseId, HugeBiasAndDrift) {
-#if defined(__SANITIZE_ADDRESS__)
-  // Open defect, found by CI's sanitizer build (Debug, -O0): there the double-double
-  // evaluation of the internal lag-1 statistic disagrees with the direct long-double one
-  // (NaN or ~1e-2 off) while the Release build agrees to 1e-11; valgrind finds no
-  // uninitialised read in Release. The product is not affected in either build: the fast
-  // path falls back to the reference wherever its statistic is NaN or near a boundary, and
-  // the alphas equal the reference on every point in both builds (the tests above).
-  GTEST_SKIP() << "double-double statistic differs in the -O0 sanitizer build (open defect)";
-#endif
   Rng rng(23);
   const long n = 1'000'000;
   const std::vector<double> phase = biased(n, rng);
