@@ -285,28 +285,19 @@ double expected_b1(double n, int mu) {
 
 }  // namespace
 
-// Candidates from the highest alpha: PM (mu = -2), 0 (-1), -1 (0), -2 (1).
-constexpr std::array<int, 4> kB1Alpha{1, 0, -1, -2};
-constexpr std::array<int, 4> kB1Mu{-2, -1, 0, 1};
-
-B1Boundaries::B1Boundaries(double terms) : n_terms(terms) {
-  for (std::size_t k = 0; k + 1 < kB1Mu.size(); ++k)
-    values[k] = std::sqrt(expected_b1(n_terms, kB1Mu[k]) * expected_b1(n_terms, kB1Mu[k + 1]));
-}
-
 int b1_decision(double b1, double n_terms, double* margin) {
-  return b1_decision(b1, B1Boundaries(n_terms), margin);
-}
-
-int b1_decision(double b1, const B1Boundaries& boundaries, double* margin) {
-  int alpha = kB1Alpha.back();
+  // Candidates from the highest alpha: PM (mu = -2), 0 (-1), -1 (0), -2 (1).
+  constexpr std::array<int, 4> kAlpha{1, 0, -1, -2};
+  constexpr std::array<int, 4> kMu{-2, -1, 0, 1};
+  int alpha = kAlpha.back();
   bool decided = false;
   double least = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k + 1 < kB1Alpha.size(); ++k) {
-    const double boundary = boundaries.values[k];
+  for (std::size_t k = 0; k + 1 < kAlpha.size(); ++k) {
+    const double boundary =
+        std::sqrt(expected_b1(n_terms, kMu[k]) * expected_b1(n_terms, kMu[k + 1]));
     least = std::min(least, std::fabs(b1 / boundary - 1.0));
     if (!decided && b1 < boundary) {
-      alpha = kB1Alpha[k];
+      alpha = kAlpha[k];
       decided = true;
     }
   }
@@ -351,7 +342,8 @@ NoiseIdResult b1_method(std::span<const double> x, long m, Estimator e, int fall
   if (term_count(Estimator::mdev, n_points, m) < 1)
     return {fallback_alpha, NoiseIdMethod::fallback, 0.0, 0};
   const double rn = mvar(x, 1.0, m).variance / allan;
-  return {rn < rn_boundary(m) ? 2 : 1, NoiseIdMethod::b1_ratio_rn, rn, 0};
+  const double boundary = std::sqrt(expected_rn_white_pm(m) * expected_rn_flicker_pm(m));
+  return {rn < boundary ? 2 : 1, NoiseIdMethod::b1_ratio_rn, rn, 0};
 }
 
 bool too_short(std::span<const double> x, long m) {
@@ -362,8 +354,6 @@ bool lag1_applies(std::span<const double> x, long m) {
 }
 
 }  // namespace
-
-double rn_boundary(long m) { return std::sqrt(expected_rn_white_pm(m) * expected_rn_flicker_pm(m)); }
 
 NoiseIdResult identify_noise(std::span<const double> x, long m, Estimator e, int fallback_alpha) {
   GYRONOISE_EXPECTS(m >= 1);

@@ -4,7 +4,6 @@
 // (each m's decimated series x[km] gathered piecewise while a stretch of the record is
 // in cache) instead of two passes over the record per m. The results are those of
 // identify_noise() at each m (noise_id.hpp), computed by the same code.
-#include <array>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -19,20 +18,6 @@ namespace gyronoise::analysis {
 /// `margin` is given it receives the least relative distance |b1 / boundary - 1| to the
 /// rule's three boundaries (for callers that compute b1 another way).
 int b1_decision(double b1, double n_terms, double* margin = nullptr);
-
-/// The rule's three boundaries at n_terms terms (each the geometric mean of two
-/// neighbouring expected B1 values), for callers that decide many ratios at one n_terms:
-/// b1_decision(b1, B1Boundaries(n), margin) == b1_decision(b1, n, margin) exactly.
-struct B1Boundaries {
-  double n_terms = 0.0;
-  std::array<double, 3> values{};
-  explicit B1Boundaries(double terms);
-};
-int b1_decision(double b1, const B1Boundaries& boundaries, double* margin = nullptr);
-
-/// The R(n) = MVAR / AVAR boundary at factor m between white PM (below: alpha 2) and
-/// flicker PM (alpha 1), identify_noise's split of a B1 reading of a PM noise.
-double rn_boundary(long m);
 
 class NoiseIdentifier {
  public:

@@ -18,7 +18,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <span>
 #include <thread>
 #include <vector>
@@ -98,7 +97,6 @@ constexpr int kMaxOrders = 4;
 using Reading = std::int8_t;
 constexpr Reading kAskReference = 100;  ///< not read here: identify_noise on the window decides
 constexpr Reading kNeedMore = 101;      ///< the decision reads orders beyond those evaluated
-constexpr Reading kReadsPm = 102;       ///< B1 reads a PM noise: R(n) = MVAR / AVAR splits it
 
 bool lag1_applies(long length, long m) {
   return m <= length / 2 && length / m >= kMinLag1Averages;
@@ -132,42 +130,12 @@ struct WindowSums {
   std::array<DoubleDouble, kMaxOrders> q{};
 };
 
-/// The running sums of one residue class s mod m, as read before a window.
-struct RunningSums {
+/// The running sums of one residue class s mod m, read at the windows' first and last
+/// decimated indices.
+struct ResidueSums {
   std::array<CompensatedSum, 4> z{};
   std::array<CompensatedSum, kMaxOrders> q{};
-};
-/// The running sums of one residue class while the sweep passes, read at the windows'
-/// first and last decimated indices.
-struct ResidueSums : RunningSums {
   std::array<double, kMaxOrders> previous{};  ///< Delta^d z one decimated step back
-};
-
-/// The readings before the windows a sweep has begun and not yet ended: one slot per
-/// such window, reused once it ends, so the memory is that of the windows alive at once
-/// (about L / m for windows at every sample), not of every window; a slot is cleared
-/// when taken (the sums before a window that starts at row 0 are zero).
-class BeforeSlots {
- public:
-  explicit BeforeSlots(std::size_t windows) : slot_of_(windows) {}
-  RunningSums& take(std::size_t c) {
-    if (free_.empty()) {
-      free_.push_back(static_cast<std::uint32_t>(slots_.size()));
-      slots_.emplace_back();
-    }
-    slot_of_[c] = free_.back();
-    free_.pop_back();
-    RunningSums& s = slots_[slot_of_[c]];
-    s = RunningSums{};
-    return s;
-  }
-  RunningSums& of(std::size_t c) { return slots_[slot_of_[c]]; }
-  void release(std::size_t c) { free_.push_back(slot_of_[c]); }
-
- private:
-  std::vector<RunningSums> slots_;
-  std::vector<std::uint32_t> free_;
-  std::vector<std::uint32_t> slot_of_;  ///< per window, while it is alive
 };
 
 /// The statistics the lag-1 rule reads for orders d = 0 .. 4 of one window's decimated,
@@ -418,7 +386,7 @@ struct Buckets {
 /// What a sweep hands over for one window: its running sums read before it and at its
 /// last term, n, first decimated index, and its first and last five decimated values.
 struct WindowData {
-  const RunningSums* before = nullptr;
+  const ResidueSums* before = nullptr;
   const ResidueSums* after = nullptr;
   int orders = 0;
   long n = 0;
@@ -463,8 +431,7 @@ bool b1_applies(long length, long m, Estimator e) {
 /// decides where B1 reads a PM noise (R(n) needs MVAR) or lies within a bound of the
 /// rounding of either path of a boundary: the sums' rounding, the centring's
 /// cancellation, and the phase's own rounding (eps * max |x|) in each difference.
-Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double scale,
-                   std::optional<B1Boundaries>& boundaries) {
+Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double scale) {
   const WindowSums sums = w.quick_sums();
   const double nd = static_cast<double>(w.n);
   const double q1 = sums.q[0].hi, q2 = sums.q[1].hi, s1 = w.tail[4] - w.head[0];
@@ -474,97 +441,9 @@ Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double
   const double error = kGamma * (4.0 + 2.0 * (q1 + mean_part) / centred) +
                        8.0 * kEps * scale * (std::sqrt(nd / centred) + 2.0 * std::sqrt(nd / q2));
   double margin = 0.0;
-  const auto terms = static_cast<double>(term_count(e, length + 1, m));
-  if (!boundaries || boundaries->n_terms != terms) boundaries.emplace(terms);  // one per length
-  const int alpha = b1_decision(b1, *boundaries, &margin);
-  if (!(margin > 4.0 * error + 1e-9)) return kAskReference;
-  if (alpha == 1) return term_count(Estimator::mdev, length + 1, m) >= 1 ? kReadsPm : kAskReference;
+  const int alpha = b1_decision(b1, static_cast<double>(term_count(e, length + 1, m)), &margin);
+  if (alpha == 1 || !(margin > 4.0 * error + 1e-9)) return kAskReference;
   return static_cast<Reading>(alpha);
-}
-
-/// Window indices of `chosen` in ascending order of key(c), ties by index.
-template <class Key>
-std::vector<std::size_t> ascending_by(std::size_t count, const Key& key) {
-  std::vector<std::size_t> out(count);
-  for (std::size_t c = 0; c < count; ++c) out[c] = c;
-  const auto before = [&](std::size_t a, std::size_t b) { return key(a) < key(b); };
-  if (std::is_sorted(out.begin(), out.end(), before)) return out;  // fixed windows
-  std::vector<std::pair<long, std::size_t>> keyed(count);
-  for (std::size_t c = 0; c < count; ++c) keyed[c] = {key(c), c};
-  std::sort(keyed.begin(), keyed.end());
-  for (std::size_t c = 0; c < count; ++c) out[c] = keyed[c].second;
-  return out;
-}
-
-/// A window whose B1 reading is a PM noise, for its R(n) reading: its index and the sum
-/// of its squared non-overlapped second differences (the B1 sweep's sum (Delta^2 z)^2).
-struct PmWindow {
-  std::size_t window = 0;
-  double second_differences = 0.0;
-};
-
-/// The R(n) readings (noise_id.cpp's b1_method after B1 read a PM noise) of the windows
-/// `chosen` at factor m (docs/davar-noise-id.md, "R(n) readings"): R(n) = MVAR / AVAR
-/// with the non-overlapped AVAR, (sum S_j^2 / (m^2 n_mod)) / (sum (Delta^2 z)^2 / (n - 2)),
-/// S_j = d_j + ... + d_{j+m-1} the inner sums of the second differences d_i = x[i + 2m] -
-/// 2 x[i + m] + x[i]. One pass over the phase as stored keeps the running sum of S_j^2,
-/// read at each window's first term and past its last; the decision is the reference's
-/// (white PM, 2, below rn_boundary, else flicker PM, 1), and a reading within a bound of
-/// its rounding of the boundary goes to the reference.
-std::vector<Reading> rn_readings(std::span<const double> x, std::span<const DavarWindow> windows,
-                                 std::span<const PmWindow> chosen, long m, double scale) {
-  const auto n_points = static_cast<long>(x.size());
-  const long last_mod = n_points - 3 * m + 1;  // terms S_j, j < last_mod
-  std::vector<Reading> out(chosen.size(), kAskReference);
-  if (chosen.empty() || last_mod < 1) return out;
-  const auto start = [&](std::size_t c) { return windows[chosen[c].window].start; };
-  const auto points = [&](std::size_t c) { return windows[chosen[c].window].length + 1; };
-  const auto mod_end = [&](std::size_t c) { return start(c) + points(c) - 3 * m + 1; };
-  const std::vector<std::size_t> by_start = ascending_by(chosen.size(), start);
-  const std::vector<std::size_t> by_end = ascending_by(chosen.size(), mod_end);
-  std::vector<CompensatedSum> before(chosen.size());
-  const double* p = x.data();
-  auto d2 = [p, m](long i) { return p[i + 2 * m] - 2.0 * p[i + m] + p[i]; };
-  // S_j by the recurrence S_{j+1} = S_j + d_{j+m} - d_j (the reference's), restarted from
-  // its m terms every `restart` steps so that its rounding stays bounded (below).
-  const long restart = std::max<long>(1024, m);
-  const double boundary = rn_boundary(m);
-  const auto md = static_cast<double>(m);
-  CompensatedSum sum;
-  double inner = 0.0;
-  std::size_t next_start = 0, next_end = 0;
-  for (long j = 0; j <= last_mod; ++j) {
-    for (; next_start < by_start.size() && start(by_start[next_start]) == j; ++next_start)
-      before[by_start[next_start]] = sum;
-    for (; next_end < by_end.size() && mod_end(by_end[next_end]) == j; ++next_end) {
-      const std::size_t c = by_end[next_end];
-      const double sum_mod = difference(sum, before[c]).hi, sum_avar = chosen[c].second_differences;
-      const auto n = static_cast<double>(points(c));
-      const double n_mod = n - 3.0 * md + 1.0, n_avar = std::floor((n - 1.0) / md) - 1.0;
-      if (!(sum_avar > 0.0) || !(sum_mod > 0.0)) continue;
-      const double rn = sum_mod * n_avar / (md * md * n_mod * sum_avar);
-      // Rounding, both paths: a second difference within 8 eps X (X = max |x|), S_j
-      // within eps X (4 m^2 + 8 m + (n + restart)(32 + 4 m)) (its first m terms, then a
-      // third difference and an addition per step); a sum of squares of terms within e
-      // of rms r moves by at most 2 e / r + (e / r)^2 relative; plus the sums' own
-      // rounding (n eps for the reference's) and the B1 sweep's differences (16 eps X).
-      const double e_d = 16.0 * kEps * scale;
-      const double e_s = kEps * scale * (4.0 * md * md + 8.0 * md + (n + static_cast<double>(restart)) * (32.0 + 4.0 * md));
-      const double r_d = e_d / std::sqrt(sum_avar / n_avar), r_s = e_s / std::sqrt(sum_mod / n_mod);
-      const double error = 2.0 * r_d + r_d * r_d + 2.0 * r_s + r_s * r_s + (2.0 * n + 16.0) * kEps;
-      if (!(std::fabs(rn / boundary - 1.0) > 4.0 * error + 1e-9)) continue;  // the reference decides
-      out[c] = rn < boundary ? 2 : 1;
-    }
-    if (j == last_mod) break;
-    if (j % restart == 0) {
-      inner = 0.0;
-      for (long k = j; k < j + m; ++k) inner += d2(k);
-    } else {
-      inner += d2(j + m - 1) - d2(j - 1);
-    }
-    sum.add(inner * inner);
-  }
-  return out;
 }
 
 /// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
@@ -586,7 +465,7 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
   }
   const Buckets starts(start_rows, rows), ends(end_rows, rows);
   std::vector<ResidueSums> ring(static_cast<std::size_t>(m));
-  BeforeSlots before(chosen.size());  // the sums read before each window alive
+  std::vector<ResidueSums> before(chosen.size());  // the sums read before each window
   auto at = [&](long i) { return x[static_cast<std::size_t>(i)]; };
   for (long row = 0; row < rows; ++row) {
     const Split t(static_cast<double>(row)), t2(t.value * t.value);  // exact below 2^26 rows
@@ -611,20 +490,17 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
       }
     }
     // Readings before a window: the z sums through the row before its first, the order-d
-    // sums through row first + d - 1 (order d starts at k = d). A window's slot is taken
-    // at its first reading (at row 0 for the windows that start there: zero z sums).
-    if (row == 0)
-      for (std::size_t c : starts.of(0)) (void)before.take(c);
+    // sums through row first + d - 1 (order d starts at k = d).
     for (int d = 0; d <= orders; ++d) {
       const long first_row = row + 1 - d;
       if (first_row < 0 || first_row >= rows) continue;
       for (std::size_t c : starts.of(first_row)) {
         const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
         if (d == 0) {
-          before.take(c).z = s.z;
+          before[c].z = s.z;
         } else {
           const auto k = static_cast<std::size_t>(d - 1);
-          before.of(c).q[k] = s.q[k];
+          before[c].q[k] = s.q[k];
         }
       }
     }
@@ -632,7 +508,7 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
       const DavarWindow& w = windows[chosen[c]];
       const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
       WindowData data;
-      data.before = &before.of(c);
+      data.before = &before[c];
       data.after = &s;
       data.orders = orders;
       data.n = end_rows[c] - start_rows[c] + 1;
@@ -642,7 +518,6 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
         data.tail[static_cast<std::size_t>(j)] = at(w.start + (data.n - 5 + j) * m);
       }
       on_window(c, data);
-      before.release(c);
     }
   }
 }
@@ -723,82 +598,46 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
     // over 6.7e7 points at m = 1), this factor's readings come from the reference.
     if ((static_cast<long>(x.size()) - 1) / m >= (1L << 26)) return;
     std::vector<std::size_t> lag1, b1;
-    enum class Rule { lag1_rule, b1_rule, none };
-    long last_length = -1;  // the rule depends on the length alone: once per run of one length
-    Rule rule = Rule::none;
     for (std::size_t k = 0; k < windows.size(); ++k) {
       const std::size_t used = first_point[k + 1] - first_point[k];
       if (used == 0 || m > ms[used - 1]) continue;
-      if (windows[k].length != last_length) {
-        last_length = windows[k].length;
-        rule = lag1_applies(last_length, m) ? Rule::lag1_rule : b1_applies(last_length, m, e) ? Rule::b1_rule : Rule::none;
-      }
-      if (rule == Rule::lag1_rule) lag1.push_back(k);
-      else if (rule == Rule::b1_rule) b1.push_back(k);
+      if (lag1_applies(windows[k].length, m)) lag1.push_back(k);
+      else if (b1_applies(windows[k].length, m, e)) b1.push_back(k);
     }
     if (!lag1.empty()) {
       Reader read(traits(e), floor);
       sweep_factor(x, windows, lag1, m, traits(e).difference.order + 1,
                    [&](std::size_t c, const WindowData& w) { readings[f][lag1[c]] = read(w); });
     }
-    if (!b1.empty()) {  // B1 is not invariant to a quadratic: the phase as it is
-      std::optional<B1Boundaries> boundaries;
-      std::vector<PmWindow> pm;  // windows whose B1 reads a PM noise
+    if (!b1.empty())  // B1 is not invariant to a quadratic: the phase as it is
       sweep_factor(phase, windows, b1, m, 2, [&](std::size_t c, const WindowData& w) {
-        const Reading r = b1_reading(w, windows[b1[c]].length, m, e, scale, boundaries);
-        readings[f][b1[c]] = r;
-        if (r == kReadsPm) pm.push_back({b1[c], w.quick_sums().q[1].hi});
+        readings[f][b1[c]] = b1_reading(w, windows[b1[c]].length, m, e, scale);
       });
-      std::sort(pm.begin(), pm.end(), [](const PmWindow& a, const PmWindow& b) { return a.window < b.window; });
-      const std::vector<Reading> rn = rn_readings(phase, windows, pm, m, scale);
-      for (std::size_t c = 0; c < pm.size(); ++c) readings[f][pm[c].window] = rn[c];
-    }
   });
   return readings;
 }
 
 /// identify_noise(window's phase, m, e, fallback) with the lag-1 readings at hand.
-/// The position of a factor in the ascending `factors` whose readings were taken: a
-/// table for the powers of two (the octave ladder, read by every window), a binary
-/// search for the others; factors.size() where m is not among them.
-class FactorIndex {
- public:
-  explicit FactorIndex(std::span<const long> factors) : factors_(factors) {
-    octave_.fill(factors.size());
-    for (std::size_t f = 0; f < factors.size(); ++f)
-      if ((factors[f] & (factors[f] - 1)) == 0)
-        octave_[static_cast<std::size_t>(std::countr_zero(static_cast<unsigned long>(factors[f])))] = f;
-  }
-  std::size_t of(long m) const {
-    if ((m & (m - 1)) == 0) return octave_[static_cast<std::size_t>(std::countr_zero(static_cast<unsigned long>(m)))];
-    const auto f = static_cast<std::size_t>(std::lower_bound(factors_.begin(), factors_.end(), m) - factors_.begin());
-    return f < factors_.size() && factors_[f] == m ? f : factors_.size();
-  }
-
- private:
-  std::span<const long> factors_;
-  std::array<std::size_t, 64> octave_{};
-};
-
 class WindowIdentifier {
  public:
-  WindowIdentifier(std::span<const double> x, const FactorIndex& factors,
+  WindowIdentifier(std::span<const double> x, std::span<const long> factors,
                    const std::vector<std::vector<Reading>>& readings, std::size_t window, Estimator e)
       : x_(x), factors_(factors), readings_(readings), window_(window), e_(e) {}
 
   int identify(long m, int fallback) const {
-    const std::size_t f = factors_.of(m);
-    if (f < readings_.size()) {
+    const auto f = static_cast<std::size_t>(
+        std::lower_bound(factors_.begin(), factors_.end(), m) - factors_.begin());
+    if (f < factors_.size() && factors_[f] == m) {
       const Reading r = readings_[f][window_];
       if (r != kAskReference) return r;
     }
-    return identify_noise(x_, m, e_, fallback).alpha;  // too short, or unsure
+    return identify_noise(x_, m, e_, fallback).alpha;  // B1 / R(n), too short, or unsure
   }
   bool trusted(long m) const { return static_cast<long>(x_.size() - 1) / m >= kTrustedAverages; }
 
  private:
   std::span<const double> x_;
-  const FactorIndex& factors_;
+  std::span<const long> factors_;
   const std::vector<std::vector<Reading>>& readings_;
   std::size_t window_;
   Estimator e_;
@@ -825,7 +664,7 @@ void carried_alphas(const WindowIdentifier& id, std::span<const long> own, std::
   };
   for (std::size_t k = 0; k < own.size(); ++k) {
     const long m = own[k];
-    if ((m & (m - 1)) == 0) {  // a power of two (std::has_single_bit is a libgcc call without -mpopcnt)
+    if (std::has_single_bit(static_cast<unsigned long>(m))) {
       out[k] = octave_alpha(octave_alpha, m);
     } else if (id.trusted(m)) {
       out[k] = id.identify(m, 0);
@@ -858,7 +697,6 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
   const bool automatic = policy.mode == NoiseIdPolicy::Mode::automatic;
   const std::vector<long> factors = factors_to_read(ms, used, automatic);
   const auto readings = lag1_readings(phase, windows, ms, first_point, factors, e, threads);
-  const FactorIndex factor_index(factors);
   // Per window (B1 readings, where fewer than 30 averages remain, come from the reference).
   constexpr std::size_t kWindowsPerTask = 256;
   const std::size_t tasks = (windows.size() + kWindowsPerTask - 1) / kWindowsPerTask;
@@ -866,7 +704,7 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
     const std::size_t end = std::min(windows.size(), (task + 1) * kWindowsPerTask);
     for (std::size_t k = task * kWindowsPerTask; k < end; ++k) {
       const std::span<const long> own = ms.first(first_point[k + 1] - first_point[k]);
-      const WindowIdentifier id(window_phase(phase, windows[k]), factor_index, readings, k, e);
+      const WindowIdentifier id(window_phase(phase, windows[k]), factors, readings, k, e);
       const std::span<int> slots = std::span<int>(out).subspan(first_point[k], own.size());
       if (automatic) carried_alphas(id, own, slots);
       else stable32_alphas(id, own, slots);
