@@ -32,12 +32,16 @@
 //
 // Decision (automatic terms): R is kept when its squared slope passes the selection's
 // own test, z = a / se(a) >= selection_z with a = b^2, se(a) = 2 |b| se(b), i.e.
-// |b| / se(b) >= 2 selection_z for a known se(b), and |b| / se(b) >= the t_nu quantile
-// at Phi(2 selection_z) for the estimated one: with no ramp R then enters in
-// 2 (1 - Phi(2 selection_z)) of such records (4.6 % at the default z = 1, the aim; measured
-// 7.5 % on consumer_rrw_2h, because the Satterthwaite degrees of freedom leave out the
-// fitted terms' covariance: docs/validation.md), below the 16 % at which an absent term
-// enters the curve's selection. se(b) comes from the fit of
+// |b| / se(b) >= 2 selection_z for a known se(b), and |b| / se_0(b) >= the t quantile
+// at Phi(2 selection_z) for the estimated one, se_0 and its degrees of freedom those of
+// the null model (rate_slope_null_model): a term the curve does not fix (z < 1: a
+// random walk fitted at or near 0 although a 2 h record has one) enters at its
+// one-sided upper bound, the least favourable noise the fit allows, not at its
+// estimate. The test's size is then at most 2 (1 - Phi(2 selection_z)) (4.6 % at the
+// default z = 1), below the 16 % at which an absent term enters the curve's selection.
+// (Plugging the estimate in let R in on 7.5 % of consumer_rrw_2h's records, half of
+// them with K fitted at 0: docs/validation.md, "The keep test's null model".)
+// se(b) comes from the fit of
 // the detrended record's curve, with the power the detrending took from the noise put
 // back (restored below) and iterated with the fit: with a ramp, the curve as given
 // would have lent the ramp to K and inflated se(b).
@@ -137,6 +141,22 @@ double slope_quantile(double p, double nu) {
   return boost::math::quantile(boost::math::students_t(nu), p);
 }
 
+/// Satterthwaite's nu = 2 V^2 / Var(V), infinite when nothing is uncertain (Var(V) = 0)
+/// or there is no noise at all (V = 0: se(b) = 0, no interval to widen).
+double satterthwaite(double variance, double variance_of_variance) {
+  if (!(variance_of_variance > 0.0) || !(variance > 0.0)) return std::numeric_limits<double>::infinity();
+  return 2.0 * variance * variance / variance_of_variance;
+}
+
+/// The slope's variance per unit a of `term` (rate_slope_variance is linear in a = c^2).
+double unit_slope_variance(NoiseTerm term, long rate_samples, double tau0) {
+  NoiseCoefficients unit;
+  unit[term] = 1.0;
+  return rate_slope_variance(unit, rate_samples, tau0);
+}
+
+constexpr NoiseTerm kSlopeTerms[] = {NoiseTerm::Q, NoiseTerm::N, NoiseTerm::B, NoiseTerm::K};
+
 }  // namespace
 
 double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double tau0) {
@@ -158,16 +178,16 @@ double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double
 /// Student's t with nu degrees of freedom, not normal. The a_j's covariance is left out:
 /// B's and K's estimates are negatively correlated, so that Var(V) is an upper bound and
 /// nu a lower one (intervals that err wide). Infinite when no term is uncertain.
+/// This is R's interval (an estimate at the estimate); the keep test uses
+/// rate_slope_null_model.
 double rate_slope_degrees_of_freedom(const FitResult& model, long rate_samples, double tau0) {
   const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + model.confidence));
   double variance = 0.0;
   double variance_of_variance = 0.0;
-  for (NoiseTerm term : {NoiseTerm::Q, NoiseTerm::N, NoiseTerm::B, NoiseTerm::K}) {
+  for (NoiseTerm term : kSlopeTerms) {
     const TermEstimate& t = model.terms[static_cast<std::size_t>(term)];
     if (!t.fitted) continue;
-    NoiseCoefficients unit;
-    unit[term] = 1.0;
-    const double v = rate_slope_variance(unit, rate_samples, tau0);
+    const double v = unit_slope_variance(term, rate_samples, tau0);
     variance += v * t.value * t.value;
     // A term with z < 1 (an absent K fitted near 0) counts as uncertain by its own size:
     // its a is bounded at 0, so a symmetric se(a) above a overstates how low V can be,
@@ -176,9 +196,38 @@ double rate_slope_degrees_of_freedom(const FitResult& model, long rate_samples, 
     const double spread = v * std::min(squared_coefficient_se(t, q), t.value * t.value);
     variance_of_variance += spread * spread;
   }
-  // No uncertain term, or no noise at all (se(b) = 0: no interval to widen).
-  if (!(variance_of_variance > 0.0) || !(variance > 0.0)) return std::numeric_limits<double>::infinity();
-  return 2.0 * variance * variance / variance_of_variance;
+  return satterthwaite(variance, variance_of_variance);
+}
+
+/// The keep test's question is whether the slope could be noise, and an a_j the curve
+/// does not fix (z_j = a_j / se(a_j) < 1) does not say how much noise there is: a 2 h
+/// record with a random walk fitted K at exactly 0 in 10 % of consumer_rrw_2h's trials,
+/// where the walk is 84 % of the slope's variance. Such a term enters at its one-sided
+/// upper bound a_j + z_p se(a_j), z_p = Phi^-1(confidence) (the Wald bound on a_j, which
+/// V is linear in; the fit reports such a term as a bound too), as a known value; the
+/// others at their estimates, with Satterthwaite's degrees of freedom from their se(a_j).
+/// The test then holds its level for every weak a_j below its bound (the supremum over
+/// the nuisance's confidence set, the idea of Berger & Boos, JASA 89 (1994) 1012,
+/// without their added gamma: the size is measured, docs/validation.md).
+SlopeNullModel rate_slope_null_model(const FitResult& model, long rate_samples, double tau0) {
+  const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + model.confidence));
+  const double z_bound = boost::math::quantile(boost::math::normal(), model.confidence);
+  double variance = 0.0;
+  double variance_of_variance = 0.0;
+  for (NoiseTerm term : kSlopeTerms) {
+    const TermEstimate& t = model.terms[static_cast<std::size_t>(term)];
+    if (!t.fitted) continue;
+    const double v = unit_slope_variance(term, rate_samples, tau0);
+    const double a = t.value * t.value;
+    const double se = squared_coefficient_se(t, q);
+    if (se > a) {
+      variance += v * (a + z_bound * se);
+      continue;
+    }
+    variance += v * a;
+    variance_of_variance += (v * se) * (v * se);
+  }
+  return {.variance = variance, .degrees_of_freedom = satterthwaite(variance, variance_of_variance)};
 }
 
 FitResult fit_record(const FitInput& input, std::span<const double> phase, const FitOptions& options) {
@@ -222,12 +271,16 @@ FitResult fit_record(const FitInput& input, std::span<const double> phase, const
   const double nu = rate_slope_degrees_of_freedom(model, samples, input.tau0);
   const double se = std::sqrt(variance);
   const double z = se > 0.0 ? std::fabs(slope) / se : 0.0;
-  // The selection's test at its stated rate: the t quantile where the normal one is 2 z.
-  const double needed =
-      slope_quantile(boost::math::cdf(boost::math::normal(), 2.0 * options.selection_z), nu);
-  if (!options.terms && !(z >= needed)) {
+  // The selection's test at its stated rate: the t quantile where the normal one is 2 z,
+  // against the null model's se (its weak terms at their bounds).
+  const SlopeNullModel null = rate_slope_null_model(model, samples, input.tau0);
+  const double se_null = std::sqrt(null.variance);
+  const double z_null = se_null > 0.0 ? std::fabs(slope) / se_null : 0.0;
+  const double needed = slope_quantile(boost::math::cdf(boost::math::normal(), 2.0 * options.selection_z),
+                                       null.degrees_of_freedom);
+  if (!options.terms && !(z_null >= needed)) {
     FitResult r = as_given;
-    r.notes.push_back({.code = FitNoteCode::ramp_not_resolved, .values = {z, needed}});
+    r.notes.push_back({.code = FitNoteCode::ramp_not_resolved, .values = {z_null, needed}});
     return r;
   }
   FitResult detrended_fit = fit_detail::fit_curve(restored(detrended_curve, variance), without_ramp, NoiseTerm::R);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 #include <vector>
 
@@ -260,4 +261,83 @@ TEST(FitRecord, TheRampIntervalUsesStudentsTForItsEstimatedStandardError) {
   const double quantile = (ramp.ci_high - ramp.value) / se;
   EXPECT_GT(quantile, 1.959963984540054 * 1.001);
   EXPECT_LT(quantile, 12.71);  // t_1's 97.5 % quantile: nu >= 1 here
+}
+
+TEST(FitRecord, TheNullModelTakesAWeakTermAtItsOneSidedBound) {
+  // K with z = a / se(a) < 1 enters the keep test's variance at a + z_p se(a) (z_p =
+  // 1.645 at 95 %) and adds no degrees-of-freedom term; an N with z >= 1 enters at its
+  // estimate with Satterthwaite's 2 z^2 (the only uncertain term). Independent of the
+  // code: v a for each term from rate_slope_variance at the coefficient itself.
+  const long n = 720000;
+  const double tau0 = 0.01;
+  const double z_p = 1.6448536269514722;
+  FitResult model;
+  model.terms[static_cast<std::size_t>(NoiseTerm::N)] = fitted_term(NoiseTerm::N, 1e-3, 3.0);
+  const double c_k = 2e-5, z_k = 0.4;
+  model.terms[static_cast<std::size_t>(NoiseTerm::K)] = fitted_term(NoiseTerm::K, c_k, z_k);
+  const double v_n = rate_slope_variance(NoiseCoefficients{.N = 1e-3}, n, tau0);
+  NoiseCoefficients k_only;
+  k_only.K = c_k;
+  const double v_k = rate_slope_variance(k_only, n, tau0);  // v a_K
+  const SlopeNullModel null = rate_slope_null_model(model, n, tau0);
+  EXPECT_NEAR(null.variance / (v_n + v_k * (1.0 + z_p / z_k)), 1.0, 1e-9);
+  // Satterthwaite over N alone: 2 V^2 / (v_n / 3)^2.
+  EXPECT_NEAR(null.degrees_of_freedom / (2.0 * null.variance * null.variance / std::pow(v_n / 3.0, 2)), 1.0, 1e-9);
+  // The interval's variance is the estimate's, below the null's.
+  EXPECT_LT(rate_slope_variance(model.coefficients(), n, tau0), null.variance);
+}
+
+TEST(FitRecord, TheNullModelOfResolvedTermsIsTheEstimate) {
+  // Every term with z >= 1: the null model is the fitted one, its degrees of freedom
+  // those of the interval.
+  const long n = 720000;
+  const double tau0 = 0.01;
+  FitResult model;
+  model.terms[static_cast<std::size_t>(NoiseTerm::N)] = fitted_term(NoiseTerm::N, 1e-3, 3.0);
+  model.terms[static_cast<std::size_t>(NoiseTerm::K)] = fitted_term(NoiseTerm::K, 1e-5, 1.5);
+  const SlopeNullModel null = rate_slope_null_model(model, n, tau0);
+  EXPECT_NEAR(null.variance / rate_slope_variance(model.coefficients(), n, tau0), 1.0, 1e-12);
+  EXPECT_NEAR(null.degrees_of_freedom / rate_slope_degrees_of_freedom(model, n, tau0), 1.0, 1e-12);
+}
+
+TEST(FitRecord, ARandomWalkFittedAtZeroStillCountsInTheNullModel) {
+  // K at a = 0 with its upper end sqrt(q se(a)) (q = 1.96, fill_terms): the estimate
+  // says no walk, the null model takes z_p se(a) of one.
+  const long n = 720000;
+  const double tau0 = 0.01;
+  FitResult model;
+  TermEstimate k;
+  k.term = NoiseTerm::K;
+  k.fitted = k.has_interval = true;
+  k.ci_high = 1e-5;
+  model.terms[static_cast<std::size_t>(NoiseTerm::K)] = k;
+  NoiseCoefficients unit;
+  unit.K = 1.0;
+  const double se_a = k.ci_high * k.ci_high / 1.959963984540054;
+  const SlopeNullModel null = rate_slope_null_model(model, n, tau0);
+  EXPECT_NEAR(null.variance / (rate_slope_variance(unit, n, tau0) * 1.6448536269514722 * se_a), 1.0, 1e-9);
+  EXPECT_TRUE(std::isinf(null.degrees_of_freedom));
+  EXPECT_EQ(rate_slope_variance(model.coefficients(), n, tau0), 0.0);
+}
+
+TEST(FitRecord, SpuriousRampRateIsAtMostTheSelectionsStatedRate) {
+  // No ramp: white rate noise and a random walk that is nearly all of the slope's
+  // variance but that a 1000 s record fixes only roughly, its K often fitted at or near
+  // 0 (the consumer_rrw_2h situation, small). The keep test's size is at most
+  // 2 (1 - Phi(2)) = 4.55 % at the default selection_z (fit_record.cpp, the null
+  // model). Over 300 independent records (fixed seeds) a rule exactly at that rate
+  // exceeds its binomial 95 % upper limit, rate + 1.645 sqrt(rate (1 - rate) / 300) =
+  // 19.6 records, with probability 5 %; the null model measured 5/300 here (1.7 %: the
+  // chance of 20 or more is below 1e-6). The estimate plugged in (the rule before the
+  // null model) measured 20/300 on these records, and fails.
+  constexpr int kRecords = 300;
+  const double stated = 2.0 * (1.0 - 0.9772498680518208);
+  int kept = 0;
+  for (int i = 0; i < kRecords; ++i) {
+    const Record rec = make_record(1e-3, 2.5e-5, 0.0, 100000, 0.01, 1000u + static_cast<unsigned>(i));
+    if (fit_record(rec.input, rec.phase)[NoiseTerm::R].fitted) ++kept;
+  }
+  const double limit = stated + 1.645 * std::sqrt(stated * (1.0 - stated) / kRecords);
+  std::cout << "spurious R in " << kept << " of " << kRecords << " records (limit " << limit * kRecords << ")\n";
+  EXPECT_LE(static_cast<double>(kept) / kRecords, limit);
 }

@@ -217,9 +217,9 @@ FitResult fit(const FitInput& input, const FitOptions& options = {});
 /// as such on the Allan curve of the detrended record (same taus; the power the
 /// detrending removed put back, iterated to a fixed point). Automatic selection keeps R
 /// when its squared slope is significant as the curve's terms must be (|slope| / se >=
-/// 2 selection_z, i.e. z = a / se(a) >= selection_z, with se estimated: the Student t
-/// quantile of rate_slope_degrees_of_freedom at that normal level; R's interval uses t
-/// too), and N, B, K then come from the
+/// 2 selection_z, i.e. z = a / se(a) >= selection_z, with se estimated: se and the
+/// Student t quantile of rate_slope_null_model at that normal level; R's interval uses
+/// rate_slope_variance with the t of rate_slope_degrees_of_freedom), and N, B, K then come from the
 /// detrended curve; otherwise R is left out and the others are fitted on the curve as
 /// given, without R. Terms listed in options.terms that include R: R from the slope,
 /// the others from the detrended curve. The other methods, or terms without R: fit().
@@ -238,6 +238,19 @@ double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double
 /// left out). fit_record takes R's interval and its keep test from Student's t with
 /// these degrees of freedom. Infinite when no fitted term has an uncertain a.
 double rate_slope_degrees_of_freedom(const FitResult& model, long rate_samples, double tau0);
+
+/// The slope's variance (rad^2/s^4) that fit_record's keep test for R holds the slope
+/// against, with its degrees of freedom: rate_slope_variance at the fitted model, except
+/// that a fitted term the curve does not fix (a = c^2 with se(a) > a, i.e. z < 1) enters
+/// at its one-sided upper bound a + z_p se(a), z_p = Phi^-1(model.confidence), counted
+/// as known; Satterthwaite's degrees of freedom from the other terms' se(a) (infinite
+/// when none is uncertain). R's interval keeps rate_slope_variance and
+/// rate_slope_degrees_of_freedom (derivation: analysis/src/fit_record.cpp).
+struct SlopeNullModel {
+  double variance = 0.0;
+  double degrees_of_freedom = 0.0;
+};
+SlopeNullModel rate_slope_null_model(const FitResult& model, long rate_samples, double tau0);
 
 /// The model of the points' joint scatter that the weighted fits' intervals rest on,
 /// for a record of input.n_phase_points phase points at input.tau0 (both required) and
