@@ -37,8 +37,9 @@
 // the null model (rate_slope_null_model): a term the curve does not fix (z < 1: a
 // random walk fitted at or near 0 although a 2 h record has one) enters at its
 // one-sided upper bound, the least favourable noise the fit allows, not at its
-// estimate. The test's size is then at most 2 (1 - Phi(2 selection_z)) (4.6 % at the
-// default z = 1), below the 16 % at which an absent term enters the curve's selection.
+// estimate. The test's size then stays at or below 2 (1 - Phi(2 selection_z)) (4.6 % at
+// the default z = 1; measured 2.2 % on consumer_rrw_2h, not guaranteed), below the 16 %
+// at which an absent term enters the curve's selection.
 // (Plugging the estimate in let R in on 7.5 % of consumer_rrw_2h's records, half of
 // them with K fitted at 0: docs/validation.md, "The keep test's null model".)
 // se(b) comes from the fit of
