@@ -4,8 +4,10 @@ set(_io_deps gyronoise::core gyronoise::analysis gyronoise::simulator)
 if(TARGET gyronoise::validation)
   list(APPEND _io_deps gyronoise::validation)
 endif()
-# IMU bags (docs/bags.md): ROS 1 through rosbag_storage (and the sensor_msgs/Imu type),
-# ROS 2 sqlite3 storage through sqlite3 and Fast-CDR, MCAP chunks through zstd and lz4.
+# IMU bags (docs/bags.md): ROS 1 by the reader's own walk (bz2 and lz4 chunks through
+# libbz2 and rosbag's roslz4; the sensor_msgs/Imu type's MD5), ROS 2 sqlite3 storage
+# through sqlite3 and Fast-CDR, MCAP chunks through zstd and lz4. rosbag_storage itself
+# is the tests' writer and reference reader, found here for them (cached variables).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GYRONOISE_BAGS REQUIRED IMPORTED_TARGET sqlite3 libzstd liblz4)
 find_package(fastcdr REQUIRED)
@@ -14,7 +16,9 @@ find_package(fastcdr REQUIRED)
 set(GYRONOISE_ROS1_LIBRARIES "")
 foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge bz2)
   find_library(GYRONOISE_ROS1_${lib} ${lib} REQUIRED)
-  list(APPEND GYRONOISE_ROS1_LIBRARIES ${GYRONOISE_ROS1_${lib}})
+  if(NOT lib STREQUAL "rosbag_storage")
+    list(APPEND GYRONOISE_ROS1_LIBRARIES ${GYRONOISE_ROS1_${lib}})
+  endif()
 endforeach()
 # rosbag/bag.h includes ROS 2's pluginlib, whose headers Debian keeps one directory
 # deeper (/usr/include/pluginlib/pluginlib/...), with those of its own dependencies.
