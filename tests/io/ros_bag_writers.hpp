@@ -35,6 +35,7 @@ struct Ros1Allocator : std::allocator<T> {
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -151,6 +152,57 @@ inline void write_ros1_bag(const std::string& path, const ImuSeries& series,
   }
   if (options.also) options.also(bag);
   bag.close();
+}
+
+/// Bytes of the ROS 1 format by hand, for what rosbag::Bag does not write: a record's
+/// header fields (uint32 length, "name=value" each) and a record (uint32 header length,
+/// the header, uint32 data length, the data), little-endian.
+inline std::string ros1_fields(const std::vector<std::string>& fields) {
+  std::string out;
+  for (const auto& f : fields) {
+    const auto n = static_cast<std::uint32_t>(f.size());
+    out.append(reinterpret_cast<const char*>(&n), 4).append(f);
+  }
+  return out;
+}
+inline std::string ros1_record(const std::string& header, const std::string& data) {
+  const auto h = static_cast<std::uint32_t>(header.size());
+  const auto d = static_cast<std::uint32_t>(data.size());
+  return std::string(reinterpret_cast<const char*>(&h), 4) + header +
+         std::string(reinterpret_cast<const char*>(&d), 4) + data;
+}
+
+namespace detail {
+/// Where the value of the bag header's field `name` is in `bag` (the first "name=").
+inline std::size_t ros1_header_field_at(const std::string& bag, const std::string& name) {
+  const auto at = bag.find(name + "=");
+  if (at == std::string::npos) throw std::runtime_error("test writer: no bag header field " + name);
+  return at + name.size() + 1;
+}
+}  // namespace detail
+
+/// `bag` (the bytes of a ROS 1 bag rosbag::Bag wrote) with one more connection, on
+/// `topic`, of sensor_msgs/Imu and without messages: rosbag writes a connection with its
+/// first message only, so this is done by hand. The connection record goes first at
+/// index_pos (connections come before the chunk infos there) and the bag header's
+/// conn_count grows by one.
+inline std::string with_empty_ros1_imu_connection(std::string bag, const std::string& topic) {
+  std::uint64_t index_pos = 0;
+  std::memcpy(&index_pos, bag.data() + detail::ros1_header_field_at(bag, "index_pos"), 8);
+  const std::size_t count_at = detail::ros1_header_field_at(bag, "conn_count");
+  std::uint32_t conn_count = 0;
+  std::memcpy(&conn_count, bag.data() + count_at, 4);
+  const std::uint32_t id = conn_count;  // ids are 0 .. conn_count - 1
+  const std::string header = ros1_fields(
+      {std::string("op=\x07", 4), "conn=" + std::string(reinterpret_cast<const char*>(&id), 4), "topic=" + topic});
+  const std::string data =
+      ros1_fields({"topic=" + topic, "type=sensor_msgs/Imu",
+                   "md5sum=" + std::string(ros::message_traits::MD5Sum<Ros1Imu>::value()),
+                   "message_definition=" + std::string(ros::message_traits::Definition<Ros1Imu>::value())});
+  bag.insert(static_cast<std::size_t>(index_pos), ros1_record(header, data));
+  ++conn_count;
+  std::memcpy(bag.data() + count_at, &conn_count, 4);
+  return bag;
 }
 
 // ---- ROS 2 sqlite3 ---------------------------------------------------------------------

@@ -8,6 +8,8 @@
 #include <sensor_msgs/MagneticField.h>
 #include <unistd.h>
 
+#include <bit>
+#include <boost/make_shared.hpp>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -166,6 +168,125 @@ std::string several_topics(const std::string& bag) {
   return bag;
 }
 
+// ---- rosbag_storage as the reference: its View over a topic, message by message
+
+/// The topic's messages as rosbag_storage's View gives them, each instantiated as a
+/// sensor_msgs/Imu (the independent reference of the reader's order, times and values).
+std::vector<ImuMessage> read_through_rosbag(const std::string& path, const std::string& topic) {
+  rosbag::Bag bag(path, rosbag::bagmode::Read);
+  rosbag::View view(bag, rosbag::TopicQuery(topic));
+  std::vector<ImuMessage> messages;
+  for (const rosbag::MessageInstance& m : view) {
+    const auto imu = m.instantiate<gyronoise::test::Ros1Imu>();
+    if (!imu) throw std::runtime_error("reference: not an Imu");
+    ImuMessage message;
+    message.index = messages.size();
+    message.receive_time_ns = static_cast<std::int64_t>(m.getTime().toNSec());
+    message.header_stamp_ns = static_cast<std::int64_t>(imu->header.stamp.toNSec());
+    message.values = {imu->angular_velocity.x,    imu->angular_velocity.y,    imu->angular_velocity.z,
+                      imu->linear_acceleration.x, imu->linear_acceleration.y, imu->linear_acceleration.z};
+    messages.push_back(message);
+  }
+  return messages;
+}
+
+void expect_bit_identical(const std::vector<ImuMessage>& read, const std::vector<ImuMessage>& reference) {
+  ASSERT_EQ(read.size(), reference.size());
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    ASSERT_EQ(read[i].index, reference[i].index);
+    ASSERT_EQ(read[i].receive_time_ns, reference[i].receive_time_ns) << "message " << i;
+    ASSERT_EQ(read[i].header_stamp_ns, reference[i].header_stamp_ns) << "message " << i;
+    for (std::size_t k = 0; k < 6; ++k)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(read[i].values[k]), std::bit_cast<std::uint64_t>(reference[i].values[k]))
+          << "message " << i << " value " << k;
+  }
+}
+
+/// One message of a planned bag: its topic, record time, the Imu of series message
+/// `i`, and its publisher (callerid; two publishers of one topic are two connections).
+struct Planned {
+  std::string topic;
+  std::int64_t receive_ns = 0;
+  std::size_t i = 0;
+  std::string callerid;
+};
+
+void write_planned(const std::string& path, const ImuSeries& series, const std::vector<Planned>& plan,
+                   rosbag::compression::CompressionType compression) {
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  bag.setCompression(compression);
+  bag.setChunkThreshold(16 * 1024);  // many chunks: about 45 messages each
+  using gyronoise::test::Ros1Imu;
+  for (const Planned& p : plan) {
+    const ros::Time time = ros::Time().fromNSec(static_cast<std::uint64_t>(p.receive_ns));
+    if (p.topic == "/mag") {
+      bag.write(p.topic, time, magnetic_field());
+    } else if (p.callerid.empty()) {
+      bag.write(p.topic, time, gyronoise::test::imu_ros1(series, p.i));
+    } else {
+      auto header = boost::make_shared<ros::M_string>();
+      (*header)["callerid"] = p.callerid;
+      (*header)["type"] = ros::message_traits::DataType<Ros1Imu>::value();
+      (*header)["md5sum"] = ros::message_traits::MD5Sum<Ros1Imu>::value();
+      (*header)["message_definition"] = ros::message_traits::Definition<Ros1Imu>::value();
+      bag.write(p.topic, time, gyronoise::test::imu_ros1(series, p.i), header);
+    }
+  }
+  bag.close();
+}
+
+/// The layouts the reference test writes, 3000 messages of /imu0 each (and more topics
+/// in the last): record times in order; in threes of equal times (ties inside chunks
+/// and across their boundaries); out of order across chunks (the first 500 messages
+/// recorded after all others, one tie across far-apart chunks, one swap inside a
+/// chunk: the chunks' time ranges overlap, so the reader sorts); several topics
+/// interleaved, /imu0 from two publishers in turn, /imu1 and /mag between.
+std::vector<std::pair<std::string, std::vector<Planned>>> reference_layouts() {
+  constexpr std::size_t n = 3000;
+  constexpr std::int64_t t0 = 1'700'000'000'000'000'000LL, step = 5'000'000;
+  std::vector<std::pair<std::string, std::vector<Planned>>> layouts;
+  std::vector<Planned> in_order, ties, out_of_order, several;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<std::int64_t>(i);
+    in_order.push_back({"/imu0", t0 + k * step, i, ""});
+    ties.push_back({"/imu0", t0 + (k / 3) * 3 * step, i, ""});
+    out_of_order.push_back({"/imu0", i < 500 ? t0 + (3000 + k) * step : t0 + k * step, i, ""});
+    several.push_back({"/imu0", t0 + k * step, i, i % 2 ? "/driver_b" : "/driver_a"});
+    if (i % 3 == 0) several.push_back({"/imu1", t0 + k * step + 1000, (i * 7) % n, ""});
+    if (i % 10 == 0) several.push_back({"/mag", t0 + k * step + 2000, 0, ""});
+  }
+  out_of_order[2900].receive_ns = out_of_order[100].receive_ns;  // a tie, 2800 messages apart
+  std::swap(out_of_order[1200].receive_ns, out_of_order[1201].receive_ns);
+  layouts.push_back({"in_order", in_order});
+  layouts.push_back({"ties", ties});
+  layouts.push_back({"out_of_order", out_of_order});
+  layouts.push_back({"several_topics", several});
+  return layouts;
+}
+
+TEST_F(Ros1Bag, EveryLayoutReadsAsRosbagsViewToTheLastBit) {
+  // The reader replaces rosbag_storage: for each layout and compression, its topic list
+  // and every Imu topic's messages (order, record time, header stamp, six values, by
+  // their bits) equal what rosbag_storage's View gives.
+  const auto series = seeded_series(3000, 200.0, 41);
+  for (const auto& [name, plan] : reference_layouts()) {
+    for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::BZ2,
+                                   rosbag::compression::LZ4}) {
+      const auto bag = path(name + "_" + std::to_string(static_cast<int>(compression)) + ".bag");
+      write_planned(bag, series, plan, compression);
+      SCOPED_TRACE(bag);
+      const auto topics = bags::ros1_imu_topics(bag);
+      ASSERT_EQ(topics.size(), name == "several_topics" ? 2U : 1U);
+      for (const auto& topic : topics) {
+        SCOPED_TRACE(topic.name);
+        const auto reference = read_through_rosbag(bag, topic.name);
+        EXPECT_EQ(topic.message_count, reference.size());
+        expect_bit_identical(read_all(bag, topic.name), reference);
+      }
+    }
+  }
+}
+
 TEST_F(Ros1Bag, TheImuTopicsAreListedWithTheirCounts) {
   const auto topics = bags::ros1_imu_topics(several_topics(path("topics.bag")));
   ASSERT_EQ(topics.size(), 2U);
@@ -196,72 +317,28 @@ TEST_F(Ros1Bag, AnImuOfAnotherDefinitionIsRefused) {
   EXPECT_NE(message.find("MD5 0123456789abcdef0123456789abcdef"), std::string::npos) << message;
 }
 
-/// A ROS 1 record: uint32 header length, the fields (uint32 length, "name=value"), uint32
-/// data length, the data.
-std::string ros1_fields(const std::vector<std::string>& fields) {
-  std::string out;
-  for (const auto& f : fields) {
-    const auto n = static_cast<std::uint32_t>(f.size());
-    out.append(reinterpret_cast<const char*>(&n), 4).append(f);
-  }
-  return out;
-}
-std::string ros1_record(const std::string& header, const std::string& data) {
-  const auto h = static_cast<std::uint32_t>(header.size());
-  const auto d = static_cast<std::uint32_t>(data.size());
-  return std::string(reinterpret_cast<const char*>(&h), 4) + header +
-         std::string(reinterpret_cast<const char*>(&d), 4) + data;
-}
-
-/// The value bytes of the bag header's field `name` (little-endian) and where they are.
-std::size_t header_field_at(const std::string& bag, const std::string& name) {
-  const auto at = bag.find(name + "=");
-  EXPECT_NE(at, std::string::npos) << name;
-  return at + name.size() + 1;
-}
-
-/// `bag` with one more connection, on `topic`, of sensor_msgs/Imu and no message: rosbag
-/// writes a connection with its first message, so this is done by hand. The connection
-/// record goes first at index_pos (connections come before the chunk infos there) and
-/// the bag header's conn_count grows by one.
-std::string with_empty_imu_connection(std::string bag, const std::string& topic) {
-  std::uint64_t index_pos = 0;
-  std::memcpy(&index_pos, bag.data() + header_field_at(bag, "index_pos"), 8);
-  const std::size_t count_at = header_field_at(bag, "conn_count");
-  std::uint32_t conn_count = 0;
-  std::memcpy(&conn_count, bag.data() + count_at, 4);
-  const std::uint32_t id = conn_count;  // ids are 0 .. conn_count - 1
-  const std::string header =
-      ros1_fields({std::string("op=\x07", 4), "conn=" + std::string(reinterpret_cast<const char*>(&id), 4),
-                   "topic=" + topic});
-  const std::string data = ros1_fields(
-      {"topic=" + topic, "type=sensor_msgs/Imu",
-       "md5sum=" + std::string(ros::message_traits::MD5Sum<gyronoise::test::Ros1Imu>::value()),
-       "message_definition=" +
-           std::string(ros::message_traits::Definition<gyronoise::test::Ros1Imu>::value())});
-  bag.insert(static_cast<std::size_t>(index_pos), ros1_record(header, data));
-  ++conn_count;
-  std::memcpy(bag.data() + count_at, &conn_count, 4);
-  return bag;
-}
-
-TEST_F(Ros1Bag, AnImuTopicWithNoMessagesIsNotListedAndIsRefused) {
-  // rosbag_storage shows a bag's connections through their messages (View): a
-  // connection without any is not listed, and reading its topic is refused naming the
-  // file and the topic (as no such topic, listing the others).
+TEST_F(Ros1Bag, AnImuTopicWithNoMessagesIsListedAndRefusedAsEmpty) {
+  // A connection record without messages (another writer's: rosbag writes a connection
+  // with its first message). rosbag_storage hides such a connection; this reader lists
+  // its topic with 0 messages, and reading it is "the topic has no messages", naming the
+  // file and the topic, as the other formats do.
   const auto bag = path("empty.bag");
   write_ros1_bag(bag, seeded_series(20));
-  const auto bytes = with_empty_imu_connection(gyronoise::test::slurp(bag), "/imu_empty");
+  const auto bytes = gyronoise::test::with_empty_ros1_imu_connection(gyronoise::test::slurp(bag), "/imu_empty");
   std::ofstream(bag, std::ios::binary) << bytes;
   const auto topics = bags::ros1_imu_topics(bag);
-  ASSERT_EQ(topics.size(), 1U);
+  ASSERT_EQ(topics.size(), 2U);
   EXPECT_EQ(topics[0].name, "/imu0");
   EXPECT_EQ(topics[0].message_count, 20U);
+  EXPECT_EQ(topics[1].name, "/imu_empty");
+  EXPECT_EQ(topics[1].message_count, 0U);
   EXPECT_EQ(read_all(bag).size(), 20U);  // the bag with the extra connection reads
-  const auto message = input_error_of([&] { read_all(bag, "/imu_empty"); });
-  EXPECT_NE(message.find(bag), std::string::npos) << message;
-  EXPECT_NE(message.find("topic /imu_empty"), std::string::npos) << message;
-  EXPECT_NE(message.find("its sensor_msgs/Imu topics are /imu0"), std::string::npos) << message;
+  for (const auto& message : {input_error_of([&] { read_all(bag, "/imu_empty"); }),
+                              input_error_of([&] { gyronoise::io::read_imu_bag(bag, {.topic = "/imu_empty"}); })}) {
+    EXPECT_NE(message.find(bag), std::string::npos) << message;
+    EXPECT_NE(message.find("topic /imu_empty"), std::string::npos) << message;
+    EXPECT_NE(message.find("the topic has no messages"), std::string::npos) << message;
+  }
 }
 
 TEST_F(Ros1Bag, AnUnknownTopicIsRefusedListingTheImuTopics) {
