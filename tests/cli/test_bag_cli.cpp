@@ -281,6 +281,21 @@ TEST_F(BagCli, AnEmptyOrForeignTopicExitsOneNamingIt) {
   EXPECT_THAT(r.err, HasSubstr("choose one with --topic"));
 }
 
+TEST_F(BagCli, AnEmptyRos1TopicExitsOneAsEmptyNotAsUnknown) {
+  // A connection record without messages: "topic /imu_idle has no messages" (exit 1,
+  // file and topic named), not "no such topic", as in the other formats.
+  const std::string bag = write_bag(Layout::ros1, dir_, series_);
+  const std::string bytes =
+      gyronoise::test::with_empty_ros1_imu_connection(gyronoise::test::slurp(bag), "/imu_idle");
+  std::ofstream(bag, std::ios::binary) << bytes;
+  const CliRun r = run("allan " + shell_quote(bag) + " --topic /imu_idle");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(bag));
+  EXPECT_THAT(r.err, HasSubstr("topic /imu_idle"));
+  EXPECT_THAT(r.err, HasSubstr("the topic has no messages"));
+  EXPECT_EQ(run("allan " + shell_quote(bag) + " --topic /imu0 --axis gx").exit_code, 0);
+}
+
 TEST_F(BagCli, AReorderedMessageExitsOneNamingItsIndexAndTime) {
   std::swap(series_.stamp_ns[123], series_.stamp_ns[124]);
   const std::string bag = write_bag(Layout::ros1, dir_, series_);
