@@ -8,6 +8,9 @@
 //       (docs/bags.md): io::read_imu_bag (six axes), io::analyse_stamps, per axis the
 //       phase and analysis::allan(oadev, octave grid, automatic noise id, 68.3 %), and
 //       io::format_allan_bag (JSON). Requirement (issue 13): at most 3 s each.
+//   BM_Ros1ThroughRosbagStorage  the ROS 1 bag read through rosbag_storage's View
+//       instead (each message instantiated), then the same analysis: the reference the
+//       ROS 1 reader's own walk replaced (time, and memory: rosbag's in-memory index).
 //   BM_ReferenceF64AllAxes  the same six axes' samples from six raw float64 files
 //       (io::read_record f64, the project's fastest record path) through the same
 //       analysis: the price of the bag formats over the samples alone.
@@ -20,6 +23,7 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +41,8 @@
 #include "gyronoise/io/record_reader.hpp"
 #include "io/mcap_writer.hpp"
 #include "io/ros_bag_writers.hpp"
+
+#include <rosbag/view.h>
 
 namespace {
 
@@ -110,8 +116,7 @@ io::AllanReport axis_report(const TimeSeries& s, const std::string& source) {
 
 // The pipeline of cli/record_options.cpp (load_axes) and cli/cmd_allan.cpp for
 // `gyronoise allan BAG --axis all --output json`.
-std::string bag_pipeline(const std::string& path) {
-  io::ImuSamples samples = io::read_imu_bag(path, {});
+std::string analyse_samples(io::ImuSamples samples, const std::string& path) {
   io::BagAllanReport bag;
   bag.source = path;
   bag.format = std::string(io::name(samples.format));
@@ -130,6 +135,31 @@ std::string bag_pipeline(const std::string& path) {
     bag.axes.push_back({s.name, axis_report(s, path)});
   }
   return io::format_allan_bag(bag, io::AllanOutputFormat::json);
+}
+
+std::string bag_pipeline(const std::string& path) { return analyse_samples(io::read_imu_bag(path, {}), path); }
+
+// The ROS 1 reference: the same bag read through rosbag_storage's View (what read ROS 1
+// bags before the reader's own walk; each message instantiated as sensor_msgs/Imu), the
+// header stamps and six axes into the same vectors, then the same analysis.
+std::string rosbag_storage_pipeline(const std::string& path) {
+  rosbag::Bag reader(path, rosbag::bagmode::Read);
+  rosbag::View view(reader, rosbag::TopicQuery("/imu0"));
+  io::ImuSamples samples;
+  samples.source = path;
+  samples.topic = "/imu0";
+  samples.axes = {io::ImuAxis::gx, io::ImuAxis::gy, io::ImuAxis::gz, io::ImuAxis::ax, io::ImuAxis::ay, io::ImuAxis::az};
+  samples.values.assign(io::kImuAxes, {});
+  for (auto& v : samples.values) v.reserve(view.size());
+  samples.time_ns.reserve(view.size());
+  for (const rosbag::MessageInstance& m : view) {
+    const auto imu = m.instantiate<test::Ros1Imu>();
+    samples.time_ns.push_back(static_cast<std::int64_t>(imu->header.stamp.toNSec()));
+    const std::array<double, 6> v{imu->angular_velocity.x,    imu->angular_velocity.y,    imu->angular_velocity.z,
+                                  imu->linear_acceleration.x, imu->linear_acceleration.y, imu->linear_acceleration.z};
+    for (std::size_t k = 0; k < 6; ++k) samples.values[k].push_back(v[k]);
+  }
+  return analyse_samples(std::move(samples), path);
 }
 
 std::string f64_pipeline() {
@@ -154,12 +184,18 @@ void BM_BagAllAxes(benchmark::State& state) {
   state.counters["messages"] = static_cast<double>(kMessages);
 }
 
+void BM_Ros1ThroughRosbagStorage(benchmark::State& state) {
+  const std::string path = files().ros1();
+  for (auto _ : state) benchmark::DoNotOptimize(rosbag_storage_pipeline(path).size());
+}
+
 void BM_ReferenceF64AllAxes(benchmark::State& state) {
   files();
   for (auto _ : state) benchmark::DoNotOptimize(f64_pipeline().size());
 }
 
 BENCHMARK(BM_BagAllAxes)->ArgName("format")->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Ros1ThroughRosbagStorage)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_ReferenceF64AllAxes)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 // ---- peak memory of one bag run
@@ -173,11 +209,11 @@ long status_kib(const char* key) {
 }
 
 /// VmHWM - VmRSS before, over one pipeline run; -1 where the peak cannot be reset.
-double peak_rss_delta_mb(const std::string& path) {
+double peak_rss_delta_mb(const std::string& path, std::string (*pipeline)(const std::string&) = bag_pipeline) {
   malloc_trim(0);
   const long before = status_kib("VmRSS:");
   if (!std::ofstream("/proc/self/clear_refs").write("5", 1)) return -1;  // resets VmHWM
-  benchmark::DoNotOptimize(bag_pipeline(path).size());
+  benchmark::DoNotOptimize(pipeline(path).size());
   return static_cast<double>(status_kib("VmHWM:") - before) / 1024.0;
 }
 
@@ -199,5 +235,9 @@ int main(int argc, char** argv) {
                   kFormatNames[f], text::fixed(t, 3).c_str(), text::fixed(t / reference, 2).c_str(),
                   text::fixed(peak_rss_delta_mb(files().bag(f)), 1).c_str(), text::fixed(samples_mb, 1).c_str());
     }
+    const double rosbag = r.get("BM_Ros1ThroughRosbagStorage/iterations:1/real_time");
+    std::printf("  ROS 1 through rosbag_storage's View (the reference of the ROS 1 reader): %s s, peak RSS delta %s MB\n",
+                text::fixed(rosbag, 3).c_str(),
+                text::fixed(peak_rss_delta_mb(files().ros1(), rosbag_storage_pipeline), 1).c_str());
   });
 }

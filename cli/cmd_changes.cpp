@@ -399,23 +399,66 @@ void draw_picture(const ChangesArgs& a, const LoadedRecord& r, std::span<const d
   plots::plot_changes(a.plot_file, p);
 }
 
+/// The gyro axes of a bag are analysed (the segments' fits are the gyro's N, B, K); a
+/// bag of several axes gives one result per axis, and --truth and --plot, which describe
+/// one record, need one axis.
+void check_bag_axes(const ChangesArgs& a) {
+  if (a.record.axis.empty()) return;  // the default: gyro (and no --axis on a record that is not a bag)
+  const std::vector<io::ImuAxis> axes = parse_axes(a.record.axis);
+  if (!std::all_of(axes.begin(), axes.end(), io::is_gyro))
+    throw UsageError("changes fits the gyro's N, B and K on each segment; choose gyro axes with --axis (gx, gy, gz, "
+                     "gyro)");
+}
+
+void check_one_record(const ChangesArgs& a, std::size_t axes) {
+  if (axes < 2) return;
+  if (!a.truth_file.empty()) throw UsageError("--truth describes one record; choose one axis with --axis");
+  if (!a.plot_file.empty()) throw UsageError("the picture shows one axis; choose it with --axis (gx, gy, gz)");
+}
+
+/// What one analysed record gives: its report, and the rate samples the picture draws.
+struct AxisRun {
+  io::ChangesReport report;
+  std::vector<double> rate;
+  std::optional<TruthEdges> truth;
+};
+
+AxisRun run_axis(const ChangesArgs& a, const LoadedRecord& record) {
+  AxisRun run;
+  run.rate = rate_samples(record);
+  check_min_segment(a, record, run.rate.size());
+  run.truth = read_truth(a, record);
+  run.report = build_report(a, record, run.rate, run.truth);
+  return run;
+}
+
+std::string format_runs(const ChangesArgs& a, const std::vector<LoadedAxis>& axes, const std::vector<AxisRun>& runs) {
+  const io::ChangesOutputFormat format = io::parse_changes_output_format(a.output);
+  const LoadedAxis& first = axes.front();
+  if (!first.stamps) return io::format_changes(runs.front().report, format);
+  io::BagChangesReport bag{first.record.source(), first.bag_format, first.topic, *first.stamps, {}};
+  for (std::size_t k = 0; k < axes.size(); ++k) bag.axes.push_back({axes[k].axis, runs[k].report});
+  return io::format_changes_bag(bag, format);
+}
+
 int run_changes(const ChangesArgs& a) {
   check_record_options(a.record);
+  check_bag_axes(a);
   io::check_distinct_outputs({{"--out", a.out_file}, {"--plot", a.plot_file}});
   if (!a.out_file.empty()) io::check_output_target(a.out_file);
   if (!a.plot_file.empty()) io::check_output_target(a.plot_file);
-  const LoadedRecord record = load_record(a.record);
-  const std::vector<double> rate = rate_samples(record);
-  check_min_segment(a, record, rate.size());
-  const std::optional<TruthEdges> truth = read_truth(a, record);
-  const io::ChangesReport report = build_report(a, record, rate, truth);
-  const std::string text = io::format_changes(report, io::parse_changes_output_format(a.output));
+  const std::vector<LoadedAxis> axes = load_axes(a.record);
+  check_one_record(a, axes.size());
+  std::vector<AxisRun> runs;
+  for (const LoadedAxis& axis : axes) runs.push_back(run_axis(a, axis.record));
+  const std::string text = format_runs(a, axes, runs);
   std::unique_ptr<io::AtomicFile> out;
   if (!a.out_file.empty()) {
     out = std::make_unique<io::AtomicFile>(a.out_file);
     out->stream() << text;
   }
-  if (!a.plot_file.empty()) draw_picture(a, record, rate, report, truth);
+  if (!a.plot_file.empty())
+    draw_picture(a, axes.front().record, runs.front().rate, runs.front().report, runs.front().truth);
   if (out)
     out->commit();
   else

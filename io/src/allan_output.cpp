@@ -8,13 +8,15 @@
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
+#include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
-#include "bag_stamps_json.hpp"
+#include "bag_axes_output.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -192,43 +194,31 @@ std::string format_allan_json(const AllanReport& report) { return allan_json(rep
 
 // -------- bags: one report per axis
 
-std::string format_allan_bag_table(const BagAllanReport& bag) {
-  std::string out = "# gyronoise allan: " + bag.source + " (" + bag.format + " bag), topic " + bag.topic + "\n";
-  out += "# stamps: " + bag.stamps.summary() + "\n";
-  for (const AxisAllanReport& a : bag.axes) out += "\n# ==== axis " + a.axis + "\n" + format_allan_table(a.report);
+namespace {
+detail::BagHeading heading_of(const BagAllanReport& bag) { return {bag.source, bag.format, bag.topic, bag.stamps}; }
+
+/// Each axis's single-record output by `single` (bag_axes_output.hpp's forms).
+template <class Single>
+auto axis_outputs(const BagAllanReport& bag, Single&& single) {
+  std::vector<detail::AxisOutput<decltype(single(bag.axes.front().report))>> out;
+  for (const AxisAllanReport& a : bag.axes) out.push_back({a.axis, single(a.report)});
   return out;
+}
+}  // namespace
+
+std::string format_allan_bag_table(const BagAllanReport& bag) {
+  return detail::bag_table("allan", heading_of(bag), axis_outputs(bag, format_allan_table));
 }
 
 std::string format_allan_bag_csv(const BagAllanReport& bag) {
-  std::string out = "axis,estimator,unit,tau_s,m,n,deviation,ci_low,ci_high,edf,alpha\n";
-  for (const AxisAllanReport& a : bag.axes) {
-    const std::string rows = format_allan_csv(a.report);
-    // Each row of the single-axis CSV after its header, prefixed with the axis.
-    for (std::size_t begin = rows.find('\n') + 1; begin < rows.size();) {
-      const std::size_t end = rows.find('\n', begin);
-      out += a.axis + "," + rows.substr(begin, end - begin + 1);
-      begin = end + 1;
-    }
-  }
-  return out;
+  // One fixed header: the axes' CSVs cannot disagree.
+  return detail::bag_csv(axis_outputs(bag, format_allan_csv), [](std::size_t) -> std::logic_error {
+    return std::logic_error("allan CSV headers differ");
+  });
 }
 
 std::string format_allan_bag_json(const BagAllanReport& bag) {
-  nlohmann::ordered_json root;
-  root["source"] = bag.source;
-  root["format"] = bag.format;
-  root["topic"] = bag.topic;
-  root["stamps"] = detail::stamps_json(bag.stamps);
-  root["axes"] = nlohmann::ordered_json::array();
-  for (const AxisAllanReport& a : bag.axes) {
-    nlohmann::ordered_json entry;
-    entry["axis"] = a.axis;
-    entry["topic"] = bag.topic;
-    const nlohmann::ordered_json single = allan_json(a.report);
-    for (auto it = single.begin(); it != single.end(); ++it) entry[it.key()] = it.value();
-    root["axes"].push_back(std::move(entry));
-  }
-  return root.dump(2) + "\n";
+  return detail::bag_json(heading_of(bag), axis_outputs(bag, allan_json)).dump(2) + "\n";
 }
 
 std::string format_allan_bag(const BagAllanReport& bag, AllanOutputFormat format) {

@@ -19,7 +19,7 @@ namespace {
 // rosbag writes chunks of 768 KiB by default; a stated size beyond this is corrupt (and
 // is never allocated).
 constexpr std::uint32_t kMaxChunkBytes = 1U << 30;
-constexpr std::size_t kReleaseStep = std::size_t{64} << 20;
+constexpr std::size_t kReleaseStep = std::size_t{4} << 20;  // as the MCAP reader: a 4 MiB window
 }  // namespace
 
 MappedFile::MappedFile(const BagPlace& place) {

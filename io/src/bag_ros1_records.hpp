@@ -35,7 +35,7 @@ class MappedFile {
   MappedFile& operator=(const MappedFile&) = delete;
   const std::uint8_t* data() const { return data_; }
   std::size_t size() const { return size_; }
-  /// Gives back the whole pages before `offset` once 64 MiB have gathered there.
+  /// Gives back the whole pages before `offset` once 4 MiB have gathered there.
   void release_before(std::size_t offset);
 
  private:

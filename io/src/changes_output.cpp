@@ -2,12 +2,15 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
+#include "bag_axes_output.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -350,7 +353,8 @@ std::string changes_csv(const ChangesReport& report) {
   return out;
 }
 
-std::string changes_json(const ChangesReport& report) {
+namespace {
+Json changes_json_object(const ChangesReport& report) {
   report.check();
   Json j;
   j["source"] = report.source;
@@ -364,8 +368,11 @@ std::string changes_json(const ChangesReport& report) {
   Json methods = Json::array();
   for (const ChangesMethodResult& m : report.methods) methods.push_back(method_json(report, m));
   j["methods"] = std::move(methods);
-  return j.dump(2) + "\n";
+  return j;
 }
+}  // namespace
+
+std::string changes_json(const ChangesReport& report) { return changes_json_object(report).dump(2) + "\n"; }
 
 std::string format_changes(const ChangesReport& report, ChangesOutputFormat format) {
   switch (format) {
@@ -374,6 +381,33 @@ std::string format_changes(const ChangesReport& report, ChangesOutputFormat form
     case ChangesOutputFormat::json: return changes_json(report);
   }
   return changes_table(report);
+}
+
+// -------- bags: one report per axis (bag_axes_output.hpp's forms)
+
+namespace {
+detail::BagHeading heading_of(const BagChangesReport& bag) { return {bag.source, bag.format, bag.topic, bag.stamps}; }
+
+template <class Single>
+auto axis_outputs(const BagChangesReport& bag, Single&& single) {
+  std::vector<detail::AxisOutput<decltype(single(bag.axes.front().report))>> out;
+  for (const AxisChangesReport& a : bag.axes) out.push_back({a.axis, single(a.report)});
+  return out;
+}
+}  // namespace
+
+std::string format_changes_bag(const BagChangesReport& bag, ChangesOutputFormat format) {
+  switch (format) {
+    case ChangesOutputFormat::table: return detail::bag_table("changes", heading_of(bag), axis_outputs(bag, changes_table));
+    case ChangesOutputFormat::csv:
+      // One header for every axis: the same methods and truth, coefficients in the gyro's units.
+      return detail::bag_csv(axis_outputs(bag, changes_csv), [](std::size_t) -> std::logic_error {
+        return std::logic_error("changes CSV headers differ between axes");
+      });
+    case ChangesOutputFormat::json:
+      return detail::bag_json(heading_of(bag), axis_outputs(bag, changes_json_object)).dump(2) + "\n";
+  }
+  return {};
 }
 
 }  // namespace gyronoise::io

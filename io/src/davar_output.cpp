@@ -12,7 +12,7 @@
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 #include "gyronoise/io/atomic_file.hpp"
-#include "bag_stamps_json.hpp"
+#include "bag_axes_output.hpp"
 
 namespace gyronoise::io {
 namespace {
@@ -399,49 +399,32 @@ std::string format_davar(const DavarReport& report, DavarOutputFormat format) {
 // -------- bags: one report per axis
 
 namespace {
-std::string bag_davar_table(const BagDavarReport& bag) {
-  std::string out = "# gyronoise davar: " + bag.source + " (" + bag.format + " bag), topic " + bag.topic + "\n";
-  out += "# stamps: " + bag.stamps.summary() + "\n";
-  for (const AxisDavarReport& a : bag.axes) out += "\n# ==== axis " + a.axis + "\n" + davar_table(a.report);
+detail::BagHeading heading_of(const BagDavarReport& bag) { return {bag.source, bag.format, bag.topic, bag.stamps}; }
+
+/// Each axis's single-record output by `single` (bag_axes_output.hpp's forms).
+template <class Single>
+auto axis_outputs(const BagDavarReport& bag, Single&& single) {
+  std::vector<detail::AxisOutput<decltype(single(bag.axes.front().report))>> out;
+  for (const AxisDavarReport& a : bag.axes) out.push_back({a.axis, single(a.report)});
   return out;
+}
+
+std::string bag_davar_table(const BagDavarReport& bag) {
+  return detail::bag_table("davar", heading_of(bag), axis_outputs(bag, davar_table));
 }
 
 std::string bag_davar_csv(const BagDavarReport& bag) {
-  std::string out;
-  for (const AxisDavarReport& a : bag.axes) {
-    const std::string rows = davar_surface_csv(a.report);
-    std::size_t begin = rows.find('\n') + 1;
-    const std::string header = "axis," + rows.substr(0, begin);
-    if (out.empty()) out = header;
-    if (!out.starts_with(header))  // the header names the deviation unit: one for all rows
-      throw InputError("a CSV surface holds one deviation unit, but the axes' units differ (" + bag.axes.front().report.deviation_unit +
-                           ", " + a.report.deviation_unit + "); use --output json, or --axis gyro / accel",
-                       {.source = "--output", .value = "csv"});
-    for (; begin < rows.size();) {
-      const std::size_t end = rows.find('\n', begin);
-      out += a.axis + "," + rows.substr(begin, end - begin + 1);
-      begin = end + 1;
-    }
-  }
-  return out;
+  // The header names the deviation unit: one for all rows.
+  return detail::bag_csv(axis_outputs(bag, davar_surface_csv), [&](std::size_t k) {
+    return InputError("a CSV surface holds one deviation unit, but the axes' units differ (" +
+                          bag.axes.front().report.deviation_unit + ", " + bag.axes[k].report.deviation_unit +
+                          "); use --output json, or --axis gyro / accel",
+                      {.source = "--output", .value = "csv"});
+  });
 }
 
 std::string bag_davar_json(const BagDavarReport& bag) {
-  Json root;
-  root["source"] = bag.source;
-  root["format"] = bag.format;
-  root["topic"] = bag.topic;
-  root["stamps"] = detail::stamps_json(bag.stamps);
-  root["axes"] = Json::array();
-  for (const AxisDavarReport& a : bag.axes) {
-    Json entry;
-    entry["axis"] = a.axis;
-    entry["topic"] = bag.topic;
-    const Json single = davar_json_object(a.report);
-    for (auto it = single.begin(); it != single.end(); ++it) entry[it.key()] = it.value();
-    root["axes"].push_back(std::move(entry));
-  }
-  return root.dump(1) + "\n";
+  return detail::bag_json(heading_of(bag), axis_outputs(bag, davar_json_object)).dump(1) + "\n";
 }
 }  // namespace
 

@@ -223,6 +223,48 @@ TEST_F(BagCli, DavarOfABagGivesOneDocumentPerAxis) {
   EXPECT_EQ(Json::parse(one.out)["axes"][0]["surface"].dump(), Json::parse(csv.out)["surface"].dump());
 }
 
+TEST_F(BagCli, ChangesOfABagEqualsChangesOfTheSameSamplesFromCsvPerAxis) {
+  // A change to see: the gyro noise of every axis triples at message 2500 (12.5 s).
+  for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t i = 2500; i < kMessages; ++i) series_.values[k][i] = 3.0 * series_.values[k][i] - 0.002 * (k + 1);
+  for (const Layout layout : {Layout::ros1, Layout::mcap_zstd}) {
+    SCOPED_TRACE(layout_name(layout));
+    const std::string bag = write_bag(layout, dir_, series_);
+    const CliRun b = run("changes " + shell_quote(bag) + " --output json");  // the default: gyro
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    const Json j = Json::parse(b.out);
+    EXPECT_EQ(j["topic"], "/imu0");
+    EXPECT_EQ(j["stamps"]["messages"], kMessages);
+    ASSERT_EQ(j["axes"].size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const CliRun c = run("changes " + shell_quote(write_csv(dir_, series_, k)) + " --rate 200 --output json");
+      ASSERT_EQ(c.exit_code, 0) << c.err;
+      const Json csv = Json::parse(c.out);
+      const Json& axis = j["axes"][k];
+      EXPECT_EQ(axis["axis"], std::string("g") + "xyz"[k]);
+      EXPECT_EQ(axis["samples"], csv["samples"]);
+      EXPECT_EQ(axis["sample_interval_s"].dump(), csv["sample_interval_s"].dump());
+      EXPECT_EQ(axis["methods"].dump(), csv["methods"].dump()) << "axis " << k;  // every number, to the last digit
+      ASSERT_GE(axis["methods"][0]["edges"].size(), 1u);                         // the change is found
+    }
+  }
+  const std::string bag = write_bag(Layout::ros1, dir_, series_);
+  const CliRun table = run("changes " + shell_quote(bag) + " --axis gz");
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_THAT(table.out, HasSubstr("# ==== axis gz"));
+  EXPECT_THAT(table.out, HasSubstr("(ros1 bag), topic /imu0"));
+  const CliRun csv = run("changes " + shell_quote(bag) + " --axis gyro --output csv");
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  EXPECT_THAT(csv.out, HasSubstr("axis,method,segment,"));
+  EXPECT_THAT(csv.out, HasSubstr("\ngy,pelt,0,"));
+  // Accelerometer axes (the segments' fit is the gyro's) and the one-record outputs with
+  // several axes are usage errors.
+  EXPECT_EQ(run("changes " + shell_quote(bag) + " --axis ax").exit_code, 2);
+  EXPECT_EQ(run("changes " + shell_quote(bag) + " --axis all").exit_code, 2);
+  EXPECT_EQ(run("changes " + shell_quote(bag) + " --plot p.png").exit_code, 2);
+  EXPECT_EQ(run("changes " + shell_quote(bag) + " --axis gx --plot p.png").exit_code, 0);
+}
+
 // ---- errors
 
 TEST_F(BagCli, BagOptionsOnACsvAreAUsageError) {

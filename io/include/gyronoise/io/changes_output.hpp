@@ -44,6 +44,7 @@
 #include "gyronoise/analysis/changes.hpp"
 #include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/core/coefficients.hpp"
+#include "gyronoise/io/bag_stamps.hpp"
 #include "gyronoise/validation/edge_scoring.hpp"
 
 namespace gyronoise::io {
@@ -98,5 +99,23 @@ std::string changes_table(const ChangesReport& report);
 std::string changes_csv(const ChangesReport& report);
 std::string changes_json(const ChangesReport& report);
 std::string format_changes(const ChangesReport& report, ChangesOutputFormat format);
+
+/// `gyronoise changes` of a bag's axes (docs/bags.md, "Outputs of several axes"): one
+/// report per axis (gyro axes: the segments' N, B, K are the gyro's), in one document.
+struct AxisChangesReport {
+  std::string axis;       ///< "gx", "gy", "gz"
+  ChangesReport report;   ///< the single-axis report (data_column = the axis)
+};
+struct BagChangesReport {
+  std::string source;     ///< the bag's path
+  std::string format;     ///< "ros1", "ros2-sqlite3", "mcap"
+  std::string topic;
+  StampReport stamps;     ///< the same for every axis
+  std::vector<AxisChangesReport> axes;
+};
+/// table: a preamble (bag, topic, stamps), then each axis's table under "# ==== axis gx";
+/// csv: the single-axis CSV with a first column `axis`; json: { "source", "format",
+/// "topic", "stamps", "axes": [ { "axis", "topic", <the single-axis document> } ] }.
+std::string format_changes_bag(const BagChangesReport& bag, ChangesOutputFormat format);
 
 }  // namespace gyronoise::io
