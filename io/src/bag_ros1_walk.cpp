@@ -198,24 +198,29 @@ Summary read_summary(const MappedFile& file) {
   if (connections > index_bytes / 8 || chunks > index_bytes / 8)
     throw Broken{"the bag header counts more connections and chunks than the index can hold"};
   std::size_t at = summary.index_pos;
-  const auto next = [&] {
-    const Record r = record_at(bytes, file.size(), at);
-    return r;
-  };
   try {
     for (std::uint32_t i = 0; i < connections; ++i) {
-      const Record r = next();
+      const Record r = record_at(bytes, file.size(), at);
       summary.connections.push_back(connection_of(bytes, r));
       at = r.end;
     }
     for (std::uint32_t i = 0; i < chunks; ++i) {
-      const Record r = next();
+      const Record r = record_at(bytes, file.size(), at);
       summary.chunks.push_back(chunk_info_of(bytes, r));
       at = r.end;
     }
   } catch (const Broken& b) {
     throw Broken{"the record at byte " + std::to_string(at) + " (the index): " + b.rule};
   }
+  // A message takes at least a 12-byte index entry: counts beyond that are corrupt (and
+  // every count summed from them stays far from overflowing).
+  std::uint64_t messages = 0;
+  for (const ChunkInfo& chunk : summary.chunks)
+    for (const ChunkInfo::Count& c : chunk.counts) {
+      messages += c.messages;
+      if (messages > file.size() / 12)
+        throw Broken{"the chunk infos count more messages than the file can hold"};
+    }
   return summary;
 }
 

@@ -19,6 +19,7 @@
 #include "bag_formats.hpp"
 #include "error_support.hpp"
 #include "file_support.hpp"
+#include "io/bag_reader_support.hpp"
 #include "io/ros_bag_writers.hpp"
 
 /// A message that calls itself sensor_msgs/Imu but has another definition (and MD5).
@@ -60,26 +61,14 @@ namespace {
 namespace fs = std::filesystem;
 namespace bags = gyronoise::io::bags;
 using gyronoise::io::ImuMessage;
+using gyronoise::test::expect_equals_series;
 using gyronoise::test::ImuSeries;
 using gyronoise::test::input_error_of;
 using gyronoise::test::Ros1BagOptions;
 using gyronoise::test::seeded_series;
 using gyronoise::test::write_ros1_bag;
 
-class Ros1Bag : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gn_ros1_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+class Ros1Bag : public gyronoise::test::BagReaderTest {};
 
 std::vector<ImuMessage> read_all(const std::string& path, const std::string& topic = "/imu0") {
   std::vector<ImuMessage> messages;
@@ -87,16 +76,6 @@ std::vector<ImuMessage> read_all(const std::string& path, const std::string& top
   return messages;
 }
 
-void expect_equals_series(const std::vector<ImuMessage>& read, const ImuSeries& written) {
-  ASSERT_EQ(read.size(), written.size());
-  for (std::size_t i = 0; i < read.size(); ++i) {
-    ASSERT_EQ(read[i].index, i);
-    ASSERT_EQ(read[i].header_stamp_ns, written.stamp_ns[i]) << i;
-    ASSERT_EQ(read[i].receive_time_ns, written.receive_ns[i]) << i;
-    for (std::size_t k = 0; k < 6; ++k)  // to the last bit: EQ on doubles on purpose
-      ASSERT_EQ(read[i].values[k], written.values[k][i]) << "message " << i << " value " << k;
-  }
-}
 
 TEST_F(Ros1Bag, EveryCompressionReadsBackToTheLastBit) {
   const auto series = seeded_series(5000);

@@ -14,6 +14,7 @@
 #include "bag_formats.hpp"
 #include "error_support.hpp"
 #include "file_support.hpp"
+#include "io/bag_reader_support.hpp"
 #include "io/ros_bag_writers.hpp"
 
 namespace {
@@ -22,26 +23,14 @@ namespace fs = std::filesystem;
 namespace bags = gyronoise::io::bags;
 namespace fcdr = eprosima::fastcdr;
 using gyronoise::io::ImuMessage;
+using gyronoise::test::expect_equals_series;
 using gyronoise::test::ImuSeries;
 using gyronoise::test::input_error_of;
 using gyronoise::test::Ros2BagOptions;
 using gyronoise::test::seeded_series;
 using gyronoise::test::write_ros2_sqlite3_bag;
 
-class Ros2SqliteBag : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gn_db3_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+class Ros2SqliteBag : public gyronoise::test::BagReaderTest {};
 
 std::vector<ImuMessage> read_all(const std::string& path, const std::string& topic = "/imu0") {
   std::vector<ImuMessage> messages;
@@ -49,16 +38,6 @@ std::vector<ImuMessage> read_all(const std::string& path, const std::string& top
   return messages;
 }
 
-void expect_equals_series(const std::vector<ImuMessage>& read, const ImuSeries& written) {
-  ASSERT_EQ(read.size(), written.size());
-  for (std::size_t i = 0; i < read.size(); ++i) {
-    ASSERT_EQ(read[i].index, i);
-    ASSERT_EQ(read[i].header_stamp_ns, written.stamp_ns[i]) << i;
-    ASSERT_EQ(read[i].receive_time_ns, written.receive_ns[i]) << i;
-    for (std::size_t k = 0; k < 6; ++k)  // to the last bit: EQ on doubles on purpose
-      ASSERT_EQ(read[i].values[k], written.values[k][i]) << "message " << i << " value " << k;
-  }
-}
 
 void expect_names(const std::string& message, const std::string& file, const std::string& topic,
                   const std::string& rule) {
