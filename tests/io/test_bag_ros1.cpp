@@ -8,7 +8,10 @@
 #include <sensor_msgs/MagneticField.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
+#include <limits>
 #include <boost/make_shared.hpp>
 #include <cstring>
 #include <filesystem>
@@ -263,6 +266,54 @@ TEST_F(Ros1Bag, EveryLayoutReadsAsRosbagsViewToTheLastBit) {
         expect_bit_identical(read_all(bag, topic.name), reference);
       }
     }
+  }
+}
+
+TEST_F(Ros1Bag, OutOfOrderChunksNameABadMessageByItsIndexInRosbagsOrder) {
+  // Chunks out of time order: the reader keeps and sorts the messages, and a message
+  // that does not decode is named by its index in the sorted order (rosbag's View's),
+  // found here through rosbag_storage itself.
+  auto series = seeded_series(3000, 200.0, 41);
+  series.values[0][10] = std::numeric_limits<double>::infinity();  // written 11th, read much later
+  const auto bag = path("late_bad.bag");
+  write_planned(bag, series, reference_layouts()[2].second, rosbag::compression::LZ4);
+  const auto reference = read_through_rosbag(bag, "/imu0");
+  const auto bad = std::find_if(reference.begin(), reference.end(),
+                                [](const ImuMessage& m) { return std::isinf(m.values[0]); });
+  ASSERT_NE(bad, reference.end());
+  ASSERT_GT(bad->index, 2000U);
+  const auto message = input_error_of([&] { read_all(bag); });
+  EXPECT_NE(message.find("message " + std::to_string(bad->index) + ": angular_velocity.x is inf"), std::string::npos)
+      << message;
+}
+
+TEST_F(Ros1Bag, AChunkInfoThatMiscountsItsChunkIsRefused) {
+  const auto bag = path("miscount.bag");
+  write_ros1_bag(bag, seeded_series(500), Ros1BagOptions{.chunk_threshold = 16384});
+  auto bytes = gyronoise::test::slurp(bag);
+  // The last chunk info's data: (conn 0, count); one more message than its chunk holds.
+  std::uint32_t count = 0;
+  std::memcpy(&count, bytes.data() + bytes.size() - 4, 4);
+  ++count;
+  std::memcpy(bytes.data() + bytes.size() - 4, &count, 4);
+  std::ofstream(bag, std::ios::binary) << bytes;
+  EXPECT_EQ(bags::ros1_imu_topics(bag).front().message_count, 501U);  // the summary alone believes it
+  const auto message = input_error_of([&] { read_all(bag); });
+  EXPECT_NE(message.find(bag), std::string::npos) << message;
+  EXPECT_NE(message.find("index data do not list the messages its chunk info counts"), std::string::npos) << message;
+}
+
+TEST_F(Ros1Bag, ABagWithoutAnIndexIsRefusedAsSuch) {
+  const auto bag = path("unindexed.bag");
+  write_ros1_bag(bag, seeded_series(100));
+  auto bytes = gyronoise::test::slurp(bag);
+  const auto at = bytes.find("index_pos=");
+  ASSERT_NE(at, std::string::npos);
+  std::memset(bytes.data() + at + 10, 0, 8);  // rosbag's header while recording
+  std::ofstream(bag, std::ios::binary) << bytes;
+  for (const auto& message : {input_error_of([&] { read_all(bag); }), input_error_of([&] { bags::ros1_imu_topics(bag); })}) {
+    EXPECT_NE(message.find(bag), std::string::npos) << message;
+    EXPECT_NE(message.find("no index"), std::string::npos) << message;
   }
 }
 
