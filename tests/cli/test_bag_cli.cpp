@@ -261,8 +261,10 @@ TEST_F(BagCli, ChangesOfABagEqualsChangesOfTheSameSamplesFromCsvPerAxis) {
   // several axes are usage errors.
   EXPECT_EQ(run("changes " + shell_quote(bag) + " --axis ax").exit_code, 2);
   EXPECT_EQ(run("changes " + shell_quote(bag) + " --axis all").exit_code, 2);
-  EXPECT_EQ(run("changes " + shell_quote(bag) + " --plot p.png").exit_code, 2);
-  EXPECT_EQ(run("changes " + shell_quote(bag) + " --axis gx --plot p.png").exit_code, 0);
+  const std::string picture = shell_quote((dir_ / "changes.png").string());
+  EXPECT_EQ(run("changes " + shell_quote(bag) + " --plot " + picture).exit_code, 2);
+  EXPECT_EQ(run("changes " + shell_quote(bag) + " --axis gx --plot " + picture).exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "changes.png"));
 }
 
 // ---- errors
