@@ -18,9 +18,10 @@
 
 namespace gyronoise::io::bags {
 
-// ROS 1 `.bag` (rosbag_storage, after the bag's structure is checked within bounds; the
-// payload decoded as sensor_msgs/Imu). "Storage order" is rosbag's View order here: the
-// bag's record time, ties in index order (docs/bags.md, "ROS 1 bags").
+// ROS 1 `.bag` (the reader's own walk of the format within bounds, one chunk at a time;
+// the payload decoded as sensor_msgs/Imu). The topic list comes from the summary at
+// index_pos, a connection without messages listed with 0. "Storage order" is rosbag's
+// View order here: the bag's record time, ties in index order (docs/bags.md, "ROS 1 bags").
 std::vector<ImuTopic> ros1_imu_topics(const std::string& path);
 void read_ros1_imu(const std::string& path, const std::string& topic, const ImuVisitor& visit);
 

@@ -2,7 +2,8 @@
 # replay each target's seed corpus, its crash reproducers and its over-long-message
 # reproducers once (the last with GYRONOISE_FUZZ_MAX_MESSAGE set, see fuzz_support.hpp).
 # Only the libraries the readers need are built: `cmake --build build/fuzz --target fuzz`.
-set(GYRONOISE_FUZZ_TARGETS fuzz_record_csv fuzz_record_f64 fuzz_curve fuzz_scenario_yaml fuzz_bag_mcap)
+set(GYRONOISE_FUZZ_TARGETS fuzz_record_csv fuzz_record_f64 fuzz_curve fuzz_scenario_yaml fuzz_bag_mcap
+                           fuzz_bag_ros1)
 add_custom_target(fuzz)
 foreach(_target ${GYRONOISE_FUZZ_TARGETS})
   add_executable(${_target} ${_target}.cpp)
@@ -27,5 +28,6 @@ foreach(_target ${GYRONOISE_FUZZ_TARGETS})
     set_tests_properties(${_target}_messages PROPERTIES ENVIRONMENT GYRONOISE_FUZZ_MAX_MESSAGE=600)
   endif()
 endforeach()
-# The MCAP reader is internal to io (io/src/bag_formats.hpp).
+# The MCAP and ROS 1 readers are internal to io (io/src/bag_formats.hpp).
 target_include_directories(fuzz_bag_mcap PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
+target_include_directories(fuzz_bag_ros1 PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
