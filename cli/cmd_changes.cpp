@@ -2,7 +2,9 @@
 // between them with the noise coefficients fitted on each, and, given a simulator's
 // truth, the edges scored against it (docs/changes.md, "The changes command").
 //
-// Loads the record as `gyronoise allan` does (record_options.hpp), runs each --method:
+// Loads the record as `gyronoise allan` does (record_options.hpp, load_axes: a CSV, text
+// or f64 record, or a bag's gyro axes, each analysed as its own record and written in one
+// document, docs/bags.md "Outputs of several axes"), runs each --method:
 //  * pelt, binseg: penalised segmentation of the rate samples (analysis::segment_record,
 //    docs/changes.md "Segmentation"), --penalty and --min-segment passed to it;
 //  * davar:L, davar:adaptive: the short-tau trace of DAVAR windows (fixed of L samples, or
