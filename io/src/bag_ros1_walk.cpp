@@ -69,18 +69,23 @@ class Walker {
   void run() {
     const std::uint8_t* bytes = file_.data();
     for (std::size_t at = kMagic.size(); at < file_.size();) {
-      try {
-        const Record r = record_at(bytes, file_.size(), at);
-        const std::uint8_t op = op_of(bytes, r);
+      const auto at_this_record = [&](auto&& step) {
+        try {
+          return step();
+        } catch (const Broken& b) {
+          throw Broken{"the record at byte " + std::to_string(at) + ": " + b.rule};
+        }
+      };
+      const Record r = at_this_record([&] { return record_at(bytes, file_.size(), at); });
+      const std::uint8_t op = at_this_record([&] { return op_of(bytes, r); });
+      if (op != kOpIndexData) finish_chunk();  // a broken rule there names the chunk
+      at_this_record([&] {
         record_positions_.push_back(at);
-        if (op != kOpIndexData) finish_chunk();
         if (op == kOpChunk) start_chunk(r, at);
         if (op == kOpIndexData) index_data(r);
         if (op == kOpChunkInfo) chunk_info(r);
-        at = r.end;
-      } catch (const Broken& b) {
-        throw Broken{"the record at byte " + std::to_string(at) + ": " + b.rule};
-      }
+      });
+      at = r.end;
     }
     finish_chunk();
     if (chunks_seen_ != summary_.chunks.size())
