@@ -285,16 +285,24 @@ double expected_b1(double n, int mu) {
 
 }  // namespace
 
-int b1_decision(double b1, double n_terms, double* margin) {
-  // Candidates from the highest alpha: PM (mu = -2), 0 (-1), -1 (0), -2 (1).
-  constexpr std::array<int, 4> kAlpha{1, 0, -1, -2};
+B1Boundaries b1_boundaries(double n_terms) {
+  // Between the candidates PM (mu = -2), 0 (-1), -1 (0) and -2 (1): the geometric means
+  // of neighbouring expected ratios.
   constexpr std::array<int, 4> kMu{-2, -1, 0, 1};
+  B1Boundaries out{};
+  for (std::size_t k = 0; k < out.size(); ++k)
+    out[k] = std::sqrt(expected_b1(n_terms, kMu[k]) * expected_b1(n_terms, kMu[k + 1]));
+  return out;
+}
+
+int b1_decision(double b1, const B1Boundaries& boundaries, double* margin) {
+  // Candidates from the highest alpha: PM, 0, -1, -2.
+  constexpr std::array<int, 4> kAlpha{1, 0, -1, -2};
   int alpha = kAlpha.back();
   bool decided = false;
   double least = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k + 1 < kAlpha.size(); ++k) {
-    const double boundary =
-        std::sqrt(expected_b1(n_terms, kMu[k]) * expected_b1(n_terms, kMu[k + 1]));
+  for (std::size_t k = 0; k < boundaries.size(); ++k) {
+    const double boundary = boundaries[k];
     least = std::min(least, std::fabs(b1 / boundary - 1.0));
     if (!decided && b1 < boundary) {
       alpha = kAlpha[k];
@@ -303,6 +311,10 @@ int b1_decision(double b1, double n_terms, double* margin) {
   }
   if (margin != nullptr) *margin = least;
   return alpha;
+}
+
+int b1_decision(double b1, double n_terms, double* margin) {
+  return b1_decision(b1, b1_boundaries(n_terms), margin);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 // (each m's decimated series x[km] gathered piecewise while a stretch of the record is
 // in cache) instead of two passes over the record per m. The results are those of
 // identify_noise() at each m (noise_id.hpp), computed by the same code.
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -18,6 +19,15 @@ namespace gyronoise::analysis {
 /// `margin` is given it receives the least relative distance |b1 / boundary - 1| to the
 /// rule's three boundaries (for callers that compute b1 another way).
 int b1_decision(double b1, double n_terms, double* margin = nullptr);
+
+/// The B1 rule's three boundaries at a term count (PM | 0 | -1 | -2, ascending), each the
+/// geometric mean of its neighbours' expected ratios: what b1_decision(b1, n_terms)
+/// computes for every call (six pow), for callers that decide many ratios at few term
+/// counts (the DAVAR windows). b1_decision(b1, b1_boundaries(n), margin) equals
+/// b1_decision(b1, n, margin) bit for bit: the same values, compared the same way.
+using B1Boundaries = std::array<double, 3>;
+B1Boundaries b1_boundaries(double n_terms);
+int b1_decision(double b1, const B1Boundaries& boundaries, double* margin = nullptr);
 
 class NoiseIdentifier {
  public:

@@ -130,11 +130,15 @@ struct WindowSums {
   std::array<DoubleDouble, kMaxOrders> q{};
 };
 
-/// The running sums of one residue class s mod m, read at the windows' first and last
-/// decimated indices.
-struct ResidueSums {
+/// The running sums a window reads: the z sums and q[d - 1] of each order d.
+struct ReadSums {
   std::array<CompensatedSum, 4> z{};
   std::array<CompensatedSum, kMaxOrders> q{};
+};
+
+/// The running sums of one residue class s mod m, read at the windows' first and last
+/// decimated indices.
+struct ResidueSums : ReadSums {
   std::array<double, kMaxOrders> previous{};  ///< Delta^d z one decimated step back
 };
 
@@ -386,8 +390,8 @@ struct Buckets {
 /// What a sweep hands over for one window: its running sums read before it and at its
 /// last term, n, first decimated index, and its first and last five decimated values.
 struct WindowData {
-  const ResidueSums* before = nullptr;
-  const ResidueSums* after = nullptr;
+  const ReadSums* before = nullptr;
+  const ReadSums* after = nullptr;
   int orders = 0;
   long n = 0;
   long t_start = 0;
@@ -431,7 +435,23 @@ bool b1_applies(long length, long m, Estimator e) {
 /// decides where B1 reads a PM noise (R(n) needs MVAR) or lies within a bound of the
 /// rounding of either path of a boundary: the sums' rounding, the centring's
 /// cancellation, and the phase's own rounding (eps * max |x|) in each difference.
-Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double scale) {
+/// b1_decision's boundaries of the last term count asked for: a factor's windows share
+/// one term count when their length is fixed (and few when it moves by small steps), and
+/// the boundaries cost six pow.
+class B1BoundaryCache {
+ public:
+  const B1Boundaries& at(long n_terms) {
+    if (n_terms != n_terms_) boundaries_ = b1_boundaries(static_cast<double>(n_terms_ = n_terms));
+    return boundaries_;
+  }
+
+ private:
+  long n_terms_ = -1;
+  B1Boundaries boundaries_{};
+};
+
+Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double scale,
+                   B1BoundaryCache& boundaries) {
   const WindowSums sums = w.quick_sums();
   const double nd = static_cast<double>(w.n);
   const double q1 = sums.q[0].hi, q2 = sums.q[1].hi, s1 = w.tail[4] - w.head[0];
@@ -441,7 +461,7 @@ Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double
   const double error = kGamma * (4.0 + 2.0 * (q1 + mean_part) / centred) +
                        8.0 * kEps * scale * (std::sqrt(nd / centred) + 2.0 * std::sqrt(nd / q2));
   double margin = 0.0;
-  const int alpha = b1_decision(b1, static_cast<double>(term_count(e, length + 1, m)), &margin);
+  const int alpha = b1_decision(b1, boundaries.at(term_count(e, length + 1, m)), &margin);
   if (alpha == 1 || !(margin > 4.0 * error + 1e-9)) return kAskReference;
   return static_cast<Reading>(alpha);
 }
@@ -449,10 +469,13 @@ Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double
 /// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
 /// the running sums of each residue class mod m (a ring of m sums) are read at every
 /// window's first and last decimated index; on_window(chosen index, WindowData) follows
-/// the last reading.
+/// the last reading. `before` is scratch for the readings before each window, reused from
+/// sweep to sweep (a window's entries are written before they are read, so they are never
+/// cleared: clearing 128 bytes per window and factor was 8 % of a surface's instructions).
 template <class OnWindow>
 void sweep_factor(std::span<const double> x, std::span<const DavarWindow> windows,
-                  std::span<const std::size_t> chosen, long m, int orders, const OnWindow& on_window) {
+                  std::span<const std::size_t> chosen, long m, int orders,
+                  std::vector<ReadSums>& before, const OnWindow& on_window) {
   const auto n_points = static_cast<long>(x.size());
   const long rows = (n_points - 1) / m + 1;
   // Per window, once: its first row t_s, its class s - t_s m and its last row.
@@ -465,7 +488,11 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
   }
   const Buckets starts(start_rows, rows), ends(end_rows, rows);
   std::vector<ResidueSums> ring(static_cast<std::size_t>(m));
-  std::vector<ResidueSums> before(chosen.size());  // the sums read before each window
+  if (before.size() < chosen.size()) before.resize(chosen.size());
+  // The z sums before a window's first row are read after the row before it; before row
+  // 0 they are the empty sums (the order-d sums start at row d - 1 >= 0, read below).
+  for (std::size_t c = 0; c < chosen.size(); ++c)
+    if (start_rows[c] == 0) before[c].z = {};
   auto at = [&](long i) { return x[static_cast<std::size_t>(i)]; };
   for (long row = 0; row < rows; ++row) {
     const Split t(static_cast<double>(row)), t2(t.value * t.value);  // exact below 2^26 rows
@@ -560,22 +587,28 @@ std::vector<long> factors_to_read(std::span<const long> ms, std::size_t used, bo
   return out;
 }
 
-/// Runs body(k) for k in [0, count) on `threads` threads (each k once; the results must
-/// depend on k alone, so they are the same for any thread count).
+/// The number of workers parallel_for(count, threads, ...) uses.
+std::size_t worker_count(std::size_t count, int threads) {
+  return std::max<std::size_t>(1, std::min(static_cast<std::size_t>(std::clamp(threads, 1, 256)), count));
+}
+
+/// Runs body(k, worker) for k in [0, count) on worker_count(count, threads) workers (each
+/// k once, worker < worker_count, for the worker's own scratch; the results must depend
+/// on k alone, so they are the same for any thread count).
 template <class Body>
 void parallel_for(std::size_t count, int threads, const Body& body) {
-  const auto workers = static_cast<std::size_t>(std::clamp(threads, 1, 256));
-  if (workers == 1 || count < 2) {
-    for (std::size_t k = 0; k < count; ++k) body(k);
+  const std::size_t workers = worker_count(count, threads);
+  if (workers == 1) {
+    for (std::size_t k = 0; k < count; ++k) body(k, std::size_t{0});
     return;
   }
   std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < count;) body(k);
+  auto work = [&](std::size_t worker) {
+    for (std::size_t k; (k = next.fetch_add(1)) < count;) body(k, worker);
   };
   std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < std::min(workers, count); ++t) pool.emplace_back(work);
-  work();
+  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work, t);
+  work(0);
   for (std::thread& t : pool) t.join();
 }
 
@@ -591,7 +624,8 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
   for (double v : phase) scale = std::max(scale, std::fabs(v));
   const double floor = 1e-12 * scale;
   std::vector<std::vector<Reading>> readings(factors.size());
-  parallel_for(factors.size(), threads, [&](std::size_t f) {
+  std::vector<std::vector<ReadSums>> scratch(worker_count(factors.size(), threads));
+  parallel_for(factors.size(), threads, [&](std::size_t f, std::size_t worker) {
     const long m = factors[f];
     readings[f].assign(windows.size(), kAskReference);
     // The decimated index t and t^2 must be exact doubles (t < 2^26); beyond (records
@@ -606,38 +640,65 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
     }
     if (!lag1.empty()) {
       Reader read(traits(e), floor);
-      sweep_factor(x, windows, lag1, m, traits(e).difference.order + 1,
+      sweep_factor(x, windows, lag1, m, traits(e).difference.order + 1, scratch[worker],
                    [&](std::size_t c, const WindowData& w) { readings[f][lag1[c]] = read(w); });
     }
-    if (!b1.empty())  // B1 is not invariant to a quadratic: the phase as it is
-      sweep_factor(phase, windows, b1, m, 2, [&](std::size_t c, const WindowData& w) {
-        readings[f][b1[c]] = b1_reading(w, windows[b1[c]].length, m, e, scale);
+    if (!b1.empty()) {  // B1 is not invariant to a quadratic: the phase as it is
+      B1BoundaryCache boundaries;
+      sweep_factor(phase, windows, b1, m, 2, scratch[worker], [&](std::size_t c, const WindowData& w) {
+        readings[f][b1[c]] = b1_reading(w, windows[b1[c]].length, m, e, scale, boundaries);
       });
+    }
   });
   return readings;
 }
 
+constexpr std::size_t kNotRead = std::numeric_limits<std::size_t>::max();
+
+/// Where each factor a window asks about sits among the factors read: the grid's ms[j]
+/// and the octave ladder's 2^j, looked up once per surface instead of once per question.
+struct FactorIndex {
+  std::vector<std::size_t> of_grid;   ///< per j of ms: index in factors, or kNotRead
+  std::vector<std::size_t> of_power;  ///< per j (2^j <= the largest factor): the same
+  FactorIndex(std::span<const long> ms, std::span<const long> factors) {
+    auto find = [&](long m) {
+      const auto f = static_cast<std::size_t>(std::lower_bound(factors.begin(), factors.end(), m) -
+                                              factors.begin());
+      return f < factors.size() && factors[f] == m ? f : kNotRead;
+    };
+    for (const long m : ms) of_grid.push_back(find(m));
+    const long largest = ms.empty() ? 0 : ms.back();
+    for (long p = 1; p <= largest && p > 0; p *= 2) of_power.push_back(find(p));
+  }
+};
+
 /// identify_noise(window's phase, m, e, fallback) with the lag-1 readings at hand.
 class WindowIdentifier {
  public:
-  WindowIdentifier(std::span<const double> x, std::span<const long> factors,
+  WindowIdentifier(std::span<const double> x, const FactorIndex& index,
                    const std::vector<std::vector<Reading>>& readings, std::size_t window, Estimator e)
-      : x_(x), factors_(factors), readings_(readings), window_(window), e_(e) {}
+      : x_(x), index_(index), readings_(readings), window_(window), e_(e) {}
 
-  int identify(long m, int fallback) const {
-    const auto f = static_cast<std::size_t>(
-        std::lower_bound(factors_.begin(), factors_.end(), m) - factors_.begin());
-    if (f < factors_.size() && factors_[f] == m) {
+  /// At the grid's j-th factor m.
+  int identify_grid(std::size_t j, long m, int fallback) const { return identify(index_.of_grid[j], m, fallback); }
+  /// At the octave factor m = 2^j.
+  int identify_power(std::size_t j, long m, int fallback) const {
+    return identify(index_.of_power[j], m, fallback);
+  }
+  bool trusted(long m) const { return static_cast<long>(x_.size() - 1) / m >= kTrustedAverages; }
+
+ private:
+  /// f: the index of m among the factors read, or kNotRead.
+  int identify(std::size_t f, long m, int fallback) const {
+    if (f != kNotRead) {
       const Reading r = readings_[f][window_];
       if (r != kAskReference) return r;
     }
     return identify_noise(x_, m, e_, fallback).alpha;  // B1 / R(n), too short, or unsure
   }
-  bool trusted(long m) const { return static_cast<long>(x_.size() - 1) / m >= kTrustedAverages; }
 
- private:
   std::span<const double> x_;
-  std::span<const long> factors_;
+  const FactorIndex& index_;
   const std::vector<std::vector<Reading>>& readings_;
   std::size_t window_;
   Estimator e_;
@@ -654,24 +715,24 @@ void carried_alphas(const WindowIdentifier& id, std::span<const long> own, std::
     if (known[j]) return ladder[j];
     int alpha = 0;
     if (p == 1 || id.trusted(p)) {
-      alpha = id.identify(p, 0);
+      alpha = id.identify_power(j, p, 0);
     } else {
       const int carried = self(self, p / 2);
-      alpha = std::min(id.identify(p, carried), carried);
+      alpha = std::min(id.identify_power(j, p, carried), carried);
     }
     known[j] = true;
     return ladder[j] = alpha;
   };
   for (std::size_t k = 0; k < own.size(); ++k) {
     const long m = own[k];
-    if (std::has_single_bit(static_cast<unsigned long>(m))) {
+    if ((m & (m - 1)) == 0) {  // a power of two (std::has_single_bit calls libgcc's popcount here)
       out[k] = octave_alpha(octave_alpha, m);
     } else if (id.trusted(m)) {
-      out[k] = id.identify(m, 0);
+      out[k] = id.identify_grid(k, m, 0);
     } else {
       const auto below = static_cast<long>(std::bit_floor(static_cast<unsigned long>(m - 1)));
       const int carried = octave_alpha(octave_alpha, below);  // the largest power of two < m
-      out[k] = std::min(id.identify(m, carried), carried);
+      out[k] = std::min(id.identify_grid(k, m, carried), carried);
     }
   }
 }
@@ -679,7 +740,8 @@ void carried_alphas(const WindowIdentifier& id, std::span<const long> own, std::
 /// Stable32's rule on one window: each tau alone, the previous alpha as fallback.
 void stable32_alphas(const WindowIdentifier& id, std::span<const long> own, std::span<int> out) {
   int previous_alpha = 0;
-  for (std::size_t k = 0; k < own.size(); ++k) out[k] = previous_alpha = id.identify(own[k], previous_alpha);
+  for (std::size_t k = 0; k < own.size(); ++k)
+    out[k] = previous_alpha = id.identify_grid(k, own[k], previous_alpha);
 }
 
 }  // namespace
@@ -697,14 +759,15 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
   const bool automatic = policy.mode == NoiseIdPolicy::Mode::automatic;
   const std::vector<long> factors = factors_to_read(ms, used, automatic);
   const auto readings = lag1_readings(phase, windows, ms, first_point, factors, e, threads);
+  const FactorIndex index(ms, factors);
   // Per window (B1 readings, where fewer than 30 averages remain, come from the reference).
   constexpr std::size_t kWindowsPerTask = 256;
   const std::size_t tasks = (windows.size() + kWindowsPerTask - 1) / kWindowsPerTask;
-  parallel_for(tasks, threads, [&](std::size_t task) {
+  parallel_for(tasks, threads, [&](std::size_t task, std::size_t) {
     const std::size_t end = std::min(windows.size(), (task + 1) * kWindowsPerTask);
     for (std::size_t k = task * kWindowsPerTask; k < end; ++k) {
       const std::span<const long> own = ms.first(first_point[k + 1] - first_point[k]);
-      const WindowIdentifier id(window_phase(phase, windows[k]), factors, readings, k, e);
+      const WindowIdentifier id(window_phase(phase, windows[k]), index, readings, k, e);
       const std::span<int> slots = std::span<int>(out).subspan(first_point[k], own.size());
       if (automatic) carried_alphas(id, own, slots);
       else stable32_alphas(id, own, slots);
@@ -721,7 +784,8 @@ std::vector<WindowLag1Delta> window_lag1_deltas(std::span<const double> phase, c
   const std::size_t only[] = {0};
   const int dmax = traits(e).difference.order;
   std::vector<WindowLag1Delta> out;
-  sweep_factor(x, std::span<const DavarWindow>(&w, 1), only, m, dmax + 1,
+  std::vector<ReadSums> before;
+  sweep_factor(x, std::span<const DavarWindow>(&w, 1), only, m, dmax + 1, before,
                [&](std::size_t, const WindowData& d) {
                  const GramConstants gram(d.n);
                  const Lag1Statistics precise =
