@@ -260,7 +260,8 @@ void print_summary(const SummaryReporter& r) {
 int run_once(long length, bool identify) {
   const auto windows = ga::fixed_windows(kSeedSamples, length, 1, ga::WindowPlacement::inside);
   const ga::DavarSurface s = ga::davar(seed_phase(), kTau0, rad_s(), windows, options_with(identify));
-  std::printf("%zu points\n", s.points.size());
+  std::printf("%zu points, digest %016llx\n", s.points.size(),
+              static_cast<unsigned long long>(gyronoise::bench::surface_digest(s)));
   return 0;
 }
 

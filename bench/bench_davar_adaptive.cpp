@@ -153,7 +153,8 @@ int main(int argc, char** argv) {
     const auto trace = ga::adaptive_windows(rate(), kTau0, o);
     const auto x = ga::phase_from_rate(rate(), kTau0);
     const auto surface = ga::davar(x, kTau0, gyronoise::units::find_unit("rad/s"), trace.windows, ga::DavarOptions{});
-    std::printf("%zu points\n", surface.points.size());
+    std::printf("%zu points, digest %016llx\n", surface.points.size(),
+                static_cast<unsigned long long>(gyronoise::bench::surface_digest(surface)));
     return 0;
   }
   return gyronoise::bench::run_benchmarks(argc, argv, 5, [] { check_agreement(); }, print_summary);

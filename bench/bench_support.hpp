@@ -5,6 +5,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <string>
@@ -37,6 +39,24 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     return it == m.end() ? NAN : it->second;
   }
 };
+
+/// A 64-bit FNV-1a digest of a surface's every field (the bytes of each value, padding
+/// left out), printed by the `--once` modes: two builds whose digests agree wrote the
+/// same surface bit for bit.
+template <class Surface>
+std::uint64_t surface_digest(const Surface& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&](const auto& v) {
+    unsigned char bytes[sizeof v];
+    std::memcpy(bytes, &v, sizeof v);
+    for (const unsigned char b : bytes) h = (h ^ b) * 1099511628211ULL;
+  };
+  for (const auto& p : s.points) {
+    mix(p.tau_s), mix(p.m), mix(p.n_terms), mix(p.deviation), mix(p.ci_low), mix(p.ci_high);
+    mix(p.edf), mix(p.alpha);
+  }
+  return h;
+}
 
 /// main() of a benchmark program: --benchmark_repetitions defaults to `repetitions`
 /// (0: Google Benchmark's own default), `before` runs after the arguments are read (the

@@ -97,6 +97,9 @@ constexpr int kMaxOrders = 4;
 using Reading = std::int8_t;
 constexpr Reading kAskReference = 100;  ///< not read here: identify_noise on the window decides
 constexpr Reading kNeedMore = 101;      ///< the decision reads orders beyond those evaluated
+/// Neither the lag-1 nor the B1 rule applies (too few points, or 2m beyond the estimator's
+/// stop): identify_noise returns the fallback alpha at once, so the window asks nothing.
+constexpr Reading kFallback = 102;
 
 bool lag1_applies(long length, long m) {
   return m <= length / 2 && length / m >= kMinLag1Averages;
@@ -349,6 +352,18 @@ double boundary_distance(double value) {
   return 0.5 * std::fabs(u - nearest);
 }
 
+/// std::lround, without the library call where |v| < 2^52 (delta lies in (-1, 1] but
+/// for degenerate series): the truncation t is exact, so is v - t, and a half rounds away
+/// from zero as lround does.
+long round_half_away(double v) {
+  if (!(std::fabs(v) < 0x1p52)) return std::lround(v);
+  const auto t = static_cast<long>(v);
+  const double rest = v - static_cast<double>(t);
+  if (rest >= 0.5) return t + 1;
+  if (rest <= -0.5) return t - 1;
+  return t;
+}
+
 /// noise_id.cpp's lag1_decision on the statistics; kAskReference where the series may be
 /// constant to rounding, and, if `robust` is given, where a delta lies within its error
 /// bound of a boundary (*robust set false: the caller evaluates precisely).
@@ -364,7 +379,7 @@ Reading lag1_reading(const Lag1Statistics& stats, const EstimatorTraits& family,
     }
     if (std::isnan(r.value)) return kAskReference;
     if (r.value < kStationaryDelta || d >= dmax) {
-      const int p = -static_cast<int>(std::lround(2.0 * r.value)) - 2 * d;
+      const int p = -static_cast<int>(round_half_away(2.0 * r.value)) - 2 * d;
       return static_cast<Reading>(std::clamp(p + 2, family.min_alpha, family.max_alpha));
     }
   }
@@ -435,19 +450,26 @@ bool b1_applies(long length, long m, Estimator e) {
 /// decides where B1 reads a PM noise (R(n) needs MVAR) or lies within a bound of the
 /// rounding of either path of a boundary: the sums' rounding, the centring's
 /// cancellation, and the phase's own rounding (eps * max |x|) in each difference.
-/// b1_decision's boundaries of the last term count asked for: a factor's windows share
-/// one term count when their length is fixed (and few when it moves by small steps), and
-/// the boundaries cost six pow.
+/// b1_decision's boundaries of recent term counts (six pow each), direct-mapped: a
+/// factor's windows share one term count when their length is fixed, and meet few, again
+/// and again, when an adaptive law moves it by small steps.
 class B1BoundaryCache {
  public:
   const B1Boundaries& at(long n_terms) {
-    if (n_terms != n_terms_) boundaries_ = b1_boundaries(static_cast<double>(n_terms_ = n_terms));
-    return boundaries_;
+    Entry& e = entries_[static_cast<std::size_t>(n_terms) % entries_.size()];
+    if (e.n_terms != n_terms) {
+      e.n_terms = n_terms;
+      e.boundaries = b1_boundaries(static_cast<double>(n_terms));
+    }
+    return e.boundaries;
   }
 
  private:
-  long n_terms_ = -1;
-  B1Boundaries boundaries_{};
+  struct Entry {
+    long n_terms = -1;
+    B1Boundaries boundaries{};
+  };
+  std::array<Entry, 64> entries_{};
 };
 
 Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double scale,
@@ -637,6 +659,7 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
       if (used == 0 || m > ms[used - 1]) continue;
       if (lag1_applies(windows[k].length, m)) lag1.push_back(k);
       else if (b1_applies(windows[k].length, m, e)) b1.push_back(k);
+      else readings[f][k] = kFallback;
     }
     if (!lag1.empty()) {
       Reader read(traits(e), floor);
@@ -692,6 +715,7 @@ class WindowIdentifier {
   int identify(std::size_t f, long m, int fallback) const {
     if (f != kNotRead) {
       const Reading r = readings_[f][window_];
+      if (r == kFallback) return fallback;
       if (r != kAskReference) return r;
     }
     return identify_noise(x_, m, e_, fallback).alpha;  // B1 / R(n), too short, or unsure
@@ -708,7 +732,7 @@ class WindowIdentifier {
 /// trusted, else min(reading with the carried alpha as fallback, carried), carried =
 /// alpha(the largest power of two below m), memoised along the octave ladder.
 void carried_alphas(const WindowIdentifier& id, std::span<const long> own, std::span<int> out) {
-  std::array<int, 64> ladder{};  // alpha at 2^j, once known
+  std::array<int, 64> ladder;  // alpha at 2^j, read only once known (not cleared per window)
   std::array<bool, 64> known{};
   auto octave_alpha = [&](auto& self, long p) -> int {  // p a power of two
     const auto j = static_cast<std::size_t>(std::countr_zero(static_cast<unsigned long>(p)));
