@@ -254,21 +254,26 @@ void print_summary(const SummaryReporter& r) {
 }
 
 
-/// `bench_davar --once L 0|1`: one surface of BM_Fast_60k (L, noise fixed 0 or identified
-/// 1) and nothing else, for an instruction count that the machine's load does not change:
-/// `valgrind --tool=callgrind build/release/bench/bench_davar --once 1001 1`.
-int run_once(long length, bool identify) {
+/// `bench_davar --once L 0|1 [digest]`: one surface of BM_Fast_60k (L, noise fixed 0 or
+/// identified 1) and nothing else, for an instruction count that the machine's load does
+/// not change: `valgrind --tool=callgrind build/release/bench/bench_davar --once 1001 1`.
+/// With `digest`, also a digest of every field of the surface (for comparing two builds;
+/// it costs about 130 M instructions, so the counts are taken without it).
+int run_once(long length, bool identify, bool digest) {
   const auto windows = ga::fixed_windows(kSeedSamples, length, 1, ga::WindowPlacement::inside);
   const ga::DavarSurface s = ga::davar(seed_phase(), kTau0, rad_s(), windows, options_with(identify));
-  std::printf("%zu points, digest %016llx\n", s.points.size(),
-              static_cast<unsigned long long>(gyronoise::bench::surface_digest(s)));
+  std::printf("%zu points", s.points.size());
+  if (digest)
+    std::printf(", digest %016llx", static_cast<unsigned long long>(gyronoise::bench::surface_digest(s)));
+  std::printf("\n");
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 4 && std::string(argv[1]) == "--once")
-    return run_once(std::stol(argv[2]), std::string(argv[3]) == "1");
+  if ((argc == 4 || argc == 5) && std::string(argv[1]) == "--once")
+    return run_once(std::stol(argv[2]), std::string(argv[3]) == "1",
+                    argc == 5 && std::string(argv[4]) == "digest");
   return gyronoise::bench::run_benchmarks(argc, argv, 0, {}, print_summary);
 }

@@ -146,15 +146,19 @@ void check_agreement() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // `bench_davar_adaptive --once`: one BM_PidDavar run (kurtosis) and nothing else, for an
-  // instruction count the load does not change (valgrind --tool=callgrind).
-  if (argc == 2 && std::string(argv[1]) == "--once") {
+  // `bench_davar_adaptive --once [digest]`: one BM_PidDavar run (kurtosis) and nothing
+  // else, for an instruction count the load does not change (valgrind --tool=callgrind);
+  // with `digest`, a digest of every field of the surface too (to compare two builds).
+  if ((argc == 2 || argc == 3) && std::string(argv[1]) == "--once") {
     const auto o = options(kKurtosis);
     const auto trace = ga::adaptive_windows(rate(), kTau0, o);
     const auto x = ga::phase_from_rate(rate(), kTau0);
     const auto surface = ga::davar(x, kTau0, gyronoise::units::find_unit("rad/s"), trace.windows, ga::DavarOptions{});
-    std::printf("%zu points, digest %016llx\n", surface.points.size(),
-                static_cast<unsigned long long>(gyronoise::bench::surface_digest(surface)));
+    std::printf("%zu points", surface.points.size());
+    if (argc == 3 && std::string(argv[2]) == "digest")
+      std::printf(", digest %016llx",
+                  static_cast<unsigned long long>(gyronoise::bench::surface_digest(surface)));
+    std::printf("\n");
     return 0;
   }
   return gyronoise::bench::run_benchmarks(argc, argv, 5, [] { check_agreement(); }, print_summary);

@@ -385,15 +385,18 @@ Reading lag1_reading(const Lag1Statistics& stats, const EstimatorTraits& family,
   }
 }
 
-/// Indices 0 .. n_items - 1 grouped by key (key < n_keys), in index order within a key.
+/// Indices 0 .. n_items - 1 grouped by key (key < n_keys), in index order within a key;
+/// rebuilt in place, so that its arrays serve sweep after sweep.
 struct Buckets {
   std::vector<std::size_t> offsets;  ///< items of key r: items[offsets[r] .. offsets[r + 1])
   std::vector<std::size_t> items;
-  Buckets(std::span<const long> keys, long n_keys)
-      : offsets(static_cast<std::size_t>(n_keys) + 1, 0), items(keys.size()) {
+  std::vector<std::size_t> next;
+  void build(std::span<const long> keys, long n_keys) {
+    offsets.assign(static_cast<std::size_t>(n_keys) + 1, 0);
+    items.resize(keys.size());
     for (long k : keys) ++offsets[static_cast<std::size_t>(k) + 1];
     for (std::size_t r = 1; r < offsets.size(); ++r) offsets[r] += offsets[r - 1];
-    std::vector<std::size_t> next(offsets.begin(), offsets.end() - 1);
+    next.assign(offsets.begin(), offsets.end() - 1);
     for (std::size_t i = 0; i < keys.size(); ++i) items[next[static_cast<std::size_t>(keys[i])]++] = i;
   }
   std::span<const std::size_t> of(long key) const {
@@ -488,33 +491,69 @@ Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double
   return static_cast<Reading>(alpha);
 }
 
+/// A sweep's working arrays, kept by each worker from sweep to sweep: arrays of the
+/// windows' count made afresh at every factor cost a clear and, on a virtual machine,
+/// page faults (at step 1 about 4 MB a sweep), which took more time than the sums.
+struct SweepScratch {
+  std::vector<long> start_rows, end_rows, classes;
+  Buckets starts, ends;
+  std::vector<ResidueSums> ring;
+  /// The readings before the windows in flight (first row read, last row not yet), one
+  /// slot each: slots are taken at a window's first reading and given back after its
+  /// last, so this holds about L / step entries (in cache) rather than one per window.
+  std::vector<ReadSums> before;
+  std::vector<std::size_t> slot_of;     ///< per chosen window
+  std::vector<std::size_t> free_slots;  ///< slots given back, reused last in, first out
+
+  std::size_t take_slot(std::size_t c) {
+    if (free_slots.empty()) {
+      free_slots.push_back(before.size());
+      before.emplace_back();
+    }
+    slot_of[c] = free_slots.back();
+    free_slots.pop_back();
+    return slot_of[c];
+  }
+};
+
 /// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
 /// the running sums of each residue class mod m (a ring of m sums) are read at every
 /// window's first and last decimated index; on_window(chosen index, WindowData) follows
-/// the last reading. `before` is scratch for the readings before each window, reused from
-/// sweep to sweep (a window's entries are written before they are read, so they are never
-/// cleared: clearing 128 bytes per window and factor was 8 % of a surface's instructions).
+/// the last reading. A window's slot of `scratch.before` is written (the z sums at its
+/// first reading, then each order's) before it is read, so slots are never cleared.
 template <class OnWindow>
 void sweep_factor(std::span<const double> x, std::span<const DavarWindow> windows,
-                  std::span<const std::size_t> chosen, long m, int orders,
-                  std::vector<ReadSums>& before, const OnWindow& on_window) {
+                  std::span<const std::size_t> chosen, long m, int orders, SweepScratch& scratch,
+                  const OnWindow& on_window) {
   const auto n_points = static_cast<long>(x.size());
   const long rows = (n_points - 1) / m + 1;
   // Per window, once: its first row t_s, its class s - t_s m and its last row.
-  std::vector<long> start_rows(chosen.size()), end_rows(chosen.size()), classes(chosen.size());
+  std::vector<long>& start_rows = scratch.start_rows;
+  std::vector<long>& end_rows = scratch.end_rows;
+  std::vector<long>& classes = scratch.classes;
+  start_rows.resize(chosen.size());
+  end_rows.resize(chosen.size());
+  classes.resize(chosen.size());
   for (std::size_t c = 0; c < chosen.size(); ++c) {
     const DavarWindow& w = windows[chosen[c]];
     start_rows[c] = w.start / m;
     classes[c] = w.start - start_rows[c] * m;
     end_rows[c] = start_rows[c] + w.length / m;
   }
-  const Buckets starts(start_rows, rows), ends(end_rows, rows);
-  std::vector<ResidueSums> ring(static_cast<std::size_t>(m));
-  if (before.size() < chosen.size()) before.resize(chosen.size());
+  const Buckets& starts = scratch.starts;
+  const Buckets& ends = scratch.ends;
+  scratch.starts.build(start_rows, rows);
+  scratch.ends.build(end_rows, rows);
+  std::vector<ResidueSums>& ring = scratch.ring;
+  ring.assign(static_cast<std::size_t>(m), ResidueSums{});
+  std::vector<ReadSums>& before = scratch.before;
+  scratch.slot_of.assign(chosen.size(), 0);
+  scratch.free_slots.clear();
+  for (std::size_t slot = before.size(); slot-- > 0;) scratch.free_slots.push_back(slot);
   // The z sums before a window's first row are read after the row before it; before row
   // 0 they are the empty sums (the order-d sums start at row d - 1 >= 0, read below).
-  for (std::size_t c = 0; c < chosen.size(); ++c)
-    if (start_rows[c] == 0) before[c].z = {};
+  if (rows > 0)
+    for (std::size_t c : starts.of(0)) before[scratch.take_slot(c)].z = {};
   auto at = [&](long i) { return x[static_cast<std::size_t>(i)]; };
   for (long row = 0; row < rows; ++row) {
     const Split t(static_cast<double>(row)), t2(t.value * t.value);  // exact below 2^26 rows
@@ -546,10 +585,10 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
       for (std::size_t c : starts.of(first_row)) {
         const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
         if (d == 0) {
-          before[c].z = s.z;
+          before[scratch.take_slot(c)].z = s.z;
         } else {
           const auto k = static_cast<std::size_t>(d - 1);
-          before[c].q[k] = s.q[k];
+          before[scratch.slot_of[c]].q[k] = s.q[k];
         }
       }
     }
@@ -557,7 +596,7 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
       const DavarWindow& w = windows[chosen[c]];
       const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
       WindowData data;
-      data.before = &before[c];
+      data.before = &before[scratch.slot_of[c]];
       data.after = &s;
       data.orders = orders;
       data.n = end_rows[c] - start_rows[c] + 1;
@@ -567,6 +606,7 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
         data.tail[static_cast<std::size_t>(j)] = at(w.start + (data.n - 5 + j) * m);
       }
       on_window(c, data);
+      scratch.free_slots.push_back(scratch.slot_of[c]);
     }
   }
 }
@@ -646,7 +686,7 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
   for (double v : phase) scale = std::max(scale, std::fabs(v));
   const double floor = 1e-12 * scale;
   std::vector<std::vector<Reading>> readings(factors.size());
-  std::vector<std::vector<ReadSums>> scratch(worker_count(factors.size(), threads));
+  std::vector<SweepScratch> scratch(worker_count(factors.size(), threads));
   parallel_for(factors.size(), threads, [&](std::size_t f, std::size_t worker) {
     const long m = factors[f];
     readings[f].assign(windows.size(), kAskReference);
@@ -808,8 +848,8 @@ std::vector<WindowLag1Delta> window_lag1_deltas(std::span<const double> phase, c
   const std::size_t only[] = {0};
   const int dmax = traits(e).difference.order;
   std::vector<WindowLag1Delta> out;
-  std::vector<ReadSums> before;
-  sweep_factor(x, std::span<const DavarWindow>(&w, 1), only, m, dmax + 1, before,
+  SweepScratch scratch;
+  sweep_factor(x, std::span<const DavarWindow>(&w, 1), only, m, dmax + 1, scratch,
                [&](std::size_t, const WindowData& d) {
                  const GramConstants gram(d.n);
                  const Lag1Statistics precise =
