@@ -11,6 +11,7 @@
 #include "est_simd.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
+#include "mvar_batch.hpp"
 
 namespace gyronoise::analysis {
 
@@ -238,6 +239,38 @@ double modified_segment(const double* x, long m, long begin, long end) {
   return detail::combine(acc);
 }
 
+/// modified_segment(x[k], m, 0, end) for K stretches at once: each stretch's operations
+/// are modified_segment's, in its order (the 8-lane start over the first m second
+/// differences, then each term's square into lane j % 8 and the move of s by the third
+/// difference), so each sum is the same bit for bit; the K chains of s are independent,
+/// so their latencies overlap (mvar_batch.hpp).
+template <int K>
+void modified_segments_interleaved(const double* const* x, long m, long end, double* out) {
+  std::array<detail::Lanes, K> start{};
+  long i = 0;
+  for (; i + detail::kLanes <= m; i += detail::kLanes)
+    for (int k = 0; k < K; ++k)
+      for (int l = 0; l < detail::kLanes; ++l)
+        start[static_cast<std::size_t>(k)][static_cast<std::size_t>(l)] += second_difference(x[k], m, i + l);
+  for (int k = 0; k < K; ++k)
+    for (long j = i, l = 0; j < m; ++j, ++l)
+      start[static_cast<std::size_t>(k)][static_cast<std::size_t>(l)] += second_difference(x[k], m, j);
+  std::array<double, K> s{};
+  for (int k = 0; k < K; ++k) s[static_cast<std::size_t>(k)] = detail::combine(start[static_cast<std::size_t>(k)]);
+  std::array<detail::Lanes, K> acc{};
+  std::size_t lane = 0;
+  for (long j = 0; j < end; ++j) {
+    const bool moves = j + 1 < end;
+    for (int k = 0; k < K; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      acc[kk][lane] += s[kk] * s[kk];
+      if (moves) s[kk] += third_difference(x[k], m, j);
+    }
+    lane = lane + 1 == detail::kLanes ? 0 : lane + 1;
+  }
+  for (int k = 0; k < K; ++k) out[k] = detail::combine(acc[static_cast<std::size_t>(k)]);
+}
+
 /// Segment length of MVAR at factor m: a fixed multiple of the chunk, at least m, so
 /// that the O(m) restart of the running sum costs at most as much as the segment.
 long modified_segment_length(long m) {
@@ -447,6 +480,41 @@ VarianceEstimate oavar(std::span<const double> x, double tau0, long m) {
 VarianceEstimate mvar(std::span<const double> x, double tau0, long m) {
   return dispatch(Estimator::mdev, x, tau0, m, 1);
 }
+
+namespace detail {
+
+void modified_variances(std::span<const std::span<const double>> stretches, long m,
+                        std::span<double> out) {
+  GYRONOISE_EXPECTS(stretches.size() == out.size());
+  constexpr int kBatch = 4;
+  std::size_t k = 0;
+  while (k < stretches.size()) {
+    const long n_points = static_cast<long>(stretches[k].size());
+    const long n_terms = term_count(Estimator::mdev, n_points, m);
+    std::size_t same = 1;  // stretches of this length from k on, at most kBatch
+    while (same < kBatch && k + same < stretches.size() &&
+           static_cast<long>(stretches[k + same].size()) == n_points)
+      ++same;
+    if (same < kBatch || n_terms < 1 || n_terms > modified_segment_length(m)) {
+      out[k] = mvar(stretches[k], 1.0, m).variance;  // one at a time, as mvar() itself
+      ++k;
+      continue;
+    }
+    // As modified(): one segment (ordered_total of one sum), finished as dispatch does.
+    const double* x[kBatch];
+    for (int b = 0; b < kBatch; ++b) x[b] = stretches[k + static_cast<std::size_t>(b)].data();
+    double sums[kBatch];
+    modified_segments_interleaved<kBatch>(x, m, n_terms, sums);
+    const double md = static_cast<double>(m);
+    const double tau = md * 1.0;
+    for (int b = 0; b < kBatch; ++b)
+      out[k + static_cast<std::size_t>(b)] =
+          finish(detail::ordered_total(&sums[b], 1), 2.0 * md * md, tau, n_terms).variance;
+    k += kBatch;
+  }
+}
+
+}  // namespace detail
 VarianceEstimate tvar(std::span<const double> x, double tau0, long m) {
   return dispatch(Estimator::tdev, x, tau0, m, 1);
 }

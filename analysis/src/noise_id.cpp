@@ -328,6 +328,15 @@ double expected_rn_flicker_pm(long m) {
          (2.0 * (1.038 + 3.0 * std::log(std::numbers::pi * static_cast<double>(m))));
 }
 
+}  // namespace
+
+int rn_decision(double rn, long m) {
+  const double boundary = std::sqrt(expected_rn_white_pm(m) * expected_rn_flicker_pm(m));
+  return rn < boundary ? 2 : 1;
+}
+
+namespace {
+
 /// Sample variance (n - 1 denominator) of the floor((N-1)/m) non-overlapped frequency
 /// averages (x[(i+1)m] - x[im]) / m, in the unit of avar(x, 1, m).
 double averaged_frequency_variance(std::span<const double> x, long m) {
@@ -354,8 +363,7 @@ NoiseIdResult b1_method(std::span<const double> x, long m, Estimator e, int fall
   if (term_count(Estimator::mdev, n_points, m) < 1)
     return {fallback_alpha, NoiseIdMethod::fallback, 0.0, 0};
   const double rn = mvar(x, 1.0, m).variance / allan;
-  const double boundary = std::sqrt(expected_rn_white_pm(m) * expected_rn_flicker_pm(m));
-  return {rn < boundary ? 2 : 1, NoiseIdMethod::b1_ratio_rn, rn, 0};
+  return {rn_decision(rn, m), NoiseIdMethod::b1_ratio_rn, rn, 0};
 }
 
 bool too_short(std::span<const double> x, long m) {

@@ -29,6 +29,10 @@ using B1Boundaries = std::array<double, 3>;
 B1Boundaries b1_boundaries(double n_terms);
 int b1_decision(double b1, const B1Boundaries& boundaries, double* margin = nullptr);
 
+/// R(n) = MVAR / AVAR's decision where B1 reads a PM noise (identify_noise, noise_id.hpp):
+/// 2 (white PM) below the geometric mean of the two expected ratios at m, else 1.
+int rn_decision(double rn, long m);
+
 class NoiseIdentifier {
  public:
   /// Surveys x for every factor of ms that the lag-1 method serves (at least 30

@@ -23,8 +23,10 @@
 #include <vector>
 
 #include "double_double.hpp"
+#include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/noise_id.hpp"
 #include "gyronoise/core/error.hpp"
+#include "mvar_batch.hpp"
 #include "noise_identifier.hpp"
 
 namespace gyronoise::analysis::detail {
@@ -100,6 +102,9 @@ constexpr Reading kNeedMore = 101;      ///< the decision reads orders beyond th
 /// Neither the lag-1 nor the B1 rule applies (too few points, or 2m beyond the estimator's
 /// stop): identify_noise returns the fallback alpha at once, so the window asks nothing.
 constexpr Reading kFallback = 102;
+/// B1 reads a PM noise, well clear of its boundaries: R(n) = MVAR / AVAR on the window
+/// decides, as identify_noise does next (rn_readings); never left in the readings.
+constexpr Reading kPmByB1 = 103;
 
 bool lag1_applies(long length, long m) {
   return m <= length / 2 && length / m >= kMinLag1Averages;
@@ -487,8 +492,8 @@ Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double
                        8.0 * kEps * scale * (std::sqrt(nd / centred) + 2.0 * std::sqrt(nd / q2));
   double margin = 0.0;
   const int alpha = b1_decision(b1, boundaries.at(term_count(e, length + 1, m)), &margin);
-  if (alpha == 1 || !(margin > 4.0 * error + 1e-9)) return kAskReference;
-  return static_cast<Reading>(alpha);
+  if (!(margin > 4.0 * error + 1e-9)) return kAskReference;
+  return alpha == 1 ? kPmByB1 : static_cast<Reading>(alpha);
 }
 
 /// A sweep's working arrays, kept by each worker from sweep to sweep: arrays of the
@@ -515,6 +520,30 @@ struct SweepScratch {
     return slot_of[c];
   }
 };
+
+/// The readings of the windows `pm` (at factor m, each read kPmByB1) by identify_noise's
+/// next step on each window's phase (noise_id.cpp, b1_method): AVAR of the window, then
+/// rn_decision(MVAR / AVAR); the MVARs four windows at a time (mvar_batch.hpp), equal to
+/// mvar() bit for bit. A window whose AVAR is not positive, or which has no MVAR term,
+/// is left to identify_noise (kAskReference), whose fallback alpha then decides.
+void rn_readings(std::span<const double> phase, std::span<const DavarWindow> windows,
+                 std::span<const std::size_t> pm, long m, std::span<Reading> readings) {
+  std::vector<std::span<const double>> stretches;
+  std::vector<std::size_t> decided;
+  for (const std::size_t k : pm) {
+    readings[k] = kAskReference;
+    const std::span<const double> x = window_phase(phase, windows[k]);
+    if (term_count(Estimator::mdev, static_cast<long>(x.size()), m) < 1) continue;
+    stretches.push_back(x);
+    decided.push_back(k);
+  }
+  std::vector<double> modified(stretches.size());
+  modified_variances(stretches, m, modified);
+  for (std::size_t i = 0; i < decided.size(); ++i) {
+    const double allan = avar(stretches[i], 1.0, m).variance;
+    if (allan > 0.0) readings[decided[i]] = static_cast<Reading>(rn_decision(modified[i] / allan, m));
+  }
+}
 
 /// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
 /// the running sums of each residue class mod m (a ring of m sums) are read at every
@@ -708,9 +737,14 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
     }
     if (!b1.empty()) {  // B1 is not invariant to a quadratic: the phase as it is
       B1BoundaryCache boundaries;
+      std::vector<std::size_t> pm;  // B1 read PM: R(n) decides
       sweep_factor(phase, windows, b1, m, 2, scratch[worker], [&](std::size_t c, const WindowData& w) {
-        readings[f][b1[c]] = b1_reading(w, windows[b1[c]].length, m, e, scale, boundaries);
+        const Reading r = b1_reading(w, windows[b1[c]].length, m, e, scale, boundaries);
+        readings[f][b1[c]] = r;
+        if (r == kPmByB1) pm.push_back(b1[c]);
       });
+      std::sort(pm.begin(), pm.end());  // window order: neighbours share a length
+      rn_readings(phase, windows, pm, m, readings[f]);
     }
   });
   return readings;
