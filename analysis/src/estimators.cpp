@@ -271,6 +271,44 @@ void modified_segments_interleaved(const double* const* x, long m, long end, dou
   for (int k = 0; k < K; ++k) out[k] = detail::combine(acc[static_cast<std::size_t>(k)]);
 }
 
+/// modified_segments_interleaved<4> for stretches that start at consecutive points of one
+/// array (x, x + 1, x + 2, x + 3: neighbouring DAVAR windows): the four values each
+/// operation needs lie side by side, so the four chains run in the lanes of one vector
+/// (the roundings of each lane are the scalar ones: same sums bit for bit). The terms
+/// go eight at a time so that each lane index is fixed in the code.
+GYRONOISE_SIMD_CLONES
+void modified_segments_consecutive(const double* x, long m, long end, double* out) {
+  constexpr int K = 4;
+  constexpr int L = detail::kLanes;
+  double start[L][K] = {};  // start[lane][stretch]
+  long i = 0;
+  for (; i + L <= m; i += L)
+    for (int l = 0; l < L; ++l)
+      for (int k = 0; k < K; ++k) start[l][k] += second_difference(x + k, m, i + l);
+  for (int l = 0; i < m; ++i, ++l)
+    for (int k = 0; k < K; ++k) start[l][k] += second_difference(x + k, m, i);
+  double s[K];
+  for (int k = 0; k < K; ++k)  // detail::combine's order
+    s[k] = ((start[0][k] + start[1][k]) + (start[2][k] + start[3][k])) +
+           ((start[4][k] + start[5][k]) + (start[6][k] + start[7][k]));
+  double acc[L][K] = {};
+  long j = 0;
+  for (; j + L < end; j += L)  // every term of the block moves s
+    for (int l = 0; l < L; ++l)
+      for (int k = 0; k < K; ++k) {
+        acc[l][k] += s[k] * s[k];
+        s[k] += third_difference(x + k, m, j + l);
+      }
+  for (int l = 0; j < end; ++j, ++l)
+    for (int k = 0; k < K; ++k) {
+      acc[l][k] += s[k] * s[k];
+      if (j + 1 < end) s[k] += third_difference(x + k, m, j);
+    }
+  for (int k = 0; k < K; ++k)
+    out[k] = ((acc[0][k] + acc[1][k]) + (acc[2][k] + acc[3][k])) +
+             ((acc[4][k] + acc[5][k]) + (acc[6][k] + acc[7][k]));
+}
+
 /// Segment length of MVAR at factor m: a fixed multiple of the chunk, at least m, so
 /// that the O(m) restart of the running sum costs at most as much as the segment.
 long modified_segment_length(long m) {
@@ -504,7 +542,12 @@ void modified_variances(std::span<const std::span<const double>> stretches, long
     const double* x[kBatch];
     for (int b = 0; b < kBatch; ++b) x[b] = stretches[k + static_cast<std::size_t>(b)].data();
     double sums[kBatch];
-    modified_segments_interleaved<kBatch>(x, m, n_terms, sums);
+    bool consecutive = true;
+    for (int b = 1; b < kBatch; ++b) consecutive = consecutive && x[b] == x[0] + b;
+    if (consecutive)
+      modified_segments_consecutive(x[0], m, n_terms, sums);
+    else
+      modified_segments_interleaved<kBatch>(x, m, n_terms, sums);
     const double md = static_cast<double>(m);
     const double tau = md * 1.0;
     for (int b = 0; b < kBatch; ++b)

@@ -51,6 +51,19 @@ TEST(MvarBatch, EqualsMvarOnStretchesOfOneLength) {
   }
 }
 
+TEST(MvarBatch, EqualsMvarOnNeighbouringWindows) {
+  // Stretches starting at consecutive points (the four chains in one vector's lanes),
+  // then a gap, so that both kernels run.
+  const std::vector<double> x = test_phase(20'000, 15u);
+  const std::span<const double> all(x);
+  for (const long m : {1L, 2L, 7L, 8L, 9L, 64L, 100L, 333L, 1000L}) {
+    std::vector<std::span<const double>> stretches;
+    for (std::size_t k = 0; k < 8; ++k) stretches.push_back(all.subspan(500 + k, 3001));
+    for (std::size_t k = 0; k < 4; ++k) stretches.push_back(all.subspan(4000 + 2 * k, 3001));
+    expect_equal_to_mvar(stretches, m);
+  }
+}
+
 TEST(MvarBatch, EqualsMvarOnMixedLengthsAndLongStretches) {
   const std::vector<double> x = test_phase(30'000, 12u);
   const std::span<const double> all(x);
