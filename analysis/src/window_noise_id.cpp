@@ -743,7 +743,12 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
         readings[f][b1[c]] = r;
         if (r == kPmByB1) pm.push_back(b1[c]);
       });
-      std::sort(pm.begin(), pm.end());  // window order: neighbours share a length
+      // By length, then window: the MVARs go four of one length at a time, neighbours
+      // (one vector) where the windows follow each other (each value is the same in any
+      // grouping: only the time changes).
+      std::sort(pm.begin(), pm.end(), [&](std::size_t a, std::size_t b) {
+        return windows[a].length != windows[b].length ? windows[a].length < windows[b].length : a < b;
+      });
       rn_readings(phase, windows, pm, m, readings[f]);
     }
   });
