@@ -11,6 +11,7 @@
 #include "est_simd.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
+#include "mvar_batch.hpp"
 
 namespace gyronoise::analysis {
 
@@ -238,6 +239,76 @@ double modified_segment(const double* x, long m, long begin, long end) {
   return detail::combine(acc);
 }
 
+/// modified_segment(x[k], m, 0, end) for K stretches at once: each stretch's operations
+/// are modified_segment's, in its order (the 8-lane start over the first m second
+/// differences, then each term's square into lane j % 8 and the move of s by the third
+/// difference), so each sum is the same bit for bit; the K chains of s are independent,
+/// so their latencies overlap (mvar_batch.hpp).
+template <int K>
+void modified_segments_interleaved(const double* const* x, long m, long end, double* out) {
+  std::array<detail::Lanes, K> start{};
+  long i = 0;
+  for (; i + detail::kLanes <= m; i += detail::kLanes)
+    for (int k = 0; k < K; ++k)
+      for (int l = 0; l < detail::kLanes; ++l)
+        start[static_cast<std::size_t>(k)][static_cast<std::size_t>(l)] += second_difference(x[k], m, i + l);
+  for (int k = 0; k < K; ++k)
+    for (long j = i, l = 0; j < m; ++j, ++l)
+      start[static_cast<std::size_t>(k)][static_cast<std::size_t>(l)] += second_difference(x[k], m, j);
+  std::array<double, K> s{};
+  for (int k = 0; k < K; ++k) s[static_cast<std::size_t>(k)] = detail::combine(start[static_cast<std::size_t>(k)]);
+  std::array<detail::Lanes, K> acc{};
+  std::size_t lane = 0;
+  for (long j = 0; j < end; ++j) {
+    const bool moves = j + 1 < end;
+    for (int k = 0; k < K; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      acc[kk][lane] += s[kk] * s[kk];
+      if (moves) s[kk] += third_difference(x[k], m, j);
+    }
+    lane = lane + 1 == detail::kLanes ? 0 : lane + 1;
+  }
+  for (int k = 0; k < K; ++k) out[k] = detail::combine(acc[static_cast<std::size_t>(k)]);
+}
+
+/// modified_segments_interleaved<4> for stretches that start at consecutive points of one
+/// array (x, x + 1, x + 2, x + 3: neighbouring DAVAR windows): the four values each
+/// operation needs lie side by side, so the four chains run in the lanes of one vector
+/// (the roundings of each lane are the scalar ones: same sums bit for bit). The terms
+/// go eight at a time so that each lane index is fixed in the code.
+GYRONOISE_SIMD_CLONES
+void modified_segments_consecutive(const double* x, long m, long end, double* out) {
+  constexpr int K = 4;
+  constexpr int L = detail::kLanes;
+  double start[L][K] = {};  // start[lane][stretch]
+  long i = 0;
+  for (; i + L <= m; i += L)
+    for (int l = 0; l < L; ++l)
+      for (int k = 0; k < K; ++k) start[l][k] += second_difference(x + k, m, i + l);
+  for (int l = 0; i < m; ++i, ++l)
+    for (int k = 0; k < K; ++k) start[l][k] += second_difference(x + k, m, i);
+  double s[K];
+  for (int k = 0; k < K; ++k)  // detail::combine's order
+    s[k] = ((start[0][k] + start[1][k]) + (start[2][k] + start[3][k])) +
+           ((start[4][k] + start[5][k]) + (start[6][k] + start[7][k]));
+  double acc[L][K] = {};
+  long j = 0;
+  for (; j + L < end; j += L)  // every term of the block moves s
+    for (int l = 0; l < L; ++l)
+      for (int k = 0; k < K; ++k) {
+        acc[l][k] += s[k] * s[k];
+        s[k] += third_difference(x + k, m, j + l);
+      }
+  for (int l = 0; j < end; ++j, ++l)
+    for (int k = 0; k < K; ++k) {
+      acc[l][k] += s[k] * s[k];
+      if (j + 1 < end) s[k] += third_difference(x + k, m, j);
+    }
+  for (int k = 0; k < K; ++k)
+    out[k] = ((acc[0][k] + acc[1][k]) + (acc[2][k] + acc[3][k])) +
+             ((acc[4][k] + acc[5][k]) + (acc[6][k] + acc[7][k]));
+}
+
 /// Segment length of MVAR at factor m: a fixed multiple of the chunk, at least m, so
 /// that the O(m) restart of the running sum costs at most as much as the segment.
 long modified_segment_length(long m) {
@@ -447,6 +518,46 @@ VarianceEstimate oavar(std::span<const double> x, double tau0, long m) {
 VarianceEstimate mvar(std::span<const double> x, double tau0, long m) {
   return dispatch(Estimator::mdev, x, tau0, m, 1);
 }
+
+namespace detail {
+
+void modified_variances(std::span<const std::span<const double>> stretches, long m,
+                        std::span<double> out) {
+  GYRONOISE_EXPECTS(stretches.size() == out.size());
+  constexpr int kBatch = 4;
+  std::size_t k = 0;
+  while (k < stretches.size()) {
+    const long n_points = static_cast<long>(stretches[k].size());
+    const long n_terms = term_count(Estimator::mdev, n_points, m);
+    std::size_t same = 1;  // stretches of this length from k on, at most kBatch
+    while (same < kBatch && k + same < stretches.size() &&
+           static_cast<long>(stretches[k + same].size()) == n_points)
+      ++same;
+    if (same < kBatch || n_terms < 1 || n_terms > modified_segment_length(m)) {
+      out[k] = mvar(stretches[k], 1.0, m).variance;  // one at a time, as mvar() itself
+      ++k;
+      continue;
+    }
+    // As modified(): one segment (ordered_total of one sum), finished as dispatch does.
+    const double* x[kBatch];
+    for (int b = 0; b < kBatch; ++b) x[b] = stretches[k + static_cast<std::size_t>(b)].data();
+    double sums[kBatch];
+    bool consecutive = true;
+    for (int b = 1; b < kBatch; ++b) consecutive = consecutive && x[b] == x[0] + b;
+    if (consecutive)
+      modified_segments_consecutive(x[0], m, n_terms, sums);
+    else
+      modified_segments_interleaved<kBatch>(x, m, n_terms, sums);
+    const double md = static_cast<double>(m);
+    const double tau = md * 1.0;
+    for (int b = 0; b < kBatch; ++b)
+      out[k + static_cast<std::size_t>(b)] =
+          finish(detail::ordered_total(&sums[b], 1), 2.0 * md * md, tau, n_terms).variance;
+    k += kBatch;
+  }
+}
+
+}  // namespace detail
 VarianceEstimate tvar(std::span<const double> x, double tau0, long m) {
   return dispatch(Estimator::tdev, x, tau0, m, 1);
 }

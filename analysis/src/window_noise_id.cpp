@@ -23,8 +23,10 @@
 #include <vector>
 
 #include "double_double.hpp"
+#include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/noise_id.hpp"
 #include "gyronoise/core/error.hpp"
+#include "mvar_batch.hpp"
 #include "noise_identifier.hpp"
 
 namespace gyronoise::analysis::detail {
@@ -97,6 +99,12 @@ constexpr int kMaxOrders = 4;
 using Reading = std::int8_t;
 constexpr Reading kAskReference = 100;  ///< not read here: identify_noise on the window decides
 constexpr Reading kNeedMore = 101;      ///< the decision reads orders beyond those evaluated
+/// Neither the lag-1 nor the B1 rule applies (too few points, or 2m beyond the estimator's
+/// stop): identify_noise returns the fallback alpha at once, so the window asks nothing.
+constexpr Reading kFallback = 102;
+/// B1 reads a PM noise, well clear of its boundaries: R(n) = MVAR / AVAR on the window
+/// decides, as identify_noise does next (rn_readings); never left in the readings.
+constexpr Reading kPmByB1 = 103;
 
 bool lag1_applies(long length, long m) {
   return m <= length / 2 && length / m >= kMinLag1Averages;
@@ -130,11 +138,15 @@ struct WindowSums {
   std::array<DoubleDouble, kMaxOrders> q{};
 };
 
-/// The running sums of one residue class s mod m, read at the windows' first and last
-/// decimated indices.
-struct ResidueSums {
+/// The running sums a window reads: the z sums and q[d - 1] of each order d.
+struct ReadSums {
   std::array<CompensatedSum, 4> z{};
   std::array<CompensatedSum, kMaxOrders> q{};
+};
+
+/// The running sums of one residue class s mod m, read at the windows' first and last
+/// decimated indices.
+struct ResidueSums : ReadSums {
   std::array<double, kMaxOrders> previous{};  ///< Delta^d z one decimated step back
 };
 
@@ -345,6 +357,18 @@ double boundary_distance(double value) {
   return 0.5 * std::fabs(u - nearest);
 }
 
+/// std::lround, without the library call where |v| < 2^52 (delta lies in (-1, 1] but
+/// for degenerate series): the truncation t is exact, so is v - t, and a half rounds away
+/// from zero as lround does.
+long round_half_away(double v) {
+  if (!(std::fabs(v) < 0x1p52)) return std::lround(v);
+  const auto t = static_cast<long>(v);
+  const double rest = v - static_cast<double>(t);
+  if (rest >= 0.5) return t + 1;
+  if (rest <= -0.5) return t - 1;
+  return t;
+}
+
 /// noise_id.cpp's lag1_decision on the statistics; kAskReference where the series may be
 /// constant to rounding, and, if `robust` is given, where a delta lies within its error
 /// bound of a boundary (*robust set false: the caller evaluates precisely).
@@ -360,21 +384,24 @@ Reading lag1_reading(const Lag1Statistics& stats, const EstimatorTraits& family,
     }
     if (std::isnan(r.value)) return kAskReference;
     if (r.value < kStationaryDelta || d >= dmax) {
-      const int p = -static_cast<int>(std::lround(2.0 * r.value)) - 2 * d;
+      const int p = -static_cast<int>(round_half_away(2.0 * r.value)) - 2 * d;
       return static_cast<Reading>(std::clamp(p + 2, family.min_alpha, family.max_alpha));
     }
   }
 }
 
-/// Indices 0 .. n_items - 1 grouped by key (key < n_keys), in index order within a key.
+/// Indices 0 .. n_items - 1 grouped by key (key < n_keys), in index order within a key;
+/// rebuilt in place, so that its arrays serve sweep after sweep.
 struct Buckets {
   std::vector<std::size_t> offsets;  ///< items of key r: items[offsets[r] .. offsets[r + 1])
   std::vector<std::size_t> items;
-  Buckets(std::span<const long> keys, long n_keys)
-      : offsets(static_cast<std::size_t>(n_keys) + 1, 0), items(keys.size()) {
+  std::vector<std::size_t> next;
+  void build(std::span<const long> keys, long n_keys) {
+    offsets.assign(static_cast<std::size_t>(n_keys) + 1, 0);
+    items.resize(keys.size());
     for (long k : keys) ++offsets[static_cast<std::size_t>(k) + 1];
     for (std::size_t r = 1; r < offsets.size(); ++r) offsets[r] += offsets[r - 1];
-    std::vector<std::size_t> next(offsets.begin(), offsets.end() - 1);
+    next.assign(offsets.begin(), offsets.end() - 1);
     for (std::size_t i = 0; i < keys.size(); ++i) items[next[static_cast<std::size_t>(keys[i])]++] = i;
   }
   std::span<const std::size_t> of(long key) const {
@@ -386,8 +413,8 @@ struct Buckets {
 /// What a sweep hands over for one window: its running sums read before it and at its
 /// last term, n, first decimated index, and its first and last five decimated values.
 struct WindowData {
-  const ResidueSums* before = nullptr;
-  const ResidueSums* after = nullptr;
+  const ReadSums* before = nullptr;
+  const ReadSums* after = nullptr;
   int orders = 0;
   long n = 0;
   long t_start = 0;
@@ -431,7 +458,30 @@ bool b1_applies(long length, long m, Estimator e) {
 /// decides where B1 reads a PM noise (R(n) needs MVAR) or lies within a bound of the
 /// rounding of either path of a boundary: the sums' rounding, the centring's
 /// cancellation, and the phase's own rounding (eps * max |x|) in each difference.
-Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double scale) {
+/// b1_decision's boundaries of recent term counts (six pow each), direct-mapped: a
+/// factor's windows share one term count when their length is fixed, and meet few, again
+/// and again, when an adaptive law moves it by small steps.
+class B1BoundaryCache {
+ public:
+  const B1Boundaries& at(long n_terms) {
+    Entry& e = entries_[static_cast<std::size_t>(n_terms) % entries_.size()];
+    if (e.n_terms != n_terms) {
+      e.n_terms = n_terms;
+      e.boundaries = b1_boundaries(static_cast<double>(n_terms));
+    }
+    return e.boundaries;
+  }
+
+ private:
+  struct Entry {
+    long n_terms = -1;
+    B1Boundaries boundaries{};
+  };
+  std::array<Entry, 64> entries_{};
+};
+
+Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double scale,
+                   B1BoundaryCache& boundaries) {
   const WindowSums sums = w.quick_sums();
   const double nd = static_cast<double>(w.n);
   const double q1 = sums.q[0].hi, q2 = sums.q[1].hi, s1 = w.tail[4] - w.head[0];
@@ -441,31 +491,98 @@ Reading b1_reading(const WindowData& w, long length, long m, Estimator e, double
   const double error = kGamma * (4.0 + 2.0 * (q1 + mean_part) / centred) +
                        8.0 * kEps * scale * (std::sqrt(nd / centred) + 2.0 * std::sqrt(nd / q2));
   double margin = 0.0;
-  const int alpha = b1_decision(b1, static_cast<double>(term_count(e, length + 1, m)), &margin);
-  if (alpha == 1 || !(margin > 4.0 * error + 1e-9)) return kAskReference;
-  return static_cast<Reading>(alpha);
+  const int alpha = b1_decision(b1, boundaries.at(term_count(e, length + 1, m)), &margin);
+  if (!(margin > 4.0 * error + 1e-9)) return kAskReference;
+  return alpha == 1 ? kPmByB1 : static_cast<Reading>(alpha);
+}
+
+/// A sweep's working arrays, kept by each worker from sweep to sweep: arrays of the
+/// windows' count made afresh at every factor cost a clear and, on a virtual machine,
+/// page faults (at step 1 about 4 MB a sweep), which took more time than the sums.
+struct SweepScratch {
+  std::vector<long> start_rows, end_rows, classes;
+  Buckets starts, ends;
+  std::vector<ResidueSums> ring;
+  /// The readings before the windows in flight (first row read, last row not yet), one
+  /// slot each: slots are taken at a window's first reading and given back after its
+  /// last, so this holds about L / step entries (in cache) rather than one per window.
+  std::vector<ReadSums> before;
+  std::vector<std::size_t> slot_of;     ///< per chosen window
+  std::vector<std::size_t> free_slots;  ///< slots given back, reused last in, first out
+
+  std::size_t take_slot(std::size_t c) {
+    if (free_slots.empty()) {
+      free_slots.push_back(before.size());
+      before.emplace_back();
+    }
+    slot_of[c] = free_slots.back();
+    free_slots.pop_back();
+    return slot_of[c];
+  }
+};
+
+/// The readings of the windows `pm` (at factor m, each read kPmByB1) by identify_noise's
+/// next step on each window's phase (noise_id.cpp, b1_method): AVAR of the window, then
+/// rn_decision(MVAR / AVAR); the MVARs four windows at a time (mvar_batch.hpp), equal to
+/// mvar() bit for bit. A window whose AVAR is not positive, or which has no MVAR term,
+/// is left to identify_noise (kAskReference), whose fallback alpha then decides.
+void rn_readings(std::span<const double> phase, std::span<const DavarWindow> windows,
+                 std::span<const std::size_t> pm, long m, std::span<Reading> readings) {
+  std::vector<std::span<const double>> stretches;
+  std::vector<std::size_t> decided;
+  for (const std::size_t k : pm) {
+    readings[k] = kAskReference;
+    const std::span<const double> x = window_phase(phase, windows[k]);
+    if (term_count(Estimator::mdev, static_cast<long>(x.size()), m) < 1) continue;
+    stretches.push_back(x);
+    decided.push_back(k);
+  }
+  std::vector<double> modified(stretches.size());
+  modified_variances(stretches, m, modified);
+  for (std::size_t i = 0; i < decided.size(); ++i) {
+    const double allan = avar(stretches[i], 1.0, m).variance;
+    if (allan > 0.0) readings[decided[i]] = static_cast<Reading>(rn_decision(modified[i] / allan, m));
+  }
 }
 
 /// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
 /// the running sums of each residue class mod m (a ring of m sums) are read at every
 /// window's first and last decimated index; on_window(chosen index, WindowData) follows
-/// the last reading.
+/// the last reading. A window's slot of `scratch.before` is written (the z sums at its
+/// first reading, then each order's) before it is read, so slots are never cleared.
 template <class OnWindow>
 void sweep_factor(std::span<const double> x, std::span<const DavarWindow> windows,
-                  std::span<const std::size_t> chosen, long m, int orders, const OnWindow& on_window) {
+                  std::span<const std::size_t> chosen, long m, int orders, SweepScratch& scratch,
+                  const OnWindow& on_window) {
   const auto n_points = static_cast<long>(x.size());
   const long rows = (n_points - 1) / m + 1;
   // Per window, once: its first row t_s, its class s - t_s m and its last row.
-  std::vector<long> start_rows(chosen.size()), end_rows(chosen.size()), classes(chosen.size());
+  std::vector<long>& start_rows = scratch.start_rows;
+  std::vector<long>& end_rows = scratch.end_rows;
+  std::vector<long>& classes = scratch.classes;
+  start_rows.resize(chosen.size());
+  end_rows.resize(chosen.size());
+  classes.resize(chosen.size());
   for (std::size_t c = 0; c < chosen.size(); ++c) {
     const DavarWindow& w = windows[chosen[c]];
     start_rows[c] = w.start / m;
     classes[c] = w.start - start_rows[c] * m;
     end_rows[c] = start_rows[c] + w.length / m;
   }
-  const Buckets starts(start_rows, rows), ends(end_rows, rows);
-  std::vector<ResidueSums> ring(static_cast<std::size_t>(m));
-  std::vector<ResidueSums> before(chosen.size());  // the sums read before each window
+  const Buckets& starts = scratch.starts;
+  const Buckets& ends = scratch.ends;
+  scratch.starts.build(start_rows, rows);
+  scratch.ends.build(end_rows, rows);
+  std::vector<ResidueSums>& ring = scratch.ring;
+  ring.assign(static_cast<std::size_t>(m), ResidueSums{});
+  std::vector<ReadSums>& before = scratch.before;
+  scratch.slot_of.assign(chosen.size(), 0);
+  scratch.free_slots.clear();
+  for (std::size_t slot = before.size(); slot-- > 0;) scratch.free_slots.push_back(slot);
+  // The z sums before a window's first row are read after the row before it; before row
+  // 0 they are the empty sums (the order-d sums start at row d - 1 >= 0, read below).
+  if (rows > 0)
+    for (std::size_t c : starts.of(0)) before[scratch.take_slot(c)].z = {};
   auto at = [&](long i) { return x[static_cast<std::size_t>(i)]; };
   for (long row = 0; row < rows; ++row) {
     const Split t(static_cast<double>(row)), t2(t.value * t.value);  // exact below 2^26 rows
@@ -497,10 +614,10 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
       for (std::size_t c : starts.of(first_row)) {
         const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
         if (d == 0) {
-          before[c].z = s.z;
+          before[scratch.take_slot(c)].z = s.z;
         } else {
           const auto k = static_cast<std::size_t>(d - 1);
-          before[c].q[k] = s.q[k];
+          before[scratch.slot_of[c]].q[k] = s.q[k];
         }
       }
     }
@@ -508,7 +625,7 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
       const DavarWindow& w = windows[chosen[c]];
       const ResidueSums& s = ring[static_cast<std::size_t>(classes[c])];
       WindowData data;
-      data.before = &before[c];
+      data.before = &before[scratch.slot_of[c]];
       data.after = &s;
       data.orders = orders;
       data.n = end_rows[c] - start_rows[c] + 1;
@@ -518,6 +635,7 @@ void sweep_factor(std::span<const double> x, std::span<const DavarWindow> window
         data.tail[static_cast<std::size_t>(j)] = at(w.start + (data.n - 5 + j) * m);
       }
       on_window(c, data);
+      scratch.free_slots.push_back(scratch.slot_of[c]);
     }
   }
 }
@@ -560,22 +678,28 @@ std::vector<long> factors_to_read(std::span<const long> ms, std::size_t used, bo
   return out;
 }
 
-/// Runs body(k) for k in [0, count) on `threads` threads (each k once; the results must
-/// depend on k alone, so they are the same for any thread count).
+/// The number of workers parallel_for(count, threads, ...) uses.
+std::size_t worker_count(std::size_t count, int threads) {
+  return std::max<std::size_t>(1, std::min(static_cast<std::size_t>(std::clamp(threads, 1, 256)), count));
+}
+
+/// Runs body(k, worker) for k in [0, count) on worker_count(count, threads) workers (each
+/// k once, worker < worker_count, for the worker's own scratch; the results must depend
+/// on k alone, so they are the same for any thread count).
 template <class Body>
 void parallel_for(std::size_t count, int threads, const Body& body) {
-  const auto workers = static_cast<std::size_t>(std::clamp(threads, 1, 256));
-  if (workers == 1 || count < 2) {
-    for (std::size_t k = 0; k < count; ++k) body(k);
+  const std::size_t workers = worker_count(count, threads);
+  if (workers == 1) {
+    for (std::size_t k = 0; k < count; ++k) body(k, std::size_t{0});
     return;
   }
   std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < count;) body(k);
+  auto work = [&](std::size_t worker) {
+    for (std::size_t k; (k = next.fetch_add(1)) < count;) body(k, worker);
   };
   std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < std::min(workers, count); ++t) pool.emplace_back(work);
-  work();
+  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work, t);
+  work(0);
   for (std::thread& t : pool) t.join();
 }
 
@@ -591,7 +715,8 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
   for (double v : phase) scale = std::max(scale, std::fabs(v));
   const double floor = 1e-12 * scale;
   std::vector<std::vector<Reading>> readings(factors.size());
-  parallel_for(factors.size(), threads, [&](std::size_t f) {
+  std::vector<SweepScratch> scratch(worker_count(factors.size(), threads));
+  parallel_for(factors.size(), threads, [&](std::size_t f, std::size_t worker) {
     const long m = factors[f];
     readings[f].assign(windows.size(), kAskReference);
     // The decimated index t and t^2 must be exact doubles (t < 2^26); beyond (records
@@ -603,41 +728,80 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
       if (used == 0 || m > ms[used - 1]) continue;
       if (lag1_applies(windows[k].length, m)) lag1.push_back(k);
       else if (b1_applies(windows[k].length, m, e)) b1.push_back(k);
+      else readings[f][k] = kFallback;
     }
     if (!lag1.empty()) {
       Reader read(traits(e), floor);
-      sweep_factor(x, windows, lag1, m, traits(e).difference.order + 1,
+      sweep_factor(x, windows, lag1, m, traits(e).difference.order + 1, scratch[worker],
                    [&](std::size_t c, const WindowData& w) { readings[f][lag1[c]] = read(w); });
     }
-    if (!b1.empty())  // B1 is not invariant to a quadratic: the phase as it is
-      sweep_factor(phase, windows, b1, m, 2, [&](std::size_t c, const WindowData& w) {
-        readings[f][b1[c]] = b1_reading(w, windows[b1[c]].length, m, e, scale);
+    if (!b1.empty()) {  // B1 is not invariant to a quadratic: the phase as it is
+      B1BoundaryCache boundaries;
+      std::vector<std::size_t> pm;  // B1 read PM: R(n) decides
+      sweep_factor(phase, windows, b1, m, 2, scratch[worker], [&](std::size_t c, const WindowData& w) {
+        const Reading r = b1_reading(w, windows[b1[c]].length, m, e, scale, boundaries);
+        readings[f][b1[c]] = r;
+        if (r == kPmByB1) pm.push_back(b1[c]);
       });
+      // By length, then window: the MVARs go four of one length at a time, neighbours
+      // (one vector) where the windows follow each other (each value is the same in any
+      // grouping: only the time changes).
+      std::sort(pm.begin(), pm.end(), [&](std::size_t a, std::size_t b) {
+        return windows[a].length != windows[b].length ? windows[a].length < windows[b].length : a < b;
+      });
+      rn_readings(phase, windows, pm, m, readings[f]);
+    }
   });
   return readings;
 }
 
+constexpr std::size_t kNotRead = std::numeric_limits<std::size_t>::max();
+
+/// Where each factor a window asks about sits among the factors read: the grid's ms[j]
+/// and the octave ladder's 2^j, looked up once per surface instead of once per question.
+struct FactorIndex {
+  std::vector<std::size_t> of_grid;   ///< per j of ms: index in factors, or kNotRead
+  std::vector<std::size_t> of_power;  ///< per j (2^j <= the largest factor): the same
+  FactorIndex(std::span<const long> ms, std::span<const long> factors) {
+    auto find = [&](long m) {
+      const auto f = static_cast<std::size_t>(std::lower_bound(factors.begin(), factors.end(), m) -
+                                              factors.begin());
+      return f < factors.size() && factors[f] == m ? f : kNotRead;
+    };
+    for (const long m : ms) of_grid.push_back(find(m));
+    const long largest = ms.empty() ? 0 : ms.back();
+    for (long p = 1; p <= largest && p > 0; p *= 2) of_power.push_back(find(p));
+  }
+};
+
 /// identify_noise(window's phase, m, e, fallback) with the lag-1 readings at hand.
 class WindowIdentifier {
  public:
-  WindowIdentifier(std::span<const double> x, std::span<const long> factors,
+  WindowIdentifier(std::span<const double> x, const FactorIndex& index,
                    const std::vector<std::vector<Reading>>& readings, std::size_t window, Estimator e)
-      : x_(x), factors_(factors), readings_(readings), window_(window), e_(e) {}
+      : x_(x), index_(index), readings_(readings), window_(window), e_(e) {}
 
-  int identify(long m, int fallback) const {
-    const auto f = static_cast<std::size_t>(
-        std::lower_bound(factors_.begin(), factors_.end(), m) - factors_.begin());
-    if (f < factors_.size() && factors_[f] == m) {
-      const Reading r = readings_[f][window_];
-      if (r != kAskReference) return r;
-    }
-    return identify_noise(x_, m, e_, fallback).alpha;  // B1 / R(n), too short, or unsure
+  /// At the grid's j-th factor m.
+  int identify_grid(std::size_t j, long m, int fallback) const { return identify(index_.of_grid[j], m, fallback); }
+  /// At the octave factor m = 2^j.
+  int identify_power(std::size_t j, long m, int fallback) const {
+    return identify(index_.of_power[j], m, fallback);
   }
   bool trusted(long m) const { return static_cast<long>(x_.size() - 1) / m >= kTrustedAverages; }
 
  private:
+  /// f: the index of m among the factors read, or kNotRead.
+  int identify(std::size_t f, long m, int fallback) const {
+    if (f != kNotRead) {
+      const Reading r = readings_[f][window_];
+      if (r == kFallback) return fallback;
+      if (r != kAskReference) return r;
+    }
+    return identify_noise(x_, m, e_, fallback).alpha;  // B1 / R(n), too short, or unsure
+  }
+
   std::span<const double> x_;
-  std::span<const long> factors_;
+  const FactorIndex& index_;
   const std::vector<std::vector<Reading>>& readings_;
   std::size_t window_;
   Estimator e_;
@@ -647,31 +811,31 @@ class WindowIdentifier {
 /// trusted, else min(reading with the carried alpha as fallback, carried), carried =
 /// alpha(the largest power of two below m), memoised along the octave ladder.
 void carried_alphas(const WindowIdentifier& id, std::span<const long> own, std::span<int> out) {
-  std::array<int, 64> ladder{};  // alpha at 2^j, once known
+  std::array<int, 64> ladder;  // alpha at 2^j, read only once known (not cleared per window)
   std::array<bool, 64> known{};
   auto octave_alpha = [&](auto& self, long p) -> int {  // p a power of two
     const auto j = static_cast<std::size_t>(std::countr_zero(static_cast<unsigned long>(p)));
     if (known[j]) return ladder[j];
     int alpha = 0;
     if (p == 1 || id.trusted(p)) {
-      alpha = id.identify(p, 0);
+      alpha = id.identify_power(j, p, 0);
     } else {
       const int carried = self(self, p / 2);
-      alpha = std::min(id.identify(p, carried), carried);
+      alpha = std::min(id.identify_power(j, p, carried), carried);
     }
     known[j] = true;
     return ladder[j] = alpha;
   };
   for (std::size_t k = 0; k < own.size(); ++k) {
     const long m = own[k];
-    if (std::has_single_bit(static_cast<unsigned long>(m))) {
+    if ((m & (m - 1)) == 0) {  // a power of two (std::has_single_bit calls libgcc's popcount here)
       out[k] = octave_alpha(octave_alpha, m);
     } else if (id.trusted(m)) {
-      out[k] = id.identify(m, 0);
+      out[k] = id.identify_grid(k, m, 0);
     } else {
       const auto below = static_cast<long>(std::bit_floor(static_cast<unsigned long>(m - 1)));
       const int carried = octave_alpha(octave_alpha, below);  // the largest power of two < m
-      out[k] = std::min(id.identify(m, carried), carried);
+      out[k] = std::min(id.identify_grid(k, m, carried), carried);
     }
   }
 }
@@ -679,7 +843,8 @@ void carried_alphas(const WindowIdentifier& id, std::span<const long> own, std::
 /// Stable32's rule on one window: each tau alone, the previous alpha as fallback.
 void stable32_alphas(const WindowIdentifier& id, std::span<const long> own, std::span<int> out) {
   int previous_alpha = 0;
-  for (std::size_t k = 0; k < own.size(); ++k) out[k] = previous_alpha = id.identify(own[k], previous_alpha);
+  for (std::size_t k = 0; k < own.size(); ++k)
+    out[k] = previous_alpha = id.identify_grid(k, own[k], previous_alpha);
 }
 
 }  // namespace
@@ -697,14 +862,15 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
   const bool automatic = policy.mode == NoiseIdPolicy::Mode::automatic;
   const std::vector<long> factors = factors_to_read(ms, used, automatic);
   const auto readings = lag1_readings(phase, windows, ms, first_point, factors, e, threads);
+  const FactorIndex index(ms, factors);
   // Per window (B1 readings, where fewer than 30 averages remain, come from the reference).
   constexpr std::size_t kWindowsPerTask = 256;
   const std::size_t tasks = (windows.size() + kWindowsPerTask - 1) / kWindowsPerTask;
-  parallel_for(tasks, threads, [&](std::size_t task) {
+  parallel_for(tasks, threads, [&](std::size_t task, std::size_t) {
     const std::size_t end = std::min(windows.size(), (task + 1) * kWindowsPerTask);
     for (std::size_t k = task * kWindowsPerTask; k < end; ++k) {
       const std::span<const long> own = ms.first(first_point[k + 1] - first_point[k]);
-      const WindowIdentifier id(window_phase(phase, windows[k]), factors, readings, k, e);
+      const WindowIdentifier id(window_phase(phase, windows[k]), index, readings, k, e);
       const std::span<int> slots = std::span<int>(out).subspan(first_point[k], own.size());
       if (automatic) carried_alphas(id, own, slots);
       else stable32_alphas(id, own, slots);
@@ -721,7 +887,8 @@ std::vector<WindowLag1Delta> window_lag1_deltas(std::span<const double> phase, c
   const std::size_t only[] = {0};
   const int dmax = traits(e).difference.order;
   std::vector<WindowLag1Delta> out;
-  sweep_factor(x, std::span<const DavarWindow>(&w, 1), only, m, dmax + 1,
+  SweepScratch scratch;
+  sweep_factor(x, std::span<const DavarWindow>(&w, 1), only, m, dmax + 1, scratch,
                [&](std::size_t, const WindowData& d) {
                  const GramConstants gram(d.n);
                  const Lag1Statistics precise =
