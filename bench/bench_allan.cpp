@@ -12,14 +12,13 @@
 
 #include "bench_support.hpp"
 
-#include <boost/random/mersenne_twister.hpp>
-#include <boost/random/normal_distribution.hpp>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "bench_white_rate.hpp"
 #include "gyronoise/analysis/allan.hpp"
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/phase.hpp"
@@ -29,20 +28,11 @@ namespace ga = gyronoise::analysis;
 
 namespace {
 
-constexpr std::size_t kSamples = 10'000'000;
-constexpr double kTau0 = 0.01;  // s (100 Hz)
+constexpr std::size_t kSamples = gyronoise::bench::kWhiteRateSamples;
+constexpr double kTau0 = gyronoise::bench::kWhiteRateTau0;
 
-/// White rate noise (0.1 rad/s rms) on a 0.02 rad/s bias, fixed seed.
-const std::vector<double>& rate() {
-  static const std::vector<double> y = [] {
-    boost::random::mt19937 gen(20240611u);
-    boost::random::normal_distribution<double> normal(0.02, 0.1);
-    std::vector<double> v(kSamples);
-    for (auto& s : v) s = normal(gen);
-    return v;
-  }();
-  return y;
-}
+/// White rate noise (bench_white_rate.hpp), fixed seed.
+const std::vector<double>& rate() { return gyronoise::bench::white_rate(); }
 
 std::vector<long> octave_factors() {
   ga::TauGrid grid;

@@ -5,8 +5,8 @@
 //
 //   bench_python_reference [--benchmark_filter=...] [--benchmark_format=json]
 //
-// BM_AllanOadevOctave: 1e7 white rate samples in memory (0.1 rad/s rms on a 0.02 rad/s
-// bias, as bench_allan), then what gyronoise.allan(y, rate=100) runs: the variation
+// BM_AllanOadevOctave: 1e7 white rate samples in memory (bench_white_rate.hpp, the
+// record bench_allan times), then what gyronoise.allan(y, rate=100) runs: the variation
 // check, the phase, and the Allan engine (estimates, noise identification, EDF and
 // intervals) for OADEV at octave taus, one thread.
 // BM_DeviationsOadevOctave: what gyronoise.deviations(y, rate=100) runs on the same
@@ -18,12 +18,11 @@
 // as the script does), or from the path in GYRONOISE_BENCH_SCENARIO.
 #include <benchmark/benchmark.h>
 
-#include <boost/random/mersenne_twister.hpp>
-#include <boost/random/normal_distribution.hpp>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "bench_white_rate.hpp"
 #include "gyronoise/analysis/allan.hpp"
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/phase.hpp"
@@ -37,19 +36,10 @@ namespace ga = gyronoise::analysis;
 
 namespace {
 
-constexpr std::size_t kSamples = 10'000'000;
-constexpr double kTau0 = 0.01;  // s (100 Hz)
+constexpr double kTau0 = gyronoise::bench::kWhiteRateTau0;
 
-const std::vector<double>& rate() {
-  static const std::vector<double> y = [] {
-    boost::random::mt19937 gen(20240611u);
-    boost::random::normal_distribution<double> normal(0.02, 0.1);
-    std::vector<double> v(kSamples);
-    for (auto& s : v) s = normal(gen);
-    return v;
-  }();
-  return y;
-}
+/// White rate noise (bench_white_rate.hpp), fixed seed.
+const std::vector<double>& rate() { return gyronoise::bench::white_rate(); }
 
 void BM_AllanOadevOctave(benchmark::State& state) {
   const auto& y = rate();

@@ -10,7 +10,8 @@
 // the work (io/output_target.hpp); each file and picture is written atomically.
 //
 // Lengths on the command line (--window, --step, --window-bounds, --initial-window) are
-// sample counts ("1001") or seconds ("30s"). A window in seconds becomes the nearest odd
+// sample counts ("1001") or seconds ("30s"), by the rules of analysis/davar_lengths.hpp
+// (the Python davar() follows the same). A window in seconds becomes the nearest odd
 // number of samples, 2 floor(T / (2 tau0)) + 1 (a tie, T / tau0 even, goes up); a step
 // in seconds the nearest whole number of samples. What the typed text breaks by itself
 // (an even or too short sample count, a step of 0, gains that are not three finite
@@ -30,6 +31,7 @@
 #include "command.hpp"
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/analysis/davar_adaptive.hpp"
+#include "gyronoise/analysis/davar_lengths.hpp"
 #include "gyronoise/analysis/davar_tracks.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
@@ -43,10 +45,6 @@
 
 namespace gyronoise::cli {
 namespace {
-
-/// Fixed windows without --step: about this many analysis times over the record, what a
-/// picture resolves (one per pixel column or so) and what keeps the tracks' fits few.
-constexpr long kAutoAnalysisTimes = 1000;
 
 struct DavarArgs {
   RecordOptions record;
@@ -73,51 +71,9 @@ struct DavarArgs {
   CLI::App* app = nullptr;
 };
 
-// -------- lengths: samples or seconds
+// -------- lengths (samples or seconds: analysis/davar_lengths.hpp) and gains
 
-struct TypedLength {
-  std::string text;
-  double value = 0.0;  ///< samples (a whole number) or seconds
-  bool seconds = false;
-};
-
-enum class LengthRule { window, step };
-
-/// "1001" (samples) or "30s" / "30 s" (seconds). Throws InputError naming `key`.
-TypedLength parse_length(const std::string& text, const std::string& key, LengthRule rule) {
-  TypedLength l{.text = text};
-  std::string_view body = text::trim(text);
-  l.seconds = !body.empty() && body.back() == 's';
-  if (l.seconds) body = text::trim(body.substr(0, body.size() - 1));
-  const char* last = body.data() + body.size();
-  const auto [ptr, ec] = std::from_chars(body.data(), last, l.value);
-  const bool number = !body.empty() && ptr == last && ec == std::errc{} && std::isfinite(l.value);
-  if (!number) throw InputError("not a length: a sample count (1001) or seconds (30s)", {.key = key, .value = text});
-  if (l.seconds) {
-    if (!(l.value > 0)) throw InputError("a length in seconds must be > 0", {.key = key, .value = text});
-    return l;
-  }
-  if (l.value != std::floor(l.value) || l.value > 1e15)
-    throw InputError("a sample count is a whole number (or give seconds: 30s)", {.key = key, .value = text});
-  if (rule == LengthRule::step && l.value < 1)
-    throw InputError("a step is at least 1 sample", {.key = key, .value = text});
-  if (rule == LengthRule::window && (l.value < analysis::kMinWindowLength || std::fmod(l.value, 2.0) == 0.0))
-    throw InputError("a window is an odd number of samples, at least " + std::to_string(analysis::kMinWindowLength) +
-                         " (centred on its analysis sample; the fewest the estimators take)",
-                     {.key = key, .value = text});
-  return l;
-}
-
-/// --window-bounds MIN,MAX (each a length); in samples both, MIN <= MAX is checked here.
-std::pair<TypedLength, TypedLength> parse_bounds(const std::string& text) {
-  const auto items = text::comma_list(text, {.key = "--window-bounds"});
-  if (items.size() != 2) throw InputError("give two lengths, MIN,MAX", {.key = "--window-bounds", .value = text});
-  auto bounds = std::make_pair(parse_length(items[0], "--window-bounds", LengthRule::window),
-                               parse_length(items[1], "--window-bounds", LengthRule::window));
-  if (!bounds.first.seconds && !bounds.second.seconds && bounds.first.value > bounds.second.value)
-    throw InputError("MIN is longer than MAX", {.key = "--window-bounds", .value = text});
-  return bounds;
-}
+using analysis::LengthKind;
 
 /// --pid KP,KI,KD: three finite numbers.
 analysis::PidGains parse_gains(const std::string& text) {
@@ -133,29 +89,8 @@ analysis::PidGains parse_gains(const std::string& text) {
   return {.kp = g[0], .ki = g[1], .kd = g[2]};
 }
 
-/// A window length in samples on this record: seconds to the nearest odd count.
-long window_samples(const TypedLength& l, double tau0, const std::string& key, const std::string& source) {
-  if (!l.seconds) return static_cast<long>(l.value);
-  const double x = l.value / tau0;
-  if (x > 1e15) throw InputError("is far longer than any record", {.source = source, .key = key, .value = l.text});
-  const long samples = 2 * static_cast<long>(std::floor(x / 2)) + 1;
-  if (samples < analysis::kMinWindowLength)
-    throw InputError("is " + std::to_string(samples) + " samples at tau0 = " + text::number(tau0, 6) +
-                         " s (the nearest odd count); a window needs at least " +
-                         std::to_string(analysis::kMinWindowLength),
-                     {.source = source, .key = key, .value = l.text});
-  return samples;
-}
-
-long step_samples(const TypedLength& l, double tau0, const std::string& source) {
-  if (!l.seconds) return static_cast<long>(l.value);
-  const double x = std::round(l.value / tau0);
-  if (x < 1)
-    throw InputError("is less than one sample interval (tau0 = " + text::number(tau0, 6) + " s)",
-                     {.source = source, .key = "--step", .value = l.text});
-  if (x > 1e15) throw InputError("is far longer than any record", {.source = source, .key = "--step", .value = l.text});
-  return static_cast<long>(x);
-}
+/// A length's errors that need the record name the record and the option.
+ErrorContext on_record(const LoadedRecord& r, const char* option) { return {.source = r.source(), .key = option}; }
 
 bool adaptive(const DavarArgs& a) { return a.window == "adaptive"; }
 
@@ -276,14 +211,12 @@ ChosenWindows fixed(const DavarArgs& a, const LoadedRecord& r, analysis::WindowP
                     analysis::FluctuationIndex index) {
   const double tau0 = r.series().sample_interval_s;
   const long n = intervals(r);
-  const long length = window_samples(parse_length(a.window, "--window", LengthRule::window), tau0, "--window", r.source());
-  if (length > n)
-    throw InputError("is longer than the record: " + std::to_string(length) + " samples, the record has " +
-                         std::to_string(n) + " sample intervals",
-                     {.source = r.source(), .key = "--window", .value = a.window});
+  const long length = analysis::fixed_window_samples(analysis::parse_length(a.window, "--window", LengthKind::window),
+                                                     tau0, n, on_record(r, "--window"));
   ChosenWindows c;
-  c.step = a.step == "auto" ? std::max(1L, n / kAutoAnalysisTimes)
-                            : step_samples(parse_length(a.step, "--step", LengthRule::step), tau0, r.source());
+  c.step = a.step == "auto" ? analysis::auto_fixed_step(n)
+                            : analysis::step_samples(analysis::parse_length(a.step, "--step", LengthKind::step), tau0,
+                                                     on_record(r, "--step"));
   try {
     c.windows = analysis::fixed_windows(n, length, c.step, placement);
   } catch (const InputError& e) {
@@ -307,14 +240,17 @@ analysis::AdaptiveWindowOptions adaptive_options(const DavarArgs& a, const Loade
   o.set_point = a.set_point;
   o.placement = placement;
   if (!a.initial_window.empty())
-    o.initial_length = window_samples(parse_length(a.initial_window, "--initial-window", LengthRule::window), tau0,
-                                      "--initial-window", r.source());
+    o.initial_length = analysis::window_samples(
+        analysis::parse_length(a.initial_window, "--initial-window", LengthKind::window), tau0,
+        on_record(r, "--initial-window"));
   if (!a.window_bounds.empty()) {
-    const auto [low, high] = parse_bounds(a.window_bounds);
-    o.min_length = window_samples(low, tau0, "--window-bounds", r.source());
-    o.max_length = window_samples(high, tau0, "--window-bounds", r.source());
+    const auto [low, high] = analysis::parse_window_bounds(a.window_bounds, "--window-bounds");
+    o.min_length = analysis::window_samples(low, tau0, on_record(r, "--window-bounds"));
+    o.max_length = analysis::window_samples(high, tau0, on_record(r, "--window-bounds"));
   }
-  if (a.step != "auto") o.step = step_samples(parse_length(a.step, "--step", LengthRule::step), tau0, r.source());
+  if (a.step != "auto")
+    o.step = analysis::step_samples(analysis::parse_length(a.step, "--step", LengthKind::step), tau0,
+                                    on_record(r, "--step"));
   return o;
 }
 
@@ -524,8 +460,8 @@ int run_davar(const DavarArgs& a) {
 
 // -------- options
 
-CLI::Validator length_check(const char* key, LengthRule rule) {
-  return parsed_by([key, rule](const std::string& t) { parse_length(t, key, rule); }, "SAMPLES|SECONDSs");
+CLI::Validator length_check(const char* key, LengthKind kind) {
+  return parsed_by([key, kind](const std::string& t) { analysis::parse_length(t, key, kind); }, "SAMPLES|SECONDSs");
 }
 
 void add_window_options(CLI::App& sub, DavarArgs& a) {
@@ -536,7 +472,7 @@ void add_window_options(CLI::App& sub, DavarArgs& a) {
                  "of docs/pid-davar.md unless --pid, --set-point, --window-bounds, --initial-window say "
                  "otherwise). Default adaptive, the seed's method")
       ->check(parsed_by([](const std::string& t) {
-        if (t != "adaptive") parse_length(t, "--window", LengthRule::window);
+        if (t != "adaptive") analysis::parse_length(t, "--window", LengthKind::window);
       }, "L|Ts|adaptive"))
       ->capture_default_str();
   sub.add_option("--step", a.step,
@@ -545,7 +481,7 @@ void add_window_options(CLI::App& sub, DavarArgs& a) {
                  "step 1 on request); adaptive windows the step the PID gains were tuned for "
                  "(docs/pid-davar.md), since the law moves the window once per step")
       ->check(parsed_by([](const std::string& t) {
-        if (t != "auto") parse_length(t, "--step", LengthRule::step);
+        if (t != "auto") analysis::parse_length(t, "--step", LengthKind::step);
       }, "auto|N|Ts"))
       ->capture_default_str();
   sub.add_option("--placement", a.placement,
@@ -572,10 +508,10 @@ void add_window_options(CLI::App& sub, DavarArgs& a) {
   sub.add_option("--window-bounds", a.window_bounds,
                  "adaptive: shortest and longest window, MIN,MAX, each samples (odd) or seconds. Default: "
                  "docs/pid-davar.md")
-      ->check(parsed_by([](const std::string& t) { parse_bounds(t); }, "MIN,MAX"));
+      ->check(parsed_by([](const std::string& t) { analysis::parse_window_bounds(t, "--window-bounds"); }, "MIN,MAX"));
   sub.add_option("--initial-window", a.initial_window,
                  "adaptive: the first window L0, samples (odd) or seconds. Default: docs/pid-davar.md")
-      ->check(length_check("--initial-window", LengthRule::window));
+      ->check(length_check("--initial-window", LengthKind::window));
 }
 
 void add_estimator_options(CLI::App& sub, DavarArgs& a) {

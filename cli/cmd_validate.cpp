@@ -92,15 +92,11 @@ std::vector<analysis::FitMethod> parse_methods(const std::string& text) {
   return methods;
 }
 
-/// True when the list names detectors of the dynamic study (davar:..., pelt, binseg)
-/// rather than fit methods: an item starting with "davar" or naming a segmentation.
-bool is_dynamic_method_list(const std::string& text) {
-  for (const std::string& item : text::comma_list(text, {.source = "--methods"})) {
-    const std::string lower = text::lower(item);
-    if (lower.rfind("davar", 0) == 0 || lower == "pelt" || lower == "binseg") return true;
-  }
-  return false;
-}
+/// The --methods list in the validation layer's errors: the option.
+const ErrorContext kMethodsOption{.source = "--methods"};
+
+/// True when the list names detectors of the dynamic study (validation::names_detectors).
+bool is_dynamic_method_list(const std::string& text) { return validation::names_detectors(text, kMethodsOption); }
 
 /// --methods: a list of fit methods (static study) or of detectors (dynamic study).
 void check_methods(const std::string& text) {
@@ -157,24 +153,18 @@ std::string command_line(const ValidateArgs& a, const validation::ValidationOpti
 }
 
 validation::DynamicStudyOptions make_dynamic_options(const ValidateArgs& a, const simulator::Scenario& scenario) {
-  validation::DynamicStudyOptions o;
-  o.trials = a.trials;
-  o.threads = a.threads;
-  o.seed = a.seed.value_or(scenario.seed);
-  if (a.methods != "all") {
-    if (!is_dynamic_method_list(a.methods))
-      throw InputError("a scenario with bursts or steps is validated by detectors: davar:L, davar:adaptive, pelt, "
-                       "binseg (fit methods score a stationary scenario)",
-                       {.source = "--methods", .value = a.methods});
-    o.methods = validation::parse_dynamic_methods(a.methods);
-  }
-  o.axis = a.axis;
-  o.duration_s = a.duration_s;
-  o.step_s = a.step_s;
-  o.track_step_s = a.track_step_s;
-  o.tracks = !a.no_tracks;
-  o.keep_trials = !a.no_trials;
-  return o;
+  validation::DynamicStudyArgs d;
+  d.trials = a.trials;
+  d.threads = a.threads;
+  d.seed = a.seed.value_or(scenario.seed);
+  d.methods = a.methods;
+  d.axis = a.axis;
+  d.duration_s = a.duration_s;
+  d.step_s = a.step_s;
+  d.track_step_s = a.track_step_s;
+  d.tracks = !a.no_tracks;
+  d.keep_trials = !a.no_trials;
+  return validation::dynamic_study_options(d, kMethodsOption);
 }
 
 std::string dynamic_command_line(const ValidateArgs& a, const validation::DynamicStudyOptions& o) {

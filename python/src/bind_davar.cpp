@@ -1,11 +1,13 @@
 // _davar: the dynamic Allan variance surface of an array over fixed windows
 // (analysis/davar.hpp, docs/davar.md; python/gyronoise/__init__.py: davar()).
 //
-// The window and step follow `gyronoise davar --window/--step` (cli/cmd_davar.cpp): a
-// window is an odd sample count (>= analysis::kMinWindowLength) or seconds, taken to the
-// nearest odd count 2 floor(T / (2 tau0)) + 1; a step is a sample count >= 1 or seconds
-// (rounded to samples); step "auto" gives about 1000 analysis times over the record. The
-// surface is analysis::davar (the fast exact engine) on the record's phase, its
+// The window and step follow `gyronoise davar --window/--step` by the same functions
+// (analysis/davar_lengths.hpp): a window is an odd sample count (at least
+// analysis::kMinWindowLength) or seconds, taken to the nearest odd count
+// 2 floor(T / (2 tau0)) + 1; a step is a sample count >= 1 or seconds (rounded to
+// samples); step "auto" gives about 1000 analysis times over the record. An int argument
+// is read as its text. The surface is analysis::davar (the fast exact engine) on the
+// record's phase, its
 // deviations in output_units by one factor as the CLI converts them.
 //
 // window "adaptive" is the CLI's PID-DAVAR (analysis/davar_adaptive.hpp, docs/pid-davar.md):
@@ -29,6 +31,7 @@
 #include "bindings.hpp"
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/analysis/davar_adaptive.hpp"
+#include "gyronoise/analysis/davar_lengths.hpp"
 #include "gyronoise/analysis/davar_tracks.hpp"
 #include "gyronoise/core/coefficients.hpp"
 #include "gyronoise/core/error.hpp"
@@ -38,60 +41,27 @@
 namespace gyronoise::python {
 namespace {
 
-/// The CLI's default step: about this many analysis times over the record.
-constexpr long kAutoAnalysisTimes = 1000;
-
-/// A length argument: an int (samples) or a str "30s" (seconds) / "1001" (samples).
-struct Length {
-  double value = 0.0;
-  bool seconds = false;
-  std::string text;
-};
-
-Length length_of(const py::handle& value, const std::string& key) {
-  Length l;
-  if (py::isinstance<py::int_>(value) && !py::isinstance<py::bool_>(value)) {
-    l.value = value.cast<double>();
-    l.text = std::string(py::str(value));
-    return l;
-  }
+/// A length argument: an int (samples) or a str "30s" (seconds) / "1001" (samples), read
+/// by the CLI's rules (analysis/davar_lengths.hpp) from its text.
+analysis::TypedLength length_of(const py::handle& value, const std::string& key, analysis::LengthKind kind) {
+  if (py::isinstance<py::int_>(value) && !py::isinstance<py::bool_>(value))
+    return analysis::parse_length(std::string(py::str(value)), key, kind);
   if (!py::isinstance<py::str>(value))
     throw InputError("expected a sample count (1001) or seconds as text (\"30s\")",
                      {.key = key, .value = std::string(py::repr(value))});
-  l.text = value.cast<std::string>();
-  std::string body(text::trim(l.text));
-  l.seconds = !body.empty() && body.back() == 's';
-  if (l.seconds) body = std::string(text::trim(std::string_view(body).substr(0, body.size() - 1)));
-  char* end = nullptr;
-  l.value = std::strtod(body.c_str(), &end);
-  if (body.empty() || *end != '\0' || !std::isfinite(l.value))
-    throw InputError("not a length: a sample count (1001) or seconds (\"30s\")", {.key = key, .value = l.text});
-  return l;
+  return analysis::parse_length(value.cast<std::string>(), key, kind);
 }
 
-long window_samples(const Length& l, double tau0, const std::string& key = "window") {
-  double samples = l.value;
-  if (l.seconds) {
-    if (!(l.value > 0)) throw InputError("a length in seconds must be > 0", {.key = key, .value = l.text});
-    samples = 2 * std::floor(l.value / tau0 / 2) + 1;
-  }
-  if (samples != std::floor(samples) || samples > 1e15 || samples < analysis::kMinWindowLength ||
-      std::fmod(samples, 2.0) == 0.0)
-    throw InputError("a window is an odd number of samples, at least " + std::to_string(analysis::kMinWindowLength) +
-                         (l.seconds ? " (this one is " + text::number(samples) + " samples)" : std::string()),
-                     {.key = key, .value = l.text});
-  return static_cast<long>(samples);
+long window_samples(const py::handle& value, double tau0, const std::string& key) {
+  return analysis::window_samples(length_of(value, key, analysis::LengthKind::window), tau0, {.key = key});
 }
 
+bool is_auto(const py::handle& step) { return py::isinstance<py::str>(step) && step.cast<std::string>() == "auto"; }
+
+/// step: "auto" (fixed windows: analysis::auto_fixed_step) or a length.
 long step_samples(const py::handle& step, double tau0, long intervals) {
-  if (py::isinstance<py::str>(step) && step.cast<std::string>() == "auto")
-    return std::max(1L, intervals / kAutoAnalysisTimes);
-  const Length l = length_of(step, "step");
-  const double samples = l.seconds ? std::round(l.value / tau0) : l.value;
-  if (!(samples >= 1) || samples != std::floor(samples) || samples > 1e15)
-    throw InputError("a step is a whole number of samples, at least 1 (or seconds: \"0.1s\")",
-                     {.key = "step", .value = l.text});
-  return static_cast<long>(samples);
+  if (is_auto(step)) return analysis::auto_fixed_step(intervals);
+  return analysis::step_samples(length_of(step, "step", analysis::LengthKind::step), tau0, {.key = "step"});
 }
 
 py::dict surface_dict(const analysis::DavarSurface& s, double factor, const std::string& unit, long step) {
@@ -175,22 +145,23 @@ analysis::PidGains gains_of(const py::handle& pid) {
   return {.kp = g[0], .ki = g[1], .kd = g[2]};
 }
 
-/// window_bounds: (MIN, MAX) of lengths, or the CLI's text "MIN,MAX".
+/// window_bounds: (MIN, MAX) of lengths, or the CLI's text "MIN,MAX" (analysis::parse_window_bounds).
 std::pair<long, long> bounds_of(const py::handle& bounds, double tau0) {
-  std::vector<py::object> items;
+  const ErrorContext where{.key = "window_bounds"};
+  std::pair<analysis::TypedLength, analysis::TypedLength> typed;
   if (py::isinstance<py::str>(bounds)) {
-    for (const std::string& item : text::comma_list(bounds.cast<std::string>(), {.key = "window_bounds"}))
-      items.push_back(py::str(item));
-  } else if (py::isinstance<py::sequence>(bounds)) {
-    for (const py::handle item : bounds) items.push_back(py::reinterpret_borrow<py::object>(item));
+    typed = analysis::parse_window_bounds(bounds.cast<std::string>(), where.key);
+  } else {
+    std::vector<py::handle> items;
+    if (py::isinstance<py::sequence>(bounds))
+      for (const py::handle item : bounds) items.push_back(item);
+    const std::string shown = py::repr(bounds);
+    if (items.size() != 2) throw InputError("give two lengths, (MIN, MAX)", {.key = where.key, .value = shown});
+    typed = {length_of(items[0], where.key, analysis::LengthKind::window),
+             length_of(items[1], where.key, analysis::LengthKind::window)};
+    analysis::check_window_bounds(typed.first, typed.second, {.key = where.key, .value = shown});
   }
-  if (items.size() != 2)
-    throw InputError("give two lengths, (MIN, MAX)", {.key = "window_bounds", .value = std::string(py::repr(bounds))});
-  const long low = window_samples(length_of(items[0], "window_bounds"), tau0, "window_bounds");
-  const long high = window_samples(length_of(items[1], "window_bounds"), tau0, "window_bounds");
-  if (low > high)
-    throw InputError("MIN is longer than MAX", {.key = "window_bounds", .value = std::string(py::repr(bounds))});
-  return {low, high};
+  return {analysis::window_samples(typed.first, tau0, where), analysis::window_samples(typed.second, tau0, where)};
 }
 
 /// The library names the law's options by field; name them as the Python arguments.
@@ -221,11 +192,8 @@ struct ChosenWindows {
 ChosenWindows choose_fixed(const ArrayRecord& record, const py::handle& window, const py::handle& step,
                             analysis::WindowPlacement where, analysis::FluctuationIndex index, long intervals) {
   ChosenWindows c;
-  const long length = window_samples(length_of(window, "window"), record.tau0_s);
-  if (length > intervals)
-    throw InputError("is longer than the record: " + std::to_string(length) + " samples, the record has " +
-                         std::to_string(intervals) + " sample intervals",
-                     {.key = "window", .value = std::to_string(length)});
+  const long length = analysis::fixed_window_samples(length_of(window, "window", analysis::LengthKind::window),
+                                                     record.tau0_s, intervals, {.key = "window"});
   c.step = step_samples(step, record.tau0_s, intervals);
   c.windows = analysis::fixed_windows(intervals, length, c.step, where);
   {
@@ -247,10 +215,9 @@ ChosenWindows choose_adaptive(const ArrayRecord& record, const py::handle& step,
   o.set_point = a.set_point;
   o.placement = where;
   if (!a.initial_window.is_none())
-    o.initial_length = window_samples(length_of(a.initial_window, "initial_window"), record.tau0_s, "initial_window");
+    o.initial_length = window_samples(a.initial_window, record.tau0_s, "initial_window");
   if (!a.window_bounds.is_none()) std::tie(o.min_length, o.max_length) = bounds_of(a.window_bounds, record.tau0_s);
-  if (!(py::isinstance<py::str>(step) && step.cast<std::string>() == "auto"))
-    o.step = step_samples(step, record.tau0_s, 0);
+  if (!is_auto(step)) o.step = step_samples(step, record.tau0_s, 0);
   analysis::AdaptiveTrace trace;
   {
     py::gil_scoped_release free_interpreter;

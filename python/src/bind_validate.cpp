@@ -51,15 +51,8 @@ struct StudyArgs {
   bool tracks = true;
 };
 
-/// True when the list names detectors of the dynamic study (the CLI's rule, cmd_validate.cpp).
-bool is_dynamic_method_list(const std::string& text) {
-  if (text == "all") return false;
-  for (const std::string& item : text::comma_list(text, {.key = "methods"})) {
-    const std::string lower = text::lower(item);
-    if (lower.rfind("davar", 0) == 0 || lower == "pelt" || lower == "binseg") return true;
-  }
-  return false;
-}
+/// The methods argument in the validation layer's errors: the key.
+const ErrorContext kMethodsArgument{.key = "methods"};
 
 std::vector<analysis::FitMethod> fit_methods(const std::string& text) {
   if (text == "all") return {validation::kAllFitMethods.begin(), validation::kAllFitMethods.end()};
@@ -95,26 +88,20 @@ validation::ValidationOptions static_options(const StudyArgs& a, const simulator
   return o;
 }
 
+/// The CLI's mapping (validation::dynamic_study_options, as cmd_validate.cpp).
 validation::DynamicStudyOptions dynamic_options(const StudyArgs& a, const simulator::Scenario& scenario) {
-  validation::DynamicStudyOptions o;
-  o.trials = a.trials;
-  o.threads = a.threads;
-  o.seed = a.seed.value_or(scenario.seed);
-  if (a.methods != "all") {
-    if (!is_dynamic_method_list(a.methods))
-      throw InputError("a scenario with bursts or steps is validated by detectors: davar:L, davar:adaptive, pelt, "
-                       "binseg (fit methods score a stationary scenario)",
-                       {.key = "methods", .value = a.methods});
-    o.methods = validation::parse_dynamic_methods(a.methods);
-  }
-  o.axis = a.axis;
-  o.duration_s = a.duration_s;
-  o.step_s = a.step_s;
-  o.track_step_s = a.track_step_s;
-  o.tracks = a.tracks;
-  o.keep_trials = a.keep_trials;
-  o.validate();
-  return o;
+  validation::DynamicStudyArgs d;
+  d.trials = a.trials;
+  d.threads = a.threads;
+  d.seed = a.seed.value_or(scenario.seed);
+  d.methods = a.methods;
+  d.axis = a.axis;
+  d.duration_s = a.duration_s;
+  d.step_s = a.step_s;
+  d.track_step_s = a.track_step_s;
+  d.tracks = a.tracks;
+  d.keep_trials = a.keep_trials;
+  return validation::dynamic_study_options(d, kMethodsArgument);
 }
 
 /// The library's progress callback: the GIL for the call only (see the file comment).
@@ -140,7 +127,7 @@ std::string validate(const std::string& kind, const std::string& text, const Stu
   overrides.memory = validation::trial_memory_plan(a.trials, a.threads);
   const validation::ProgressCallback callback = python_progress(progress);
   const io::ValidationProvenance provenance{kind == "path" ? text : std::string(), {}};
-  const bool named_detectors = is_dynamic_method_list(a.methods);
+  const bool named_detectors = validation::names_detectors(a.methods, kMethodsArgument);
   // Options that read Python objects (taus) are made before the GIL is released.
   simulator::Scenario scenario;
   {

@@ -6,16 +6,16 @@
 //
 // The record: 120 s at 100 Hz of the seed's gyro (N 1.72 deg/sqrt(h)) with one burst at
 // 40-70 s (1 s ramps, N x 2 = variance x 4, and a 60 Hz tone): a strong change, found by
-// every method. The intervals are 95 % ones; with this fixed seed each covers (a
-// coverage of 95 % would fail one of the four PELT / binseg edges with probability 0.19,
-// so a failure here after a change means: look at the seed's record, docs/changes.md
-// measures the coverage over hundreds of trials).
+// every method. The intervals are 95 % ones: whether they cover the truth is counted over
+// ten seeds with a binomial tolerance (IntervalsCoverTheTruthOverTenSeeds), never read off
+// one seed's record (a 95 % interval misses on one seed in twenty).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -114,17 +114,17 @@ TEST_F(ChangesCli, EdgesAreFoundAndTheirIntervalsCoverTheTruth) {
     EXPECT_LT(off["contrast"].get<double>(), 1 / 2.5);
     const bool segmentation = method == "pelt" || method == "binseg";
     // Segmentation edges within 0.5 s (the F1 margin; this record's errors are
-    // 0.16-0.21 s) and their intervals covering the truth; a DAVAR trace's edges within
-    // 1 s (its windows are 10 s long or more, docs/changes-davar.md).
+    // 0.16-0.21 s), each inside its interval; a DAVAR trace's edges within 1 s (its
+    // windows are 10 s long or more, docs/changes-davar.md). Whether the intervals cover
+    // the truth: IntervalsCoverTheTruthOverTenSeeds.
     const double tolerance = segmentation ? 0.5 : 1.0;
     EXPECT_NEAR(on["time_s"].get<double>(), kOnset, tolerance);
     EXPECT_NEAR(off["time_s"].get<double>(), kRest, tolerance);
-    if (segmentation) {
-      EXPECT_LE(on["ci_low_s"].get<double>(), kOnset);
-      EXPECT_GE(on["ci_high_s"].get<double>(), kOnset);
-      EXPECT_LE(off["ci_low_s"].get<double>(), kRest);
-      EXPECT_GE(off["ci_high_s"].get<double>(), kRest);
-    }
+    if (segmentation)
+      for (const auto& e : {on, off}) {
+        EXPECT_LE(e["ci_low_s"].get<double>(), e["time_s"].get<double>());
+        EXPECT_GE(e["ci_high_s"].get<double>(), e["time_s"].get<double>());
+      }
     const auto& score = m["score"];
     EXPECT_EQ(score["reference_edges"], 2);
     EXPECT_EQ(score["matches"].size(), 2u);
@@ -135,6 +135,71 @@ TEST_F(ChangesCli, EdgesAreFoundAndTheirIntervalsCoverTheTruth) {
     const auto n_of = [&](int k) { return m["segments"][k]["N_deg_per_sqrt_h"]["value"].get<double>(); };
     EXPECT_GT(n_of(1), 1.5 * n_of(0));
     EXPECT_GT(n_of(1), 1.5 * n_of(2));
+  }
+}
+
+/// Intervals that miss the truth, counted over records of several seeds.
+struct Misses {
+  int edges = 0, edge_misses = 0, segments = 0, segment_misses = 0;
+};
+
+/// The coverage of the 95 % intervals, counted over ten seeds rather than read off one.
+/// Per method, 20 edge intervals (two edges a record) and 20 N intervals (the two static
+/// segments a record). At the nominal coverage the misses of 20 intervals are
+/// Binomial(20, 0.05): mean 1, standard deviation sqrt(20 * 0.05 * 0.95) = 0.97, so the
+/// test allows mean + 3 sd, 4 misses; 5 or more happen with probability 0.26 % per count
+/// (pelt and binseg mostly find the same intervals, so about that for the test). An
+/// interval that covers 72 % (the abrupt model's on these ramped edges, docs/changes.md
+/// "Ramped edges") misses 5 or more with probability 0.70. Measured on seeds 1-100: edges
+/// 97.5 % (pelt, 195 of 200), N 96.5 %. Each record takes well under a second.
+TEST_F(ChangesCli, IntervalsCoverTheTruthOverTenSeeds) {
+  constexpr int kSeeds = 10;
+  constexpr int kAllowedMisses = 4;
+  constexpr double kTrueN = 1.72;
+  std::map<std::string, Misses> count;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = dir_ / ("seed" + std::to_string(seed));
+    const CliRun sim = tool("simulate " + path("scenario.yaml") + " --seed " + std::to_string(seed) + " --out " +
+                            shell_quote(out.string()));
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+    const CliRun r = tool("changes " + shell_quote((out / "data.csv").string()) + " --method pelt,binseg --output json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto result = nlohmann::json::parse(r.out);
+    for (const auto& m : result["methods"]) {
+      Misses& c = count[m["method"].get<std::string>()];
+      // Each reference edge against the nearest edge found (binseg finds a third one in
+      // about 1 % of the records); a reference with no edge found at all counts as missed.
+      for (const double reference : {kOnset, kRest}) {
+        ++c.edges;
+        const nlohmann::json* nearest = nullptr;
+        for (const auto& e : m["edges"])
+          if (!nearest || std::abs(e["time_s"].get<double>() - reference) <
+                              std::abs((*nearest)["time_s"].get<double>() - reference))
+            nearest = &e;
+        const bool covered = nearest && (*nearest)["ci_low_s"].get<double>() <= reference &&
+                             reference <= (*nearest)["ci_high_s"].get<double>();
+        c.edge_misses += covered ? 0 : 1;
+      }
+      // The first and last segments are static: N is the scenario's.
+      const auto& segments = m["segments"];
+      ASSERT_FALSE(segments.empty());
+      for (const auto* s : {&segments.front(), &segments.back()}) {
+        ++c.segments;
+        const auto& n = (*s)["N_deg_per_sqrt_h"];
+        const bool covered =
+            n.is_object() && n["ci_low"].get<double>() <= kTrueN && kTrueN <= n["ci_high"].get<double>();
+        c.segment_misses += covered ? 0 : 1;
+      }
+    }
+  }
+  ASSERT_EQ(count.size(), 2u);
+  for (const auto& [method, c] : count) {
+    SCOPED_TRACE(method);
+    EXPECT_EQ(c.edges, 2 * kSeeds);
+    EXPECT_EQ(c.segments, 2 * kSeeds);
+    EXPECT_LE(c.edge_misses, kAllowedMisses);
+    EXPECT_LE(c.segment_misses, kAllowedMisses);
   }
 }
 
@@ -205,10 +270,11 @@ TEST_F(ChangesCli, StaticSegmentsGiveTheTruthsN) {
     ASSERT_TRUE(n.is_object()) << segments[k].dump();
     EXPECT_TRUE(n["resolved"].get<bool>());
     // 40-50 s of white noise fix N to about 1 % (the EDF of its tau0 point is ~4000):
-    // 95 % intervals around 1.72.
-    EXPECT_LE(n["ci_low"].get<double>(), 1.72);
-    EXPECT_GE(n["ci_high"].get<double>(), 1.72);
+    // within 0.05 (3 standard errors) of 1.72, inside its interval. Whether the 95 %
+    // intervals cover 1.72: IntervalsCoverTheTruthOverTenSeeds.
     EXPECT_NEAR(n["value"].get<double>(), 1.72, 0.05);
+    EXPECT_LE(n["ci_low"].get<double>(), n["value"].get<double>());
+    EXPECT_GE(n["ci_high"].get<double>(), n["value"].get<double>());
     EXPECT_GT(segments[k]["fit_samples"].get<long>(), 3900);
   }
 }

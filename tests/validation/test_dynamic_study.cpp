@@ -81,6 +81,48 @@ TEST(DynamicStudyMethods, ParseAndName) {
   }
 }
 
+// The front ends' mapping (dynamic_study_options): "all" is the default detectors, a list
+// of fit methods is refused naming the list where the front end says (the CLI's option,
+// Python's key), a bad detector is parse_dynamic_methods's error, the options validated.
+TEST(DynamicStudyMethods, TheFrontEndsMappingRefusesFitMethods) {
+  const ErrorContext option{.source = "--methods"};
+  validation::DynamicStudyArgs args;
+  args.trials = 3;
+  args.seed = 17;
+  args.step_s = 0.2;
+  args.tracks = false;
+  const DynamicStudyOptions o = validation::dynamic_study_options(args, option);
+  EXPECT_EQ(o.methods, validation::parse_dynamic_methods(validation::kDefaultDynamicMethods));
+  EXPECT_EQ(o.trials, 3);
+  EXPECT_EQ(o.seed, 17u);
+  EXPECT_EQ(o.step_s, 0.2);
+  EXPECT_FALSE(o.tracks);
+  EXPECT_TRUE(validation::names_detectors("ceres, PELT", option));
+  EXPECT_TRUE(validation::names_detectors("davar:1001", option));
+  EXPECT_FALSE(validation::names_detectors("ceres,slopes", option));
+  EXPECT_FALSE(validation::names_detectors("all", option));
+  for (const ErrorContext& where : {option, ErrorContext{.key = "methods"}}) {
+    args.methods = "ceres,slopes";
+    try {
+      validation::dynamic_study_options(args, where);
+      ADD_FAILURE() << "a list of fit methods was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.context().source, where.source);
+      EXPECT_EQ(e.context().key, where.key);
+      EXPECT_EQ(e.context().value, "ceres,slopes");
+      EXPECT_NE(e.rule().find("validated by detectors: davar:L, davar:adaptive, pelt, binseg"), std::string::npos)
+          << e.what();
+    }
+  }
+  args.methods = "pelt,davar:1000";
+  EXPECT_THROW(validation::dynamic_study_options(args, option), InputError);
+  args.methods = "pelt, davar:3001";
+  EXPECT_EQ(validation::dynamic_study_options(args, option).methods.size(), 2u);
+  args.trials = 0;  // the options are validated
+  EXPECT_THROW(validation::dynamic_study_options(args, option), InputError);
+  EXPECT_THROW(validation::names_detectors("pelt,,binseg", option), InputError);
+}
+
 // Three trials of the short vibration scenario: every method runs in every trial; the
 // 10 s window and PELT find the four edges. Measured with the same trace on the full
 // scenario (docs/changes-davar.md s.5): all edges found, median |error| 0.15 s; so a

@@ -301,6 +301,42 @@ std::vector<DynamicMethod> parse_dynamic_methods(std::string_view list) {
   return methods;
 }
 
+bool names_detectors(std::string_view list, const ErrorContext& where) {
+  for (const std::string& item : text::comma_list(list, where)) {
+    const std::string lower = text::lower(item);
+    if (lower.rfind("davar", 0) == 0 || lower == "pelt" || lower == "binseg") return true;
+  }
+  return false;
+}
+
+std::vector<DynamicMethod> dynamic_methods_of(std::string_view list, const ErrorContext& where) {
+  if (list == "all") return parse_dynamic_methods(kDefaultDynamicMethods);
+  if (!names_detectors(list, where)) {
+    ErrorContext refused = where;
+    refused.value = std::string(list);
+    throw InputError("a scenario with bursts or steps is validated by detectors: davar:L, davar:adaptive, pelt, "
+                     "binseg (fit methods score a stationary scenario)",
+                     refused);
+  }
+  return parse_dynamic_methods(list);
+}
+
+DynamicStudyOptions dynamic_study_options(const DynamicStudyArgs& args, const ErrorContext& methods_where) {
+  DynamicStudyOptions o;
+  o.trials = args.trials;
+  o.threads = args.threads;
+  o.seed = args.seed;
+  o.methods = dynamic_methods_of(args.methods, methods_where);
+  o.axis = args.axis;
+  o.duration_s = args.duration_s;
+  o.step_s = args.step_s;
+  o.track_step_s = args.track_step_s;
+  o.tracks = args.tracks;
+  o.keep_trials = args.keep_trials;
+  o.validate();
+  return o;
+}
+
 void DynamicStudyOptions::validate() const {
   if (trials < 1 || trials > 100'000) throw option_error("trials", std::to_string(trials), "must be in [1, 100000]");
   if (threads < 1 || threads > 256) throw option_error("threads", std::to_string(threads), "must be in [1, 256]");

@@ -27,6 +27,7 @@
 #include "gyronoise/analysis/changes.hpp"
 #include "gyronoise/analysis/davar_adaptive.hpp"
 #include "gyronoise/core/coefficients.hpp"
+#include "gyronoise/core/error.hpp"
 #include "gyronoise/simulator/scenario.hpp"
 #include "gyronoise/simulator/truth.hpp"
 #include "gyronoise/validation/edge_scoring.hpp"
@@ -79,6 +80,38 @@ struct DynamicStudyOptions {
   bool keep_first_trace = true;
   void validate() const;  ///< throws InputError naming the option and value
 };
+
+/// True when a --methods list names detectors of the dynamic study rather than fit
+/// methods: an item starting with "davar" or naming a segmentation (pelt, binseg); "all"
+/// names none. `where` names the list in an error of its syntax (text::comma_list).
+bool names_detectors(std::string_view list, const ErrorContext& where);
+
+/// The methods of a dynamic study as a front end takes them: "all" the defaults
+/// (kDefaultDynamicMethods), else a list of detectors (parse_dynamic_methods, whose
+/// InputError names the bad item). A list that names no detector (fit methods, which
+/// score a stationary scenario) is refused with an InputError naming the list by `where`
+/// (the CLI's source "--methods", Python's key "methods") and its text.
+std::vector<DynamicMethod> dynamic_methods_of(std::string_view list, const ErrorContext& where);
+
+/// The study's options as the front ends take them (`gyronoise validate`'s flags, the
+/// Python validate()'s arguments), mapped to DynamicStudyOptions by one function so the
+/// two cannot drift apart.
+struct DynamicStudyArgs {
+  long trials = 20;
+  int threads = 1;
+  std::uint64_t seed = 1;            ///< the front end's --seed, else the scenario's
+  std::string methods = "all";       ///< dynamic_methods_of
+  std::string axis;
+  std::optional<double> duration_s;
+  double step_s = 0.1;
+  double track_step_s = 1.0;
+  bool tracks = true;
+  bool keep_trials = true;
+};
+
+/// The options of `args`, validated (DynamicStudyOptions::validate); `methods_where`
+/// names the methods list as dynamic_methods_of does.
+DynamicStudyOptions dynamic_study_options(const DynamicStudyArgs& args, const ErrorContext& methods_where);
 
 /// One method in one trial.
 struct DynamicMethodTrial {
