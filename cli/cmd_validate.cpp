@@ -28,12 +28,11 @@ namespace {
 
 struct ValidateArgs {
   std::string scenario_file;
-  long trials = 100;
-  int threads = 1;
-  std::optional<std::uint64_t> seed;
-  std::string methods = "all";
+  /// What both studies take (trials, threads, seed, methods, axis, duration, kept
+  /// trials) and the dynamic study's own: bound to the options as they are, mapped by
+  /// validation::dynamic_study_options as the Python module's are.
+  validation::DynamicStudyArgs study{.trials = 100};
   std::string out_dir;
-  std::optional<double> duration_s;
   std::string estimator = "oadev";
   std::string taus = "octave";
   std::string terms = "auto";
@@ -44,13 +43,8 @@ struct ValidateArgs {
   double misfit_p = 0.01;
   std::string ramp_model = "rw-fm";
   std::string tau_correlation = "modelled";
-  bool no_trials = false;
   bool no_progress = false;
-  // The dynamic study (scenarios with bursts or steps; docs/dynamic-validation.md):
-  double step_s = 0.1;
-  double track_step_s = 1.0;
-  bool no_tracks = false;
-  bool no_html = false;
+  bool no_html = false;  // the dynamic study (docs/dynamic-validation.md)
 };
 
 /// A one-line progress bar on stderr, redrawn at most ten times a second. Only used
@@ -113,10 +107,10 @@ void check_methods(const std::string& text) {
 
 validation::ValidationOptions make_options(const ValidateArgs& a, const simulator::Scenario& scenario) {
   validation::ValidationOptions o;
-  o.trials = a.trials;
-  o.threads = a.threads;
-  o.seed = a.seed.value_or(scenario.seed);
-  o.methods = parse_methods(a.methods);
+  o.trials = a.study.trials;
+  o.threads = a.study.threads;
+  o.seed = a.study.seed.value_or(scenario.seed);
+  o.methods = parse_methods(a.study.methods);
   o.estimator = analysis::parse_estimator(a.estimator);
   o.allan.taus = analysis::TauGrid::parse(a.taus);
   o.fit.confidence = a.confidence;
@@ -127,21 +121,21 @@ validation::ValidationOptions make_options(const ValidateArgs& a, const simulato
   o.fit.tau_correlation = a.tau_correlation == "ignored" ? analysis::TauCorrelation::ignored
                                                          : analysis::TauCorrelation::modelled;
   o.terms = validation::ModelTerms::parse(a.terms);
-  o.axis = a.axis;
-  o.duration_s = a.duration_s;  // also applied to the scenario file (its events are checked against it)
-  o.keep_trials = !a.no_trials;
+  o.axis = a.study.axis;
+  o.duration_s = a.study.duration_s;  // also applied to the scenario file (its events are checked against it)
+  o.keep_trials = a.study.keep_trials;
   return o;
 }
 
 std::string command_line(const ValidateArgs& a, const validation::ValidationOptions& o) {
   std::ostringstream cmd;
   cmd << "gyronoise validate " << a.scenario_file << " --trials " << o.trials << " --threads " << o.threads
-      << " --seed " << o.seed << " --methods " << a.methods;
-  if (a.duration_s) cmd << " --duration " << *a.duration_s;
+      << " --seed " << o.seed << " --methods " << a.study.methods;
+  if (a.study.duration_s) cmd << " --duration " << *a.study.duration_s;
   if (a.estimator != "oadev") cmd << " --estimator " << a.estimator;
   if (a.taus != "octave") cmd << " --taus " << a.taus;
   if (a.terms != "auto") cmd << " --terms " << a.terms;
-  if (!a.axis.empty()) cmd << " --axis " << a.axis;
+  if (!a.study.axis.empty()) cmd << " --axis " << a.study.axis;
   if (a.confidence != 0.95) cmd << " --confidence " << a.confidence;
   if (a.reweight != 5) cmd << " --reweight " << a.reweight;
   if (a.selection_z != 1.0) cmd << " --selection-z " << a.selection_z;
@@ -153,18 +147,7 @@ std::string command_line(const ValidateArgs& a, const validation::ValidationOpti
 }
 
 validation::DynamicStudyOptions make_dynamic_options(const ValidateArgs& a, const simulator::Scenario& scenario) {
-  validation::DynamicStudyArgs d;
-  d.trials = a.trials;
-  d.threads = a.threads;
-  d.seed = a.seed.value_or(scenario.seed);
-  d.methods = a.methods;
-  d.axis = a.axis;
-  d.duration_s = a.duration_s;
-  d.step_s = a.step_s;
-  d.track_step_s = a.track_step_s;
-  d.tracks = !a.no_tracks;
-  d.keep_trials = !a.no_trials;
-  return validation::dynamic_study_options(d, kMethodsOption);
+  return validation::dynamic_study_options(a.study, scenario, kMethodsOption);
 }
 
 std::string dynamic_command_line(const ValidateArgs& a, const validation::DynamicStudyOptions& o) {
@@ -173,11 +156,11 @@ std::string dynamic_command_line(const ValidateArgs& a, const validation::Dynami
   for (const auto& m : o.methods) methods += (methods.empty() ? "" : ",") + m.name();
   cmd << "gyronoise validate " << a.scenario_file << " --trials " << o.trials << " --threads " << o.threads
       << " --seed " << o.seed << " --methods " << methods;
-  if (a.duration_s) cmd << " --duration " << text::number(*a.duration_s);
-  if (!a.axis.empty()) cmd << " --axis " << a.axis;
-  if (a.step_s != 0.1) cmd << " --step " << text::number(a.step_s);
-  if (a.track_step_s != 1.0) cmd << " --track-step " << text::number(a.track_step_s);
-  if (a.no_tracks) cmd << " --no-tracks";
+  if (a.study.duration_s) cmd << " --duration " << text::number(*a.study.duration_s);
+  if (!a.study.axis.empty()) cmd << " --axis " << a.study.axis;
+  if (a.study.step_s != 0.1) cmd << " --step " << text::number(a.study.step_s);
+  if (a.study.track_step_s != 1.0) cmd << " --track-step " << text::number(a.study.track_step_s);
+  if (!a.study.tracks) cmd << " --no-tracks";
   if (!a.out_dir.empty()) cmd << " --out " << a.out_dir;
   return cmd.str();
 }
@@ -216,10 +199,10 @@ int run_dynamic_validate(const ValidateArgs& a, const simulator::Scenario& scena
 
 int run_validate(const ValidateArgs& a) {
   io::ScenarioOverrides overrides;
-  overrides.duration_s = a.duration_s;
-  overrides.memory = validation::trial_memory_plan(a.trials, a.threads);
+  overrides.duration_s = a.study.duration_s;
+  overrides.memory = validation::trial_memory_plan(a.study.trials, a.study.threads);
   const simulator::Scenario scenario = io::read_scenario_file(a.scenario_file, overrides);
-  if (validation::has_timeline(scenario) || is_dynamic_method_list(a.methods)) return run_dynamic_validate(a, scenario);
+  if (validation::has_timeline(scenario) || is_dynamic_method_list(a.study.methods)) return run_dynamic_validate(a, scenario);
   const validation::ValidationOptions options = make_options(a, scenario);
   if (!a.out_dir.empty()) io::check_validation_outputs(a.out_dir);  // before the first trial
 
@@ -253,20 +236,20 @@ const Registrar kRegistrar{CommandSpec{
           ->required()
           ->check(non_empty(Default::none));
       const double kUnbounded = std::numeric_limits<double>::infinity();
-      sub.add_option("--trials,-n", args->trials, "Independent trials (default 100)")->check(integer_in(1, 10'000'000));
-      sub.add_option("--threads,-j", args->threads,
+      sub.add_option("--trials,-n", args->study.trials, "Independent trials (default 100)")->check(integer_in(1, 10'000'000));
+      sub.add_option("--threads,-j", args->study.threads,
                      "Worker threads (default 1); the results are identical for any value")
           ->check(integer_in(1, 256));
-      sub.add_option("--seed", args->seed, "Master seed of the study (default: the scenario's seed)")
+      sub.add_option("--seed", args->study.seed, "Master seed of the study (default: the scenario's seed)")
           ->check(seed_rule());
-      sub.add_option("--methods", args->methods,
+      sub.add_option("--methods", args->study.methods,
                      "Comma-separated fit methods: ceres, nlopt, slopes, paper, unweighted, or all (default); for a "
                      "scenario with bursts or steps, detectors: davar:L (L odd), davar:adaptive, pelt, binseg "
                      "(default davar:1001,davar:3001,davar:adaptive,pelt)")
           ->check(parsed_by([](const std::string& t) { check_methods(t); }, "LIST"));
       sub.add_option("--out,-o", args->out_dir, "Directory for results.json and report.md")
           ->check(non_empty());
-      sub.add_option("--duration", args->duration_s, "Record length in s (default: the scenario's)")
+      sub.add_option("--duration", args->study.duration_s, "Record length in s (default: the scenario's)")
           ->check(real_in(0.0, kUnbounded, End::open));
       sub.add_option("--estimator", args->estimator,
                      "Allan-family estimator of the curve: oadev (default) or adev, the two the fit takes")
@@ -276,7 +259,7 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--terms", args->terms,
                      "Model terms: auto (the fit selects, default), truth (the truth's terms), or e.g. N,B,K")
           ->check(parsed_by([](const std::string& t) { validation::ModelTerms::parse(t); }, "auto|truth|LIST"));
-      sub.add_option("--axis", args->axis, "Axis to validate (default: the first)")->check(non_empty());
+      sub.add_option("--axis", args->study.axis, "Axis to validate (default: the first)")->check(non_empty());
       sub.add_option("--confidence", args->confidence, "Level of the coefficient intervals (default 0.95)")
           ->check(confidence_level());
       sub.add_option("--reweight", args->reweight, "EDF re-weighting passes of ceres and nlopt (default 5)")
@@ -294,15 +277,17 @@ const Registrar kRegistrar{CommandSpec{
       sub.add_option("--selection-z", args->selection_z,
                      "Automatic terms (ceres, nlopt): the z = a / se(a) a term needs to be kept (default 1)")
           ->check(real_in(0.0, kUnbounded, End::open));
-      sub.add_option("--step", args->step_s,
+      sub.add_option("--step", args->study.step_s,
                      "Dynamic study: seconds between DAVAR analysis times (default 0.1)")
           ->check(real_in(0.0, 3600.0, End::open, End::closed));
-      sub.add_option("--track-step", args->track_step_s,
+      sub.add_option("--track-step", args->study.track_step_s,
                      "Dynamic study: seconds between the windows whose N, B, K tracks are fitted (default 1)")
           ->check(real_in(0.0, 3600.0, End::open, End::closed));
-      sub.add_flag("--no-tracks", args->no_tracks, "Dynamic study: edges only, no coefficient tracks");
+      sub.add_flag_callback("--no-tracks", [args] { args->study.tracks = false; },
+                            "Dynamic study: edges only, no coefficient tracks");
       sub.add_flag("--no-html", args->no_html, "Dynamic study: no report.html (its pictures need gnuplot)");
-      sub.add_flag("--no-trials", args->no_trials, "Leave the per-trial estimates out of results.json");
+      sub.add_flag_callback("--no-trials", [args] { args->study.keep_trials = false; },
+                            "Leave the per-trial estimates out of results.json");
       sub.add_flag("--no-progress", args->no_progress, "Never show the progress bar (shown only on a terminal)");
       return [args] { return run_validate(*args); };
     }}};

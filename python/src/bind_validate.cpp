@@ -30,25 +30,18 @@ namespace gyronoise::python {
 namespace {
 
 struct StudyArgs {
-  long trials = 100;
-  int threads = 1;
-  std::optional<std::uint64_t> seed;
-  std::string methods = "all";
-  std::optional<double> duration_s;
+  /// What both studies take and the dynamic study's own, as the CLI's (cmd_validate.cpp):
+  /// mapped by validation::dynamic_study_options.
+  validation::DynamicStudyArgs study{.trials = 100};
   std::string estimator = "oadev";
   py::object taus;
   std::string terms = "auto";
-  std::string axis;
   double confidence = 0.95;
   int reweight = 5;
   double selection_z = 1.0;
   double misfit_p = 0.01;
   std::string ramp_model = "rw-fm";
   std::string tau_correlation = "modelled";
-  bool keep_trials = true;
-  double step_s = 0.1;
-  double track_step_s = 1.0;
-  bool tracks = true;
 };
 
 /// The methods argument in the validation layer's errors: the key.
@@ -64,10 +57,10 @@ std::vector<analysis::FitMethod> fit_methods(const std::string& text) {
 
 validation::ValidationOptions static_options(const StudyArgs& a, const simulator::Scenario& scenario) {
   validation::ValidationOptions o;
-  o.trials = a.trials;
-  o.threads = a.threads;
-  o.seed = a.seed.value_or(scenario.seed);
-  o.methods = fit_methods(a.methods);
+  o.trials = a.study.trials;
+  o.threads = a.study.threads;
+  o.seed = a.study.seed.value_or(scenario.seed);
+  o.methods = fit_methods(a.study.methods);
   // The two estimators the fit takes (the CLI's --estimator choices).
   o.estimator = analysis::parse_estimator(choice(a.estimator, "estimator", {"oadev", "adev"}));
   o.allan.taus = tau_grid(a.taus);
@@ -81,27 +74,11 @@ validation::ValidationOptions static_options(const StudyArgs& a, const simulator
                               ? analysis::TauCorrelation::ignored
                               : analysis::TauCorrelation::modelled;
   o.terms = validation::ModelTerms::parse(a.terms);
-  o.axis = a.axis;
-  o.duration_s = a.duration_s;
-  o.keep_trials = a.keep_trials;
+  o.axis = a.study.axis;
+  o.duration_s = a.study.duration_s;
+  o.keep_trials = a.study.keep_trials;
   o.validate();
   return o;
-}
-
-/// The CLI's mapping (validation::dynamic_study_options, as cmd_validate.cpp).
-validation::DynamicStudyOptions dynamic_options(const StudyArgs& a, const simulator::Scenario& scenario) {
-  validation::DynamicStudyArgs d;
-  d.trials = a.trials;
-  d.threads = a.threads;
-  d.seed = a.seed.value_or(scenario.seed);
-  d.methods = a.methods;
-  d.axis = a.axis;
-  d.duration_s = a.duration_s;
-  d.step_s = a.step_s;
-  d.track_step_s = a.track_step_s;
-  d.tracks = a.tracks;
-  d.keep_trials = a.keep_trials;
-  return validation::dynamic_study_options(d, kMethodsArgument);
 }
 
 /// The library's progress callback: the GIL for the call only (see the file comment).
@@ -119,15 +96,15 @@ std::string validate(const std::string& kind, const std::string& text, const Stu
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw InputError("expected a callable progress(done, total) or None", {.key = "progress"});
   io::ScenarioOverrides overrides;
-  overrides.duration_s = a.duration_s;
-  if (a.trials < 1 || a.trials > 10'000'000)
-    throw InputError("must be in [1, 10000000]", {.key = "trials", .value = std::to_string(a.trials)});
-  if (a.threads < 1 || a.threads > 256)
-    throw InputError("must be in [1, 256]", {.key = "threads", .value = std::to_string(a.threads)});
-  overrides.memory = validation::trial_memory_plan(a.trials, a.threads);
+  overrides.duration_s = a.study.duration_s;
+  if (a.study.trials < 1 || a.study.trials > 10'000'000)
+    throw InputError("must be in [1, 10000000]", {.key = "trials", .value = std::to_string(a.study.trials)});
+  if (a.study.threads < 1 || a.study.threads > 256)
+    throw InputError("must be in [1, 256]", {.key = "threads", .value = std::to_string(a.study.threads)});
+  overrides.memory = validation::trial_memory_plan(a.study.trials, a.study.threads);
   const validation::ProgressCallback callback = python_progress(progress);
   const io::ValidationProvenance provenance{kind == "path" ? text : std::string(), {}};
-  const bool named_detectors = validation::names_detectors(a.methods, kMethodsArgument);
+  const bool named_detectors = validation::names_detectors(a.study.methods, kMethodsArgument);
   // Options that read Python objects (taus) are made before the GIL is released.
   simulator::Scenario scenario;
   {
@@ -135,7 +112,7 @@ std::string validate(const std::string& kind, const std::string& text, const Stu
     scenario = read_scenario(kind, text, overrides);
   }
   if (validation::has_timeline(scenario) || named_detectors) {
-    const validation::DynamicStudyOptions options = dynamic_options(a, scenario);
+    const validation::DynamicStudyOptions options = validation::dynamic_study_options(a.study, scenario, kMethodsArgument);
     py::gil_scoped_release free_interpreter;
     return io::dynamic_results_json(validation::run_dynamic_study(scenario, options, callback),
                                     {provenance.scenario_file, {}});
@@ -156,25 +133,25 @@ void bind_validate(py::module_& m) {
          double selection_z, double misfit_p, const std::string& ramp_model, const std::string& tau_correlation,
          bool keep_trials, double step_s, double track_step_s, bool tracks, const py::object& progress) {
         StudyArgs a;
-        a.trials = trials;
-        a.threads = threads;
-        a.seed = seed_of(seed);
-        a.methods = methods;
-        a.duration_s = duration_s;
+        a.study.trials = trials;
+        a.study.threads = threads;
+        a.study.seed = seed_of(seed);
+        a.study.methods = methods;
+        a.study.duration_s = duration_s;
         a.estimator = estimator;
         a.taus = taus;
         a.terms = terms;
-        a.axis = axis;
+        a.study.axis = axis;
         a.confidence = confidence;
         a.reweight = reweight;
         a.selection_z = selection_z;
         a.misfit_p = misfit_p;
         a.ramp_model = ramp_model;
         a.tau_correlation = tau_correlation;
-        a.keep_trials = keep_trials;
-        a.step_s = step_s;
-        a.track_step_s = track_step_s;
-        a.tracks = tracks;
+        a.study.keep_trials = keep_trials;
+        a.study.step_s = step_s;
+        a.study.track_step_s = track_step_s;
+        a.study.tracks = tracks;
         return validate(kind, text, a, progress);
       },
       py::arg("kind"), py::arg("text"), py::arg("trials"), py::arg("threads"), py::arg("seed"), py::arg("methods"),

@@ -88,10 +88,13 @@ TEST(DynamicStudyMethods, TheFrontEndsMappingRefusesFitMethods) {
   const ErrorContext option{.source = "--methods"};
   validation::DynamicStudyArgs args;
   args.trials = 3;
-  args.seed = 17;
   args.step_s = 0.2;
   args.tracks = false;
-  const DynamicStudyOptions o = validation::dynamic_study_options(args, option);
+  simulator::Scenario scenario = short_vibration();
+  scenario.seed = 23;
+  EXPECT_EQ(validation::dynamic_study_options(args, scenario, option).seed, 23u);  // no seed: the scenario's
+  args.seed = 17;
+  const DynamicStudyOptions o = validation::dynamic_study_options(args, scenario, option);
   EXPECT_EQ(o.methods, validation::parse_dynamic_methods(validation::kDefaultDynamicMethods));
   EXPECT_EQ(o.trials, 3);
   EXPECT_EQ(o.seed, 17u);
@@ -104,7 +107,7 @@ TEST(DynamicStudyMethods, TheFrontEndsMappingRefusesFitMethods) {
   for (const ErrorContext& where : {option, ErrorContext{.key = "methods"}}) {
     args.methods = "ceres,slopes";
     try {
-      validation::dynamic_study_options(args, where);
+      validation::dynamic_study_options(args, scenario, where);
       ADD_FAILURE() << "a list of fit methods was accepted";
     } catch (const InputError& e) {
       EXPECT_EQ(e.context().source, where.source);
@@ -115,11 +118,11 @@ TEST(DynamicStudyMethods, TheFrontEndsMappingRefusesFitMethods) {
     }
   }
   args.methods = "pelt,davar:1000";
-  EXPECT_THROW(validation::dynamic_study_options(args, option), InputError);
+  EXPECT_THROW(validation::dynamic_study_options(args, scenario, option), InputError);
   args.methods = "pelt, davar:3001";
-  EXPECT_EQ(validation::dynamic_study_options(args, option).methods.size(), 2u);
+  EXPECT_EQ(validation::dynamic_study_options(args, scenario, option).methods.size(), 2u);
   args.trials = 0;  // the options are validated
-  EXPECT_THROW(validation::dynamic_study_options(args, option), InputError);
+  EXPECT_THROW(validation::dynamic_study_options(args, scenario, option), InputError);
   EXPECT_THROW(validation::names_detectors("pelt,,binseg", option), InputError);
 }
 

@@ -321,11 +321,12 @@ std::vector<DynamicMethod> dynamic_methods_of(std::string_view list, const Error
   return parse_dynamic_methods(list);
 }
 
-DynamicStudyOptions dynamic_study_options(const DynamicStudyArgs& args, const ErrorContext& methods_where) {
+DynamicStudyOptions dynamic_study_options(const DynamicStudyArgs& args, const simulator::Scenario& scenario,
+                                          const ErrorContext& methods_where) {
   DynamicStudyOptions o;
   o.trials = args.trials;
   o.threads = args.threads;
-  o.seed = args.seed;
+  o.seed = args.seed.value_or(scenario.seed);
   o.methods = dynamic_methods_of(args.methods, methods_where);
   o.axis = args.axis;
   o.duration_s = args.duration_s;

@@ -94,13 +94,14 @@ bool names_detectors(std::string_view list, const ErrorContext& where);
 std::vector<DynamicMethod> dynamic_methods_of(std::string_view list, const ErrorContext& where);
 
 /// The study's options as the front ends take them (`gyronoise validate`'s flags, the
-/// Python validate()'s arguments), mapped to DynamicStudyOptions by one function so the
-/// two cannot drift apart.
+/// Python validate()'s arguments), each front end's bound to these fields as they are and
+/// mapped to DynamicStudyOptions by one function, so the two cannot drift apart. The
+/// static study reads the fields it shares (trials to axis, duration_s, keep_trials).
 struct DynamicStudyArgs {
   long trials = 20;
   int threads = 1;
-  std::uint64_t seed = 1;            ///< the front end's --seed, else the scenario's
-  std::string methods = "all";       ///< dynamic_methods_of
+  std::optional<std::uint64_t> seed;  ///< empty: the scenario's
+  std::string methods = "all";        ///< dynamic_methods_of (the static study: fit methods)
   std::string axis;
   std::optional<double> duration_s;
   double step_s = 0.1;
@@ -111,7 +112,8 @@ struct DynamicStudyArgs {
 
 /// The options of `args`, validated (DynamicStudyOptions::validate); `methods_where`
 /// names the methods list as dynamic_methods_of does.
-DynamicStudyOptions dynamic_study_options(const DynamicStudyArgs& args, const ErrorContext& methods_where);
+DynamicStudyOptions dynamic_study_options(const DynamicStudyArgs& args, const simulator::Scenario& scenario,
+                                          const ErrorContext& methods_where);
 
 /// One method in one trial.
 struct DynamicMethodTrial {
