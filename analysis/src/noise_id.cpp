@@ -330,10 +330,9 @@ double expected_rn_flicker_pm(long m) {
 
 }  // namespace
 
-int rn_decision(double rn, long m) {
-  const double boundary = std::sqrt(expected_rn_white_pm(m) * expected_rn_flicker_pm(m));
-  return rn < boundary ? 2 : 1;
-}
+double rn_boundary(long m) { return std::sqrt(expected_rn_white_pm(m) * expected_rn_flicker_pm(m)); }
+
+int rn_decision(double rn, long m) { return rn < rn_boundary(m) ? 2 : 1; }
 
 namespace {
 

@@ -32,6 +32,9 @@ int b1_decision(double b1, const B1Boundaries& boundaries, double* margin = null
 /// R(n) = MVAR / AVAR's decision where B1 reads a PM noise (identify_noise, noise_id.hpp):
 /// 2 (white PM) below the geometric mean of the two expected ratios at m, else 1.
 int rn_decision(double rn, long m);
+/// That boundary: the geometric mean of the expected R(n) of white and flicker PM at m
+/// (for callers that compute R(n) another way and bound its rounding).
+double rn_boundary(long m);
 
 class NoiseIdentifier {
  public:

@@ -521,13 +521,106 @@ struct SweepScratch {
   }
 };
 
+/// A window whose B1 reading is a PM noise, for its R(n) reading: its index and the sum
+/// of its squared non-overlapped second differences (the B1 sweep's sum (Delta^2 z)^2).
+struct PmWindow {
+  std::size_t window = 0;
+  double second_differences = 0.0;
+};
+
+/// Indices 0 .. count - 1 in ascending order of key(c), ties by index.
+template <class Key>
+std::vector<std::size_t> ascending_by(std::size_t count, const Key& key) {
+  std::vector<std::size_t> out(count);
+  for (std::size_t c = 0; c < count; ++c) out[c] = c;
+  const auto before = [&](std::size_t a, std::size_t b) { return key(a) < key(b); };
+  if (std::is_sorted(out.begin(), out.end(), before)) return out;  // windows in order
+  std::vector<std::pair<long, std::size_t>> keyed(count);
+  for (std::size_t c = 0; c < count; ++c) keyed[c] = {key(c), c};
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t c = 0; c < count; ++c) out[c] = keyed[c].second;
+  return out;
+}
+
+/// The rounding bound of a running-sum R(n) reading relative to the reference's
+/// (docs/davar-noise-id.md, "R(n) readings"), both paths: a second difference within
+/// 8 eps X (X = max |x|), S_j within eps X (4 m^2 + 8 m + (n + restart)(32 + 4 m)) (its
+/// first m terms, then a third difference and an addition per step since the last
+/// restart); a sum of squares of terms within e of rms r moves by at most 2 e / r +
+/// (e / r)^2 relative; plus the sums' own rounding (n eps for the reference's) and the
+/// B1 sweep's differences (16 eps X).
+double rn_rounding(double n, double m, double restart, double sum_mod, double n_mod,
+                   double sum_avar, double n_avar, double scale) {
+  const double e_d = 16.0 * kEps * scale;
+  const double e_s = kEps * scale * (4.0 * m * m + 8.0 * m + (n + restart) * (32.0 + 4.0 * m));
+  const double r_d = e_d / std::sqrt(sum_avar / n_avar), r_s = e_s / std::sqrt(sum_mod / n_mod);
+  return 2.0 * r_d + r_d * r_d + 2.0 * r_s + r_s * r_s + (2.0 * n + 16.0) * kEps;
+}
+
+/// The R(n) readings (noise_id.cpp's b1_method after B1 read a PM noise) of the windows
+/// `pm` at factor m from running sums (docs/davar-noise-id.md, "R(n) readings"): R(n) =
+/// MVAR / AVAR with the non-overlapped AVAR, (sum S_j^2 / (m^2 n_mod)) / (sum (Delta^2
+/// z)^2 / (n_avar)), S_j = d_j + ... + d_{j+m-1} the inner sums of the second
+/// differences d_i = x[i + 2m] - 2 x[i + m] + x[i]. One pass over the phase as stored
+/// keeps the running sum of S_j^2, read at each window's first term and past its last:
+/// O(1) per window. The decision is rn_decision's; a reading within its rounding bound
+/// of the boundary, or with a sum not positive, stays kAskReference (the MVAR path
+/// decides it). Every window of `pm` has at least one MVAR term (3m points).
+std::vector<Reading> rn_readings_by_sums(std::span<const double> x, std::span<const DavarWindow> windows,
+                                         std::span<const PmWindow> pm, long m, double scale) {
+  std::vector<Reading> out(pm.size(), kAskReference);
+  if (pm.empty()) return out;
+  const auto start = [&](std::size_t c) { return windows[pm[c].window].start; };
+  const auto points = [&](std::size_t c) { return windows[pm[c].window].length + 1; };
+  const auto mod_end = [&](std::size_t c) { return start(c) + points(c) - 3 * m + 1; };  // S_j, j < end
+  const std::vector<std::size_t> by_start = ascending_by(pm.size(), start);
+  const std::vector<std::size_t> by_end = ascending_by(pm.size(), mod_end);
+  std::vector<CompensatedSum> before(pm.size());
+  const double* p = x.data();
+  auto d2 = [p, m](long i) { return p[i + 2 * m] - 2.0 * p[i + m] + p[i]; };
+  // S_j by the recurrence S_{j+1} = S_j + d_{j+m} - d_j (the reference's), restarted from
+  // its m terms every `restart` steps so that its rounding stays bounded (rn_rounding).
+  // The pass runs from the restart at or before the first window to the last window's end.
+  const long restart = std::max<long>(1024, m);
+  const long first = (start(by_start.front()) / restart) * restart, last = mod_end(by_end.back());
+  const double boundary = rn_boundary(m);
+  const auto md = static_cast<double>(m);
+  CompensatedSum sum;
+  double inner = 0.0;
+  std::size_t next_start = 0, next_end = 0;
+  for (long j = first; j <= last; ++j) {
+    for (; next_start < by_start.size() && start(by_start[next_start]) == j; ++next_start)
+      before[by_start[next_start]] = sum;
+    for (; next_end < by_end.size() && mod_end(by_end[next_end]) == j; ++next_end) {
+      const std::size_t c = by_end[next_end];
+      const double sum_mod = difference(sum, before[c]).hi, sum_avar = pm[c].second_differences;
+      const auto n = static_cast<double>(points(c));
+      const double n_mod = n - 3.0 * md + 1.0, n_avar = std::floor((n - 1.0) / md) - 1.0;
+      if (!(sum_avar > 0.0) || !(sum_mod > 0.0)) continue;
+      const double rn = sum_mod * n_avar / (md * md * n_mod * sum_avar);
+      const double error = rn_rounding(n, md, static_cast<double>(restart), sum_mod, n_mod, sum_avar, n_avar, scale);
+      if (!(std::fabs(rn / boundary - 1.0) > 4.0 * error + 1e-9)) continue;  // the MVAR path decides
+      out[c] = rn < boundary ? 2 : 1;
+    }
+    if (j == last) break;
+    if (j % restart == 0) {
+      inner = 0.0;
+      for (long k = j; k < j + m; ++k) inner += d2(k);
+    } else {
+      inner += d2(j + m - 1) - d2(j - 1);
+    }
+    sum.add(inner * inner);
+  }
+  return out;
+}
+
 /// The readings of the windows `pm` (at factor m, each read kPmByB1) by identify_noise's
 /// next step on each window's phase (noise_id.cpp, b1_method): AVAR of the window, then
 /// rn_decision(MVAR / AVAR); the MVARs four windows at a time (mvar_batch.hpp), equal to
 /// mvar() bit for bit. A window whose AVAR is not positive, or which has no MVAR term,
 /// is left to identify_noise (kAskReference), whose fallback alpha then decides.
-void rn_readings(std::span<const double> phase, std::span<const DavarWindow> windows,
-                 std::span<const std::size_t> pm, long m, std::span<Reading> readings) {
+void rn_readings_by_mvar(std::span<const double> phase, std::span<const DavarWindow> windows,
+                         std::span<const std::size_t> pm, long m, std::span<Reading> readings) {
   std::vector<std::span<const double>> stretches;
   std::vector<std::size_t> decided;
   for (const std::size_t k : pm) {
@@ -543,6 +636,32 @@ void rn_readings(std::span<const double> phase, std::span<const DavarWindow> win
     const double allan = avar(stretches[i], 1.0, m).variance;
     if (allan > 0.0) readings[decided[i]] = static_cast<Reading>(rn_decision(modified[i] / allan, m));
   }
+}
+
+/// The R(n) readings of the windows `pm` at factor m: from the running sums where they
+/// vouch for themselves (rn_readings_by_sums), by the windows' own MVAR and AVAR where
+/// not (rn_readings_by_mvar), and kAskReference where no MVAR term exists.
+void rn_readings(std::span<const double> phase, std::span<const DavarWindow> windows,
+                 std::span<const PmWindow> pm, long m, double scale, std::span<Reading> readings) {
+  std::vector<PmWindow> with_terms;
+  for (const PmWindow& w : pm) {
+    const bool has_term = term_count(Estimator::mdev, windows[w.window].length + 1, m) >= 1;
+    readings[w.window] = kAskReference;
+    if (has_term) with_terms.push_back(w);
+  }
+  const std::vector<Reading> by_sums = rn_readings_by_sums(phase, windows, with_terms, m, scale);
+  std::vector<std::size_t> unsure;
+  for (std::size_t c = 0; c < with_terms.size(); ++c) {
+    if (by_sums[c] == kAskReference) unsure.push_back(with_terms[c].window);
+    else readings[with_terms[c].window] = by_sums[c];
+  }
+  // By length, then window: the MVARs go four of one length at a time, neighbours
+  // (one vector) where the windows follow each other (each value is the same in any
+  // grouping: only the time changes).
+  std::sort(unsure.begin(), unsure.end(), [&](std::size_t a, std::size_t b) {
+    return windows[a].length != windows[b].length ? windows[a].length < windows[b].length : a < b;
+  });
+  rn_readings_by_mvar(phase, windows, unsure, m, readings);
 }
 
 /// One sweep over the (globally detrended) phase x at factor m for the windows `chosen`:
@@ -737,19 +856,13 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
     }
     if (!b1.empty()) {  // B1 is not invariant to a quadratic: the phase as it is
       B1BoundaryCache boundaries;
-      std::vector<std::size_t> pm;  // B1 read PM: R(n) decides
+      std::vector<PmWindow> pm;  // B1 read PM: R(n) decides
       sweep_factor(phase, windows, b1, m, 2, scratch[worker], [&](std::size_t c, const WindowData& w) {
         const Reading r = b1_reading(w, windows[b1[c]].length, m, e, scale, boundaries);
         readings[f][b1[c]] = r;
-        if (r == kPmByB1) pm.push_back(b1[c]);
+        if (r == kPmByB1) pm.push_back({b1[c], w.quick_sums().q[1].hi});
       });
-      // By length, then window: the MVARs go four of one length at a time, neighbours
-      // (one vector) where the windows follow each other (each value is the same in any
-      // grouping: only the time changes).
-      std::sort(pm.begin(), pm.end(), [&](std::size_t a, std::size_t b) {
-        return windows[a].length != windows[b].length ? windows[a].length < windows[b].length : a < b;
-      });
-      rn_readings(phase, windows, pm, m, readings[f]);
+      rn_readings(phase, windows, pm, m, scale, readings[f]);
     }
   });
   return readings;

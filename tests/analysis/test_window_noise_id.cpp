@@ -31,6 +31,7 @@
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/noise_id.hpp"
+#include "noise_identifier.hpp"
 #include "window_noise_id.hpp"
 
 using namespace gyronoise::analysis;
@@ -403,5 +404,49 @@ TEST(WindowNoiseId, MillionSamplesAgainstTheReference) {
     const Comparison c = compare(phase, l, e, automatic(), 2);
     EXPECT_EQ(c.unexplained_windows, 0);
     EXPECT_LE(c.differing_windows, 3);
+  }
+}
+
+// The R(n) readings where B1 reads a PM noise: the fast path reads R(n) = MVAR / AVAR from
+// running sums and, within its rounding bound of rn_boundary, hands the window to the
+// windows' own MVAR and AVAR (docs/davar-noise-id.md, "R(n) readings"). Here a mixture of
+// white and flicker PM is tuned by bisection on the flicker's weight until the
+// reference's R(n) straddles the boundary at two adjacent weights (within 1e-10, inside
+// the sums' bound of 1e-9 at least): the reference's alphas there differ (2 below, 1
+// above) and the fast path must give each, which only the MVAR path's exact value can
+// promise. Two weights well clear of the boundary (0 and 10) are read from the sums.
+// (Checked by mutation: an MVAR path that always answers 1 fails the first loop, a
+// sums path with its decision swapped fails the second.)
+TEST(WindowNoiseId, RnReadingAtItsBoundaryAgreesWithTheReference) {
+  Rng rng(26);
+  const long n = 600, m = 25;  // 600 / 25 = 24 averages: fewer than 30, so B1 then R(n)
+  const std::vector<double> w = white_pm(n, rng), f = flicker(n + 1, rng);
+  auto record = [&](double weight) { return plus(w, f, weight); };
+  auto reference = [&](double weight) { return identify_noise(record(weight), m, Estimator::oadev, 0); };
+  double low = 0.0, high = 10.0;
+  ASSERT_EQ(reference(low).method, NoiseIdMethod::b1_ratio_rn);
+  ASSERT_EQ(reference(high).method, NoiseIdMethod::b1_ratio_rn);
+  ASSERT_EQ(reference(low).alpha, 2);
+  ASSERT_EQ(reference(high).alpha, 1);
+  for (int step = 0; step < 80 && std::nextafter(low, high) < high; ++step) {
+    const double mid = 0.5 * (low + high);
+    (reference(mid).alpha == 2 ? low : high) = mid;
+  }
+  const double boundary = rn_boundary(m);
+  const Layout l = layout({{n / 2, 0, n}}, {m});
+  for (const double weight : {low, high}) {
+    const NoiseIdResult r = reference(weight);
+    ASSERT_EQ(r.method, NoiseIdMethod::b1_ratio_rn);
+    EXPECT_LT(std::fabs(r.statistic / boundary - 1.0), 1e-10) << "weight " << weight;
+    const std::vector<double> phase = record(weight);
+    const auto fast = detail::window_alphas(phase, l.windows, l.ms, l.first_point, Estimator::oadev, stable32(), 1);
+    EXPECT_EQ(fast, std::vector<int>{r.alpha}) << "weight " << weight;
+  }
+  EXPECT_EQ(reference(low).alpha, 2);
+  EXPECT_EQ(reference(high).alpha, 1);
+  for (const double weight : {0.0, 10.0}) {  // clear of the boundary: the sums decide
+    const std::vector<double> phase = record(weight);
+    const auto fast = detail::window_alphas(phase, l.windows, l.ms, l.first_point, Estimator::oadev, stable32(), 1);
+    EXPECT_EQ(fast, std::vector<int>{reference(weight).alpha}) << "weight " << weight;
   }
 }
