@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <string>
 
 #include "gyronoise/core/text.hpp"
 
@@ -110,28 +111,30 @@ std::string_view field(const std::uint8_t* bytes, const Record& r, std::string_v
   return field_in(bytes + r.header_begin, r.header_size, name);
 }
 
+namespace {
+/// The bytes of a fixed-size field (`size` bytes, else Broken naming `what` and the field).
+const std::uint8_t* sized_field(const std::uint8_t* bytes, const Record& r, std::string_view name,
+                                std::string_view what, std::size_t size) {
+  const auto value = field(bytes, r, name);
+  if (value.size() != size)
+    throw Broken{std::string(what) + " has no " + std::to_string(size) + "-byte " + std::string(name) + " field"};
+  return reinterpret_cast<const std::uint8_t*>(value.data());
+}
+}  // namespace
+
 std::uint32_t field_u32(const std::uint8_t* bytes, const Record& r, std::string_view name,
                         std::string_view what) {
-  const auto value = field(bytes, r, name);
-  if (value.size() != 4)
-    throw Broken{std::string(what) + " has no 4-byte " + std::string(name) + " field"};
-  return u32(reinterpret_cast<const std::uint8_t*>(value.data()));
+  return u32(sized_field(bytes, r, name, what, 4));
 }
 
 std::uint64_t field_u64(const std::uint8_t* bytes, const Record& r, std::string_view name,
                         std::string_view what) {
-  const auto value = field(bytes, r, name);
-  if (value.size() != 8)
-    throw Broken{std::string(what) + " has no 8-byte " + std::string(name) + " field"};
-  return u64(reinterpret_cast<const std::uint8_t*>(value.data()));
+  return u64(sized_field(bytes, r, name, what, 8));
 }
 
 std::int64_t field_time_ns(const std::uint8_t* bytes, const Record& r, std::string_view name,
                            std::string_view what) {
-  const auto value = field(bytes, r, name);
-  if (value.size() != 8)
-    throw Broken{std::string(what) + " has no 8-byte " + std::string(name) + " field"};
-  return time_ns(reinterpret_cast<const std::uint8_t*>(value.data()));
+  return time_ns(sized_field(bytes, r, name, what, 8));
 }
 
 std::uint8_t op_of(const std::uint8_t* bytes, const Record& r) {
