@@ -15,6 +15,7 @@
 //
 // The 10^7 benchmark is registered first so that the process's peak resident size after
 // it is its own (the later ones use far less).
+#include <cstdint>
 #include <benchmark/benchmark.h>
 
 #include "bench_support.hpp"
@@ -82,8 +83,8 @@ void BM_Fast_1e7_L60001_Step100(benchmark::State& state) {
   std::size_t points = 0;
   for (auto _ : state) {
     const ga::DavarSurface s = ga::davar(x, kTau0, rad_s(), windows, o);
-    points = s.points.size();
-    benchmark::DoNotOptimize(s.points.data());
+    points = s.size();
+    benchmark::DoNotOptimize(s.deviations.data());
   }
   state.counters["windows"] = static_cast<double>(windows.size());
   state.counters["points"] = static_cast<double>(points);
@@ -108,7 +109,7 @@ void BM_Fast_60k(benchmark::State& state) {
   const ga::DavarOptions o = options_with(state.range(1) == 1);
   for (auto _ : state) {
     const ga::DavarSurface s = ga::davar(seed_phase(), kTau0, rad_s(), windows, o);
-    benchmark::DoNotOptimize(s.points.data());
+    benchmark::DoNotOptimize(s.deviations.data());
   }
   state.counters["windows"] = static_cast<double>(windows.size());
 }
@@ -132,26 +133,35 @@ void BM_Fast_60k_VariableWindows(benchmark::State& state) {
   const ga::DavarOptions o = options_with(false);
   for (auto _ : state) {
     const ga::DavarSurface s = ga::davar(seed_phase(), kTau0, rad_s(), windows, o);
-    benchmark::DoNotOptimize(s.points.data());
+    benchmark::DoNotOptimize(s.deviations.data());
   }
   state.counters["windows"] = static_cast<double>(windows.size());
 }
 BENCHMARK(BM_Fast_60k_VariableWindows)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-/// The floor of any engine returning this surface: a vector of as many AllanPoints
-/// (64 bytes each) reserved on huge pages and written once in order, nothing computed.
+/// The floor of any engine returning this surface: its two arrays (a deviation and a
+/// class index per point, davar.hpp) reserved on huge pages, zero-filled and written
+/// once in order, nothing computed.
 void BM_SurfaceWriteFloor_60k(benchmark::State& state) {
   const auto windows =
       ga::fixed_windows(kSeedSamples, state.range(0), 1, ga::WindowPlacement::inside);
   const std::size_t taus = static_cast<std::size_t>(std::log2(state.range(0) / 3)) + 1;
   const std::size_t n = windows.size() * taus;
   for (auto _ : state) {
-    std::vector<ga::AllanPoint> points;
-    points.reserve(n);
-    gyronoise::system::advise_huge_pages(points.data(), n * sizeof(ga::AllanPoint));
-    for (std::size_t i = 0; i < n; ++i)
-      points.push_back(ga::AllanPoint{.tau_s = static_cast<double>(i), .m = 1, .n_terms = 2});
-    benchmark::DoNotOptimize(points.data());
+    std::vector<double> deviations;
+    std::vector<std::uint32_t> classes;
+    deviations.reserve(n);
+    classes.reserve(n);
+    gyronoise::system::advise_huge_pages(deviations.data(), n * sizeof(double));
+    gyronoise::system::advise_huge_pages(classes.data(), n * sizeof(std::uint32_t));
+    deviations.resize(n);
+    classes.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      deviations[i] = static_cast<double>(i);
+      classes[i] = static_cast<std::uint32_t>(i % taus);
+    }
+    benchmark::DoNotOptimize(deviations.data());
+    benchmark::DoNotOptimize(classes.data());
   }
   state.counters["points"] = static_cast<double>(n);
 }
@@ -205,7 +215,7 @@ void BM_Reference_DavarReference_60k(benchmark::State& state) {
   const ga::DavarOptions o = options_with(false);
   for (auto _ : state) {
     const ga::DavarSurface s = ga::davar_reference(seed_phase(), kTau0, rad_s(), windows, o);
-    benchmark::DoNotOptimize(s.points.data());
+    benchmark::DoNotOptimize(s.deviations.data());
   }
 }
 BENCHMARK(BM_Reference_DavarReference_60k)
@@ -262,7 +272,7 @@ void print_summary(const SummaryReporter& r) {
 int run_once(long length, bool identify, bool digest) {
   const auto windows = ga::fixed_windows(kSeedSamples, length, 1, ga::WindowPlacement::inside);
   const ga::DavarSurface s = ga::davar(seed_phase(), kTau0, rad_s(), windows, options_with(identify));
-  std::printf("%zu points", s.points.size());
+  std::printf("%zu points", s.size());
   if (digest)
     std::printf(", digest %016llx", static_cast<unsigned long long>(gyronoise::bench::surface_digest(s)));
   std::printf("\n");

@@ -96,7 +96,7 @@ void BM_PidDavar(benchmark::State& state) {
     const auto trace = ga::adaptive_windows(rate(), kTau0, o);
     const auto x = ga::phase_from_rate(rate(), kTau0);
     auto surface = ga::davar(x, kTau0, unit, trace.windows, ga::DavarOptions{});
-    benchmark::DoNotOptimize(surface.points.data());
+    benchmark::DoNotOptimize(surface.deviations.data());
   }
   state.SetLabel(std::string(ga::name(o.index)));
 }
@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
     const auto trace = ga::adaptive_windows(rate(), kTau0, o);
     const auto x = ga::phase_from_rate(rate(), kTau0);
     const auto surface = ga::davar(x, kTau0, gyronoise::units::find_unit("rad/s"), trace.windows, ga::DavarOptions{});
-    std::printf("%zu points", surface.points.size());
+    std::printf("%zu points", surface.size());
     if (argc == 3 && std::string(argv[2]) == "digest")
       std::printf(", digest %016llx",
                   static_cast<unsigned long long>(gyronoise::bench::surface_digest(surface)));

@@ -52,6 +52,7 @@ DavarSurface plain_surface(Lengths lengths_kind) {
   s.rate_unit = units::si_unit(units::Dimension::rate);
   s.tau0_s = kTau0;
   s.first_point.push_back(0);
+  std::vector<AllanPoint> points;
   const long lengths[] = {1001, 999, 1003};
   long i = 0;
   for (long c = 701; c + 701 < kSamples; c += 10, ++i) {
@@ -66,10 +67,10 @@ DavarSurface plain_surface(Lengths lengths_kind) {
         allan(Estimator::oadev, std::span<const double>(phase.data() + w.start, static_cast<std::size_t>(length + 1)),
               kTau0, *s.rate_unit, o);
     s.windows.push_back(w);
-    s.points.insert(s.points.end(), c_curve.points.begin(), c_curve.points.end());
-    s.first_point.push_back(s.points.size());
+    points.insert(points.end(), c_curve.points.begin(), c_curve.points.end());
+    s.first_point.push_back(points.size());
   }
-  return s;
+  return DavarSurface::from_points(s.estimator, s.windows, s.first_point, points, s.rate_unit, s.tau0_s);
 }
 
 const DavarSurface& fixed_surface() {

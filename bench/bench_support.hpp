@@ -51,7 +51,7 @@ std::uint64_t surface_digest(const Surface& s) {
     std::memcpy(bytes, &v, sizeof v);
     for (const unsigned char b : bytes) h = (h ^ b) * 1099511628211ULL;
   };
-  for (const auto& p : s.points) {
+  for (const auto& p : s.all_points()) {
     mix(p.tau_s), mix(p.m), mix(p.n_terms), mix(p.deviation), mix(p.ci_low), mix(p.ci_high);
     mix(p.edf), mix(p.alpha);
   }

@@ -292,19 +292,6 @@ std::optional<analysis::CoefficientTracks> fit_tracks(const DavarArgs& a, const 
   return r.about(estimator(a), [&] { return analysis::coefficient_tracks(surface, o); });
 }
 
-/// The surface with its deviations in `unit` (a rate-like unit of the same dimension):
-/// one factor for every point, as in_unit() converts a rate-like curve.
-analysis::DavarSurface in_rate_unit(analysis::DavarSurface s, const units::Unit& unit) {
-  const double factor = units::convert(1.0, *s.rate_unit, unit);
-  for (auto& p : s.points) {
-    p.deviation *= factor;
-    p.ci_low *= factor;
-    p.ci_high *= factor;
-  }
-  s.rate_unit = unit;
-  return s;
-}
-
 // -------- truth
 
 struct TruthOverlay {
@@ -341,7 +328,7 @@ io::DavarReport build_report(const DavarArgs& a, const LoadedRecord& r, const Ch
   report.placement = analysis::parse_window_placement(a.placement);
   report.step_samples = w.step;
   report.confidence = a.confidence;
-  report.surface = in_rate_unit(surface, units.rate);
+  report.surface = analysis::in_unit(surface, units.rate);
   report.deviation_unit = std::string(units.rate.symbol);
   report.index_name = a.index;
   report.index = w.index;
@@ -364,7 +351,7 @@ void draw_pictures(const DavarArgs& a, const Pictures& paths, const io::DavarRep
   if (paths.surface.empty() && paths.heatmap.empty() && paths.window.empty() && paths.tracks.empty()) return;
   make_directory(a.plots_dir);
   const units::Unit unit = picture_unit(a, r);
-  const analysis::DavarSurface drawn = in_rate_unit(surface, unit);
+  const analysis::DavarSurface drawn = analysis::in_unit(surface, unit);
   plots::DavarPicture p;
   p.surface = &drawn;
   p.deviation_unit = std::string(unit.symbol);

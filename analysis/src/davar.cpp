@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "davar_layout.hpp"
 #include "gyronoise/analysis/davar.hpp"
@@ -47,12 +48,14 @@ std::vector<long> listed_factors(const TauGrid& taus, double tau0, long shortest
   return ms;
 }
 
-/// The surface is sized by the input (windows x taus): its bytes (each point, its
-/// variance and its noise type while it is assembled, and per window the engine's sort
-/// orders and readings) are checked against the memory there is before any is taken.
-void check_surface_memory(std::size_t n_points, std::size_t n_windows, int threads) {
+/// The surface is sized by the input (windows x taus): its bytes (per cell of factor x
+/// window its deviation and class, per point its noise type while it is assembled, and
+/// per window the engine's sort orders and running sums) are checked against the memory
+/// there is before any is taken.
+void check_surface_memory(std::size_t n_points, std::size_t n_cells, std::size_t n_windows, int threads) {
   const double needed =
-      static_cast<double>(n_points) * static_cast<double>(sizeof(AllanPoint) + sizeof(double) + sizeof(int)) +
+      static_cast<double>(n_cells) * static_cast<double>(sizeof(double) + sizeof(std::uint32_t)) +
+      static_cast<double>(n_points) * static_cast<double>(sizeof(int)) +
       static_cast<double>(n_windows) * (sizeof(DavarWindow) + 2.0 * sizeof(std::size_t) +
                                         16.0 * static_cast<double>(threads) + sizeof(std::size_t));
   const system::AvailableMemory available = system::available_memory();
@@ -92,7 +95,8 @@ DavarLayout davar_layout(std::span<const double> phase, double tau0,
                                     layout.ms.begin());
     layout.first_point.push_back(layout.first_point.back() + count);
   }
-  check_surface_memory(layout.first_point.back(), windows.size(), options.threads);
+  check_surface_memory(layout.first_point.back(), layout.ms.size() * windows.size(), windows.size(),
+                       options.threads);
   return layout;
 }
 
@@ -103,8 +107,12 @@ DavarSurface empty_surface(double tau0, const units::Unit& rate_unit,
   s.estimator = options.estimator;
   s.windows.assign(windows.begin(), windows.end());
   s.first_point = layout.first_point;
+  s.ms = layout.ms;
   s.rate_unit = rate_unit;
   s.tau0_s = tau0;
+  // Not zero-filled (HugePageAllocator): the engine writes every cell, holes too.
+  s.deviations.resize(layout.ms.size() * windows.size());
+  s.point_class.resize(layout.ms.size() * windows.size());
   return s;
 }
 
@@ -114,8 +122,8 @@ DavarSurface davar_reference(std::span<const double> phase, double tau0,
                              const units::Unit& rate_unit, std::span<const DavarWindow> windows,
                              const DavarOptions& options) {
   const detail::DavarLayout layout = detail::davar_layout(phase, tau0, windows, options);
-  DavarSurface surface = detail::empty_surface(tau0, rate_unit, windows, options, layout);
-  surface.points.reserve(layout.first_point.back());
+  std::vector<AllanPoint> points;
+  points.reserve(layout.first_point.back());
   AllanOptions allan_options{.taus = {.kind = TauGrid::Kind::list},
                              .confidence = options.confidence,
                              .noise = options.noise,
@@ -132,9 +140,10 @@ DavarSurface davar_reference(std::span<const double> phase, double tau0,
                                      static_cast<std::size_t>(windows[k].length) + 1);
     const AllanCurve c = allan(options.estimator, slice, tau0, rate_unit, allan_options);
     GYRONOISE_EXPECTS(c.points.size() == count);
-    surface.points.insert(surface.points.end(), c.points.begin(), c.points.end());
+    points.insert(points.end(), c.points.begin(), c.points.end());
   }
-  return surface;
+  return DavarSurface::from_points(options.estimator, {windows.begin(), windows.end()}, layout.first_point,
+                                   points, rate_unit, tau0);
 }
 
 }  // namespace gyronoise::analysis

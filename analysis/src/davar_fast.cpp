@@ -98,41 +98,35 @@ QueryOrder query_order(std::span<const DavarWindow> windows) {
           })};
 }
 
-/// EDF and interval factors of one (alpha, L) at a fixed factor m: the interval of a
-/// deviation s is s times factors that depend on the EDF and the confidence only
-/// (edf.hpp, deviation_interval), and the EDF on (alpha, m, L + 1) only.
-struct EdfEntry {
-  double edf = 0.0;
-  double low = 0.0;   ///< ci_low / deviation
-  double high = 0.0;  ///< ci_high / deviation
-};
-
-class EdfCache {
+/// The point classes of one factor m (davar.hpp, DavarPointClass): the EDF depends on
+/// (alpha, m, L + 1) only, and an interval is its deviation times factors of the EDF and
+/// the confidence (edf.hpp, deviation_interval). Each new class is appended to `classes`.
+class ClassCache {
  public:
-  EdfCache(Estimator e, long m, const DavarOptions& options) : e_(e), m_(m), options_(options) {}
+  ClassCache(Estimator e, long m, const DavarOptions& options, std::vector<DavarPointClass>& classes)
+      : e_(e), m_(m), options_(options), classes_(classes) {}
 
-  const EdfEntry& get(int alpha, long length) {
+  std::uint32_t get(int alpha, long length) {
     const std::int64_t key = static_cast<std::int64_t>(length) * 16 + (alpha + 8);
-    if (key == last_key_) return *last_;
-    auto [it, inserted] = entries_.try_emplace(key);
+    if (key == last_key_) return last_;
+    auto [it, inserted] = index_.try_emplace(key, static_cast<std::uint32_t>(classes_.size()));
     if (inserted) {
-      it->second.edf = edf(e_, alpha, m_, length + 1, options_.edf_model);
-      const Interval unit = deviation_interval(1.0, it->second.edf, options_.confidence);
-      it->second.low = unit.low;
-      it->second.high = unit.high;
+      const double nu = edf(e_, alpha, m_, length + 1, options_.edf_model);
+      const Interval unit = deviation_interval(1.0, nu, options_.confidence);
+      classes_.push_back({.alpha = alpha, .edf = nu, .low = unit.low, .high = unit.high});
     }
     last_key_ = key;
-    last_ = &it->second;
-    return *last_;
+    return last_ = it->second;
   }
 
  private:
   Estimator e_;
   long m_;
   const DavarOptions& options_;
-  std::unordered_map<std::int64_t, EdfEntry> entries_;  // node-based: pointers stay valid
+  std::vector<DavarPointClass>& classes_;
+  std::unordered_map<std::int64_t, std::uint32_t> index_;
   std::int64_t last_key_ = -1;
-  const EdfEntry* last_ = nullptr;
+  std::uint32_t last_ = 0;
 };
 
 /// Everything one factor's sweep reads; the points it writes are its own.
@@ -171,8 +165,8 @@ void throw_not_finite() {
 /// runs without a branch per query.
 constexpr long kSweepBlock = 2048;
 
-/// One sweep at factor index j: the variance of every window whose grid has ms[j], into
-/// variances[k]. The running sum P(i) (terms [0, i)) is read at each window's first term
+/// One sweep at factor index j: the deviation of every window whose grid has ms[j], into
+/// deviations[k]. The running sum P(i) (terms [0, i)) is read at each window's first term
 /// (kept in at_start) and at its end, where the window's sum is the difference of the two
 /// readings. A window's end comes after its start (n = L + 1 - span >= 1), so within a
 /// block the starts are read first. The term count and the divisor are those of
@@ -180,7 +174,7 @@ constexpr long kSweepBlock = 2048;
 /// N = L + 1 phase points).
 template <int Order>
 void sweep(const SweepInput& in, std::size_t j, DoubleDouble* at_start, DoubleDouble* block,
-           std::span<double> variances) {
+           std::span<double> deviations) {
   const long m = in.layout.ms[j];
   const long span = Order * m;
   const double tau = static_cast<double>(m) * in.tau0;
@@ -218,19 +212,18 @@ void sweep(const SweepInput& in, std::size_t j, DoubleDouble* at_start, DoubleDo
       const double sum = difference(block[q - begin], at_start[k]);
       const double variance = sum / (scale * static_cast<double>(n_terms));
       if (!std::isfinite(variance)) throw_not_finite();
-      variances[k] = std::max(0.0, variance);
+      deviations[k] = std::sqrt(std::max(0.0, variance));
     }
   }
 }
 
-/// Every factor's variances, factor j at variances[j W .. (j + 1) W), the factors spread
-/// over the threads (factor j on thread j mod T): each value is computed by the same
+/// Every factor's deviations, factor j at out[j W .. (j + 1) W), the factors spread over
+/// the threads (factor j on thread j mod T): each value is computed by the same
 /// operations whatever T, so the surface is bit-identical for every thread count.
-HugeArray<double> all_variances(const SweepInput& in, int threads) {
+void all_deviations(const SweepInput& in, int threads, std::span<double> out) {
   const std::size_t n_factors = in.layout.ms.size();
   const std::size_t w = in.windows.size();
-  // Not zero-filled: every entry a window's grid has is written, and only those are read.
-  HugeArray<double> variances(n_factors * w);
+  GYRONOISE_EXPECTS(out.size() == n_factors * w);
   const std::size_t n_threads =
       std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(n_factors, 1));
   std::vector<std::exception_ptr> errors(n_factors);
@@ -241,11 +234,11 @@ HugeArray<double> all_variances(const SweepInput& in, int threads) {
       std::vector<DoubleDouble> block(static_cast<std::size_t>(kSweepBlock) + 1);
       const bool hadamard = traits(in.options.estimator).difference.order == 3;
       for (; j < n_factors; j += n_threads) {
-        const std::span<double> out(variances.get() + j * w, w);
+        const std::span<double> row = out.subspan(j * w, w);
         if (hadamard)
-          sweep<3>(in, j, at_start.get(), block.data(), out);
+          sweep<3>(in, j, at_start.get(), block.data(), row);
         else
-          sweep<2>(in, j, at_start.get(), block.data(), out);
+          sweep<2>(in, j, at_start.get(), block.data(), row);
       }
     } catch (...) {
       errors[j] = std::current_exception();
@@ -257,41 +250,29 @@ HugeArray<double> all_variances(const SweepInput& in, int threads) {
   for (auto& th : pool) th.join();
   for (const auto& err : errors)  // the first failing factor's error, whatever the threads
     if (err) std::rethrow_exception(err);
-  return variances;
 }
 
-/// The points in the surface's layout (window by window, each window's factors in
-/// order), written once and in order: the surface is the largest array the engine
-/// makes (64 bytes a point), so it is reserved on huge pages and never zero-filled.
-std::vector<AllanPoint> assemble_points(const SweepInput& in, const double* variances) {
-  const Estimator e = in.options.estimator;
-  const long order = traits(e).difference.order;
+/// Each point's class (factor by factor, as the deviations; the holes past a window's
+/// grid 0 in both arrays): its noise type, from
+/// `alphas` (the surface's long form) or the options' fixed alpha, with its window's
+/// length and its factor.
+void assign_classes(const SweepInput& in, DavarSurface& surface) {
   const std::size_t w = in.windows.size();
-  std::vector<EdfCache> caches;
-  caches.reserve(in.layout.ms.size());
-  for (const long m : in.layout.ms) caches.emplace_back(e, m, in.options);
-  std::vector<AllanPoint> points;
-  points.reserve(in.layout.first_point.back());
-  system::advise_huge_pages(points.data(), points.capacity() * sizeof(AllanPoint));
-  for (std::size_t k = 0; k < w; ++k) {
-    const long length = in.windows[k].length;
-    const std::size_t first = in.layout.first_point[k];
-    for (std::size_t j = 0; first + j < in.layout.first_point[k + 1]; ++j) {
-      const long m = in.layout.ms[j];
-      const double deviation = std::sqrt(variances[j * w + k]);
+  for (std::size_t j = 0; j < in.layout.ms.size(); ++j) {
+    ClassCache cache(in.options.estimator, in.layout.ms[j], in.options, surface.classes);
+    std::uint32_t* row = surface.point_class.data() + j * w;
+    for (std::size_t k = 0; k < w; ++k) {
+      const std::size_t first = in.layout.first_point[k];
+      if (first + j >= in.layout.first_point[k + 1]) {  // a hole: deviation 0, class 0
+        surface.deviations[j * w + k] = 0.0;
+        row[k] = 0;
+        continue;
+      }
       const int alpha = in.alphas.empty() ? in.options.noise.alpha : in.alphas[first + j];
-      const EdfEntry& f = caches[j].get(alpha, length);
-      points.push_back(AllanPoint{.tau_s = static_cast<double>(m) * in.tau0,
-                                  .m = m,
-                                  .n_terms = length + 1 - order * m,  // term_count
-                                  .deviation = deviation,
-                                  .ci_low = deviation * f.low,
-                                  .ci_high = deviation * f.high,
-                                  .edf = f.edf,
-                                  .alpha = alpha});
+      row[k] = cache.get(alpha, in.windows[k].length);
     }
   }
-  return points;
+  if (surface.classes.empty()) surface.classes.push_back({});
 }
 
 std::vector<int> surface_alphas(std::span<const double> phase, std::span<const DavarWindow> windows,
@@ -311,7 +292,8 @@ DavarSurface davar(std::span<const double> phase, double tau0, const units::Unit
   const std::vector<int> alphas = surface_alphas(phase, windows, layout, options);
   const QueryOrder order = query_order(windows);
   const SweepInput in{phase, tau0, windows, layout, order, alphas, options};
-  surface.points = assemble_points(in, all_variances(in, options.threads).get());
+  all_deviations(in, options.threads, surface.deviations);
+  assign_classes(in, surface);
   return surface;
 }
 

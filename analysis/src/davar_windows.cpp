@@ -1,5 +1,5 @@
 // DAVAR windows: fixed windows, the placement at the record's ends, the options' checks
-// and the surface's accessors (docs/davar.md, "Windows and their placement").
+// (docs/davar.md, "Windows and their placement").
 #include <algorithm>
 #include <string>
 
@@ -89,21 +89,6 @@ void DavarOptions::validate() const {
                          ", " + text::number(traits(estimator).max_alpha) + "] (the range " +
                          std::string(name(estimator)) + " can measure)",
                      {.key = "noise.alpha", .value = text::number(noise.alpha)});
-}
-
-std::span<const AllanPoint> DavarSurface::window_points(std::size_t k) const {
-  GYRONOISE_EXPECTS(k + 1 < first_point.size());
-  return std::span<const AllanPoint>(points).subspan(first_point[k],
-                                                     first_point[k + 1] - first_point[k]);
-}
-
-AllanCurve DavarSurface::curve(std::size_t k) const {
-  const auto pts = window_points(k);
-  return AllanCurve{.estimator = estimator,
-                    .points = std::vector<AllanPoint>(pts.begin(), pts.end()),
-                    .rate_unit = rate_unit,
-                    .tau0_s = tau0_s,
-                    .n_phase_points = windows[k].length + 1};
 }
 
 }  // namespace gyronoise::analysis

@@ -22,10 +22,6 @@ using analysis::TermEstimate;
 using analysis::TrackPoint;
 using Json = nlohmann::ordered_json;
 
-std::span<const AllanPoint> points_of(const DavarReport& r, std::size_t k) {
-  const auto& first = r.surface.first_point;
-  return std::span<const AllanPoint>(r.surface.points).subspan(first[k], first[k + 1] - first[k]);
-}
 
 double window_centre_s(const DavarReport& r, std::size_t k) {
   const analysis::DavarWindow& w = r.surface.windows[k];
@@ -102,7 +98,7 @@ std::string tau_block(const DavarReport& r) {
   std::vector<long> ms;
   std::vector<std::vector<double>> values;
   std::vector<double> taus;
-  for (const AllanPoint& p : r.surface.points) {
+  r.surface.for_each_point([&](std::size_t, std::size_t, const AllanPoint& p) {
     const auto at = std::lower_bound(ms.begin(), ms.end(), p.m);
     const auto i = static_cast<std::size_t>(at - ms.begin());
     if (at == ms.end() || *at != p.m) {
@@ -111,7 +107,7 @@ std::string tau_block(const DavarReport& r) {
       values.insert(values.begin() + static_cast<std::ptrdiff_t>(i), std::vector<double>{});
     }
     values[i].push_back(p.deviation);
-  }
+  });
   const std::string u = " [" + r.deviation_unit + "]";
   std::string out = "\n# deviation over the windows, per tau\n";
   append_row(out, '#', {{"tau [s]", 12}, {"m", 9}, {"windows", 9}, {"least" + u, 18}, {"median" + u, 18},
@@ -238,7 +234,7 @@ Json surface_json(const DavarReport& r) {
   Json t = Json::array(), length = Json::array(), tau = Json::array(), m = Json::array(), n = Json::array(),
        dev = Json::array(), low = Json::array(), high = Json::array(), edf = Json::array(), alpha = Json::array();
   for (std::size_t k = 0; k < r.surface.windows.size(); ++k)
-    for (const AllanPoint& p : points_of(r, k)) {
+    for (const AllanPoint& p : r.surface.window_points(k)) {
       t.push_back(r.time_s(k));
       length.push_back(r.surface.windows[k].length);
       tau.push_back(p.tau_s);
@@ -277,12 +273,13 @@ double DavarReport::time_s(std::size_t k) const {
 void DavarReport::check() const {
   const std::size_t windows = surface.windows.size();
   GYRONOISE_EXPECTS(windows > 0 && surface.first_point.size() == windows + 1);
-  GYRONOISE_EXPECTS(surface.first_point.back() == surface.points.size());
+  GYRONOISE_EXPECTS(surface.deviations.size() == surface.ms.size() * windows);
   GYRONOISE_EXPECTS(index.size() == windows);
   for (const double v : index) GYRONOISE_EXPECTS(std::isfinite(v));
-  for (const AllanPoint& p : surface.points)
+  surface.for_each_point([](std::size_t, std::size_t, const AllanPoint& p) {
     GYRONOISE_EXPECTS(std::isfinite(p.tau_s) && std::isfinite(p.deviation) && std::isfinite(p.ci_low) &&
                       std::isfinite(p.ci_high) && std::isfinite(p.edf));
+  });
   if (!tracks) return;
   GYRONOISE_EXPECTS(tracks->points.size() == windows);
   for (const TrackPoint& p : tracks->points) {
@@ -312,10 +309,10 @@ std::string davar_surface_csv(const DavarReport& r) {
   r.check();
   const std::string u = " [" + r.deviation_unit + "]";
   std::string out = "t_s,window_samples,tau_s,m,n,deviation" + u + ",ci_low" + u + ",ci_high" + u + ",edf,alpha\n";
-  out.reserve(out.size() + 96 * r.surface.points.size());
+  out.reserve(out.size() + 96 * r.surface.size());
   for (std::size_t k = 0; k < r.surface.windows.size(); ++k) {
     const std::string lead = cell(r.time_s(k)) + "," + std::to_string(r.surface.windows[k].length) + ",";
-    for (const AllanPoint& p : points_of(r, k))
+    for (const AllanPoint& p : r.surface.window_points(k))
       out += lead + cell(p.tau_s) + "," + std::to_string(p.m) + "," + std::to_string(p.n_terms) + "," +
              cell(p.deviation) + "," + cell(p.ci_low) + "," + cell(p.ci_high) + "," + cell(p.edf) + "," +
              std::to_string(p.alpha) + "\n";

@@ -24,9 +24,6 @@ constexpr const char* kTruthColour = "#000000";
 constexpr const char* kPalette =
     "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
 
-std::span<const analysis::AllanPoint> points_of(const analysis::DavarSurface& s, std::size_t k) {
-  return std::span<const analysis::AllanPoint>(s.points).subspan(s.first_point[k], s.first_point[k + 1] - s.first_point[k]);
-}
 
 void check(const DavarPicture& p) {
   GYRONOISE_EXPECTS(p.surface != nullptr && !p.surface->windows.empty());
@@ -99,7 +96,7 @@ Rows surface_scans(const DavarPicture& p, const DavarPlotOptions& o) {
   Rows rows;
   for (const std::size_t k : drawn_windows(p.times_s.size(), o.max_times)) {
     if (!rows.empty()) rows.push_back({});
-    for (const auto& pt : points_of(*p.surface, k))
+    for (const auto& pt : p.surface->window_points(k))
       if (pt.deviation > 0) rows.push_back({p.times_s[k], pt.tau_s, pt.deviation});
   }
   return rows;
@@ -119,7 +116,7 @@ Rows heatmap_boxes(const DavarPicture& p, const DavarPlotOptions& o) {
   const std::vector<std::size_t> drawn = drawn_windows(p.times_s.size(), o.max_times);
   for (std::size_t j = 0; j < drawn.size(); ++j) {
     const auto [t_low, t_high] = time_edges(p.times_s, drawn, j);
-    const auto pts = points_of(*p.surface, drawn[j]);
+    const auto pts = p.surface->window_points(drawn[j]);
     for (std::size_t i = 0; i < pts.size(); ++i) {
       if (!(pts[i].deviation > 0)) continue;
       const double tau = pts[i].tau_s;

@@ -64,21 +64,21 @@ long step_samples(const py::handle& step, double tau0, long intervals) {
   return analysis::step_samples(length_of(step, "step", analysis::LengthKind::step), tau0, {.key = "step"});
 }
 
-py::dict surface_dict(const analysis::DavarSurface& s, double factor, const std::string& unit, long step) {
-  const std::size_t n = s.points.size();
+py::dict surface_dict(const analysis::DavarSurface& s, const std::string& unit, long step) {
+  const std::size_t n = s.size();
   std::vector<double> t(n), tau(n), deviation(n), low(n), high(n), edf(n);
   std::vector<std::int64_t> window(n), m(n), terms(n), alpha(n);
   for (std::size_t k = 0; k < s.windows.size(); ++k)
-    for (std::size_t i = s.first_point[k]; i < s.first_point[k + 1]; ++i) {
-      const analysis::AllanPoint& p = s.points[i];
+    for (std::size_t j = 0, i = s.first_point[k]; i < s.first_point[k + 1]; ++i, ++j) {
+      const analysis::AllanPoint p = s.point(k, j);
       window[i] = static_cast<std::int64_t>(k);
       t[i] = static_cast<double>(s.windows[k].centre) * s.tau0_s;
       tau[i] = p.tau_s;
       m[i] = p.m;
       terms[i] = p.n_terms;
-      deviation[i] = p.deviation * factor;
-      low[i] = p.ci_low * factor;
-      high[i] = p.ci_high * factor;
+      deviation[i] = p.deviation;
+      low[i] = p.ci_low;
+      high[i] = p.ci_high;
       edf[i] = p.edf;
       alpha[i] = p.alpha;
     }
@@ -372,7 +372,8 @@ py::dict davar(const py::handle& data, double rate_hz, const py::handle& window,
     surface = analysis::davar(phase, record.tau0_s, native, chosen.windows, o);
     if (track) fitted = analysis::coefficient_tracks(surface, *track);
   }
-  py::dict d = surface_dict(surface, units::convert(1.0, native, *shown), std::string(shown->symbol), chosen.step);
+  surface = analysis::in_unit(std::move(surface), *shown);  // as the CLI converts it
+  py::dict d = surface_dict(surface, std::string(shown->symbol), chosen.step);
   d["index_name"] = std::string(analysis::name(index));
   d["index"] = to_array(chosen.index);
   d["window_rule"] = chosen.rule;

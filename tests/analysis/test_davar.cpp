@@ -67,11 +67,12 @@ double relative(double a, double b) {
 void expect_same_surface(const DavarSurface& fast, const DavarSurface& ref, double tolerance) {
   ASSERT_EQ(fast.windows, ref.windows);
   ASSERT_EQ(fast.first_point, ref.first_point);
-  ASSERT_EQ(fast.points.size(), ref.points.size());
+  const std::vector<AllanPoint> fast_points = fast.all_points(), ref_points = ref.all_points();
+  ASSERT_EQ(fast_points.size(), ref_points.size());
   double worst = 0.0;
-  for (std::size_t i = 0; i < fast.points.size(); ++i) {
-    const AllanPoint& f = fast.points[i];
-    const AllanPoint& r = ref.points[i];
+  for (std::size_t i = 0; i < fast_points.size(); ++i) {
+    const AllanPoint& f = fast_points[i];
+    const AllanPoint& r = ref_points[i];
     ASSERT_EQ(f.m, r.m) << i;
     ASSERT_EQ(f.n_terms, r.n_terms) << i;
     ASSERT_EQ(f.alpha, r.alpha) << i;
@@ -195,7 +196,7 @@ TEST(DavarEngine, GeneratedGridStopsAtAThirdOfEachWindow) {
   EXPECT_EQ(c.tau0_s, 0.5);
   EXPECT_EQ(c.points.back().tau_s, 8.0);
   EXPECT_EQ(c.points.back().n_terms, 96 - 32);  // oadev: N - 2m
-  EXPECT_EQ(s.points.size(), 10u + 5u + 1u);
+  EXPECT_EQ(s.size(), 10u + 5u + 1u);
 }
 
 // ---- the fast engine against the reference ----------------------------------------
@@ -252,10 +253,11 @@ TEST(DavarEngine, ThreadCountDoesNotChangeABit) {
     const DavarSurface a = davar(x, 0.01, rad_s(), windows, one);
     for (const DavarOptions* o : {&two, &seven}) {
       const DavarSurface b = davar(x, 0.01, rad_s(), windows, *o);
-      ASSERT_EQ(a.points.size(), b.points.size());
-      for (std::size_t i = 0; i < a.points.size(); ++i) {
-        const AllanPoint& p = a.points[i];
-        const AllanPoint& q = b.points[i];
+      const std::vector<AllanPoint> a_points = a.all_points(), b_points = b.all_points();
+      ASSERT_EQ(a_points.size(), b_points.size());
+      for (std::size_t i = 0; i < a_points.size(); ++i) {
+        const AllanPoint& p = a_points[i];
+        const AllanPoint& q = b_points[i];
         EXPECT_TRUE(p.m == q.m && p.n_terms == q.n_terms && p.alpha == q.alpha &&
                     std::memcmp(&p.deviation, &q.deviation, sizeof(double)) == 0 &&
                     std::memcmp(&p.ci_low, &q.ci_low, sizeof(double)) == 0 &&
@@ -306,7 +308,8 @@ TEST(DavarEngine, NonFinitePhaseIsAnInputErrorAndNoWindowsAnEmptySurface) {
   EXPECT_EQ(error_key([&] { davar(x, 0.01, rad_s(), w, fixed_alpha); }), "phase data");
   EXPECT_THROW(davar_reference(x, 0.01, rad_s(), w, fixed_alpha), InputError);
   const DavarSurface empty = davar(x, 0.01, rad_s(), {}, {});
-  EXPECT_TRUE(empty.points.empty());
+  EXPECT_EQ(empty.size(), 0u);
+  EXPECT_TRUE(empty.deviations.empty());
   EXPECT_EQ(empty.first_point, (std::vector<std::size_t>{0}));
 }
 

@@ -50,15 +50,16 @@ DavarSurface plain_surface(const std::vector<double>& phase, const std::vector<D
   s.rate_unit = rad_per_s();
   s.tau0_s = kTau0;
   s.first_point.push_back(0);
+  std::vector<AllanPoint> points;
   for (const auto& w : windows) {
     AllanOptions o;
     o.taus = octave_to_third(w.length);
     const std::span<const double> slice(phase.data() + w.start, static_cast<std::size_t>(w.length + 1));
     const AllanCurve c = allan(Estimator::oadev, slice, kTau0, rad_per_s(), o);
-    s.points.insert(s.points.end(), c.points.begin(), c.points.end());
-    s.first_point.push_back(s.points.size());
+    points.insert(points.end(), c.points.begin(), c.points.end());
+    s.first_point.push_back(points.size());
   }
-  return s;
+  return DavarSurface::from_points(s.estimator, s.windows, s.first_point, points, s.rate_unit, s.tau0_s);
 }
 
 /// White FM rate samples with N (rad/sqrt(s)) = n_before up to sample `step_at`, n_after
@@ -280,8 +281,7 @@ TEST(DavarTracks, UnfittableWindowFlagged) {
   const auto phase = white_fm_phase(n, 1e-3, 1e-3, n, 9);
   DavarSurface surface = plain_surface(phase, centred_windows(n, 1001, 100));
   const std::size_t bad = 3;
-  for (std::size_t j = surface.first_point[bad]; j < surface.first_point[bad + 1]; ++j)
-    surface.points[j].deviation = 0.0;
+  for (std::size_t j = 0; j < surface.count(bad); ++j) surface.deviation(bad, j) = 0.0;
   const CoefficientTracks tracks = coefficient_tracks(surface);
   for (std::size_t k = 0; k < tracks.points.size(); ++k) {
     const TrackPoint& p = tracks.points[k];

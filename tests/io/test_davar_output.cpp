@@ -41,14 +41,15 @@ io::DavarReport report() {
   r.time_offset_s = 10.0;
   r.window_rule = "fixed, 7 samples (0.7 s)";
   r.step_samples = 5;
-  r.surface.tau0_s = 0.1;
-  r.surface.windows = {{.centre = 3, .start = 0, .length = 7}, {.centre = 8, .start = 5, .length = 7}};
-  r.surface.first_point = {0, 2, 4};
+  std::vector<analysis::AllanPoint> points;
   for (int k = 0; k < 2; ++k)
     for (long m : {1L, 2L})
-      r.surface.points.push_back({.tau_s = 0.1 * static_cast<double>(m), .m = m, .n_terms = 7 - 2 * m + 1,
+      points.push_back({.tau_s = 0.1 * static_cast<double>(m), .m = m, .n_terms = 7 - 2 * m + 1,
                                   .deviation = 2.0 / static_cast<double>(m), .ci_low = 1.0, .ci_high = 3.0,
                                   .edf = 4.5, .alpha = 0});
+  r.surface = analysis::DavarSurface::from_points(
+      analysis::Estimator::oadev, {{.centre = 3, .start = 0, .length = 7}, {.centre = 8, .start = 5, .length = 7}},
+      {0, 2, 4}, points, std::nullopt, 0.1);
   r.deviation_unit = "deg/h";
   r.index_name = "kurtosis";
   r.index = {3.1, 2.9};
@@ -121,7 +122,7 @@ TEST(DavarOutput, TableCountsResolvedWindows) {
 
 TEST(DavarOutput, RefusesANonFiniteNumber) {
   io::DavarReport r = report();
-  r.surface.points[1].deviation = std::numeric_limits<double>::quiet_NaN();
+  r.surface.deviation(0, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(io::davar_surface_csv(r), std::logic_error);
   r = report();
   r.index.pop_back();  // the parts disagree in size

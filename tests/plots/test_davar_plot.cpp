@@ -31,6 +31,7 @@ analysis::DavarSurface surface(Length length) {
   analysis::DavarSurface s;
   s.tau0_s = kTau0;
   s.first_point.push_back(0);
+  std::vector<analysis::AllanPoint> points;
   for (long c = 1500; c < 58500; c += 100) {
     const long L = length(c);
     s.windows.push_back({.centre = c, .start = c - (L - 1) / 2, .length = L});
@@ -38,12 +39,12 @@ analysis::DavarSurface surface(Length length) {
     for (long m = 1; m <= L / 3; m *= 2) {
       const double tau = static_cast<double>(m) * kTau0;
       const double dev = level * 0.3 / std::sqrt(tau);
-      s.points.push_back({.tau_s = tau, .m = m, .n_terms = L - 2 * m + 1, .deviation = dev, .ci_low = 0.9 * dev,
+      points.push_back({.tau_s = tau, .m = m, .n_terms = L - 2 * m + 1, .deviation = dev, .ci_low = 0.9 * dev,
                           .ci_high = 1.1 * dev, .edf = 100, .alpha = 0});
     }
-    s.first_point.push_back(s.points.size());
+    s.first_point.push_back(points.size());
   }
-  return s;
+  return analysis::DavarSurface::from_points(s.estimator, s.windows, s.first_point, points, s.rate_unit, s.tau0_s);
 }
 
 analysis::CoefficientTracks tracks(const analysis::DavarSurface& s) {
@@ -158,7 +159,7 @@ TEST_F(DavarPlot, RefusesBadOptionsAndAnEmptySurface) {
   plots::DavarPlotOptions o;
   o.max_times = 1;
   EXPECT_THROW(plots::plot_davar_heatmap(dir_ / "x.png", p, o), InputError);
-  for (auto& pt : s.points) pt.deviation = 0.0;  // nothing a log axis shows
+  for (double& d : s.deviations) d = 0.0;  // nothing a log axis shows
   EXPECT_THROW(plots::plot_davar_surface(dir_ / "x.png", p), InputError);
   EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }

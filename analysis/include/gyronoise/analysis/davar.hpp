@@ -8,12 +8,14 @@
 // points), or L + 1 angle readings of an angle record. Every point of a window carries the
 // term count, noise type, EDF and interval that allan() gives for the same stretch.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
 
 #include "gyronoise/analysis/allan.hpp"
+#include "gyronoise/core/system_memory.hpp"
 #include "gyronoise/core/units.hpp"
 
 namespace gyronoise::analysis {
@@ -74,22 +76,69 @@ struct DavarOptions {
   void validate() const;
 };
 
-/// A DAVAR surface: for each window, one AllanPoint per tau of its grid (in order), in
-/// the record's rate unit.
+/// What every point of one (window length, factor, noise type) shares: the EDF and the
+/// interval per unit deviation (edf.hpp, deviation_interval: an interval scales with its
+/// deviation), so that a surface stores per point only its deviation and this class.
+struct DavarPointClass {
+  int alpha = 0;      ///< the noise type used for the EDF
+  double edf = 0.0;
+  double low = 0.0;   ///< ci_low / deviation
+  double high = 0.0;  ///< ci_high / deviation
+  bool operator==(const DavarPointClass&) const = default;
+};
+
+/// A DAVAR surface: for each window, one point per tau of its grid (ms[0 .. count), in
+/// order), in the record's rate unit. Compact (docs/davar.md, "The surface in memory"):
+/// per point a deviation and a class index (12 bytes), stored factor by factor; tau,
+/// m, the term count, EDF, noise type and interval follow from the window, the factor
+/// and the class. point(k, j) and window_points(k) give AllanPoints.
 struct DavarSurface {
   Estimator estimator = Estimator::oadev;
   std::vector<DavarWindow> windows;
-  /// Points of window k are points[first_point[k] .. first_point[k + 1]); size windows + 1.
+  /// Window k has first_point[k + 1] - first_point[k] points, numbered first_point[k] +
+  /// j in the surface's long form (window by window); size windows + 1.
   std::vector<std::size_t> first_point;
-  std::vector<AllanPoint> points;
+  std::vector<long> ms;  ///< ascending factors; window k's grid is a prefix of them
+  /// Per (factor j, window k), at j * windows.size() + k: the deviation and the index
+  /// into `classes` (entries past a window's grid are 0 and not points). On huge pages.
+  std::vector<double, system::HugePageAllocator<double>> deviations;
+  std::vector<std::uint32_t, system::HugePageAllocator<std::uint32_t>> point_class;
+  std::vector<DavarPointClass> classes;
   std::optional<units::Unit> rate_unit;
   double tau0_s = 0.0;
 
-  std::span<const AllanPoint> window_points(std::size_t k) const;
+  std::size_t size() const { return first_point.empty() ? 0 : first_point.back(); }
+  std::size_t count(std::size_t k) const { return first_point[k + 1] - first_point[k]; }
+  /// Point j of window k (j < count(k)).
+  AllanPoint point(std::size_t k, std::size_t j) const;
+  double& deviation(std::size_t k, std::size_t j) { return deviations[j * windows.size() + k]; }
+  double deviation(std::size_t k, std::size_t j) const { return deviations[j * windows.size() + k]; }
+  std::vector<AllanPoint> window_points(std::size_t k) const;
+  /// Every point in the long form (window by window): size() AllanPoints, 64 bytes each.
+  std::vector<AllanPoint> all_points() const;
+  /// f(k, j, point(k, j)) for every point, window by window, taus ascending.
+  template <class F>
+  void for_each_point(const F& f) const {
+    for (std::size_t k = 0; k < windows.size(); ++k)
+      for (std::size_t j = 0; j < count(k); ++j) f(k, j, point(k, j));
+  }
   /// Window k as an AllanCurve (unit, tau0, n_phase_points = length + 1), ready for
   /// in_unit() and fit_input().
   AllanCurve curve(std::size_t k) const;
+
+  /// A surface from its points, window by window (points[first_point[k] + j] = point j of
+  /// window k): for tests and for callers that build a surface by other means. ms are the
+  /// factors of the window with the most points. Preconditions: the sizes agree and each
+  /// window's factors are a prefix of ms.
+  static DavarSurface from_points(Estimator estimator, std::vector<DavarWindow> windows,
+                                  std::vector<std::size_t> first_point, std::span<const AllanPoint> points,
+                                  std::optional<units::Unit> rate_unit, double tau0_s);
 };
+
+/// The surface with its deviations and intervals in `rate_unit` (of the same dimension),
+/// by one factor as in_unit() converts a curve (allan.hpp). Throws InputError (source
+/// "surface", key "unit") for a surface without a unit or a unit of another dimension.
+DavarSurface in_unit(DavarSurface surface, const units::Unit& rate_unit);
 
 /// The fast exact engine: per tau one pass over the phase (prefix sums of the squared
 /// second, or third, differences, accumulated in double-double), then O(1) per window;

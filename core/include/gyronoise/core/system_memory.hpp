@@ -4,6 +4,9 @@
 // and the advice given to the kernel about large buffers (the one home of madvise).
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <limits>
+#include <new>
 #include <string>
 
 namespace gyronoise::system {
@@ -36,5 +39,45 @@ void advise_huge_pages(const void* data, std::size_t bytes) noexcept;
 /// front to back (MADV_SEQUENTIAL: read ahead further, drop pages behind). data must
 /// be page-aligned, as mmap returns it. Advice only, like advise_huge_pages.
 void advise_sequential(const void* data, std::size_t bytes) noexcept;
+
+/// An allocator for arrays of megabytes written once: an allocation of at least one huge
+/// page is aligned to kHugePageBytes and rounded up to whole huge pages, so that
+/// advise_huge_pages covers all of it (std::vector's own buffers are not aligned, and
+/// their edges stay in 4 KiB pages); smaller ones come from operator new. Its elements
+/// are default-initialised (resize() leaves a double unwritten, without the memset that
+/// would touch every page twice): the owner writes each before it is read.
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+
+  T* allocate(std::size_t n) {
+    if (n > std::numeric_limits<std::size_t>::max() / sizeof(T) - kHugePageBytes) throw std::bad_array_new_length();
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kHugePageBytes) return static_cast<T*>(::operator new(bytes));
+    const std::size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    void* p = std::aligned_alloc(kHugePageBytes, rounded);
+    if (p == nullptr) throw std::bad_alloc();
+    advise_huge_pages(p, rounded);
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < kHugePageBytes)
+      ::operator delete(p);
+    else
+      std::free(p);
+  }
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;  // default-initialised: see above
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(static_cast<Args&&>(args)...);
+  }
+  friend bool operator==(const HugePageAllocator&, const HugePageAllocator&) noexcept { return true; }
+};
 
 }  // namespace gyronoise::system
