@@ -360,7 +360,11 @@ std::pair<double, double> chi_square_quantiles(double nu, double q) {
     const auto cube = [&](double zz) { return nu * std::pow(1.0 - h + zz * std::sqrt(h), 3); };
     return {cube(-z), cube(z)};
   }
-  const boost::math::chi_squared chi2(nu);
+  // In double, not promoted to long double (Boost's default): the x87 powl and expl
+  // were half of a DAVAR surface's interval cost, and double keeps Boost's accuracy of a
+  // few ulps (docs/davar.md, "The surface in memory").
+  using Double = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+  const boost::math::chi_squared_distribution<double, Double> chi2(nu);
   return {boost::math::quantile(chi2, q), boost::math::quantile(boost::math::complement(chi2, q))};
 }
 
