@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
     const auto trace = ga::adaptive_windows(rate(), kTau0, o);
     const auto x = ga::phase_from_rate(rate(), kTau0);
     const auto surface = ga::davar(x, kTau0, gyronoise::units::find_unit("rad/s"), trace.windows, ga::DavarOptions{});
-    std::printf("%zu points", surface.size());
+    std::printf("%zu points, %zu point classes", surface.size(), surface.classes.size());
     if (argc == 3 && std::string(argv[2]) == "digest")
       std::printf(", digest %016llx",
                   static_cast<unsigned long long>(gyronoise::bench::surface_digest(surface)));

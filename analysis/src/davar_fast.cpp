@@ -17,6 +17,7 @@
 #include <unordered_map>
 
 #include "davar_layout.hpp"
+#include "edf_cache.hpp"
 #include "gyronoise/analysis/davar.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/system_memory.hpp"
@@ -111,7 +112,7 @@ class ClassCache {
     if (key == last_key_) return last_;
     auto [it, inserted] = index_.try_emplace(key, static_cast<std::uint32_t>(classes_.size()));
     if (inserted) {
-      const double nu = edf(e_, alpha, m_, length + 1, options_.edf_model);
+      const double nu = detail::edf(e_, alpha, m_, length + 1, options_.edf_model, lag_sums_);
       const Interval unit = deviation_interval(1.0, nu, options_.confidence);
       classes_.push_back({.alpha = alpha, .edf = nu, .low = unit.low, .high = unit.high});
     }
@@ -125,6 +126,7 @@ class ClassCache {
   const DavarOptions& options_;
   std::vector<DavarPointClass>& classes_;
   std::unordered_map<std::int64_t, std::uint32_t> index_;
+  detail::EdfLagCache lag_sums_;  // Greenhall's kernel sums, shared by every length
   std::int64_t last_key_ = -1;
   std::uint32_t last_ = 0;
 };

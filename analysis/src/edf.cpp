@@ -33,6 +33,7 @@
 #include <string>
 #include <utility>
 
+#include "edf_cache.hpp"
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/core/error.hpp"
 
@@ -161,24 +162,38 @@ double sz(double t, const PhaseFilter& f, int alpha, int d) {
   return sum;
 }
 
-/// [GR03] BasicSum: sum over lags |j| < J of (1 - |j|/M) sz(j/S)^2. (The paper's extra
-/// term (1 - J/M) sz(J/S)^2 vanishes identically: either J = M or J/S = d + 1, beyond
-/// the support of sz, so it is left out.)
-double basic_sum(double J, double M, double S, const PhaseFilter& f, int alpha, int d) {
+// [GR03] BasicSum = sum over lags |j| < J of (1 - |j|/M) sz(j/S)^2 = sz(0)^2 + 2 (A - B /
+// M) with the lag sums A, B of edf_cache.hpp: they do not depend on M, so edf() at one
+// (alpha, m) for many record lengths evaluates the kernels once (EdfLagCache). (The
+// paper's extra term (1 - J/M) sz(J/S)^2 vanishes identically: either J = M or J/S =
+// d + 1, beyond the support of sz, so it is left out.)
+
+detail::EdfLagSums lag_sums(double J, double S, const PhaseFilter& f, int alpha, int d) {
   const double s0 = sz(0.0, f, alpha, d);
-  double sum = s0 * s0;
+  detail::EdfLagSums out{.s0_squared = s0 * s0};
   const long jmax = static_cast<long>(J);
   for (long j = 1; j < jmax; ++j) {
     const double v = sz(static_cast<double>(j) / S, f, alpha, d);
-    sum += 2.0 * (1.0 - static_cast<double>(j) / M) * v * v;
+    out.a += v * v;
+    out.b += static_cast<double>(j) * v * v;
   }
-  return sum;
+  return out;
+}
+
+double basic_sum(const detail::EdfLagSums& l, double M) { return l.s0_squared + 2.0 * (l.a - l.b / M); }
+
+/// The lag sums of (J, S, f, alpha, d), from `cache` when it holds them.
+detail::EdfLagSums cached_lag_sums(detail::EdfLagCache* cache, double J, double S, const PhaseFilter& f, int alpha, int d) {
+  if (cache == nullptr) return lag_sums(J, S, f, alpha, d);
+  return cache->get({.alpha = alpha, .d = d, .J = J, .S = S, .F = f.F, .discrete_m = f.discrete_m},
+                    [&] { return lag_sums(J, S, f, alpha, d); });
 }
 
 /// [GR03]: edf = sz(0)^2 M / BasicSum.
-double direct_edf(double J, double M, double S, const PhaseFilter& f, int alpha, int d) {
-  const double s0 = sz(0.0, f, alpha, d);
-  return s0 * s0 * M / basic_sum(J, M, S, f, alpha, d);
+double direct_edf(double J, double M, double S, const PhaseFilter& f, int alpha, int d,
+                  detail::EdfLagCache* cache) {
+  const detail::EdfLagSums l = cached_lag_sums(cache, J, S, f, alpha, d);
+  return l.s0_squared * M / basic_sum(l, M);
 }
 
 struct Coefficients {
@@ -244,6 +259,13 @@ double edf_white_pm_unmodified(int d, double M, double r) {
 
 double greenhall_edf(int alpha, FiniteDifference difference, long m, long n_phase_points,
                      EdfModel model) {
+  return detail::greenhall_edf(alpha, difference, m, n_phase_points, model, nullptr);
+}
+
+namespace detail {
+
+double greenhall_edf(int alpha, FiniteDifference difference, long m, long n_phase_points, EdfModel model,
+                     EdfLagCache* cache) {
   const int d = difference.order;
   const bool modified = difference.modified;
   GYRONOISE_EXPECTS(d >= 1 && d <= 3);
@@ -268,27 +290,27 @@ double greenhall_edf(int alpha, FiniteDifference difference, long m, long n_phas
   if (modified) {  // case 1: modified variances, every alpha
     if (J <= kJmax) {
       const PhaseFilter f = (sampled && m <= 1000) ? discrete_average(m) : averaged(1.0);
-      return direct_edf(J, M, S, f, alpha, d);
+      return direct_edf(J, M, S, f, alpha, d, cache);
     }
     if (r > d + 1) {
       const auto c = table_entry(kTable1, alpha, d);
       return r / (c.a0 - c.a1 / r);
     }
-    return direct_edf(kJmax, kJmax, kJmax / r, averaged(1.0), alpha, d);
+    return direct_edf(kJmax, kJmax, kJmax / r, averaged(1.0), alpha, d, nullptr);
   }
   if (alpha <= 0) {  // case 2: unmodified, alpha <= 0
     if (J <= kJmax) {
       const bool finite_f = !sampled && md * (d + 1) <= kJmax;
-      return direct_edf(J, M, S, finite_f ? averaged(md) : point_samples(), alpha, d);
+      return direct_edf(J, M, S, finite_f ? averaged(md) : point_samples(), alpha, d, cache);
     }
     if (r > d + 1) {
       const auto c = table_entry(kTable2, alpha, d);
       return r / (c.a0 - c.a1 / r);
     }
-    return direct_edf(kJmax, kJmax, kJmax / r, point_samples(), alpha, d);
+    return direct_edf(kJmax, kJmax, kJmax / r, point_samples(), alpha, d, nullptr);
   }
   if (alpha == 1) {  // case 3: unmodified, flicker PM
-    if (J <= kJmax) return direct_edf(J, M, S, averaged(md), 1, d);
+    if (J <= kJmax) return direct_edf(J, M, S, averaged(md), 1, d, cache);
     const auto b = kTable3[d - 1];
     const double norm = b.a0 + b.a1 * std::log(md);
     if (r > d + 1) {
@@ -296,10 +318,12 @@ double greenhall_edf(int alpha, FiniteDifference difference, long m, long n_phas
       return norm * norm * r / (c.a0 - c.a1 / r);
     }
     const double mp = kJmax / r;
-    return norm * norm * kJmax / basic_sum(kJmax, kJmax, mp, averaged(mp), 1, d);
+    return norm * norm * kJmax / basic_sum(lag_sums(kJmax, mp, averaged(mp), 1, d), kJmax);
   }
   return edf_white_pm_unmodified(d, M, r);  // case 4: unmodified, white PM
 }
+
+}  // namespace detail
 
 namespace {
 
@@ -330,7 +354,10 @@ double edf(Estimator e, int alpha, long m, long n_phase_points) {
   return edf(e, alpha, m, n_phase_points, EdfModel::stable32);
 }
 
-double edf(Estimator e, int alpha, long m, long n_phase_points, EdfModel model) {
+namespace {
+
+double checked_edf(Estimator e, int alpha, long m, long n_phase_points, EdfModel model,
+                   detail::EdfLagCache* cache) {
   GYRONOISE_EXPECTS(m >= 1);
   const EstimatorTraits& t = traits(e);
   if (alpha > t.max_alpha || alpha < t.min_alpha)
@@ -339,10 +366,20 @@ double edf(Estimator e, int alpha, long m, long n_phase_points, EdfModel model) 
                            "] for " + std::string(t.name));
   const double nu = t.edf_family == EdfFamily::total
                         ? edf_totdev(alpha, m, n_phase_points)
-                        : greenhall_edf(alpha, t.difference, m, n_phase_points, model);
+                        : detail::greenhall_edf(alpha, t.difference, m, n_phase_points, model, cache);
   // Every branch is a positive ratio (BasicSum > 0; a0 > a1 / r whenever r > d + 1).
   GYRONOISE_EXPECTS(std::isfinite(nu) && nu > 0.0);
   return nu;
+}
+
+}  // namespace
+
+double edf(Estimator e, int alpha, long m, long n_phase_points, EdfModel model) {
+  return checked_edf(e, alpha, m, n_phase_points, model, nullptr);
+}
+
+double detail::edf(Estimator e, int alpha, long m, long n_phase_points, EdfModel model, EdfLagCache& cache) {
+  return checked_edf(e, alpha, m, n_phase_points, model, &cache);
 }
 
 namespace {
