@@ -84,6 +84,22 @@ std::vector<std::size_t> ascending(std::size_t n, const Key& key) {
   std::iota(order.begin(), order.end(), std::size_t{0});
   const auto before = [&](std::size_t a, std::size_t b) { return key(a) < key(b); };
   if (std::is_sorted(order.begin(), order.end(), before)) return order;  // fixed windows
+  long lowest = key(0), highest = key(0);
+  for (std::size_t k = 1; k < n; ++k) {
+    lowest = std::min(lowest, key(k));
+    highest = std::max(highest, key(k));
+  }
+  const auto range = static_cast<std::size_t>(highest - lowest) + 1;
+  if (range <= 4 * n + (std::size_t{1} << 16)) {
+    // Keys are phase indices, a range of about the record's length: a counting sort,
+    // stable, so ties stay in index order (a comparison sort cost 18 % of a surface of
+    // variable windows).
+    std::vector<std::size_t> first(range + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) ++first[static_cast<std::size_t>(key(k) - lowest) + 1];
+    for (std::size_t r = 1; r <= range; ++r) first[r] += first[r - 1];
+    for (std::size_t k = 0; k < n; ++k) order[first[static_cast<std::size_t>(key(k) - lowest)]++] = k;
+    return order;
+  }
   // Sort (key, index) pairs: no indirection in the comparisons.
   std::vector<std::pair<long, std::size_t>> keyed(n);
   for (std::size_t k = 0; k < n; ++k) keyed[k] = {key(k), k};
@@ -104,27 +120,51 @@ QueryOrder query_order(std::span<const DavarWindow> windows) {
 /// the confidence (edf.hpp, deviation_interval). Each new class is appended to `classes`.
 class ClassCache {
  public:
-  ClassCache(Estimator e, long m, const DavarOptions& options, std::vector<DavarPointClass>& classes)
-      : e_(e), m_(m), options_(options), classes_(classes) {}
+  /// Lengths in [shortest, longest]: a flat table by (length, alpha) when that range is
+  /// small enough (every surface of windows from one record's lengths but the most
+  /// scattered), a hash map otherwise.
+  ClassCache(Estimator e, long m, const DavarOptions& options, std::vector<DavarPointClass>& classes,
+             long shortest, long longest)
+      : e_(e), m_(m), options_(options), classes_(classes), shortest_(shortest) {
+    const auto range = static_cast<std::size_t>(longest - shortest) + 1;
+    if (range <= kFlatLengths) flat_.assign(range * kFlatAlphas, kNone);
+  }
 
   std::uint32_t get(int alpha, long length) {
-    const std::int64_t key = static_cast<std::int64_t>(length) * 16 + (alpha + 8);
+    const std::int64_t key = static_cast<std::int64_t>(length) * kAlphas + (alpha + 8);
     if (key == last_key_) return last_;
-    auto [it, inserted] = index_.try_emplace(key, static_cast<std::uint32_t>(classes_.size()));
-    if (inserted) {
+    std::uint32_t* slot = nullptr;
+    if (!flat_.empty()) {
+      GYRONOISE_EXPECTS(alpha >= kLowestAlpha && alpha < kLowestAlpha + static_cast<int>(kFlatAlphas));
+      slot = &flat_[static_cast<std::size_t>(length - shortest_) * kFlatAlphas +
+                    static_cast<std::size_t>(alpha - kLowestAlpha)];
+    } else {
+      slot = &index_.try_emplace(key, kNone).first->second;
+    }
+    if (*slot == kNone) {
+      *slot = static_cast<std::uint32_t>(classes_.size());
       const double nu = detail::edf(e_, alpha, m_, length + 1, options_.edf_model, lag_sums_);
       const Interval unit = deviation_interval(1.0, nu, options_.confidence);
       classes_.push_back({.alpha = alpha, .edf = nu, .low = unit.low, .high = unit.high});
     }
     last_key_ = key;
-    return last_ = it->second;
+    return last_ = *slot;
   }
 
  private:
+  static constexpr std::size_t kAlphas = 16;  // alpha + 8 in [0, 16): the hash key
+  // oadev and ohdev measure alpha in [-4, 2]: 8 slots per length keep the table small
+  // (64 KB per factor for 2,001 lengths), where random lengths read it at random.
+  static constexpr int kLowestAlpha = -4;
+  static constexpr std::size_t kFlatAlphas = 8;
+  static constexpr std::size_t kFlatLengths = std::size_t{1} << 16;
+  static constexpr std::uint32_t kNone = 0xffffffffu;
   Estimator e_;
   long m_;
   const DavarOptions& options_;
   std::vector<DavarPointClass>& classes_;
+  long shortest_;
+  std::vector<std::uint32_t> flat_;
   std::unordered_map<std::int64_t, std::uint32_t> index_;
   detail::EdfLagCache lag_sums_;  // Greenhall's kernel sums, shared by every length
   std::int64_t last_key_ = -1;
@@ -260,8 +300,11 @@ void all_deviations(const SweepInput& in, int threads, std::span<double> out) {
 /// length and its factor.
 void assign_classes(const SweepInput& in, DavarSurface& surface) {
   const std::size_t w = in.windows.size();
+  const auto [shortest, longest] = std::minmax_element(
+      in.windows.begin(), in.windows.end(), [](const DavarWindow& a, const DavarWindow& b) { return a.length < b.length; });
   for (std::size_t j = 0; j < in.layout.ms.size(); ++j) {
-    ClassCache cache(in.options.estimator, in.layout.ms[j], in.options, surface.classes);
+    ClassCache cache(in.options.estimator, in.layout.ms[j], in.options, surface.classes, shortest->length,
+                     longest->length);
     std::uint32_t* row = surface.point_class.data() + j * w;
     for (std::size_t k = 0; k < w; ++k) {
       const std::size_t first = in.layout.first_point[k];
