@@ -172,6 +172,23 @@ double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double
   return white + angle + walk + flicker;
 }
 
+namespace {
+
+/// f(v_j, c_j, se(a_j)) for each fitted term j of the slope's variance: its unit variance
+/// v_j (unit_slope_variance), its coefficient c_j and the standard error of a_j = c_j^2 at
+/// the model's confidence (squared_coefficient_se).
+template <class F>
+void for_each_slope_term(const FitResult& model, long rate_samples, double tau0, const F& f) {
+  const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + model.confidence));
+  for (NoiseTerm term : kSlopeTerms) {
+    const TermEstimate& t = model.terms[static_cast<std::size_t>(term)];
+    if (!t.fitted) continue;
+    f(unit_slope_variance(term, rate_samples, tau0), t.value, squared_coefficient_se(t, q));
+  }
+}
+
+}  // namespace
+
 /// The slope's variance V = sum_j v_j a_j (rate_slope_variance is linear in each a_j =
 /// c_j^2) rests on one record's a_j, and a 2 h record leaves K's a uncertain by about its
 /// own size. Satterthwaite's rule gives V's effective degrees of freedom,
@@ -182,21 +199,17 @@ double rate_slope_variance(const NoiseCoefficients& c, long rate_samples, double
 /// This is R's interval (an estimate at the estimate); the keep test uses
 /// rate_slope_null_model.
 double rate_slope_degrees_of_freedom(const FitResult& model, long rate_samples, double tau0) {
-  const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + model.confidence));
   double variance = 0.0;
   double variance_of_variance = 0.0;
-  for (NoiseTerm term : kSlopeTerms) {
-    const TermEstimate& t = model.terms[static_cast<std::size_t>(term)];
-    if (!t.fitted) continue;
-    const double v = unit_slope_variance(term, rate_samples, tau0);
-    variance += v * t.value * t.value;
+  for_each_slope_term(model, rate_samples, tau0, [&](double v, double c, double se) {
+    variance += v * c * c;
     // A term with z < 1 (an absent K fitted near 0) counts as uncertain by its own size:
     // its a is bounded at 0, so a symmetric se(a) above a overstates how low V can be,
     // and without the cap an absent K made nu < 2 and dropped R on rate_ramp
     // (docs/validation.md).
-    const double spread = v * std::min(squared_coefficient_se(t, q), t.value * t.value);
+    const double spread = v * std::min(se, c * c);
     variance_of_variance += spread * spread;
-  }
+  });
   return satterthwaite(variance, variance_of_variance);
 }
 
@@ -211,23 +224,18 @@ double rate_slope_degrees_of_freedom(const FitResult& model, long rate_samples, 
 /// the nuisance's confidence set, the idea of Berger & Boos, JASA 89 (1994) 1012,
 /// without their added gamma: the size is measured, docs/validation.md).
 SlopeNullModel rate_slope_null_model(const FitResult& model, long rate_samples, double tau0) {
-  const double q = boost::math::quantile(boost::math::normal(), 0.5 * (1.0 + model.confidence));
   const double z_bound = boost::math::quantile(boost::math::normal(), model.confidence);
   double variance = 0.0;
   double variance_of_variance = 0.0;
-  for (NoiseTerm term : kSlopeTerms) {
-    const TermEstimate& t = model.terms[static_cast<std::size_t>(term)];
-    if (!t.fitted) continue;
-    const double v = unit_slope_variance(term, rate_samples, tau0);
-    const double a = t.value * t.value;
-    const double se = squared_coefficient_se(t, q);
+  for_each_slope_term(model, rate_samples, tau0, [&](double v, double c, double se) {
+    const double a = c * c;
     if (se > a) {
       variance += v * (a + z_bound * se);
-      continue;
+      return;
     }
     variance += v * a;
     variance_of_variance += (v * se) * (v * se);
-  }
+  });
   return {.variance = variance, .degrees_of_freedom = satterthwaite(variance, variance_of_variance)};
 }
 
