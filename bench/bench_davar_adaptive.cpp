@@ -102,6 +102,24 @@ void BM_PidDavar(benchmark::State& state) {
 }
 BENCHMARK(BM_PidDavar)->Arg(kKurtosis)->Arg(kNoiseRatio)->Unit(benchmark::kMillisecond);
 
+/// The same with the noise type fixed (white FM, `--noise 0`): what the per-window noise
+/// identification costs in the whole.
+void BM_PidDavarNoiseFixed(benchmark::State& state) {
+  const auto o = options(state.range(0));
+  const auto& unit = gyronoise::units::find_unit("rad/s");
+  ga::DavarOptions fixed;
+  fixed.noise.mode = ga::NoiseIdPolicy::Mode::fixed;
+  fixed.noise.alpha = 0;
+  for (auto _ : state) {
+    const auto trace = ga::adaptive_windows(rate(), kTau0, o);
+    const auto x = ga::phase_from_rate(rate(), kTau0);
+    auto surface = ga::davar(x, kTau0, unit, trace.windows, fixed);
+    benchmark::DoNotOptimize(surface.deviations.data());
+  }
+  state.SetLabel(std::string(ga::name(o.index)));
+}
+BENCHMARK(BM_PidDavarNoiseFixed)->Arg(kKurtosis)->Arg(kNoiseRatio)->Unit(benchmark::kMillisecond);
+
 using gyronoise::bench::SummaryReporter;
 
 void print_summary(const SummaryReporter& r) {
