@@ -140,20 +140,16 @@ void BM_Fast_60k_VariableWindows(benchmark::State& state) {
 BENCHMARK(BM_Fast_60k_VariableWindows)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The floor of any engine returning this surface: its two arrays (a deviation and a
-/// class index per point, davar.hpp) reserved on huge pages, zero-filled and written
-/// once in order, nothing computed.
+/// class index per cell, davar.hpp) allocated as the engine allocates them (aligned huge
+/// pages, not zero-filled) and written once in order, nothing computed.
 void BM_SurfaceWriteFloor_60k(benchmark::State& state) {
   const auto windows =
       ga::fixed_windows(kSeedSamples, state.range(0), 1, ga::WindowPlacement::inside);
   const std::size_t taus = static_cast<std::size_t>(std::log2(state.range(0) / 3)) + 1;
   const std::size_t n = windows.size() * taus;
   for (auto _ : state) {
-    std::vector<double> deviations;
-    std::vector<std::uint32_t> classes;
-    deviations.reserve(n);
-    classes.reserve(n);
-    gyronoise::system::advise_huge_pages(deviations.data(), n * sizeof(double));
-    gyronoise::system::advise_huge_pages(classes.data(), n * sizeof(std::uint32_t));
+    std::vector<double, gyronoise::system::HugePageAllocator<double>> deviations;
+    std::vector<std::uint32_t, gyronoise::system::HugePageAllocator<std::uint32_t>> classes;
     deviations.resize(n);
     classes.resize(n);
     for (std::size_t i = 0; i < n; ++i) {

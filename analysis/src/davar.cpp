@@ -49,29 +49,44 @@ std::vector<long> listed_factors(const TauGrid& taus, double tau0, long shortest
 }
 
 /// The surface is sized by the input (windows x taus): its bytes (per cell of factor x
-/// window its deviation and class, per point its noise type while it is assembled, and
-/// per window the engine's sort orders and running sums) are checked against the memory
-/// there is before any is taken.
-void check_surface_memory(std::size_t n_points, std::size_t n_cells, std::size_t n_windows, int threads) {
+/// window its deviation and class; per point its noise type while it is assembled, and
+/// `extra_per_point` more for the reference's AllanPoints; the point classes, at most
+/// seven noise types per factor and distinct window length, twice while their table
+/// grows; per window the engine's sort orders and running sums) are checked against the
+/// memory there is before any is taken.
+void check_surface_memory(std::size_t n_points, std::size_t n_factors, std::span<const DavarWindow> windows,
+                          int threads, double extra_per_point) {
+  // At most one length per window, and at most every length between the shortest and
+  // the longest (a bound, not a count: no sort for a check).
+  long shortest = windows.empty() ? 0 : windows.front().length, longest = shortest;
+  for (const DavarWindow& w : windows) {
+    shortest = std::min(shortest, w.length);
+    longest = std::max(longest, w.length);
+  }
+  const double n_windows = static_cast<double>(windows.size());
+  const double distinct = std::min(n_windows, static_cast<double>(longest - shortest) + 1.0);
+  const double classes = std::min(static_cast<double>(n_points), 7.0 * static_cast<double>(n_factors) * distinct);
   const double needed =
-      static_cast<double>(n_cells) * static_cast<double>(sizeof(double) + sizeof(std::uint32_t)) +
-      static_cast<double>(n_points) * static_cast<double>(sizeof(int)) +
-      static_cast<double>(n_windows) * (sizeof(DavarWindow) + 2.0 * sizeof(std::size_t) +
-                                        16.0 * static_cast<double>(threads) + sizeof(std::size_t));
+      static_cast<double>(n_factors) * n_windows * static_cast<double>(sizeof(double) + sizeof(std::uint32_t)) +
+      static_cast<double>(n_points) * (static_cast<double>(sizeof(int)) + extra_per_point) +
+      2.0 * classes * static_cast<double>(sizeof(DavarPointClass)) +
+      n_windows * (2.0 * sizeof(DavarWindow) + 3.0 * sizeof(std::size_t) + 16.0 * static_cast<double>(threads) +
+                   sizeof(std::size_t));
   const system::AvailableMemory available = system::available_memory();
   if (needed > static_cast<double>(available.bytes))
-    throw InputError("the DAVAR surface of " + text::number(static_cast<double>(n_windows)) +
-                         " windows and " + text::number(static_cast<double>(n_points)) +
-                         " points needs " + text::bytes(static_cast<std::uint64_t>(needed)) +
-                         ", more than the " + text::bytes(available.bytes) + " available (" +
-                         available.limited_by + "): use a larger step or a coarser tau grid",
-                     {.key = "step", .value = text::number(static_cast<double>(n_windows)) + " windows"});
+    throw InputError("the DAVAR surface of " + text::number(n_windows) + " windows and " +
+                         text::number(static_cast<double>(n_points)) + " points needs " +
+                         text::bytes(static_cast<std::uint64_t>(needed)) + ", more than the " +
+                         text::bytes(available.bytes) + " available (" + available.limited_by +
+                         "): use a larger step or a coarser tau grid",
+                     {.key = "step", .value = text::number(n_windows) + " windows"});
 }
 
 }  // namespace
 
 DavarLayout davar_layout(std::span<const double> phase, double tau0,
-                         std::span<const DavarWindow> windows, const DavarOptions& options) {
+                         std::span<const DavarWindow> windows, const DavarOptions& options,
+                         double extra_per_point) {
   options.validate();
   check_tau0(tau0);
   check_windows_in(phase, windows);
@@ -95,8 +110,7 @@ DavarLayout davar_layout(std::span<const double> phase, double tau0,
                                     layout.ms.begin());
     layout.first_point.push_back(layout.first_point.back() + count);
   }
-  check_surface_memory(layout.first_point.back(), layout.ms.size() * windows.size(), windows.size(),
-                       options.threads);
+  check_surface_memory(layout.first_point.back(), layout.ms.size(), windows, options.threads, extra_per_point);
   return layout;
 }
 
@@ -121,7 +135,9 @@ DavarSurface empty_surface(double tau0, const units::Unit& rate_unit,
 DavarSurface davar_reference(std::span<const double> phase, double tau0,
                              const units::Unit& rate_unit, std::span<const DavarWindow> windows,
                              const DavarOptions& options) {
-  const detail::DavarLayout layout = detail::davar_layout(phase, tau0, windows, options);
+  // The reference holds its AllanPoints as well as the compact surface.
+  const detail::DavarLayout layout =
+      detail::davar_layout(phase, tau0, windows, options, static_cast<double>(sizeof(AllanPoint)));
   std::vector<AllanPoint> points;
   points.reserve(layout.first_point.back());
   AllanOptions allan_options{.taus = {.kind = TauGrid::Kind::list},

@@ -142,6 +142,7 @@ class ClassCache {
       slot = &index_.try_emplace(key, kNone).first->second;
     }
     if (*slot == kNone) {
+      GYRONOISE_EXPECTS(classes_.size() < kNone);  // fewer classes than points, and points are checked
       *slot = static_cast<std::uint32_t>(classes_.size());
       const double nu = detail::edf(e_, alpha, m_, length + 1, options_.edf_model, lag_sums_);
       const Interval unit = deviation_interval(1.0, nu, options_.confidence);

@@ -23,9 +23,12 @@ inline long window_max_factor(long length) { return length / 3; }
 /// Checks the arguments shared by davar() and davar_reference() (options, tau0, the
 /// windows lying in the phase) and lays out the surface. Generated grids stop at
 /// window_max_factor(L) per window; a listed tau beyond the shortest window's
-/// window_max_factor is an InputError (key "taus").
+/// window_max_factor is an InputError (key "taus"). The surface's memory (and
+/// `extra_per_point` bytes more per point) is checked against what is available
+/// (InputError, key "step").
 DavarLayout davar_layout(std::span<const double> phase, double tau0,
-                         std::span<const DavarWindow> windows, const DavarOptions& options);
+                         std::span<const DavarWindow> windows, const DavarOptions& options,
+                         double extra_per_point = 0.0);
 
 /// An empty surface with the layout's windows and offsets, ready for its points.
 DavarSurface empty_surface(double tau0, const units::Unit& rate_unit,

@@ -90,6 +90,9 @@ DavarSurface DavarSurface::from_points(Estimator estimator, std::vector<DavarWin
     for (std::size_t j = 0; j < s.count(k); ++j) {
       const AllanPoint& p = points[s.first_point[k] + j];
       GYRONOISE_EXPECTS(p.m == s.ms[j]);
+      // What a point does not store must be what point() derives.
+      GYRONOISE_EXPECTS(p.tau_s == static_cast<double>(p.m) * s.tau0_s);
+      GYRONOISE_EXPECTS(p.n_terms == term_count(estimator, s.windows[k].length + 1, p.m));
       const bool zero = p.deviation == 0.0;
       const DavarPointClass c{.alpha = p.alpha,
                               .edf = p.edf,

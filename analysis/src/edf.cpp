@@ -399,7 +399,7 @@ std::pair<double, double> chi_square_quantiles(double nu, double q) {
   }
   // In double, not promoted to long double (Boost's default): the x87 powl and expl
   // were half of a DAVAR surface's interval cost, and double keeps Boost's accuracy of a
-  // few ulps (docs/davar.md, "The surface in memory").
+  // few ulps (docs/davar.md, "EDF and intervals: a cache").
   using Double = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
   const boost::math::chi_squared_distribution<double, Double> chi2(nu);
   return {boost::math::quantile(chi2, q), boost::math::quantile(boost::math::complement(chi2, q))};

@@ -19,10 +19,12 @@
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "edf_cache.hpp"
 #include "gyronoise/analysis/edf.hpp"
 #include "gyronoise/analysis/estimators.hpp"
 #include "gyronoise/analysis/phase.hpp"
@@ -360,6 +362,31 @@ TEST(Edf, TotdevTable11) {
 // [E-HB] chi2 quantiles for nu = 10: 3.247 (2.5 %), 20.483 (97.5 %); a 95 % interval on a
 // unit deviation is [sqrt(10/20.483), sqrt(10/3.247)]. Four printed digits: <= 1.5e-4
 // relative on a quantile, half that on its square root.
+// edf() with the lag sums kept between calls (the DAVAR point classes' path,
+// edf_cache.hpp) must equal edf() to the bit: every estimator and phase model, every
+// alpha it measures, factors across the direct, tabulated and J = M branches, and
+// record lengths from the shortest each factor allows, one cache per (estimator,
+// model, m) as the engine keeps one per factor.
+TEST(Edf, CachedLagSumsEqualTheDirectEvaluationToTheBit) {
+  long compared = 0, mismatched = 0;
+  for (const Estimator e : {Estimator::adev, Estimator::oadev, Estimator::mdev, Estimator::hdev,
+                            Estimator::ohdev, Estimator::totdev})
+    for (const EdfModel model : {EdfModel::stable32, EdfModel::sampled_phase})
+      for (const long m : {1L, 2L, 3L, 7L, 16L, 33L, 34L, 50L, 200L, 1500L}) {
+        detail::EdfLagCache cache;
+        for (int alpha = traits(e).min_alpha; alpha <= traits(e).max_alpha; ++alpha)
+          for (long n = 4 * m + 2; n < 4 * m + 2 + 400; n += 7) {
+            if (term_count(e, n, m) < 1) continue;
+            const double direct = edf(e, alpha, m, n, model);
+            const double cached = detail::edf(e, alpha, m, n, model, cache);
+            ++compared;
+            if (std::memcmp(&direct, &cached, sizeof(double)) != 0) ++mismatched;
+          }
+      }
+  EXPECT_GT(compared, 10000);
+  EXPECT_EQ(mismatched, 0) << "of " << compared;
+}
+
 TEST(DeviationInterval, MatchesPublishedChiSquareQuantiles) {
   const Interval ci = deviation_interval(1.0, 10.0, 0.95);
   EXPECT_NEAR(ci.low, std::sqrt(10.0 / 20.483), 1e-4);

@@ -80,10 +80,9 @@ analysis::DavarTrace short_tau_trace(const TrialRecordData& data, std::span<cons
   trace.window_s.reserve(windows.size());
   for (std::size_t k = 0; k < surface.windows.size(); ++k) {
     const analysis::DavarWindow& w = surface.windows[k];
-    const auto points = surface.window_points(k);
-    GYRONOISE_EXPECTS(!points.empty());
+    GYRONOISE_EXPECTS(surface.count(k) > 0);
     trace.time_s.push_back((static_cast<double>(w.start) + 0.5 * static_cast<double>(w.length)) * data.tau0);
-    trace.value.push_back(points.front().deviation);
+    trace.value.push_back(surface.deviation(k, 0));
     trace.window_s.push_back(static_cast<double>(w.length) * data.tau0);
   }
   return trace;

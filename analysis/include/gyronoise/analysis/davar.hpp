@@ -89,7 +89,8 @@ struct DavarPointClass {
 
 /// A DAVAR surface: for each window, one point per tau of its grid (ms[0 .. count), in
 /// order), in the record's rate unit. Compact (docs/davar.md, "The surface in memory"):
-/// per point a deviation and a class index (12 bytes), stored factor by factor; tau,
+/// per cell (factor x window, holes past a window's grid included) a deviation and a
+/// class index (12 bytes), stored factor by factor; tau,
 /// m, the term count, EDF, noise type and interval follow from the window, the factor
 /// and the class. point(k, j) and window_points(k) give AllanPoints.
 struct DavarSurface {
@@ -100,7 +101,9 @@ struct DavarSurface {
   std::vector<std::size_t> first_point;
   std::vector<long> ms;  ///< ascending factors; window k's grid is a prefix of them
   /// Per (factor j, window k), at j * windows.size() + k: the deviation and the index
-  /// into `classes` (entries past a window's grid are 0 and not points). On huge pages.
+  /// into `classes` (entries past a window's grid are 0 and not points). On huge pages;
+  /// the allocator default-initialises (system::HugePageAllocator): resize() leaves new
+  /// cells unwritten, so a caller that grows these arrays must write what it adds.
   std::vector<double, system::HugePageAllocator<double>> deviations;
   std::vector<std::uint32_t, system::HugePageAllocator<std::uint32_t>> point_class;
   std::vector<DavarPointClass> classes;
