@@ -18,7 +18,6 @@
 // numbers) is a usage error (exit 2); what needs the record (a window longer than the
 // record, seconds that round below 3 samples, a truth of another rate) is exit 1.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -75,19 +74,8 @@ struct DavarArgs {
 
 using analysis::LengthKind;
 
-/// --pid KP,KI,KD: three finite numbers.
-analysis::PidGains parse_gains(const std::string& text) {
-  const auto items = text::comma_list(text, {.key = "--pid"});
-  if (items.size() != 3) throw InputError("give three gains, KP,KI,KD", {.key = "--pid", .value = text});
-  double g[3] = {};
-  for (std::size_t i = 0; i < 3; ++i) {
-    const char* last = items[i].data() + items[i].size();
-    const auto [ptr, ec] = std::from_chars(items[i].data(), last, g[i]);
-    if (ptr != last || ec != std::errc{} || !std::isfinite(g[i]))
-      throw InputError("a gain is not a finite number", {.key = "--pid", .value = items[i]});
-  }
-  return {.kp = g[0], .ki = g[1], .kd = g[2]};
-}
+/// --pid KP,KI,KD: three finite numbers (analysis::parse_pid_gains).
+const ErrorContext kPidOption{.key = "--pid"};
 
 /// A length's errors that need the record name the record and the option.
 ErrorContext on_record(const LoadedRecord& r, const char* option) { return {.source = r.source(), .key = option}; }
@@ -236,7 +224,7 @@ analysis::AdaptiveWindowOptions adaptive_options(const DavarArgs& a, const Loade
   const double tau0 = r.series().sample_interval_s;
   analysis::AdaptiveWindowOptions o;
   o.index = index;
-  if (!a.pid.empty()) o.gains = parse_gains(a.pid);
+  if (!a.pid.empty()) o.gains = analysis::parse_pid_gains(a.pid, kPidOption);
   o.set_point = a.set_point;
   o.placement = placement;
   if (!a.initial_window.empty())
@@ -486,7 +474,7 @@ void add_window_options(CLI::App& sub, DavarArgs& a) {
   sub.add_option("--pid", a.pid,
                  "adaptive: gains KP,KI,KD of the incremental law (window samples per unit of the index). "
                  "Default: the tuned gains of --index (docs/pid-davar.md, with the command that reproduces them)")
-      ->check(parsed_by([](const std::string& t) { parse_gains(t); }, "KP,KI,KD"));
+      ->check(parsed_by([](const std::string& t) { analysis::parse_pid_gains(t, kPidOption); }, "KP,KI,KD"));
   sub.add_option("--set-point", a.set_point,
                  "adaptive: the index value the law holds the window at (index units). Default: the tuned "
                  "set-point of --index (docs/pid-davar.md)")

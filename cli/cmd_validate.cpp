@@ -13,13 +13,13 @@
 #include "command.hpp"
 #include "dynamic_html.hpp"
 #include "seed_option.hpp"
-#include "gyronoise/analysis/fit.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/io/scenario_yaml.hpp"
 #include "gyronoise/io/dynamic_report.hpp"
 #include "gyronoise/io/validation_report.hpp"
 #include "gyronoise/validation/dynamic_study.hpp"
 #include "gyronoise/validation/monte_carlo.hpp"
+#include "gyronoise/validation/study_args.hpp"
 #include "gyronoise/core/text.hpp"
 #include "option_checks.hpp"
 
@@ -28,24 +28,17 @@ namespace {
 
 struct ValidateArgs {
   std::string scenario_file;
-  /// What both studies take (trials, threads, seed, methods, axis, duration, kept
-  /// trials) and the dynamic study's own: bound to the options as they are, mapped by
-  /// validation::dynamic_study_options as the Python module's are.
-  validation::DynamicStudyArgs study{.trials = 100};
+  /// Every argument of both studies, bound to the options as they are and mapped by
+  /// validation::validation_options (static) or dynamic_study_options (dynamic), as the
+  /// Python module's are.
+  validation::StudyArgs study;
   std::string out_dir;
-  std::string estimator = "oadev";
-  std::string taus = "octave";
-  std::string terms = "auto";
-  std::string axis;
-  double confidence = 0.95;
-  int reweight = 5;
-  double selection_z = 1.0;
-  double misfit_p = 0.01;
-  std::string ramp_model = "rw-fm";
-  std::string tau_correlation = "modelled";
   bool no_progress = false;
   bool no_html = false;  // the dynamic study (docs/dynamic-validation.md)
 };
+
+/// This command's arguments in the validation layer's errors: options ("--ramp-model").
+constexpr validation::ArgumentNaming kNaming = validation::ArgumentNaming::option;
 
 /// A one-line progress bar on stderr, redrawn at most ten times a second. Only used
 /// when stderr is a terminal, so files and CI logs never see it.
@@ -73,21 +66,8 @@ class ProgressBar {
   Clock::time_point last_draw_{};
 };
 
-std::vector<analysis::FitMethod> parse_methods(const std::string& text) {
-  if (text == "all") return {validation::kAllFitMethods.begin(), validation::kAllFitMethods.end()};
-  std::vector<analysis::FitMethod> methods;
-  for (const std::string& item : text::comma_list(text, {.source = "--methods"}, "ceres, nlopt, slopes, paper, unweighted")) {
-    try {
-      methods.push_back(analysis::parse_fit_method(item));
-    } catch (const InputError& e) {
-      throw InputError(e.rule(), {.source = "--methods", .value = item});
-    }
-  }
-  return methods;
-}
-
 /// The --methods list in the validation layer's errors: the option.
-const ErrorContext kMethodsOption{.source = "--methods"};
+const ErrorContext kMethodsOption = validation::argument_context(kNaming, "methods");
 
 /// True when the list names detectors of the dynamic study (validation::names_detectors).
 bool is_dynamic_method_list(const std::string& text) { return validation::names_detectors(text, kMethodsOption); }
@@ -98,33 +78,15 @@ void check_methods(const std::string& text) {
     try {
       validation::parse_dynamic_methods(text);
     } catch (const InputError& e) {
-      throw InputError(e.rule(), {.source = "--methods", .value = e.context().value});
+      throw InputError(e.rule(), validation::argument_context(kNaming, "methods", e.context().value));
     }
   } else {
-    parse_methods(text);
+    validation::fit_methods_of(text, kNaming);
   }
 }
 
 validation::ValidationOptions make_options(const ValidateArgs& a, const simulator::Scenario& scenario) {
-  validation::ValidationOptions o;
-  o.trials = a.study.trials;
-  o.threads = a.study.threads;
-  o.seed = a.study.seed.value_or(scenario.seed);
-  o.methods = parse_methods(a.study.methods);
-  o.estimator = analysis::parse_estimator(a.estimator);
-  o.allan.taus = analysis::TauGrid::parse(a.taus);
-  o.fit.confidence = a.confidence;
-  o.fit.max_reweight_iterations = a.reweight;
-  o.fit.selection_z = a.selection_z;
-  o.fit.misfit_p_value = a.misfit_p;
-  o.fit.ramp_model = analysis::parse_ramp_model(a.ramp_model);
-  o.fit.tau_correlation = a.tau_correlation == "ignored" ? analysis::TauCorrelation::ignored
-                                                         : analysis::TauCorrelation::modelled;
-  o.terms = validation::ModelTerms::parse(a.terms);
-  o.axis = a.study.axis;
-  o.duration_s = a.study.duration_s;  // also applied to the scenario file (its events are checked against it)
-  o.keep_trials = a.study.keep_trials;
-  return o;
+  return validation::validation_options(a.study, scenario, kNaming);
 }
 
 std::string command_line(const ValidateArgs& a, const validation::ValidationOptions& o) {
@@ -132,16 +94,16 @@ std::string command_line(const ValidateArgs& a, const validation::ValidationOpti
   cmd << "gyronoise validate " << a.scenario_file << " --trials " << o.trials << " --threads " << o.threads
       << " --seed " << o.seed << " --methods " << a.study.methods;
   if (a.study.duration_s) cmd << " --duration " << *a.study.duration_s;
-  if (a.estimator != "oadev") cmd << " --estimator " << a.estimator;
-  if (a.taus != "octave") cmd << " --taus " << a.taus;
-  if (a.terms != "auto") cmd << " --terms " << a.terms;
+  if (a.study.estimator != "oadev") cmd << " --estimator " << a.study.estimator;
+  if (a.study.taus != "octave") cmd << " --taus " << a.study.taus;
+  if (a.study.terms != "auto") cmd << " --terms " << a.study.terms;
   if (!a.study.axis.empty()) cmd << " --axis " << a.study.axis;
-  if (a.confidence != 0.95) cmd << " --confidence " << a.confidence;
-  if (a.reweight != 5) cmd << " --reweight " << a.reweight;
-  if (a.selection_z != 1.0) cmd << " --selection-z " << a.selection_z;
-  if (a.misfit_p != 0.01) cmd << " --misfit-p " << a.misfit_p;
-  if (a.ramp_model != "rw-fm") cmd << " --ramp-model " << a.ramp_model;
-  if (a.tau_correlation != "modelled") cmd << " --tau-correlation " << a.tau_correlation;
+  if (a.study.confidence != 0.95) cmd << " --confidence " << a.study.confidence;
+  if (a.study.reweight != 5) cmd << " --reweight " << a.study.reweight;
+  if (a.study.selection_z != 1.0) cmd << " --selection-z " << a.study.selection_z;
+  if (a.study.misfit_p != 0.01) cmd << " --misfit-p " << a.study.misfit_p;
+  if (a.study.ramp_model != "rw-fm") cmd << " --ramp-model " << a.study.ramp_model;
+  if (a.study.tau_correlation != "modelled") cmd << " --tau-correlation " << a.study.tau_correlation;
   if (!a.out_dir.empty()) cmd << " --out " << a.out_dir;
   return cmd.str();
 }
@@ -251,30 +213,30 @@ const Registrar kRegistrar{CommandSpec{
           ->check(non_empty());
       sub.add_option("--duration", args->study.duration_s, "Record length in s (default: the scenario's)")
           ->check(real_in(0.0, kUnbounded, End::open));
-      sub.add_option("--estimator", args->estimator,
+      sub.add_option("--estimator", args->study.estimator,
                      "Allan-family estimator of the curve: oadev (default) or adev, the two the fit takes")
           ->check(CLI::IsMember({"oadev", "adev"}));
-      sub.add_option("--taus", args->taus, "Tau grid: octave (default), decade, all, log:K (K <= 100), or a list in s (at most 1000)")
+      sub.add_option("--taus", args->study.taus, "Tau grid: octave (default), decade, all, log:K (K <= 100), or a list in s (at most 1000)")
           ->check(fit_tau_grid());
-      sub.add_option("--terms", args->terms,
+      sub.add_option("--terms", args->study.terms,
                      "Model terms: auto (the fit selects, default), truth (the truth's terms), or e.g. N,B,K")
           ->check(parsed_by([](const std::string& t) { validation::ModelTerms::parse(t); }, "auto|truth|LIST"));
       sub.add_option("--axis", args->study.axis, "Axis to validate (default: the first)")->check(non_empty());
-      sub.add_option("--confidence", args->confidence, "Level of the coefficient intervals (default 0.95)")
+      sub.add_option("--confidence", args->study.confidence, "Level of the coefficient intervals (default 0.95)")
           ->check(confidence_level());
-      sub.add_option("--reweight", args->reweight, "EDF re-weighting passes of ceres and nlopt (default 5)")
+      sub.add_option("--reweight", args->study.reweight, "EDF re-weighting passes of ceres and nlopt (default 5)")
           ->check(integer_in(1, 100));
-      sub.add_option("--tau-correlation", args->tau_correlation,
+      sub.add_option("--tau-correlation", args->study.tau_correlation,
                      "ceres, nlopt intervals: modelled (default) or ignored (points taken as independent)")
           ->check(CLI::IsMember({"modelled", "ignored"}));
-      sub.add_option("--ramp-model", args->ramp_model,
+      sub.add_option("--ramp-model", args->study.ramp_model,
                      "ceres, nlopt: a rate ramp's scatter, rw-fm (default, conservative) or deterministic")
           ->check(CLI::IsMember({"rw-fm", "deterministic"}));
-      sub.add_option("--misfit-p", args->misfit_p,
+      sub.add_option("--misfit-p", args->study.misfit_p,
                      "ceres, nlopt: widen the intervals by sqrt(chi2 / E chi2) when the fit's p-value is "
                      "below this (default 0.01; 0 = never)")
           ->check(real_in(0.0, 1.0, End::closed, End::open));
-      sub.add_option("--selection-z", args->selection_z,
+      sub.add_option("--selection-z", args->study.selection_z,
                      "Automatic terms (ceres, nlopt): the z = a / se(a) a term needs to be kept (default 1)")
           ->check(real_in(0.0, kUnbounded, End::open));
       sub.add_option("--step", args->study.step_s,

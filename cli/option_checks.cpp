@@ -128,19 +128,8 @@ CLI::Validator tau_grid() {
 }
 
 CLI::Validator fit_tau_grid() {
-  return parsed_by(
-      [](const std::string& t) {
-        const analysis::TauGrid grid = analysis::TauGrid::parse(t);
-        const bool too_dense = grid.kind == analysis::TauGrid::Kind::per_decade &&
-                               grid.points_per_decade > analysis::kMaxFitPointsPerDecade;
-        const bool too_many = grid.taus_s.size() > analysis::kMaxFitPoints;
-        if (too_dense || too_many)
-          throw UsageError("a fit takes at most log:" + std::to_string(analysis::kMaxFitPointsPerDecade) +
-                           " or a list of " + std::to_string(analysis::kMaxFitPoints) +
-                           " taus (neighbouring taus are correlated: a denser grid adds no information "
-                           "but costs O(M^2) time and memory)");
-      },
-      "GRID");
+  return parsed_by([](const std::string& t) { analysis::check_fit_grid(analysis::TauGrid::parse(t), {.source = "--taus"}); },
+                   "GRID");
 }
 
 CLI::Validator non_empty(Default fallback) {

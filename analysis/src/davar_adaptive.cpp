@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -262,6 +263,37 @@ FluctuationIndex parse_fluctuation_index(std::string_view text) {
     if (n.name == wanted) return n.index;
   throw InputError("unknown fluctuation index; choose one of " + index_choices(),
                    {.key = "index", .value = std::string(text)});
+}
+
+double parse_pid_gain(std::string_view text, const ErrorContext& where) {
+  ErrorContext named = where;
+  named.value = std::string(text);
+  double gain = 0.0;
+  const char* last = text.data() + text.size();
+  const auto [end, ec] = std::from_chars(text.data(), last, gain);
+  if (text.empty() || end != last || (ec != std::errc{} && ec != std::errc::result_out_of_range))
+    throw InputError("a gain is not a number", named);
+  if (ec == std::errc::result_out_of_range || !std::isfinite(gain))  // 1e999 is a number, not a double
+    throw InputError("a gain is not a finite number", named);
+  return gain;
+}
+
+void check_pid_gain(double gain, const ErrorContext& where) {
+  if (std::isfinite(gain)) return;
+  ErrorContext named = where;
+  named.value = text::number(gain);
+  throw InputError("a gain is not a finite number", named);
+}
+
+PidGains parse_pid_gains(std::string_view text, const ErrorContext& where) {
+  const std::vector<std::string> items = text::comma_list(text, where);
+  if (items.size() != 3) {
+    ErrorContext named = where;
+    named.value = std::string(text);
+    throw InputError("give three gains, KP,KI,KD", named);
+  }
+  return {.kp = parse_pid_gain(items[0], where), .ki = parse_pid_gain(items[1], where),
+          .kd = parse_pid_gain(items[2], where)};
 }
 
 void AdaptiveWindowOptions::validate() const {

@@ -46,6 +46,19 @@ RampModel parse_ramp_model(std::string_view text) {
   throw InputError("unknown ramp model; expected rw-fm or deterministic", {.key = "ramp_model", .value = std::string(text)});
 }
 
+void check_fit_grid(const TauGrid& grid, const ErrorContext& where) {
+  const bool too_dense = grid.kind == TauGrid::Kind::per_decade && grid.points_per_decade > kMaxFitPointsPerDecade;
+  const bool too_many = grid.taus_s.size() > kMaxFitPoints;
+  if (!too_dense && !too_many) return;
+  ErrorContext named = where;
+  named.value = too_dense ? "log:" + std::to_string(grid.points_per_decade) : std::to_string(grid.taus_s.size()) + " taus";
+  throw InputError("a fit takes at most log:" + std::to_string(kMaxFitPointsPerDecade) + " or a list of " +
+                       std::to_string(kMaxFitPoints) +
+                       " taus (neighbouring taus are correlated: a denser grid adds no information but costs "
+                       "O(M^2) time and memory)",
+                   named);
+}
+
 void FitOptions::validate() const {
   if (!(confidence > 0.0 && confidence < 1.0))
     throw InputError("must lie strictly between 0 and 1", {.key = "confidence", .value = text::number(confidence, 10)});

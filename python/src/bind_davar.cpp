@@ -118,30 +118,23 @@ struct AdaptiveArgs {
   py::object initial_window = py::none();
 };
 
-/// pid: (KP, KI, KD) numbers, or the CLI's text "KP,KI,KD"; three finite numbers.
+/// pid: (KP, KI, KD) numbers, or the CLI's text "KP,KI,KD" (analysis::parse_pid_gains);
+/// three finite numbers, a string item of the tuple read as one gain of the text.
 analysis::PidGains gains_of(const py::handle& pid) {
+  const ErrorContext where{.key = "pid"};
+  if (py::isinstance<py::str>(pid)) return analysis::parse_pid_gains(pid.cast<std::string>(), where);
   std::vector<double> g;
   const auto number = [&](const py::handle& item) {
-    if (py::isinstance<py::str>(item)) {
-      const std::string t(text::trim(item.cast<std::string>()));
-      char* end = nullptr;
-      const double x = std::strtod(t.c_str(), &end);
-      if (t.empty() || *end != '\0') throw InputError("a gain is not a number", {.key = "pid", .value = t});
-      return x;
-    }
+    if (py::isinstance<py::str>(item)) return analysis::parse_pid_gain(text::trim(item.cast<std::string>()), where);
     if (!py::isinstance<py::float_>(item) && !(py::isinstance<py::int_>(item) && !py::isinstance<py::bool_>(item)))
       throw InputError("a gain is not a number", {.key = "pid", .value = std::string(py::repr(item))});
     return item.cast<double>();
   };
-  if (py::isinstance<py::str>(pid)) {
-    for (const std::string& item : text::comma_list(pid.cast<std::string>(), {.key = "pid"})) g.push_back(number(py::str(item)));
-  } else if (py::isinstance<py::sequence>(pid)) {
+  if (py::isinstance<py::sequence>(pid))
     for (const py::handle item : pid) g.push_back(number(item));
-  }
   if (g.size() != 3)
     throw InputError("give three gains, (KP, KI, KD)", {.key = "pid", .value = std::string(py::repr(pid))});
-  for (const double x : g)
-    if (!std::isfinite(x)) throw InputError("a gain is not a finite number", {.key = "pid", .value = text::number(x)});
+  for (const double x : g) analysis::check_pid_gain(x, where);
   return {.kp = g[0], .ki = g[1], .kd = g[2]};
 }
 

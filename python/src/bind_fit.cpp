@@ -131,7 +131,7 @@ py::dict fit_record(const py::handle& data, double rate_hz, const std::string& i
   const analysis::Estimator e = analysis::parse_estimator(estimator);
   // As the CLI's fit: the points' intervals at the fit's confidence, the default EDF model.
   const analysis::AllanOptions allan = allan_options(taus, confidence, noise, "sampled", threads);
-  check_fit_grid(allan.taus);
+  analysis::check_fit_grid(allan.taus, {.key = "taus"});
   const analysis::FitOptions options = fit_options(
       fit_args(method, terms, confidence, selection_z, ramp_model, tau_correlation, cross_check));
   check_length(e, record);

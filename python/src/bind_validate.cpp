@@ -23,63 +23,18 @@
 #include "gyronoise/io/validation_report.hpp"
 #include "gyronoise/validation/dynamic_study.hpp"
 #include "gyronoise/validation/monte_carlo.hpp"
+#include "gyronoise/validation/study_args.hpp"
 #include "options.hpp"
 #include "scenario_source.hpp"
 
 namespace gyronoise::python {
 namespace {
 
-struct StudyArgs {
-  /// What both studies take and the dynamic study's own, as the CLI's (cmd_validate.cpp):
-  /// mapped by validation::dynamic_study_options.
-  validation::DynamicStudyArgs study{.trials = 100};
-  std::string estimator = "oadev";
-  py::object taus;
-  std::string terms = "auto";
-  double confidence = 0.95;
-  int reweight = 5;
-  double selection_z = 1.0;
-  double misfit_p = 0.01;
-  std::string ramp_model = "rw-fm";
-  std::string tau_correlation = "modelled";
-};
+/// The module's arguments in the validation layer's errors: keywords ("ramp_model").
+constexpr validation::ArgumentNaming kNaming = validation::ArgumentNaming::keyword;
 
 /// The methods argument in the validation layer's errors: the key.
-const ErrorContext kMethodsArgument{.key = "methods"};
-
-std::vector<analysis::FitMethod> fit_methods(const std::string& text) {
-  if (text == "all") return {validation::kAllFitMethods.begin(), validation::kAllFitMethods.end()};
-  std::vector<analysis::FitMethod> methods;
-  for (const std::string& item : text::comma_list(text, {.key = "methods"}, "ceres, nlopt, slopes, paper, unweighted"))
-    methods.push_back(analysis::parse_fit_method(item));
-  return methods;
-}
-
-validation::ValidationOptions static_options(const StudyArgs& a, const simulator::Scenario& scenario) {
-  validation::ValidationOptions o;
-  o.trials = a.study.trials;
-  o.threads = a.study.threads;
-  o.seed = a.study.seed.value_or(scenario.seed);
-  o.methods = fit_methods(a.study.methods);
-  // The two estimators the fit takes (the CLI's --estimator choices).
-  o.estimator = analysis::parse_estimator(choice(a.estimator, "estimator", {"oadev", "adev"}));
-  o.allan.taus = tau_grid(a.taus);
-  check_fit_grid(o.allan.taus);
-  o.fit.confidence = a.confidence;
-  o.fit.max_reweight_iterations = a.reweight;
-  o.fit.selection_z = a.selection_z;
-  o.fit.misfit_p_value = a.misfit_p;
-  o.fit.ramp_model = analysis::parse_ramp_model(a.ramp_model);
-  o.fit.tau_correlation = choice(a.tau_correlation, "tau_correlation", {"modelled", "ignored"}) == "ignored"
-                              ? analysis::TauCorrelation::ignored
-                              : analysis::TauCorrelation::modelled;
-  o.terms = validation::ModelTerms::parse(a.terms);
-  o.axis = a.study.axis;
-  o.duration_s = a.study.duration_s;
-  o.keep_trials = a.study.keep_trials;
-  o.validate();
-  return o;
-}
+const ErrorContext kMethodsArgument = validation::argument_context(kNaming, "methods");
 
 /// The library's progress callback: the GIL for the call only (see the file comment).
 /// `progress` is held by the caller for the whole study: the callback keeps a plain
@@ -92,32 +47,32 @@ validation::ProgressCallback python_progress(const py::object& progress) {
   };
 }
 
-std::string validate(const std::string& kind, const std::string& text, const StudyArgs& a, const py::object& progress) {
+std::string validate(const std::string& kind, const std::string& text, const validation::StudyArgs& a,
+                     const py::object& progress) {
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw InputError("expected a callable progress(done, total) or None", {.key = "progress"});
   io::ScenarioOverrides overrides;
-  overrides.duration_s = a.study.duration_s;
-  if (a.study.trials < 1 || a.study.trials > 10'000'000)
-    throw InputError("must be in [1, 10000000]", {.key = "trials", .value = std::to_string(a.study.trials)});
-  if (a.study.threads < 1 || a.study.threads > 256)
-    throw InputError("must be in [1, 256]", {.key = "threads", .value = std::to_string(a.study.threads)});
-  overrides.memory = validation::trial_memory_plan(a.study.trials, a.study.threads);
+  overrides.duration_s = a.duration_s;
+  if (a.trials < 1 || a.trials > 10'000'000)
+    throw InputError("must be in [1, 10000000]", {.key = "trials", .value = std::to_string(a.trials)});
+  if (a.threads < 1 || a.threads > 256)
+    throw InputError("must be in [1, 256]", {.key = "threads", .value = std::to_string(a.threads)});
+  overrides.memory = validation::trial_memory_plan(a.trials, a.threads);
   const validation::ProgressCallback callback = python_progress(progress);
   const io::ValidationProvenance provenance{kind == "path" ? text : std::string(), {}};
-  const bool named_detectors = validation::names_detectors(a.study.methods, kMethodsArgument);
-  // Options that read Python objects (taus) are made before the GIL is released.
+  const bool named_detectors = validation::names_detectors(a.methods, kMethodsArgument);
   simulator::Scenario scenario;
   {
     py::gil_scoped_release free_interpreter;
     scenario = read_scenario(kind, text, overrides);
   }
   if (validation::has_timeline(scenario) || named_detectors) {
-    const validation::DynamicStudyOptions options = validation::dynamic_study_options(a.study, scenario, kMethodsArgument);
+    const validation::DynamicStudyOptions options = validation::dynamic_study_options(a, scenario, kMethodsArgument);
     py::gil_scoped_release free_interpreter;
     return io::dynamic_results_json(validation::run_dynamic_study(scenario, options, callback),
                                     {provenance.scenario_file, {}});
   }
-  const validation::ValidationOptions options = static_options(a, scenario);
+  const validation::ValidationOptions options = validation::validation_options(a, scenario, kNaming);
   py::gil_scoped_release free_interpreter;
   return io::validation_results_json(validation::run_validation(scenario, options, callback), provenance);
 }
@@ -132,26 +87,26 @@ void bind_validate(py::module_& m) {
          const py::object& taus, const std::string& terms, const std::string& axis, double confidence, int reweight,
          double selection_z, double misfit_p, const std::string& ramp_model, const std::string& tau_correlation,
          bool keep_trials, double step_s, double track_step_s, bool tracks, const py::object& progress) {
-        StudyArgs a;
-        a.study.trials = trials;
-        a.study.threads = threads;
-        a.study.seed = seed_of(seed);
-        a.study.methods = methods;
-        a.study.duration_s = duration_s;
+        validation::StudyArgs a;  // mapped as the CLI's (cmd_validate.cpp): validation_options
+        a.trials = trials;
+        a.threads = threads;
+        a.seed = seed_of(seed);
+        a.methods = methods;
+        a.duration_s = duration_s;
         a.estimator = estimator;
-        a.taus = taus;
+        a.taus = tau_grid_text(taus);  // a grid name, or the listed taus written exactly
         a.terms = terms;
-        a.study.axis = axis;
+        a.axis = axis;
         a.confidence = confidence;
         a.reweight = reweight;
         a.selection_z = selection_z;
         a.misfit_p = misfit_p;
         a.ramp_model = ramp_model;
         a.tau_correlation = tau_correlation;
-        a.study.keep_trials = keep_trials;
-        a.study.step_s = step_s;
-        a.study.track_step_s = track_step_s;
-        a.study.tracks = tracks;
+        a.keep_trials = keep_trials;
+        a.step_s = step_s;
+        a.track_step_s = track_step_s;
+        a.tracks = tracks;
         return validate(kind, text, a, progress);
       },
       py::arg("kind"), py::arg("text"), py::arg("trials"), py::arg("threads"), py::arg("seed"), py::arg("methods"),

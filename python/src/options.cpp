@@ -76,8 +76,8 @@ void check_length(analysis::Estimator e, const ArrayRecord& record) {
   analysis::check_record_length(e, shape, "array");
 }
 
-analysis::TauGrid tau_grid(const py::handle& taus) {
-  if (py::isinstance<py::str>(taus)) return analysis::TauGrid::parse(taus.cast<std::string>());
+std::string tau_grid_text(const py::handle& taus) {
+  if (py::isinstance<py::str>(taus)) return taus.cast<std::string>();
   const Samples listed = samples_from(taus, "taus");
   std::string text;
   for (const double tau : listed.values) {
@@ -86,22 +86,10 @@ analysis::TauGrid tau_grid(const py::handle& taus) {
     if (!text.empty()) text += ',';
     text += buffer;
   }
-  return analysis::TauGrid::parse(text);
+  return text;
 }
 
-void check_fit_grid(const analysis::TauGrid& grid) {
-  const bool too_dense = grid.kind == analysis::TauGrid::Kind::per_decade &&
-                         grid.points_per_decade > analysis::kMaxFitPointsPerDecade;
-  const bool too_many = grid.taus_s.size() > analysis::kMaxFitPoints;
-  if (too_dense || too_many)
-    throw InputError("a fit takes at most log:" + std::to_string(analysis::kMaxFitPointsPerDecade) + " or a list of " +
-                         std::to_string(analysis::kMaxFitPoints) +
-                         " taus (neighbouring taus are correlated: a denser grid adds no information but costs "
-                         "O(M^2) time and memory)",
-                     {.key = "taus",
-                      .value = too_dense ? "log:" + std::to_string(grid.points_per_decade)
-                                         : std::to_string(grid.taus_s.size()) + " taus"});
-}
+analysis::TauGrid tau_grid(const py::handle& taus) { return analysis::TauGrid::parse(tau_grid_text(taus)); }
 
 analysis::NoiseIdPolicy noise_id(const py::handle& value) {
   analysis::NoiseIdPolicy policy;

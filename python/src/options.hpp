@@ -41,12 +41,9 @@ void check_length(analysis::Estimator e, const ArrayRecord& record);
 
 /// `taus`: a grid name ("octave", "decade", "all", "log:K") or a sequence of taus in s.
 /// A sequence is written with 17 significant digits (exact) and parsed by TauGrid::parse,
-/// so both forms obey the one rule of `--taus`.
+/// so both forms obey the one rule of `--taus`. tau_grid_text: that text, unparsed.
 analysis::TauGrid tau_grid(const py::handle& taus);
-
-/// The grids a fit takes (the CLI's rule for `fit --taus` and `validate --taus`): at most
-/// log:analysis::kMaxFitPointsPerDecade, at most analysis::kMaxFitPoints listed taus.
-void check_fit_grid(const analysis::TauGrid& grid);
+std::string tau_grid_text(const py::handle& taus);
 
 /// noise_id: "auto", "stable32" or an integer alpha in -4..2 (the CLI's --noise-id).
 analysis::NoiseIdPolicy noise_id(const py::handle& value);

@@ -404,6 +404,39 @@ TEST(DavarAdaptiveOptions, ErrorsNameTheOption) {
   for (const auto i : kAllIndices) EXPECT_EQ(ga::parse_fluctuation_index(ga::name(i)), i);
 }
 
+// The gains' text (the one home of `davar --pid` and Python's pid string): three finite
+// decimal numbers; each error names the caller's key and the part of the text at fault.
+TEST(DavarAdaptiveGains, TextIsThreeFiniteNumbers) {
+  const gyronoise::ErrorContext where{.key = "--pid"};
+  const ga::PidGains g = ga::parse_pid_gains(" 20, 4e2 ,-0.5", where);
+  EXPECT_EQ(g.kp, 20.0);
+  EXPECT_EQ(g.ki, 400.0);
+  EXPECT_EQ(g.kd, -0.5);
+  struct Case {
+    const char* text;
+    const char* value;  // what the error quotes
+    const char* rule;
+  };
+  for (const Case& c : {Case{"1,2", "1,2", "give three gains"}, Case{"1,2,3,4", "1,2,3,4", "give three gains"},
+                        Case{"1,x,2", "x", "not a number"}, Case{"1,2,3s", "3s", "not a number"},
+                        Case{"+1,2,3", "+1", "not a number"}, Case{"1,nan,2", "nan", "not a finite number"},
+                        Case{"1,2,-inf", "-inf", "not a finite number"}, Case{"1,2,1e999", "1e999", "not a finite number"},
+                        Case{"1,,2", "1,,2", "empty"}}) {
+    try {
+      (void)ga::parse_pid_gains(c.text, where);
+      ADD_FAILURE() << c.text << " was accepted";
+    } catch (const gyronoise::InputError& e) {
+      EXPECT_EQ(e.context().key, "--pid") << c.text;
+      EXPECT_EQ(e.context().value, c.value) << c.text;
+      EXPECT_NE(e.rule().find(c.rule), std::string::npos) << c.text << ": " << e.rule();
+    }
+  }
+  EXPECT_EQ(ga::parse_pid_gain("-2.5e-3", {.key = "pid"}), -2.5e-3);
+  EXPECT_NO_THROW(ga::check_pid_gain(-1e300, {.key = "pid"}));
+  EXPECT_EQ(error_key([] { ga::check_pid_gain(std::nan(""), {.key = "pid"}); }), "pid");
+  EXPECT_EQ(error_key([] { ga::check_pid_gain(INFINITY, {.key = "pid"}); }), "pid");
+}
+
 TEST(DavarAdaptiveOptions, RecordErrors) {
   const auto y = white_with_burst(2'000, 0, 0, 1.0, 1010);
   ga::AdaptiveWindowOptions o;

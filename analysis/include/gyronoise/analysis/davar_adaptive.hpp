@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "gyronoise/analysis/davar.hpp"
+#include "gyronoise/core/error.hpp"
 
 namespace gyronoise::analysis {
 
@@ -47,6 +48,17 @@ struct PidGains {
   double ki = 0.0;
   double kd = 0.0;
 };
+
+/// The gains' text form "KP,KI,KD" (`gyronoise davar --pid`, the Python pid string): three
+/// finite decimal numbers. Throws InputError naming `where` with the whole text when it
+/// does not hold three items, or with the item that is not a finite number.
+PidGains parse_pid_gains(std::string_view text, const ErrorContext& where);
+/// One gain's text (an item of parse_pid_gains, a string in Python's tuple form): a decimal
+/// number (std::from_chars, no sign '+', no spaces), finite. Throws InputError naming `where`.
+double parse_pid_gain(std::string_view text, const ErrorContext& where);
+/// A gain given as a number: throws InputError naming `where` and the value when it is
+/// not finite (the rule parse_pid_gain applies to text).
+void check_pid_gain(double gain, const ErrorContext& where);
 
 /// An empty field takes its default (docs/pid-davar.md, "Defaults"); a given one is checked.
 struct AdaptiveWindowOptions {

@@ -26,6 +26,7 @@
 
 #include "gyronoise/analysis/allan.hpp"
 #include "gyronoise/core/coefficients.hpp"
+#include "gyronoise/core/error.hpp"
 
 namespace gyronoise::analysis {
 
@@ -201,6 +202,11 @@ struct FitResult {
 /// CLI accepts for a fit; it keeps a record of up to 10^9 samples below kMaxFitPoints.
 inline constexpr std::size_t kMaxFitPoints = 1000;
 inline constexpr int kMaxFitPointsPerDecade = 100;
+
+/// The grids a fit takes (`fit --taus`, `validate --taus`, Python's taus of fit() and
+/// validate()): log:K with K <= kMaxFitPointsPerDecade, at most kMaxFitPoints listed
+/// taus. Throws InputError naming `where` with the grid ("log:200", "1500 taus").
+void check_fit_grid(const TauGrid& grid, const ErrorContext& where);
 
 /// Fits the curve. Throws InputError for degenerate input (too few points, a zero
 /// or non-finite deviation, all-zero curve, more than kMaxFitPoints points) rather than
