@@ -252,11 +252,7 @@ ChosenWindows adaptive_trace(const DavarArgs& a, const LoadedRecord& r, analysis
     c.windows = std::move(trace.windows);
     c.index = std::move(trace.index);
     c.step = o.step.value_or(1);
-    c.rule = "adaptive (PID-DAVAR, index " + std::string(analysis::name(index)) + ", gains " + text::number(o.gains->kp) +
-             ", " + text::number(o.gains->ki) + ", " + text::number(o.gains->kd) + ", set-point " +
-             text::number(o.set_point.value_or(0.0)) + ", L0 " + std::to_string(o.initial_length.value_or(0)) +
-             ", bounds " + std::to_string(o.min_length.value_or(0)) + " .. " + std::to_string(o.max_length.value_or(0)) +
-             " samples)";
+    c.rule = analysis::describe_law(o);
   } catch (const InputError& e) {
     rethrow_as_option(e, r.source());
   }

@@ -265,6 +265,14 @@ FluctuationIndex parse_fluctuation_index(std::string_view text) {
                    {.key = "index", .value = std::string(text)});
 }
 
+std::string describe_law(const AdaptiveWindowOptions& o) {
+  const PidGains g = o.gains.value_or(PidGains{});
+  return "adaptive (PID-DAVAR, index " + std::string(name(o.index)) + ", gains " + text::number(g.kp) + ", " +
+         text::number(g.ki) + ", " + text::number(g.kd) + ", set-point " + text::number(o.set_point.value_or(0.0)) +
+         ", L0 " + std::to_string(o.initial_length.value_or(0)) + ", bounds " +
+         std::to_string(o.min_length.value_or(0)) + " .. " + std::to_string(o.max_length.value_or(0)) + " samples)";
+}
+
 double parse_pid_gain(std::string_view text, const ErrorContext& where) {
   ErrorContext named = where;
   named.value = std::string(text);

@@ -221,11 +221,7 @@ ChosenWindows choose_adaptive(const ArrayRecord& record, const py::handle& step,
   c.windows = std::move(trace.windows);
   c.index = std::move(trace.index);
   c.step = r.step.value_or(1);
-  c.rule = "adaptive (PID-DAVAR, index " + std::string(analysis::name(index)) + ", gains " + text::number(r.gains->kp) +
-           ", " + text::number(r.gains->ki) + ", " + text::number(r.gains->kd) + ", set-point " +
-           text::number(r.set_point.value_or(0.0)) + ", L0 " + std::to_string(r.initial_length.value_or(0)) +
-           ", bounds " + std::to_string(r.min_length.value_or(0)) + " .. " + std::to_string(r.max_length.value_or(0)) +
-           " samples)";
+  c.rule = analysis::describe_law(r);
   return c;
 }
 

@@ -437,6 +437,20 @@ TEST(DavarAdaptiveGains, TextIsThreeFiniteNumbers) {
   EXPECT_EQ(error_key([] { ga::check_pid_gain(INFINITY, {.key = "pid"}); }), "pid");
 }
 
+// The law in words (the outputs' "rule", one text for the CLI and Python).
+TEST(DavarAdaptiveGains, TheLawInWords) {
+  ga::AdaptiveWindowOptions o;
+  o.index = ga::FluctuationIndex::kurtosis;
+  o.gains = ga::PidGains{.kp = 20.0, .ki = 400.0, .kd = 0.5};
+  o.set_point = 0.3;
+  o.initial_length = 2001;
+  o.min_length = 1001;
+  o.max_length = 3001;
+  EXPECT_EQ(ga::describe_law(o),
+            "adaptive (PID-DAVAR, index kurtosis, gains 20, 400, 0.5, set-point 0.3, L0 2001, bounds 1001 .. 3001 "
+            "samples)");
+}
+
 TEST(DavarAdaptiveOptions, RecordErrors) {
   const auto y = white_with_burst(2'000, 0, 0, 1.0, 1010);
   ga::AdaptiveWindowOptions o;

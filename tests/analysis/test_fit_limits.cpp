@@ -111,3 +111,33 @@ INSTANTIATE_TEST_SUITE_P(Methods, FitPointLimit,
                                            FitMethod::unweighted));
 
 }  // namespace
+
+// The grids a fit takes (check_fit_grid, the one rule of `fit --taus`, `validate --taus`
+// and Python's taus): log:K up to kMaxFitPointsPerDecade, up to kMaxFitPoints listed taus;
+// a refused grid is named by the caller's context, quoted as "log:K" or "M taus".
+TEST(FitGrid, TakesTheLimitsAndRefusesPastThemNamingTheCaller) {
+  const ErrorContext where{.source = "--taus"};
+  EXPECT_NO_THROW(check_fit_grid(TauGrid::parse("log:" + std::to_string(kMaxFitPointsPerDecade)), where));
+  EXPECT_NO_THROW(check_fit_grid(TauGrid::parse("octave"), where));
+  EXPECT_NO_THROW(check_fit_grid(TauGrid::parse("all"), where));  // taus decided by the record, limited by fit()
+  std::string listed;
+  for (std::size_t i = 1; i <= kMaxFitPoints + 1; ++i) {
+    if (i > 1) listed += ',';
+    listed += std::to_string(i);
+  }
+  const auto refusal = [&](const std::string& grid) -> ErrorContext {
+    try {
+      check_fit_grid(TauGrid::parse(grid), where);
+    } catch (const InputError& e) {
+      return e.context();
+    }
+    return {.value = "accepted"};
+  };
+  EXPECT_EQ(refusal("log:" + std::to_string(kMaxFitPointsPerDecade + 1)).value,
+            "log:" + std::to_string(kMaxFitPointsPerDecade + 1));
+  const ErrorContext too_many = refusal(listed);
+  EXPECT_EQ(too_many.source, "--taus");
+  EXPECT_EQ(too_many.value, std::to_string(kMaxFitPoints + 1) + " taus");
+  listed.resize(listed.rfind(','));  // kMaxFitPoints taus
+  EXPECT_NO_THROW(check_fit_grid(TauGrid::parse(listed), where));
+}

@@ -18,6 +18,7 @@
 // a quiet record) instead of rounding them away; clamping the state is the anti-windup.
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -95,6 +96,11 @@ double default_set_point(FluctuationIndex i);
 /// (docs/pid-davar.md); the result passes validate(). Throws InputError when a given
 /// length does not fit the record or the given values contradict each other.
 AdaptiveWindowOptions resolved(AdaptiveWindowOptions options, long n_intervals, double tau0);
+
+/// The law of resolved options in words, the "rule" the CLI's and Python's outputs state:
+/// "adaptive (PID-DAVAR, index kurtosis, gains 20, 400, 0, set-point 0.3, L0 3001, bounds
+/// 1001 .. 3001 samples)".
+std::string describe_law(const AdaptiveWindowOptions& resolved);
 
 /// The window chosen at each analysis time and the index that moved it.
 struct AdaptiveTrace {
