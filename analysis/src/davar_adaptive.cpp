@@ -276,10 +276,11 @@ std::string describe_law(const AdaptiveWindowOptions& o) {
 double parse_pid_gain(std::string_view text, const ErrorContext& where) {
   ErrorContext named = where;
   named.value = std::string(text);
+  if (text.empty()) throw InputError("a gain is not a number", named);
   double gain = 0.0;
   const char* last = text.data() + text.size();
   const auto [end, ec] = std::from_chars(text.data(), last, gain);
-  if (text.empty() || end != last || (ec != std::errc{} && ec != std::errc::result_out_of_range))
+  if (end != last || (ec != std::errc{} && ec != std::errc::result_out_of_range))
     throw InputError("a gain is not a number", named);
   if (ec == std::errc::result_out_of_range || !std::isfinite(gain))  // 1e999 is a number, not a double
     throw InputError("a gain is not a finite number", named);

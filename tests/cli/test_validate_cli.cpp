@@ -90,7 +90,15 @@ TEST(ValidateCli, OptionValuesOutsideTheirRangeAreUsage) {
            {" --trials 2 --methods ceres,bogus", "bogus"},
            {" --trials 2 --terms N,X", "--terms: value 'N,X'"},
            {" --trials 2 --selection-z 0", "--selection-z: value '0'"},
-           {" --trials 2 --misfit-p 1.5", "--misfit-p: value '1.5'"}}) {
+           {" --trials 2 --misfit-p 1.5", "--misfit-p: value '1.5'"},
+           // The rules Python's validate() applies through validation::validation_options
+           // (study_args.hpp): the fit's estimators and grids, the usable confidence range,
+           // the choices (python/tests/test_core_validate.py checks the two side by side).
+           {" --trials 2 --estimator mdev", "--estimator: mdev"},
+           {" --trials 2 --taus log:200", "--taus: value 'log:200'"},
+           {" --trials 2 --confidence 1e-7", "--confidence: value '1e-7'"},
+           {" --trials 2 --ramp-model linear", "--ramp-model: linear"},
+           {" --trials 2 --tau-correlation none", "--tau-correlation: none"}}) {
     const CliRun r = validate(kPaper + args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
