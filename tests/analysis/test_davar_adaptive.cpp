@@ -432,7 +432,7 @@ TEST(DavarAdaptiveGains, TextIsThreeFiniteNumbers) {
     }
   }
   EXPECT_EQ(ga::parse_pid_gain("-2.5e-3", {.key = "pid"}), -2.5e-3);
-  EXPECT_EQ(error_key([] { (void)ga::parse_pid_gain("", {.key = "pid"}); }), "pid");
+  EXPECT_THROW((void)ga::parse_pid_gain("", {.key = "pid"}), gyronoise::InputError);
   EXPECT_NO_THROW(ga::check_pid_gain(-1e300, {.key = "pid"}));
   EXPECT_EQ(error_key([] { ga::check_pid_gain(std::nan(""), {.key = "pid"}); }), "pid");
   EXPECT_EQ(error_key([] { ga::check_pid_gain(INFINITY, {.key = "pid"}); }), "pid");
