@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "gyronoise/core/error.hpp"
-#include "gyronoise/core/units.hpp"
 #include "gyronoise/validation/study_args.hpp"
 
 namespace {
@@ -18,13 +17,11 @@ using namespace gyronoise;
 using validation::ArgumentNaming;
 using validation::StudyArgs;
 
+/// The mapping reads only the scenario's seed (the study's default seed); the scenario is
+/// checked by run_validation.
 simulator::Scenario white_rate_scenario() {
   simulator::Scenario s;
-  s.name = "white";
   s.seed = 41;
-  s.sample_rate_hz = 100.0;
-  s.duration_s = 60.0;
-  s.axes[0].coefficients.N = units::arw_from_deg_per_sqrt_h(0.5);
   return s;
 }
 
