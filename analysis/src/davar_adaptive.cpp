@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -262,6 +263,46 @@ FluctuationIndex parse_fluctuation_index(std::string_view text) {
     if (n.name == wanted) return n.index;
   throw InputError("unknown fluctuation index; choose one of " + index_choices(),
                    {.key = "index", .value = std::string(text)});
+}
+
+std::string describe_law(const AdaptiveWindowOptions& o) {
+  const PidGains g = o.gains.value_or(PidGains{});
+  return "adaptive (PID-DAVAR, index " + std::string(name(o.index)) + ", gains " + text::number(g.kp) + ", " +
+         text::number(g.ki) + ", " + text::number(g.kd) + ", set-point " + text::number(o.set_point.value_or(0.0)) +
+         ", L0 " + std::to_string(o.initial_length.value_or(0)) + ", bounds " +
+         std::to_string(o.min_length.value_or(0)) + " .. " + std::to_string(o.max_length.value_or(0)) + " samples)";
+}
+
+double parse_pid_gain(std::string_view text, const ErrorContext& where) {
+  ErrorContext named = where;
+  named.value = std::string(text);
+  if (text.empty()) throw InputError("a gain is not a number", named);
+  double gain = 0.0;
+  const char* last = text.data() + text.size();
+  const auto [end, ec] = std::from_chars(text.data(), last, gain);
+  if (end != last || (ec != std::errc{} && ec != std::errc::result_out_of_range))
+    throw InputError("a gain is not a number", named);
+  if (ec == std::errc::result_out_of_range || !std::isfinite(gain))  // 1e999 is a number, not a double
+    throw InputError("a gain is not a finite number", named);
+  return gain;
+}
+
+void check_pid_gain(double gain, const ErrorContext& where) {
+  if (std::isfinite(gain)) return;
+  ErrorContext named = where;
+  named.value = text::number(gain);
+  throw InputError("a gain is not a finite number", named);
+}
+
+PidGains parse_pid_gains(std::string_view text, const ErrorContext& where) {
+  const std::vector<std::string> items = text::comma_list(text, where);
+  if (items.size() != 3) {
+    ErrorContext named = where;
+    named.value = std::string(text);
+    throw InputError("give three gains, KP,KI,KD", named);
+  }
+  return {.kp = parse_pid_gain(items[0], where), .ki = parse_pid_gain(items[1], where),
+          .kd = parse_pid_gain(items[2], where)};
 }
 
 void AdaptiveWindowOptions::validate() const {
