@@ -558,19 +558,19 @@ double rn_rounding(double n, double m, double restart, double sum_mod, double n_
   return 2.0 * r_d + r_d * r_d + 2.0 * r_s + r_s * r_s + (2.0 * n + 16.0) * kEps;
 }
 
-/// The R(n) readings (noise_id.cpp's b1_method after B1 read a PM noise) of the windows
+/// The R(n) ratios (noise_id.cpp's b1_method after B1 read a PM noise) of the windows
 /// `pm` at factor m from running sums (docs/davar-noise-id.md, "R(n) readings"): R(n) =
 /// MVAR / AVAR with the non-overlapped AVAR, (sum S_j^2 / (m^2 n_mod)) / (sum (Delta^2
 /// z)^2 / (n_avar)), S_j = d_j + ... + d_{j+m-1} the inner sums of the second
 /// differences d_i = x[i + 2m] - 2 x[i + m] + x[i]. One pass over the phase as stored
 /// keeps the running sum of S_j^2, read at each window's first term and past its last:
-/// O(1) per window. The decision is rn_decision's; a reading within its rounding bound
-/// of the boundary, or with a sum not positive, stays kAskReference (the MVAR path
-/// decides it). Every window of `pm` has at least one MVAR term (3m points).
-std::vector<Reading> rn_readings_by_sums(std::span<const double> x, std::span<const DavarWindow> windows,
-                                         std::span<const PmWindow> pm, long m, double scale) {
-  std::vector<Reading> out(pm.size(), kAskReference);
-  if (pm.empty()) return out;
+/// O(1) per window. on_ratio(c, ratio, rounding bound relative to the reference's ratio)
+/// for each window whose sums are positive (rn_rounding). Every window of `pm` has at
+/// least one MVAR term (3m points).
+template <class OnRatio>
+void rn_ratios_by_sums(std::span<const double> x, std::span<const DavarWindow> windows,
+                       std::span<const PmWindow> pm, long m, double scale, const OnRatio& on_ratio) {
+  if (pm.empty()) return;
   const auto start = [&](std::size_t c) { return windows[pm[c].window].start; };
   const auto points = [&](std::size_t c) { return windows[pm[c].window].length + 1; };
   const auto mod_end = [&](std::size_t c) { return start(c) + points(c) - 3 * m + 1; };  // S_j, j < end
@@ -584,7 +584,6 @@ std::vector<Reading> rn_readings_by_sums(std::span<const double> x, std::span<co
   // The pass runs from the restart at or before the first window to the last window's end.
   const long restart = std::max<long>(1024, m);
   const long first = (start(by_start.front()) / restart) * restart, last = mod_end(by_end.back());
-  const double boundary = rn_boundary(m);
   const auto md = static_cast<double>(m);
   CompensatedSum sum;
   double inner = 0.0;
@@ -599,9 +598,7 @@ std::vector<Reading> rn_readings_by_sums(std::span<const double> x, std::span<co
       const double n_mod = n - 3.0 * md + 1.0, n_avar = std::floor((n - 1.0) / md) - 1.0;
       if (!(sum_avar > 0.0) || !(sum_mod > 0.0)) continue;
       const double rn = sum_mod * n_avar / (md * md * n_mod * sum_avar);
-      const double error = rn_rounding(n, md, static_cast<double>(restart), sum_mod, n_mod, sum_avar, n_avar, scale);
-      if (!(std::fabs(rn / boundary - 1.0) > 4.0 * error + 1e-9)) continue;  // the MVAR path decides
-      out[c] = rn < boundary ? 2 : 1;
+      on_ratio(c, rn, rn_rounding(n, md, static_cast<double>(restart), sum_mod, n_mod, sum_avar, n_avar, scale));
     }
     if (j == last) break;
     if (j % restart == 0) {
@@ -612,6 +609,18 @@ std::vector<Reading> rn_readings_by_sums(std::span<const double> x, std::span<co
     }
     sum.add(inner * inner);
   }
+}
+
+/// The decisions of rn_ratios_by_sums: kAskReference where a sum is not positive or the
+/// ratio lies within four times its rounding bound (and 1e-9) of the boundary.
+std::vector<Reading> rn_readings_by_sums(std::span<const double> x, std::span<const DavarWindow> windows,
+                                         std::span<const PmWindow> pm, long m, double scale) {
+  std::vector<Reading> out(pm.size(), kAskReference);
+  const double boundary = rn_boundary(m);
+  rn_ratios_by_sums(x, windows, pm, m, scale, [&](std::size_t c, double rn, double error) {
+    if (!(std::fabs(rn / boundary - 1.0) > 4.0 * error + 1e-9)) return;  // the MVAR path decides
+    out[c] = rn < boundary ? 2 : 1;
+  });
   return out;
 }
 
@@ -990,6 +999,22 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
       else stable32_alphas(id, own, slots);
     }
   });
+  return out;
+}
+
+WindowRnRatio window_rn_ratio(std::span<const double> phase, const DavarWindow& w, long m) {
+  (void)window_phase(phase, w);
+  GYRONOISE_EXPECTS(term_count(Estimator::mdev, w.length + 1, m) >= 1 && w.length / m >= 8);  // n >= 9, as B1 has
+  double scale = 0.0;  // as lag1_readings bounds the phase
+  for (double v : phase) scale = std::max(scale, std::fabs(v));
+  const std::size_t only[] = {0};
+  std::vector<PmWindow> pm;
+  SweepScratch scratch;
+  sweep_factor(phase, std::span<const DavarWindow>(&w, 1), only, m, 2, scratch,
+               [&](std::size_t, const WindowData& d) { pm.push_back({0, d.quick_sums().q[1].hi}); });
+  WindowRnRatio out{std::numeric_limits<double>::quiet_NaN(), 0.0};
+  rn_ratios_by_sums(phase, std::span<const DavarWindow>(&w, 1), pm, m, scale,
+                    [&](std::size_t, double rn, double error) { out = {rn, error}; });
   return out;
 }
 

@@ -32,6 +32,16 @@ std::vector<int> window_alphas_reference(std::span<const double> phase,
                                          std::span<const std::size_t> first_point, Estimator e,
                                          const NoiseIdPolicy& policy);
 
+/// The R(n) ratio MVAR / AVAR (non-overlapped) of window w at factor m as the fast path
+/// reads it from running sums over the record's phase, and its rounding bound relative to
+/// the reference's mvar() / avar() on the window (for the precision tests); ratio NaN
+/// where a sum is not positive. Preconditions: w lies in `phase`, one MVAR term at least.
+struct WindowRnRatio {
+  double ratio = 0.0;
+  double bound = 0.0;
+};
+WindowRnRatio window_rn_ratio(std::span<const double> phase, const DavarWindow& w, long m);
+
 /// The lag-1 statistic delta of window w at factor m (the lag-1 method must apply:
 /// length / m >= 30), orders d = 0 .. dmax, as the fast path computes it: in
 /// double-double, and in double with its error bound (for the precision tests).

@@ -450,3 +450,49 @@ TEST(WindowNoiseId, RnReadingAtItsBoundaryAgreesWithTheReference) {
     EXPECT_EQ(fast, std::vector<int>{reference(weight).alpha}) << "weight " << weight;
   }
 }
+
+// The R(n) ratio from running sums carries a rounding bound (rn_rounding) that decides
+// when the windows' own MVAR and AVAR must be read instead: the bound must cover the
+// difference between the sums' ratio and the reference's mvar() / avar() on the window,
+// both paths' rounding included. On a phase with a large bias and drift (~1e8 noise
+// units at the end, so that the second differences lose ~1e-8 of their value to the
+// phase's own rounding) every one of 300 random windows and factors in the R(n) range
+// (8 to 29 averages) must lie within its bound. The check has power: the largest
+// difference seen must be far above zero (a bound of 0, or one that left out the
+// phase's rounding, fails: checked by mutation, with the phase's terms of rn_rounding
+// set to 0 the sums' own (2n + 16) eps leaves most windows uncovered), and the bound
+// must stay small enough for the sums to decide (its median below 1e-4). Measured:
+// largest difference 1.5e-10, median bound 1.1e-5 (the bound is safe by about 1e5).
+TEST(WindowNoiseId, RnRoundingBoundCoversTheReferenceRatio) {
+  Rng rng(27);
+  const long n = 200'000;
+  const std::vector<double> phase = biased(n, rng);
+  boost::random::uniform_int_distribution<long> pick_length(300, 6000);
+  long covered = 0, count = 0;
+  double largest = 0.0;
+  std::vector<double> bounds;
+  for (int k = 0; k < 300; ++k) {
+    const long length = pick_length(rng);
+    boost::random::uniform_int_distribution<long> pick_start(0, n - length), pick_m(length / 29, length / 8);
+    const DavarWindow w{.centre = 0, .start = pick_start(rng), .length = length};
+    const long m = std::max(1L, pick_m(rng));
+    if (length / m < 8 || term_count(Estimator::mdev, length + 1, m) < 1) continue;
+    const std::span<const double> x(phase.data() + w.start, static_cast<std::size_t>(length) + 1);
+    const double reference = mvar(x, 1.0, m).variance / avar(x, 1.0, m).variance;
+    const detail::WindowRnRatio fast = detail::window_rn_ratio(phase, w, m);
+    ASSERT_TRUE(std::isfinite(fast.ratio)) << "window " << k;
+    const double difference = std::fabs(fast.ratio / reference - 1.0);
+    ++count;
+    covered += difference <= fast.bound ? 1 : 0;
+    largest = std::max(largest, difference);
+    bounds.push_back(fast.bound);
+    EXPECT_LE(difference, fast.bound) << "window " << k << ": L " << length << ", m " << m;
+  }
+  ASSERT_GT(count, 250);
+  EXPECT_EQ(covered, count);
+  EXPECT_GT(largest, 1e-11);
+  std::nth_element(bounds.begin(), bounds.begin() + static_cast<long>(bounds.size() / 2), bounds.end());
+  EXPECT_LT(bounds[bounds.size() / 2], 1e-4);
+  std::printf("R(n) by sums: %ld windows, largest difference %.3g, median bound %.3g\n", count, largest,
+              bounds[bounds.size() / 2]);
+}
