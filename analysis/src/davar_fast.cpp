@@ -143,10 +143,10 @@ class ClassCache {
     }
     if (*slot == kNone) {
       GYRONOISE_EXPECTS(classes_.size() < kNone);  // fewer classes than points, and points are checked
-      *slot = static_cast<std::uint32_t>(classes_.size());
       const double nu = detail::edf(e_, alpha, m_, length + 1, options_.edf_model, lag_sums_);
       const Interval unit = deviation_interval(1.0, nu, options_.confidence);
       classes_.push_back({.alpha = alpha, .edf = nu, .low = unit.low, .high = unit.high});
+      *slot = static_cast<std::uint32_t>(classes_.size() - 1);  // only once the class exists
     }
     last_key_ = key;
     return last_ = *slot;
