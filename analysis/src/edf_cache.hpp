@@ -3,8 +3,8 @@
 // classes, docs/davar.md "EDF and intervals: a cache"): Greenhall's lag sums, which do
 // not depend on the number of terms M, kept between calls. The result equals edf()'s
 // bit for bit: the same sums, combined with M by the same operations.
+#include <compare>
 #include <map>
-#include <tuple>
 
 #include "gyronoise/analysis/edf.hpp"
 #include "gyronoise/analysis/estimators.hpp"
@@ -28,20 +28,20 @@ struct EdfLagKey {
   double S = 0.0;
   double F = 0.0;
   long discrete_m = 0;
+  auto operator<=>(const EdfLagKey&) const = default;
 };
 
 class EdfLagCache {
  public:
   template <class Make>
   EdfLagSums get(const EdfLagKey& k, const Make& make) {
-    const auto key = std::make_tuple(k.alpha, k.d, k.J, k.S, k.F, k.discrete_m);
-    const auto it = entries_.find(key);
+    const auto it = entries_.find(k);
     if (it != entries_.end()) return it->second;
-    return entries_.emplace(key, make()).first->second;
+    return entries_.emplace(k, make()).first->second;
   }
 
  private:
-  std::map<std::tuple<int, int, double, double, double, long>, EdfLagSums> entries_;
+  std::map<EdfLagKey, EdfLagSums> entries_;
 };
 
 /// greenhall_edf (edf.hpp) with its lag sums from `cache` where it holds them (none:

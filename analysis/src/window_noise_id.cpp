@@ -111,6 +111,13 @@ bool lag1_applies(long length, long m) {
   return m <= length / 2 && length / m >= kMinLag1Averages;
 }
 
+/// max |x| over the record: the scale of the phase's own rounding in every bound below.
+double phase_scale(std::span<const double> x) {
+  double scale = 0.0;
+  for (double v : x) scale = std::max(scale, std::fabs(v));
+  return scale;
+}
+
 /// The phase less the quadratic through its first, middle and last points. Each window's
 /// decimated series is detrended by its own least-squares quadratic, to which a global
 /// quadratic adds nothing, so the readings are unchanged; but a gyro's bias and drift no
@@ -840,8 +847,7 @@ std::vector<std::vector<Reading>> lag1_readings(std::span<const double> phase,
                                                 std::span<const long> factors, Estimator e,
                                                 int threads) {
   const std::vector<double> x = without_global_quadratic(phase);
-  double scale = 0.0;  // the reference's floor is 1e-12 of max |z| in the window: bound it
-  for (double v : phase) scale = std::max(scale, std::fabs(v));
+  const double scale = phase_scale(phase);  // the reference's floor is 1e-12 of max |z| in the window: bound it
   const double floor = 1e-12 * scale;
   std::vector<std::vector<Reading>> readings(factors.size());
   std::vector<SweepScratch> scratch(worker_count(factors.size(), threads));
@@ -1005,8 +1011,7 @@ std::vector<int> window_alphas(std::span<const double> phase, std::span<const Da
 WindowRnRatio window_rn_ratio(std::span<const double> phase, const DavarWindow& w, long m) {
   (void)window_phase(phase, w);
   GYRONOISE_EXPECTS(term_count(Estimator::mdev, w.length + 1, m) >= 1 && w.length / m >= 8);  // n >= 9, as B1 has
-  double scale = 0.0;  // as lag1_readings bounds the phase
-  for (double v : phase) scale = std::max(scale, std::fabs(v));
+  const double scale = phase_scale(phase);
   const std::size_t only[] = {0};
   std::vector<PmWindow> pm;
   SweepScratch scratch;
