@@ -385,6 +385,7 @@ TEST(Edf, CachedLagSumsEqualTheDirectEvaluationToTheBit) {
       }
   EXPECT_GT(compared, 10000);
   EXPECT_EQ(mismatched, 0) << "of " << compared;
+  std::printf("cached EDF lag sums: %ld cases compared\n", compared);
 }
 
 TEST(DeviationInterval, MatchesPublishedChiSquareQuantiles) {
@@ -399,7 +400,8 @@ TEST(DeviationInterval, MatchesPublishedChiSquareQuantiles) {
 
 // The quantiles are evaluated in double (Boost's promote_double<false>, for speed); Boost's
 // default evaluation in long double is the independent check: over nu from 1 to 1e8 and
-// the tails in use, both agree to a few ulps (2.5e-15 measured), far inside 1e-13.
+// the tails in use, the intervals agree to a few ulps (5.1e-16 measured, printed), far
+// inside 1e-13 (a quantile off by one part in 1e13 would be a different algorithm).
 TEST(DeviationInterval, DoubleEvaluationAgreesWithLongDouble) {
   double worst = 0.0;
   for (double nu = 1.0; nu < 1e8; nu *= 1.37)
@@ -412,6 +414,7 @@ TEST(DeviationInterval, DoubleEvaluationAgreesWithLongDouble) {
       worst = std::max({worst, std::fabs(ci.low - low) / low, std::fabs(ci.high - high) / high});
     }
   EXPECT_LT(worst, 1e-13);
+  std::printf("double against long-double quantiles: worst relative difference %.3g\n", worst);
 }
 
 TEST(DeviationInterval, BracketsTheDeviationAndNarrowsWithEdf) {
