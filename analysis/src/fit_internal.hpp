@@ -157,7 +157,7 @@ FitResult fit_curve(const FitInput& input, const FitOptions& options, std::optio
 
 /// Marks an automatic term that the record does not resolve (z_score < 2) and turns its
 /// interval into the one-sided upper bound [0, c + z_p se(c)] at `confidence`
-/// (z_p = Phi^-1(confidence)); the value stays the estimate.
+/// (z_p = Phi^-1(confidence)) of its estimate c (its value is left to the caller).
 void bound_unresolved(TermEstimate& t, double confidence);
 
 /// fit_curve's first half: options validated, the input checked and converted, the

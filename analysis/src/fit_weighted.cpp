@@ -52,6 +52,7 @@
 #include <boost/math/distributions/normal.hpp>
 
 #include "fit_internal.hpp"
+#include "fit_selection_adjusted.hpp"
 #include "gyronoise/core/error.hpp"
 #include "gyronoise/core/text.hpp"
 #include "gyronoise/core/noise_model.hpp"
@@ -304,12 +305,22 @@ void fill_terms(const TermFit& f, const Uncertainty& u, double confidence, FitRe
 /// validation studies such terms were often absorbing a dropped neighbour's power, and
 /// their two-sided intervals covered in 75-80 % of the trials). They are marked
 /// unresolved and get a one-sided upper bound instead (fit_detail::bound_unresolved).
-void unresolved_terms(FitResult& result, double confidence, std::vector<FitNote>& notes) {
+/// Kept because z >= selection_z, such a term's estimate is biased up by that very
+/// test; its value becomes the one corrected for it (selection_adjusted_value), the
+/// bound staying that of the estimate, which the note keeps (values[2]). With
+/// selection_z >= 2 no term is kept below 2 but by the final covariance's rounding:
+/// nothing to correct.
+void unresolved_terms(FitResult& result, const FitOptions& options, std::vector<FitNote>& notes) {
   for (auto term : kAllTerms) {
     TermEstimate& t = result.terms[static_cast<std::size_t>(term)];
     if (!t.fitted || !t.has_interval || t.z_score >= 2.0) continue;
-    bound_unresolved(t, confidence);
-    notes.push_back({.code = FitNoteCode::weakly_supported, .term = term, .values = {t.z_score, confidence}});
+    bound_unresolved(t, options.confidence);
+    FitNote note{.code = FitNoteCode::weakly_supported, .term = term, .values = {t.z_score, options.confidence}};
+    if (options.selection_z < 2.0 && t.value > 0.0 && t.z_score > 0.0) {
+      note.values.push_back(t.value);
+      t.value = selection_adjusted_value(t.value, t.z_score, options.selection_z);
+    }
+    notes.push_back(std::move(note));
   }
 }
 
@@ -534,7 +545,7 @@ FitResult fit_weighted(const Curve& curve, const FitOptions& options, const Squa
   if (options.method == FitMethod::nlopt || options.cross_check) cross_check(curve, f, u, options, notes);
 
   fill_terms(f, u, options.confidence, result);
-  if (automatic) unresolved_terms(result, options.confidence, notes);
+  if (automatic) unresolved_terms(result, options, notes);
   const SquaredCoefficients full = expand(f.terms, f.solution.a);
   const Quality q = quality(curve, full, f.stats);
   result.residuals = q.residuals;

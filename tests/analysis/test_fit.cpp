@@ -197,13 +197,22 @@ TEST(FitCeres, WeaklySupportedTermsAreSaidSo) {
   for (auto t : kAllTerms) {
     if (!r[t].fitted) continue;
     bool warned = false;
-    for (const auto& n : r.notes) warned |= n.code == FitNoteCode::weakly_supported && n.term == t;
+    double estimate = 0.0;  // before the selection's correction: the note's values[2]
+    for (const auto& n : r.notes) {
+      if (n.code != FitNoteCode::weakly_supported || n.term != t) continue;
+      warned = true;
+      ASSERT_EQ(n.values.size(), 3u) << symbol(t);
+      estimate = n.values[2];
+    }
     EXPECT_EQ(warned, r[t].z_score < 2.0) << symbol(t) << " z " << r[t].z_score;
     EXPECT_EQ(r[t].resolved, !warned) << symbol(t);
     if (!r[t].resolved) {
-      // the one-sided bound [0, c (1 + z_p / (2 z))], z_p = Phi^-1(0.95) = 1.6449 (fit.hpp)
+      // the one-sided bound [0, c (1 + z_p / (2 z))] of the estimate c, z_p = Phi^-1(0.95)
+      // = 1.6449 (fit.hpp); the value is c corrected for the selection, below c
       EXPECT_EQ(r[t].ci_low, 0.0) << symbol(t);
-      EXPECT_NEAR(r[t].ci_high / (r[t].value * (1.0 + 1.6448536269514722 / (2.0 * r[t].z_score))), 1.0, 1e-12);
+      EXPECT_NEAR(r[t].ci_high / (estimate * (1.0 + 1.6448536269514722 / (2.0 * r[t].z_score))), 1.0, 1e-12);
+      EXPECT_LT(r[t].value, estimate) << symbol(t);
+      EXPECT_GT(r[t].value, 0.5 * estimate) << symbol(t);
     }
     some_weak |= warned;
   }

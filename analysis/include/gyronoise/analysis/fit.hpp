@@ -124,7 +124,11 @@ struct TermEstimate {
   /// false: an automatic term kept with z_score < 2 (FitNoteCode::weakly_supported),
   /// which the record does not resolve. Its interval is then the one-sided bound
   /// [0, ci_high]: ci_low = 0 and ci_high the upper bound at FitResult::confidence
-  /// (c + z_p se(c), z_p the one-sided normal quantile); value stays the estimate.
+  /// (c + z_p se(c) of the estimate c, z_p the one-sided normal quantile), and value is
+  /// the estimate corrected for the selection that kept it (biased up by it otherwise;
+  /// docs/validation.md, "An unresolved term's value: corrected for its selection"),
+  /// the estimate itself in the weakly_supported note's values[2]. The ramp R of
+  /// fit_record, kept by its own test, keeps its estimate.
   bool resolved = true;
 };
 
@@ -140,7 +144,7 @@ enum class FitNoteCode {
   other_solver_lower,     ///< the cross-check solver found a lower objective: values = {theirs, mine}
   term_dropped,           ///< selection dropped `term` (values = {z, selection_z}, or none: singular) once `other_term` was added
   terms_not_supported,    ///< automatic selection kept `terms`, the others below values[0] = selection_z
-  weakly_supported,       ///< automatic `term` kept with z = values[0] < 2: unresolved, one-sided bound at values[1]
+  weakly_supported,       ///< automatic `term` kept with z = values[0] < 2: unresolved, one-sided bound at values[1]; values[2] (if given) its estimate before the selection's correction
   record_length_unknown,  ///< N or tau0 unknown: the taus' correlation not modelled
   term_at_zero,           ///< unweighted: `term` ends at zero, not fitted
   no_slope_region,        ///< slopes: no part of the curve has `term`'s slope
