@@ -5,7 +5,7 @@ namespace gyronoise::analysis::fit_detail {
 
 /// The coefficient `value` (> 0) of a term kept by the automatic selection at
 /// z = a / se(a) = `z` (> 0) against `selection_z`, corrected for that selection: the
-/// mean of sqrt(a) under a's likelihood given that it was kept (docs/validation.md, "An
+/// square root of a's mean under its likelihood given that it was kept (docs/validation.md, "An
 /// unresolved term's value: corrected for its selection").
 double selection_adjusted_value(double value, double z, double selection_z);
 
