@@ -230,7 +230,9 @@ const Registrar kRegistrar{CommandSpec{
                      "ceres, nlopt intervals: modelled (default) or ignored (points taken as independent)")
           ->check(CLI::IsMember({"modelled", "ignored"}));
       sub.add_option("--ramp-model", args->study.ramp_model,
-                     "ceres, nlopt: a rate ramp's scatter, rw-fm (default, conservative) or deterministic")
+                     "ceres, nlopt: a rate ramp's scatter in a curve's fit, rw-fm (default, conservative) or "
+                     "deterministic; each trial's R comes from its record's trend, whose curve fit carries "
+                     "no R, so this changes a study only for curves of fewer than 5 taus")
           ->check(CLI::IsMember({"rw-fm", "deterministic"}));
       sub.add_option("--misfit-p", args->study.misfit_p,
                      "ceres, nlopt: widen the intervals by sqrt(chi2 / E chi2) when the fit's p-value is "

@@ -267,8 +267,13 @@ def fit(data: Any = None, rate: float = 1.0, *, tau: Any = None, deviation: Any 
     terms: "auto" (a term is kept when z = a / se(a) of its squared coefficient reaches
         ``selection_z``) or a list of "Q", "N", "B", "K", "R".
     confidence: two-sided probability of each interval (and of the record's curve points).
-    ramp_model: "rw-fm" (conservative) or "deterministic"; tau_correlation: "modelled"
-        or "ignored"; cross_check: ceres also runs the NLopt search and warns on disagreement.
+    ramp_model: "rw-fm" (conservative) or "deterministic", a ramp's scatter in a curve's
+        fit (a record's R comes from its trend instead, and its curve's fit carries no R);
+        tau_correlation: "modelled" or "ignored"; cross_check: ceres also runs the NLopt
+        search and warns on disagreement.
+    A term the automatic selection keeps with z < 2 is unresolved: its interval is a
+    one-sided upper bound and its value is corrected for the selection (its estimate in
+    the weakly_supported note; docs/validation.md).
 
     Returns a :class:`FitResult`: each coefficient in its conventional unit (Q arcsec,
     N deg/sqrt(h), B deg/h, K deg/h/sqrt(h), R deg/h^2) and in SI (rad, rad/sqrt(s), rad/s,
