@@ -94,8 +94,8 @@ std::string message(const FitNote& n) {
              " < 2: its coefficient is fixed to no better than +-25 %) and not resolved: its interval is the "
              "one-sided " + text::number(100.0 * value(n, 1), 4) + " % upper bound [0, ci_high] (a neighbouring "
              "term left out may be in it)" +
-             (n.values.size() >= 3 ? "; its value is corrected for the selection that kept it (estimate " +
-                                         text::number(value(n, 2), 4) + " SI)"
+             (n.values.size() >= 3 ? "; its value is the estimate " + text::number(value(n, 2), 4) +
+                                         " (SI) corrected for the selection that kept it"
                                    : std::string());
     case FitNoteCode::record_length_unknown:
       return "the record length is unknown: the correlation between taus is not "

@@ -203,6 +203,7 @@ TEST(FitCeres, WeaklySupportedTermsAreSaidSo) {
       warned = true;
       ASSERT_EQ(n.values.size(), 3u) << symbol(t);
       estimate = n.values[2];
+      EXPECT_NE(message(n).find("corrected for the selection that kept it"), std::string::npos) << message(n);
     }
     EXPECT_EQ(warned, r[t].z_score < 2.0) << symbol(t) << " z " << r[t].z_score;
     EXPECT_EQ(r[t].resolved, !warned) << symbol(t);
