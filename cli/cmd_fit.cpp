@@ -382,8 +382,8 @@ void add_fit_options(CLI::App& sub, FitArgs& a) {
   sub.add_option("--ramp-model", a.ramp_model,
                  "what a rate ramp's points scatter like (weighted methods): rw-fm (as random-walk FM "
                  "with the ramp's Allan variance at the longest tau; conservative) or deterministic "
-                 "(a trend R t: only the noise around it scatters); for a curve file: a record's R comes from "
-                 "its trend, and its curve's fit carries no R")
+                 "(a trend R t: only the noise around it scatters). It applies to a curve file: a record's R "
+                 "comes from its trend, and its curve's fit carries no R")
       ->check(CLI::IsMember({"rw-fm", "deterministic"}))
       ->capture_default_str();
   sub.add_option("--confidence", a.confidence,

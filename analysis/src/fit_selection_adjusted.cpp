@@ -14,7 +14,7 @@
 // & Wright, Am. J. Hum. Genet. 82 (2008) 1064-1074, their beta-tilde). As they define it,
 // the mean is taken in the parameter whose estimate is normal, here a:
 // a_tilde = int a L_c da / int L_c da, and the value is c = sqrt(a_tilde). (The same
-// mean taken of sqrt(a) shrinks further; docs/validation.md gives both one's numbers.)
+// mean taken of sqrt(a) shrinks further; docs/validation.md gives the numbers of both.)
 #include <algorithm>
 #include <cmath>
 
@@ -47,9 +47,10 @@ double conditional_moment(double u, double c, int k) {
 
 double selection_adjusted_value(double value, double z, double selection_z) {
   GYRONOISE_EXPECTS(value > 0.0 && z > 0.0 && selection_z > 0.0);
-  const double s = value * value / z;  // se(a_hat): z = a_hat / se
+  // a~ = s mean_mu with s = se(a_hat) = value^2 / z: c = value sqrt(mean_mu / z), which
+  // does not square a small coefficient.
   const double mean_mu = conditional_moment(z, selection_z, 1) / conditional_moment(z, selection_z, 0);
-  const double adjusted = std::sqrt(s * mean_mu);
+  const double adjusted = value * std::sqrt(mean_mu / z);
   GYRONOISE_EXPECTS(std::isfinite(adjusted) && adjusted > 0.0);
   return adjusted;
 }
