@@ -18,8 +18,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <boost/math/distributions/normal.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
-#include <boost/math/special_functions/erf.hpp>
 
 #include "fit_selection_adjusted.hpp"
 #include "gyronoise/core/error.hpp"
@@ -27,16 +27,13 @@
 namespace gyronoise::analysis::fit_detail {
 namespace {
 
-/// Phi(x), the standard normal distribution function, without cancellation for x < 0.
-double normal_cdf(double x) { return 0.5 * boost::math::erfc(-x / std::sqrt(2.0)); }
-
 /// The normalised conditional likelihood's moments I_k = int_0^inf mu^k w(mu) dmu,
 /// w(mu) = exp(-(u - mu)^2 / 2) / Phi(mu - c), in units of s (mu = a / s, u = z, c =
 /// selection_z). w is smooth on [0, inf); beyond mu = u + 12 it is below exp(-72) of its
 /// peak (Phi(mu - c) >= Phi(-c) > 0 there).
 double conditional_moment(double u, double c, int k) {
   const auto integrand = [&](double mu) {
-    const double weight = std::exp(-0.5 * (u - mu) * (u - mu)) / normal_cdf(mu - c);
+    const double weight = std::exp(-0.5 * (u - mu) * (u - mu)) / boost::math::cdf(boost::math::normal(), mu - c);
     return (k == 0 ? 1.0 : mu) * weight;
   };
   const double top = std::max(u, 0.0) + 12.0;

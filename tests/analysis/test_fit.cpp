@@ -209,11 +209,13 @@ TEST(FitCeres, WeaklySupportedTermsAreSaidSo) {
     EXPECT_EQ(r[t].resolved, !warned) << symbol(t);
     if (!r[t].resolved) {
       // the one-sided bound [0, c (1 + z_p / (2 z))] of the estimate c, z_p = Phi^-1(0.95)
-      // = 1.6449 (fit.hpp); the value is c corrected for the selection, below c
+      // = 1.6449 (fit.hpp); the value is c corrected for the selection: 4.4-9.2 % below c
+      // for z in [1, 2) at selection_z = 1 (SelectionAdjusted.ShrinksTheEstimateAndGrowsWithIt
+      // prints the ratios), so within (0.9, 1) of it
       EXPECT_EQ(r[t].ci_low, 0.0) << symbol(t);
       EXPECT_NEAR(r[t].ci_high / (estimate * (1.0 + 1.6448536269514722 / (2.0 * r[t].z_score))), 1.0, 1e-12);
       EXPECT_LT(r[t].value, estimate) << symbol(t);
-      EXPECT_GT(r[t].value, 0.5 * estimate) << symbol(t);
+      EXPECT_GT(r[t].value, 0.9 * estimate) << symbol(t);
     }
     some_weak |= warned;
   }
